@@ -1,0 +1,28 @@
+"""The supervisor's exception family: every failure a user can cause is one of these."""
+
+from __future__ import annotations
+
+
+class RexError(Exception):
+    """Base of every error the `rex` command reports as one sentence."""
+
+
+class WorldFileError(RexError):
+    """A world file is malformed; the message names the file, the field and what was expected."""
+
+    def __init__(self, path: str, field: str, expected: str, found: str, line: int | None = None):
+        self.path = path
+        self.field = field
+        self.expected = expected
+        self.found = found
+        self.line = line
+        where = f"{path}:{line}" if line is not None else path
+        super().__init__(f"{where}: {field}: expected {expected}, found {found}")
+
+
+class RulebookError(RexError):
+    """A rulebook file is malformed or names an unknown rule."""
+
+
+class GeometryError(RexError, ValueError):
+    """A cuboid or conversion was given impossible values."""

@@ -1,0 +1,140 @@
+"""The one narrow interface between the supervisor and the ground (the paper's file exchange).
+
+Commands go in, reports come out; `CountingLink` counts every message across (`passed`).
+A real REX implements `Ground` with drivers; `rex_bt.sim.SimulatedSite` is one implementation.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal, Protocol
+
+from rex_bt.geometry import Cuboid
+
+ToolName = Literal["scanner", "primary", "secondary"]
+Heading = Literal["down", "+x", "-x", "+y", "-y"]
+
+
+@dataclass(frozen=True)
+class ScanCommand:
+    """Sweep the scanner over `domain`'s top face with these sensors."""
+
+    domain: Cuboid
+    sensors: tuple[str, ...]
+    sensor_z_m: float  # height of the sensor array in the site frame while sweeping [m]
+    duration_s: float  # from the timed sweep trajectory
+
+
+@dataclass(frozen=True)
+class WorkPass:
+    """One pass of a tool: the volume its cutting zone sweeps, and how long the pass takes."""
+
+    swept: Cuboid
+    duration_s: float
+
+
+@dataclass(frozen=True)
+class WorkCommand:
+    """Work `volume` with `tool` along `heading`, as these passes (from the tool's local planner)."""
+
+    tool: ToolName
+    heading: Heading
+    volume: Cuboid
+    passes: tuple[WorkPass, ...]
+
+
+Command = ScanCommand | WorkCommand
+
+
+@dataclass(frozen=True)
+class Detection:
+    """A sensed object: a cuboid with a per-face uncertainty [m]; never the true identity."""
+
+    bounds: Cuboid
+    uncertainty_m: float
+    source: str  # sensor kind, or "contact" / "exposure" for what a tool found
+    ferrous: bool | None = None  # what the magnetometer says, when it saw it
+
+
+@dataclass(frozen=True)
+class Contact:
+    """A tool touched an object: where, and whether the tool is destructive there."""
+
+    region: Cuboid
+    tool: ToolName
+    destructive: bool
+
+
+@dataclass(frozen=True)
+class ScanReport:
+    """What a scan found."""
+
+    detections: tuple[Detection, ...]
+    sensors_used: tuple[str, ...]
+    faults: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True)
+class WorkReport:
+    """What a work command did: passes completed, soil removed, objects touched or uncovered."""
+
+    passes_done: int
+    removed_m3: float
+    contacts: tuple[Contact, ...]
+    exposed: tuple[Detection, ...]
+    halted: bool = False
+    faults: tuple[str, ...] = ()
+
+
+Report = ScanReport | WorkReport
+
+
+class Ground(Protocol):
+    """What the supervisor may do to the site: send, let time pass, read the one reply, halt."""
+
+    def send(self, command: Command) -> None:
+        """Start executing `command` (one at a time)."""
+
+    def advance(self, dt_s: float) -> None:
+        """Let `dt_s` seconds of simulated time pass for the command under way."""
+
+    def poll(self) -> Report | None:
+        """The report of the finished (or halted) command, once; None while it runs."""
+
+    def halt(self) -> None:
+        """Stop the command under way where it is; its report says `halted`."""
+
+
+class CountingLink:
+    """Wraps a `Ground` and counts messages: each command sent and each report received is one."""
+
+    def __init__(self, ground: Ground) -> None:
+        self._ground = ground
+        self.sent = 0
+        self.received = 0
+
+    @property
+    def passed(self) -> int:
+        """Messages across the interface so far."""
+        return self.sent + self.received
+
+    def send(self, command: Command) -> None:
+        """Send one command."""
+        self.sent += 1
+        self._ground.send(command)
+
+    def advance(self, dt_s: float) -> None:
+        """Time passes; no message."""
+        self._ground.advance(dt_s)
+
+    def poll(self) -> Report | None:
+        """Read the reply, counting it when there is one."""
+        report = self._ground.poll()
+        if report is not None:
+            self.received += 1
+        return report
+
+    def halt(self) -> None:
+        """A halt is a command too."""
+        self.sent += 1
+        self._ground.halt()
