@@ -1,0 +1,1 @@
+"""The editable rules: rulebooks as YAML, domain planning, evaluation, SELP."""

@@ -1,0 +1,1 @@
+"""The simulated ground: truth, soil, sensors (never imported by the tree, the rules or the planners)."""

@@ -1,0 +1,1 @@
+"""Tool geometry, rates and local planners."""
