@@ -1,0 +1,67 @@
+"""A finished run as data: the numbered steps, the statistics, the outcome."""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+from typing import Any, Literal
+
+Outcome = Literal["exposed", "not_found", "unreachable", "halted"]
+ACTIVITIES = ("start", "preplan", "scan", "primary", "secondary", "stop")
+
+
+@dataclass(frozen=True)
+class Step:
+    """One line of the explanation listing, like the paper's 13 steps."""
+
+    n: int
+    activity: str  # one of ACTIVITIES
+    region: str  # the operating domain's name, e.g. "top slice", "origin corner"
+    reason: str  # why, in a sentence
+    rule: str  # the rule that made the decision
+    t_s: float  # simulated time at which the step began [s]
+
+
+@dataclass(frozen=True)
+class RunStats:
+    """The paper's Figure 3-1 plus ours."""
+
+    clips: int
+    passed: int
+    extensions: int
+    excavated_pct: float
+    primary_pct: float
+    strikes: int
+    min_clearance_m: float | None  # None when the primary never worked
+    target_exposed_pct: float
+    sim_time_s: float
+    tool_changes: int
+    ticks: int
+    model_disagreement_m: float | None  # largest world-model vs truth face error of exposed objects
+
+
+@dataclass(frozen=True)
+class RunResult:
+    """Everything `rex run --json` prints."""
+
+    world: str
+    strategy: str
+    rulebook: str
+    seed: int
+    outcome: Outcome
+    reason: str
+    steps: tuple[Step, ...]
+    stats: RunStats
+
+    def as_json(self) -> dict[str, Any]:
+        """The JSON document, floats rounded so that the same run gives the same bytes."""
+        doc = asdict(self)
+        doc["steps"] = [
+            {"n": s.n, "activity": s.activity, "region": s.region, "reason": s.reason,
+             "rule": s.rule, "t_s": round(s.t_s, 1)}
+            for s in self.steps
+        ]
+        stats = doc["stats"]
+        for key, value in stats.items():
+            if isinstance(value, float):
+                stats[key] = round(value, 4)
+        return doc
