@@ -1,0 +1,74 @@
+"""`rex validate WORLD`: load a world file and summarise it in the paper's units (ft, in)."""
+
+from __future__ import annotations
+
+import argparse
+import math
+from typing import Any
+
+from rex_bt.geometry import AXES, principal_axis
+from rex_bt.scenario import load_scenario
+from rex_bt.scenario_types import BuriedObject, ExcavatorSpec, Scenario
+from rex_bt.units import FT_M, format_ft_in
+
+
+def register(subparsers: Any) -> None:
+    """Add the `validate` subcommand."""
+    parser = subparsers.add_parser("validate", help="check a world file and summarise it")
+    parser.add_argument("world", help="path to a world YAML file")
+    parser.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Load `args.world` (errors propagate as WorldFileError) and print its summary."""
+    print(summarise(load_scenario(args.world)))
+    return 0
+
+
+def _excavator(label: str, spec: ExcavatorSpec) -> str:
+    reach = " x ".join(format_ft_in(v) for v in (spec.reach_x_m, spec.reach_y_m, spec.reach_z_m))
+    rate_ft3_min = spec.rate_m3_s / FT_M**3 * 60.0
+    return (
+        f"  {label}: {spec.kind}, element {reach}, tolerance {format_ft_in(spec.tolerance_m)}, "
+        f"rate {rate_ft3_min:.3g} ft3/min"
+    )
+
+
+def _object(obj: BuriedObject) -> str:
+    b = obj.bounds
+    axis = principal_axis(b)
+    across = 1 - axis
+    size = f"{format_ft_in(b.size[across])} x {format_ft_in(b.size[2])}"
+    depth_axis = -b.center[2]
+    where = f"{AXES[across]} {format_ft_in(b.center[across])}"
+    gas = ", carries gas" if obj.carries_gas else ""
+    mapped = "not preplanned"
+    if obj.preplanned:
+        mapped = f"preplanned ± {format_ft_in(obj.map_uncertainty_m)}"
+    return (
+        f"  {obj.name}: {obj.role}, {obj.material}{gas}, {size}, along {AXES[axis]} at {where}, "
+        f"depth {format_ft_in(depth_axis)} (top {format_ft_in(-b.hi[2])}), {mapped}"
+    )
+
+
+def summarise(s: Scenario) -> str:
+    """Return the multi-line summary `rex validate` prints."""
+    site = s.site
+    sensors = ", ".join(k.kind for k in s.tools.scanner.sensors)
+    lines = [
+        f"{s.source}: valid world '{s.name}'",
+        f"site: {format_ft_in(site.length_x_m)} (x) x {format_ft_in(site.width_y_m)} (y) x "
+        f"{format_ft_in(site.depth_m)} deep, soil grid {format_ft_in(s.soil_resolution_m)}",
+        "tools:",
+        f"  scanner: {sensors}",
+        _excavator("primary", s.tools.primary),
+        _excavator("secondary", s.tools.secondary),
+        f"  tool change: {s.tools.tool_change_s:g} s",
+        f"truck: x {format_ft_in(s.truck.x_m)}, y {format_ft_in(s.truck.y_m)}, "
+        f"yaw {math.degrees(s.truck.yaw_rad):g} deg",
+        f"objects ({len(s.objects)}):",
+        *(_object(o) for o in s.objects),
+    ]
+    if s.faults:
+        lines.append("faults: " + ", ".join(f"{f.kind}@{f.at_s:g}s" for f in s.faults))
+    return "\n".join(lines)

@@ -1,0 +1,299 @@
+"""World files (YAML) -> a validated `Scenario` (the paper's simulator model, section 2.4.3).
+
+Schema (see worlds/paper_example.yaml): `units` (file-wide unit for bare lengths), `name`, `site`,
+`soil_resolution`, `tools` (scanner sensors, primary, secondary, tool_change), `truck`, `objects`
+(two-point or face geometry, depth positive down) and `faults`. Everything but `site` and
+`objects` has a documented default below. Any malformed file raises one `WorldFileError`.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from pathlib import Path
+from typing import Any, get_args
+
+from rex_bt.errors import GeometryError
+from rex_bt.geometry import AXES, Cuboid, TwoPoint, two_point_to_cuboid
+from rex_bt.scenario_types import (
+    BuriedObject,
+    ExcavatorSpec,
+    Fault,
+    Material,
+    Role,
+    ScannerSpec,
+    Scenario,
+    SensorKind,
+    SensorSpec,
+    Site,
+    Tools,
+    Truck,
+)
+from rex_bt.schema_check import Doc, Section, check_positive, convert_value, read_world_text, vector
+from rex_bt.units import (
+    IN_M,
+    LENGTH_UNITS_M,
+    parse_angle,
+    parse_duration,
+    parse_rate,
+    parse_speed,
+)
+
+MATERIALS: tuple[str, ...] = get_args(Material)
+ROLES: tuple[str, ...] = get_args(Role)
+SENSOR_KINDS: tuple[str, ...] = get_args(SensorKind)
+FAULT_KINDS = ("stop", "person", "gas", "primary_fault", "secondary_fault", "scanner_fault")
+
+# Sensor defaults, tuned so the paper's example behaves as section 3.3 says: the 4 in steel and
+# cast-iron pipes at 2.5 ft and 4 ft are seen by magnetometer and radar, a 1 in pipe at 4 ft is
+# missed by radar (needs 0.03 m x 1.3 m = 4 cm), and nothing is seen at 12 ft (> 2.5 m range).
+# Detection: range <= max_range_m and section >= min_size_at_1m_m * range; error accuracy_m * range.
+DEFAULT_SENSORS: dict[str, SensorSpec] = {
+    "magnetometer": SensorSpec(
+        "magnetometer", max_range_m=2.5, accuracy_m=0.05, min_size_at_1m_m=0.02
+    ),
+    "radar": SensorSpec("radar", max_range_m=2.5, accuracy_m=0.03, min_size_at_1m_m=0.03),
+    "sonar": SensorSpec("sonar", max_range_m=1.5, accuracy_m=0.04, min_size_at_1m_m=0.05),
+}
+DEFAULT_SCANNER_HEAD_M = (0.6, 0.6)  # array footprint, about 2 ft x 2 ft
+DEFAULT_STANDOFF_M = 0.1
+DEFAULT_SWEEP_SPEED_M_S = 0.1
+# Primary: auger, 1 ft x 1 ft x 6 in element, 6 in tolerance, ~0.003 m3/s (6.4 ft3/min): the REX
+# field goal of 3 x 4 x 4 ft in 30 min needs ~0.0008 m3/s overall. Secondary: air knife, 4 in.
+DEFAULT_PRIMARY = ExcavatorSpec("auger", 12 * IN_M, 12 * IN_M, 6 * IN_M, 0.003, 6 * IN_M)
+DEFAULT_SECONDARY = ExcavatorSpec("air_knife", 4 * IN_M, 4 * IN_M, 4 * IN_M, 0.0005, 0.0)
+DEFAULT_TOOL_CHANGE_S = 90.0
+DEFAULT_TRUCK_X_M = -0.9
+DEFAULT_SOIL_RESOLUTION_M = IN_M
+_FAULT = re.compile(r"^(?P<kind>[a-z_]+)@(?P<at>[^-:]+)(?:-(?P<until>[^:]+))?(?::(?P<detail>.+))?$")
+
+__all__ = ["load_scenario", "load_scenario_text"]
+
+
+def load_scenario(path: str | Path) -> Scenario:
+    """Load and validate the world file at `path`; raise WorldFileError on anything malformed."""
+    return load_scenario_text(read_world_text(path), str(path))
+
+
+def load_scenario_text(text: str, source: str = "<text>") -> Scenario:
+    """Load and validate world-file text; `source` names it in errors."""
+    doc = Doc(text, source)
+    top = Section.of(
+        doc, "", doc.data, ("site", "objects"),
+        ("name", "units", "soil_resolution", "tools", "truck", "faults", "description"),
+    )
+    if top.has("units"):
+        doc.default_unit = top.string("units", tuple(LENGTH_UNITS_M))
+    if top.has("description"):
+        top.string("description")
+    name = top.string("name") if top.has("name") else Path(source).stem or "world"
+    site = _site(top.section("site", ("length_x", "width_y", "depth"), ()))
+    resolution = top.length("soil_resolution", DEFAULT_SOIL_RESOLUTION_M)
+    if resolution > min(site.length_x_m, site.width_y_m, site.depth_m):
+        raise doc.error("soil_resolution", "a cell no larger than the site", f"{resolution:g} m")
+    tools = _tools(top.section("tools", (), ("scanner", "primary", "secondary", "tool_change")))
+    truck = _truck(top.section("truck", (), ("x", "y", "yaw")), site)
+    objects = tuple(_object(doc, path, v) for path, v in top.items("objects", min_items=1))
+    _check_objects(doc, objects, site)
+    faults = tuple(_fault(doc, p, v, tools) for p, v in top.items("faults")) if top.has(
+        "faults"
+    ) else ()
+    return Scenario(name, source, site, tools, truck, objects, faults, resolution)
+
+
+def _site(sec: Section) -> Site:
+    return Site(sec.length("length_x"), sec.length("width_y"), sec.length("depth"))
+
+
+def _tools(sec: Section) -> Tools:
+    scanner = _scanner(sec.section("scanner", (), ("sensors", "head", "standoff", "sweep_speed")))
+    primary = _excavator(sec, "primary", DEFAULT_PRIMARY)
+    secondary = _excavator(sec, "secondary", DEFAULT_SECONDARY)
+    change = sec.convert("tool_change", parse_duration, DEFAULT_TOOL_CHANGE_S)
+    check_positive(sec.doc, sec.sub_path("tool_change"), change, positive=False)
+    return Tools(scanner, primary, secondary, change)
+
+
+def _scanner(sec: Section) -> ScannerSpec:
+    doc = sec.doc
+    if sec.has("sensors"):
+        sensors: list[SensorSpec] = []
+        for path, value in sec.items("sensors", min_items=1):
+            sensors.append(_sensor(Section.of(
+                doc, path, value, ("kind",), ("max_range", "accuracy", "min_size_at_1m")
+            )))
+            kinds = [s.kind for s in sensors]
+            if len(set(kinds)) < len(kinds):
+                raise doc.error(f"{path}.kind", "each sensor kind once", f"a second {kinds[-1]}")
+    else:
+        sensors = list(DEFAULT_SENSORS.values())
+    head = DEFAULT_SCANNER_HEAD_M
+    if sec.has("head"):
+        hx, hy = vector(doc, sec.sub_path("head"), sec.raw("head"), 2, sec.doc_length)
+        head = (check_positive(doc, sec.sub_path("head"), hx),
+                check_positive(doc, sec.sub_path("head"), hy))
+    standoff = sec.length("standoff", DEFAULT_STANDOFF_M, positive=False)
+    speed = sec.convert("sweep_speed", parse_speed, DEFAULT_SWEEP_SPEED_M_S)
+    check_positive(doc, sec.sub_path("sweep_speed"), speed)
+    return ScannerSpec(tuple(sensors), head[0], head[1], standoff, speed)
+
+
+def _sensor(sec: Section) -> SensorSpec:
+    kind = sec.string("kind", SENSOR_KINDS)
+    base = DEFAULT_SENSORS[kind]
+    return SensorSpec(
+        base.kind,
+        sec.length("max_range", base.max_range_m),
+        sec.length("accuracy", base.accuracy_m, positive=False),
+        sec.length("min_size_at_1m", base.min_size_at_1m_m, positive=False),
+    )
+
+
+def _excavator(parent: Section, key: str, base: ExcavatorSpec) -> ExcavatorSpec:
+    sec = parent.section(key, (), ("kind", "reach", "rate", "tolerance"))
+    doc = sec.doc
+    kind = sec.string("kind", default=base.kind)
+    reach = (base.reach_x_m, base.reach_y_m, base.reach_z_m)
+    if sec.has("reach"):
+        values = vector(doc, sec.sub_path("reach"), sec.raw("reach"), 3, sec.doc_length)
+        for i, v in enumerate(values):
+            check_positive(doc, f"{sec.sub_path('reach')}[{i}]", v)
+        reach = (values[0], values[1], values[2])
+    rate = sec.convert("rate", parse_rate, base.rate_m3_s)
+    check_positive(doc, sec.sub_path("rate"), rate)
+    tolerance = sec.length("tolerance", base.tolerance_m, positive=False)
+    return ExcavatorSpec(kind, reach[0], reach[1], reach[2], rate, tolerance)
+
+
+def _truck(sec: Section, site: Site) -> Truck:
+    x = sec.convert("x", sec.doc_length, DEFAULT_TRUCK_X_M)
+    y = sec.convert("y", sec.doc_length, site.width_y_m / 2) if sec.has("y") else (
+        site.width_y_m / 2
+    )
+    yaw = sec.convert("yaw", parse_angle, 0.0)
+    if 0.0 < x < site.length_x_m and 0.0 < y < site.width_y_m:
+        raise sec.doc.error(
+            sec.path, "the truck parked outside the site footprint (x <= 0 or x >= "
+            f"{site.length_x_m:g} m, or y <= 0 or y >= {site.width_y_m:g} m)",
+            f"x = {x:g} m, y = {y:g} m, inside the site",
+        )
+    return Truck(x, y, math.remainder(yaw, 2 * math.pi))
+
+
+def _object(doc: Doc, path: str, value: object) -> BuriedObject:
+    sec = Section.of(
+        doc, path, value, ("name", "role", "material"),
+        ("carries_gas", "two_point", "faces", "map", "description"),
+    )
+    name = sec.string("name")
+    role = sec.string("role", ROLES)
+    material = sec.string("material", MATERIALS)
+    if sec.has("two_point") == sec.has("faces"):
+        found = "both" if sec.has("faces") else "neither"
+        raise doc.error(path, "exactly one of two_point or faces", found)
+    bounds = _two_point(sec) if sec.has("two_point") else _faces(sec)
+    preplanned = sec.has("map")
+    uncertainty = 0.0
+    if preplanned:
+        uncertainty = sec.section("map", (), ("uncertainty",)).length(
+            "uncertainty", 0.0, positive=False
+        )
+    return BuriedObject(
+        name, role, material, bounds, preplanned, uncertainty,  # type: ignore[arg-type]
+        sec.boolean("carries_gas", False),
+    )
+
+
+def _two_point(obj: Section) -> Cuboid:
+    sec = obj.section("two_point", ("from", "to", "section"), ())
+    doc = sec.doc
+    start = vector(doc, sec.sub_path("from"), sec.raw("from"), 3, sec.doc_length)
+    end = vector(doc, sec.sub_path("to"), sec.raw("to"), 3, sec.doc_length)
+    section = vector(doc, sec.sub_path("section"), sec.raw("section"), 2, sec.doc_length)
+    for i, size in enumerate(section):
+        check_positive(doc, f"{sec.sub_path('section')}[{i}]", size)
+    differing = [AXES[i] for i in range(3) if abs(start[i] - end[i]) > 1e-9]
+    if len(differing) != 1:
+        raise doc.error(
+            sec.sub_path("to"),
+            "a point differing from 'from' along exactly one axis (x, y or depth)",
+            f"{len(differing)} differing axes",
+        )
+    try:  # depth is positive down in the file; z = -depth in the site frame
+        tp = TwoPoint(
+            (start[0], start[1], -start[2]), (end[0], end[1], -end[2]),
+            (section[0], section[1]),
+        )
+        return two_point_to_cuboid(tp)
+    except GeometryError as err:  # pragma: no cover - the checks above make this unreachable
+        raise doc.error(sec.path, "a valid two-point object", str(err)) from None
+
+
+def _faces(obj: Section) -> Cuboid:
+    keys = ("min_x", "max_x", "min_y", "max_y", "min_depth", "max_depth")
+    sec = obj.section("faces", keys, ())
+    v = {k: sec.length(k, positive=False) if "depth" in k else sec.convert(k, sec.doc_length)
+         for k in keys}
+    for axis in ("x", "y", "depth"):
+        if v[f"max_{axis}"] <= v[f"min_{axis}"]:
+            raise sec.doc.error(
+                sec.sub_path(f"max_{axis}"), f"max_{axis} greater than min_{axis}",
+                f"{v[f'max_{axis}']:g} m <= {v[f'min_{axis}']:g} m (zero or negative size)",
+            )
+    return Cuboid.from_bounds(
+        v["min_x"], v["max_x"], v["min_y"], v["max_y"], -v["max_depth"], -v["min_depth"]
+    )
+
+
+def _check_objects(doc: Doc, objects: tuple[BuriedObject, ...], site: Site) -> None:
+    targets = [i for i, o in enumerate(objects) if o.role == "target"]
+    if len(targets) != 1:
+        names = ", ".join(f"objects[{i}] '{objects[i].name}'" for i in targets) or "none"
+        field = f"objects[{targets[1]}].role" if len(targets) > 1 else "objects"
+        raise doc.error(field, "exactly one object with role: target", f"{len(targets)} ({names})")
+    seen: dict[str, int] = {}
+    for i, obj in enumerate(objects):
+        if obj.name in seen:
+            raise doc.error(
+                f"objects[{i}].name", "a unique object name",
+                f"'{obj.name}', already used by objects[{seen[obj.name]}]",
+            )
+        seen[obj.name] = i
+        if not obj.bounds.overlaps(site.bounds):
+            raise doc.error(
+                f"objects[{i}]", "an object at least partly inside the site",
+                f"'{obj.name}' wholly outside it",
+            )
+        for j in range(i):
+            common = obj.bounds.intersection(objects[j].bounds)
+            if common is not None:
+                raise doc.error(
+                    f"objects[{i}]", "objects that do not overlap",
+                    f"'{obj.name}' overlapping objects[{j}] '{objects[j].name}' by "
+                    f"{common.volume:.3g} m3",
+                )
+
+
+def _fault(doc: Doc, path: str, value: object, tools: Tools) -> Fault:
+    expected = "a fault like 'stop@300s', 'person@120s-180s' or 'scanner_fault@0s:magnetometer'"
+    match = _FAULT.match(value.strip()) if isinstance(value, str) else None
+    if match is None:
+        raise doc.error(path, expected, repr(value)[:80])
+    kind = match["kind"]
+    if kind not in FAULT_KINDS:
+        raise doc.error(path, f"a fault kind among {', '.join(FAULT_KINDS)}", repr(kind))
+    at_s = convert_value(doc, path, match["at"].strip(), parse_duration)
+    until_s: Any = None
+    if match["until"] is not None:
+        until_s = convert_value(doc, path, match["until"].strip(), parse_duration)
+        if until_s <= at_s:
+            raise doc.error(path, "an end time after the start time", repr(value))
+    if at_s < 0:
+        raise doc.error(path, "a time of zero or more", repr(value))
+    detail = (match["detail"] or "").strip()
+    if kind == "scanner_fault" and detail:
+        kinds = tuple(s.kind for s in tools.scanner.sensors)
+        if detail not in kinds:
+            raise doc.error(path, f"a sensor among {', '.join(kinds)}", repr(detail))
+    return Fault(kind, at_s, until_s, detail)
+
