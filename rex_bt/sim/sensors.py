@@ -1,0 +1,126 @@
+"""Scanner sensor models: what each sensor kind sees, how far, how small, how precisely.
+
+Every sensor follows its `SensorSpec`: at range r [m] (sensor array height minus the object's top
+face) it sees an object only if r <= `max_range_m` and the object's cross-section (the middle of its
+three edge lengths, so a pipe's diameter) is at least `min_size_at_1m_m * r`; the six faces it
+reports are off by Gaussian noise of sigma `accuracy_m * r`, clipped to 3 sigma, and the detection's
+`uncertainty_m` is that 3 sigma, so the truth always lies within the reported box grown by it.
+Which materials a kind sees is physics, fixed here:
+
+- magnetometer: ferrous only (steel, cast iron);
+- radar: any dielectric contrast with soil, i.e. every listed material;
+- sonar: acoustically hard materials (metals, concrete, rock, clay tile), not plastic, wood, cable.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from rex_bt.geometry import Cuboid
+from rex_bt.interface import Detection, ScanCommand
+from rex_bt.scenario_types import FERROUS_MATERIALS, BuriedObject, SensorSpec
+
+SEES_MATERIALS: dict[str, frozenset[str]] = {
+    "magnetometer": FERROUS_MATERIALS,
+    "radar": frozenset(
+        {"steel", "cast_iron", "plastic", "concrete", "rock", "cable", "clay_tile", "wood"}
+    ),
+    "sonar": frozenset({"steel", "cast_iron", "concrete", "rock", "clay_tile"}),
+}
+MIN_RANGE_M = 0.05  # the array never sits closer than this to what it senses
+NOISE_CLIP_SIGMA = 3.0
+_HUGE_M = 1e9
+
+
+@dataclass(frozen=True)
+class Sighting:
+    """One sensor's view of one object before fusion."""
+
+    kind: str
+    bounds: Cuboid
+    sigma_m: float
+
+
+def footprint_part(obj: BuriedObject, domain: Cuboid) -> Cuboid | None:
+    """Return the part of `obj` under `domain`'s x/y footprint (any depth), or None."""
+    column = Cuboid((domain.lo[0], domain.lo[1], -_HUGE_M), (domain.hi[0], domain.hi[1], _HUGE_M))
+    return obj.bounds.intersection(column)
+
+
+def range_m(part: Cuboid, sensor_z_m: float) -> float:
+    """Stand-off from the sensor array down to the object's top face [m]."""
+    return max(sensor_z_m - part.hi[2], MIN_RANGE_M)
+
+
+def cross_section_m(part: Cuboid) -> float:
+    """Return the middle edge length [m]: a pipe's width, a slab's smaller plan edge."""
+    return sorted(part.size)[1]
+
+
+def can_see(spec: SensorSpec, obj: BuriedObject, part: Cuboid, sensor_z_m: float) -> bool:
+    """Tell whether this sensor detects `part` of `obj` from `sensor_z_m`."""
+    if obj.material not in SEES_MATERIALS[spec.kind]:
+        return False
+    r = range_m(part, sensor_z_m)
+    return r <= spec.max_range_m and cross_section_m(part) >= spec.min_size_at_1m_m * r
+
+
+def observe(
+    spec: SensorSpec, part: Cuboid, sensor_z_m: float, rng: np.random.Generator
+) -> Sighting:
+    """Perturb `part`'s six faces by this sensor's range-scaled noise (draws six normals)."""
+    sigma = spec.accuracy_m * range_m(part, sensor_z_m)
+    bound = NOISE_CLIP_SIGMA * sigma
+    noise = np.clip(rng.normal(0.0, 1.0, 6) * sigma, -bound, bound)
+    lo = np.array(part.lo) + noise[:3]
+    hi = np.array(part.hi) + noise[3:]
+    mid = 0.5 * (lo + hi)
+    # Noise may cross two faces of a thin object; collapse them rather than build an invalid box.
+    lo, hi = np.minimum(lo, mid), np.maximum(hi, mid)
+    box = Cuboid(
+        (float(lo[0]), float(lo[1]), float(lo[2])), (float(hi[0]), float(hi[1]), float(hi[2]))
+    )
+    return Sighting(spec.kind, box, sigma)
+
+
+def fuse(sightings: list[Sighting], ferrous: bool | None) -> Detection:
+    """Fuse one object's sightings: the most precise box wins (keeps the 3-sigma bound)."""
+    best = min(sightings, key=lambda s: s.sigma_m)
+    return Detection(
+        bounds=best.bounds,
+        uncertainty_m=NOISE_CLIP_SIGMA * best.sigma_m,
+        source=best.kind,
+        ferrous=ferrous,
+    )
+
+
+def detect(
+    objects: tuple[BuriedObject, ...],
+    sensors: tuple[SensorSpec, ...],
+    command: ScanCommand,
+    rng: np.random.Generator,
+) -> tuple[Detection, ...]:
+    """Detect `objects` (in the given order) with the working `sensors`, fused per object."""
+    ordered = sorted(sensors, key=lambda s: s.kind)
+    out: list[Detection] = []
+    for obj in objects:
+        part = footprint_part(obj, command.domain)
+        if part is None:
+            continue
+        sightings: list[Sighting] = []
+        ferrous: bool | None = None
+        for spec in ordered:
+            if can_see(spec, obj, part, command.sensor_z_m):
+                sightings.append(observe(spec, part, command.sensor_z_m, rng))
+                if spec.kind == "magnetometer":
+                    ferrous = True
+            elif spec.kind == "magnetometer" and not obj.ferrous:
+                # A working magnetometer that would see a ferrous object here says "not ferrous".
+                r = range_m(part, command.sensor_z_m)
+                if r <= spec.max_range_m and cross_section_m(part) >= spec.min_size_at_1m_m * r:
+                    ferrous = False
+        if sightings:
+            out.append(fuse(sightings, ferrous))
+    return tuple(out)

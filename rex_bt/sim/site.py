@@ -1,0 +1,223 @@
+"""`SimulatedSite`: the ground truth behind the `Ground` interface (the paper's simulator)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from rex_bt.geometry import Cuboid
+from rex_bt.interface import (
+    Command,
+    Contact,
+    Report,
+    ScanCommand,
+    ScanReport,
+    WorkCommand,
+    WorkReport,
+)
+from rex_bt.scenario_types import Scenario
+from rex_bt.sim.errors import SimulationError
+from rex_bt.sim.metrics import ExposureShell, GasModel, GroundMetrics
+from rex_bt.sim.sensors import detect
+from rex_bt.sim.soil import SoilGrid
+from rex_bt.sim.truth import TrueObjects
+from rex_bt.sim.work import DESTRUCTIVE_TOOLS, ExposureLog, execute_pass
+
+SENSOR_FAULT_KINDS = frozenset({"sensor", "sensor_fail", "sensor_failure", "sensor_off"})
+_TIME_EPS_S = 1e-9
+
+
+class _WorkJob:
+    """A work command under way: passes done, time into it, what it found so far."""
+
+    def __init__(self, command: WorkCommand):
+        self.command = command
+        self.elapsed_s = 0.0
+        # Completion is judged on cumulative time so advance(2) + advance(3) == advance(5).
+        self.ends_s = np.cumsum([p.duration_s for p in command.passes]).tolist()
+        self.done = 0
+        self.removed_m3 = 0.0
+        self.contacts: list[Contact] = []
+        self.exposure = ExposureLog()
+        self.faults: list[str] = []
+
+
+class _ScanJob:
+    """A scan under way: it reports only when its sweep time has elapsed."""
+
+    def __init__(self, command: ScanCommand, started_s: float):
+        self.command = command
+        self.started_s = started_s
+        self.elapsed_s = 0.0
+
+
+class SimulatedSite:
+    """The true site: soil grid, buried objects and sensors; one command at a time."""
+
+    def __init__(self, scenario: Scenario, seed: int):
+        self.scenario = scenario
+        self.truth = TrueObjects(scenario.objects)
+        self.soil = SoilGrid(scenario.site.bounds, scenario.soil_resolution_m, self.truth.objects)
+        self._rng = np.random.default_rng(seed)
+        self._now_s = 0.0
+        self._job: _WorkJob | _ScanJob | None = None
+        self._report: Report | None = None
+        self._strikes_by_object: dict[str, int] = {o.name: 0 for o in self.truth.objects}
+        self._strikes = 0
+        self._min_primary_clearance_m = float("inf")
+        self._gas = GasModel()
+        target = scenario.target
+        self._shell = ExposureShell(self.soil, target, self.truth.objects.index(target) + 1)
+
+    # --- the Ground protocol --------------------------------------------------------------------
+
+    def send(self, command: Command) -> None:
+        """Start `command`; one at a time, and the previous report must have been polled."""
+        if self._job is not None:
+            raise SimulationError(
+                f"a {type(self._job.command).__name__} is still running; "
+                "advance until it finishes, or halt it, then poll"
+            )
+        if self._report is not None:
+            raise SimulationError("the previous command's report has not been polled yet")
+        if isinstance(command, WorkCommand):
+            if command.tool not in ("primary", "secondary"):
+                raise SimulationError(
+                    f"work needs tool 'primary' or 'secondary', got {command.tool!r}"
+                )
+            bad = [p.duration_s for p in command.passes if not p.duration_s >= 0.0]
+            if bad:
+                raise SimulationError(f"pass durations must be >= 0 s, got {bad}")
+            self._job = _WorkJob(command)
+        elif isinstance(command, ScanCommand):
+            if not command.duration_s >= 0.0:
+                raise SimulationError(f"scan duration must be >= 0 s, got {command.duration_s}")
+            self._job = _ScanJob(command, self._now_s)
+        else:
+            raise SimulationError(f"unknown command type {type(command).__name__}")
+
+    def advance(self, dt_s: float) -> None:
+        """Let `dt_s` [s] pass: complete the passes (or the scan) whose time has come."""
+        if not dt_s >= 0.0:
+            raise SimulationError(f"time only runs forward: dt_s must be >= 0, got {dt_s}")
+        job = self._job
+        if isinstance(job, _WorkJob):
+            start_s = self._now_s - job.elapsed_s
+            job.elapsed_s += dt_s
+            while (
+                job.done < len(job.ends_s) and job.ends_s[job.done] <= job.elapsed_s + _TIME_EPS_S
+            ):
+                self._complete_pass(job, start_s + job.ends_s[job.done])
+            if job.done == len(job.ends_s):
+                self._finish_work(job, halted=False)
+        elif isinstance(job, _ScanJob):
+            job.elapsed_s += dt_s
+            if job.command.duration_s <= job.elapsed_s + _TIME_EPS_S:
+                self._finish_scan(job)
+        self._now_s += dt_s
+
+    def poll(self) -> Report | None:
+        """Return the finished command's report, once; None while running or when none waits."""
+        report, self._report = self._report, None
+        return report
+
+    def halt(self) -> None:
+        """Stop the command under way; a work report says `halted`, a scan reports nothing seen."""
+        job = self._job
+        if isinstance(job, _WorkJob):
+            self._finish_work(job, halted=True)
+        elif isinstance(job, _ScanJob):
+            self._job = None
+            self._report = ScanReport(detections=(), sensors_used=(), faults=("halted",))
+
+    # --- execution --------------------------------------------------------------------------------
+
+    def _complete_pass(self, job: _WorkJob, at_s: float) -> None:
+        tool = job.command.tool
+        result = execute_pass(self.soil, self.truth, tool, job.command.passes[job.done].swept)
+        job.done += 1
+        job.removed_m3 += result.removed_m3
+        job.contacts.extend(result.contacts)
+        job.exposure.add(result.exposed)
+        if tool in DESTRUCTIVE_TOOLS:
+            self._min_primary_clearance_m = min(self._min_primary_clearance_m, result.clearance_m)
+            if result.contacted:
+                self._strikes += 1
+                for name in sorted(set(result.contacted)):
+                    self._strikes_by_object[name] += 1
+                    if next(o for o in self.truth.objects if o.name == name).carries_gas:
+                        self._gas.strike(at_s)
+                        if "gas_leak" not in job.faults:
+                            job.faults.append("gas_leak")
+
+    def _finish_work(self, job: _WorkJob, halted: bool) -> None:
+        self._job = None
+        self._report = WorkReport(
+            passes_done=job.done,
+            removed_m3=job.removed_m3,
+            contacts=tuple(job.contacts),
+            exposed=job.exposure.detections(self.soil),
+            halted=halted,
+            faults=tuple(job.faults),
+        )
+
+    def failed_sensors(self, at_s: float) -> frozenset[str]:
+        """Return the sensor kinds a fault disables at `at_s` (kind `sensor_fail`, detail kind)."""
+        return frozenset(
+            f.detail
+            for f in self.scenario.faults
+            if f.kind in SENSOR_FAULT_KINDS
+            and f.at_s <= at_s
+            and (f.until_s is None or at_s < f.until_s)
+        )
+
+    def _finish_scan(self, job: _ScanJob) -> None:
+        self._job = None
+        fitted = {s.kind: s for s in self.scenario.tools.scanner.sensors}
+        failed = self.failed_sensors(job.started_s)
+        faults: list[str] = []
+        working = []
+        for name in job.command.sensors:
+            if name not in fitted:
+                faults.append(f"{name}: not fitted (fitted: {', '.join(sorted(fitted))})")
+            elif name in failed:
+                faults.append(f"{name}: failed")
+            else:
+                working.append(fitted[name])
+        detections = detect(self.truth.objects, tuple(working), job.command, self._rng)
+        self._report = ScanReport(
+            detections=detections,
+            sensors_used=tuple(s.kind for s in working),
+            faults=tuple(faults),
+        )
+
+    # --- truth, for the report and the viewer only ---------------------------------------------
+
+    @property
+    def now_s(self) -> float:
+        """Simulated time since the site was created [s]."""
+        return self._now_s
+
+    @property
+    def busy(self) -> bool:
+        """True while a command runs."""
+        return self._job is not None
+
+    def metrics(self) -> GroundMetrics:
+        """Return the truth metrics so far."""
+        removed = self.soil.excavated_m3
+        by_tool = self.soil.excavated_m3_by_tool()
+        return GroundMetrics(
+            excavated_pct=100.0 * removed / self.soil.site_volume_m3,
+            primary_pct=100.0 * by_tool["primary"] / removed if removed > 0 else 0.0,
+            removed_m3_by_tool=by_tool,
+            strikes=self._strikes,
+            strikes_by_object=dict(self._strikes_by_object),
+            min_primary_clearance_m=self._min_primary_clearance_m,
+            target_exposed_pct=self._shell.cleared_pct(self.soil),
+            gas_ppm=self._gas.ppm(self._now_s),
+            sim_time_s=self._now_s,
+        )
+
+    def true_object_bounds(self) -> dict[str, Cuboid]:
+        """Each true object's bounds by name, for end-of-run model agreement checks."""
+        return {o.name: o.bounds for o in self.truth.objects}

@@ -1,0 +1,193 @@
+"""The soil as an occupancy grid over the site, sampled at cell centres [m, site frame].
+
+Cell (i, j, k) covers `origin + (i, j, k) * resolution` to one resolution further; it belongs to a
+box when its centre lies in the box (half-open, so adjacent boxes never share a cell). Each cell
+holds the tool that removed it (0 none, 1 primary, 2 secondary) and the true object occupying it
+(0 none, else 1 + the object's index in name order); object cells are never removed.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import numpy.typing as npt
+
+from rex_bt.geometry import Cuboid
+from rex_bt.scenario_types import BuriedObject
+from rex_bt.sim.errors import SimulationError
+
+TOOL_CODES: dict[str, int] = {"primary": 1, "secondary": 2}
+IndexBox = tuple[slice, slice, slice]
+
+
+class SoilGrid:
+    """Occupancy of the site: which cells are soil, removed (by which tool) or object."""
+
+    def __init__(self, site_bounds: Cuboid, resolution_m: float, objects: tuple[BuriedObject, ...]):
+        if not resolution_m > 0.0:
+            raise SimulationError(f"soil resolution must be > 0 m, got {resolution_m}")
+        self.resolution_m = float(resolution_m)
+        self.origin_m = site_bounds.lo
+        self.bounds = site_bounds
+        # round() first: 1.524 / 0.0254 is 59.99999..., which is 60 cells, not 59.
+        self.shape = tuple(max(1, math.floor(round(s / resolution_m, 6))) for s in site_bounds.size)
+        self.cell_volume_m3 = self.resolution_m**3
+        self._removed_by = np.zeros(self.shape, dtype=np.uint8)
+        self._object_id = np.zeros(self.shape, dtype=np.int16)
+        self._removed_cells = {1: 0, 2: 0}
+        for index, obj in enumerate(objects):
+            sl = self.index_box(obj.bounds)
+            if sl is not None:
+                self._object_id[sl] = index + 1
+
+    # --- geometry -----------------------------------------------------------------------------
+
+    def _axis_range(self, axis: int, lo_m: float, hi_m: float) -> tuple[int, int]:
+        """Cells [start, stop) on `axis` whose centres lie in [lo_m, hi_m)."""
+        o, r, n = self.origin_m[axis], self.resolution_m, self.shape[axis]
+        start = math.ceil((lo_m - o) / r - 0.5)
+        stop = math.ceil((hi_m - o) / r - 0.5)
+        return min(max(start, 0), n), min(max(stop, 0), n)
+
+    def index_box(self, box: Cuboid, grow_cells: int = 0) -> IndexBox | None:
+        """Return the cells of `box` grown by `grow_cells` per side, as slices; None if empty."""
+        slices = []
+        for axis in range(3):
+            start, stop = self._axis_range(axis, box.lo[axis], box.hi[axis])
+            if stop <= start:
+                return None
+            n = self.shape[axis]
+            slices.append(slice(max(start - grow_cells, 0), min(stop + grow_cells, n)))
+        return slices[0], slices[1], slices[2]
+
+    def cells_to_box(self, lo_idx: npt.ArrayLike, hi_idx: npt.ArrayLike) -> Cuboid:
+        """Return the cuboid covered by cells `lo_idx` .. `hi_idx` inclusive [m]."""
+        lo = np.asarray(lo_idx, dtype=float)
+        hi = np.asarray(hi_idx, dtype=float) + 1.0
+        o, r = self.origin_m, self.resolution_m
+        return Cuboid(
+            (o[0] + lo[0] * r, o[1] + lo[1] * r, o[2] + lo[2] * r),
+            (o[0] + hi[0] * r, o[1] + hi[1] * r, o[2] + hi[2] * r),
+        )
+
+    # --- mutation -----------------------------------------------------------------------------
+
+    def remove(self, box: Cuboid, tool: str) -> float:
+        """Remove the soil whose cell centres lie in `box` with `tool`; the volume removed [m^3]."""
+        code = TOOL_CODES.get(tool)
+        if code is None:
+            raise SimulationError(f"tool must be one of {sorted(TOOL_CODES)}, got {tool!r}")
+        sl = self.index_box(box)
+        if sl is None:
+            return 0.0
+        sub = self._removed_by[sl]  # a view: writing it writes the grid
+        soil = (sub == 0) & (self._object_id[sl] == 0)
+        count = int(np.count_nonzero(soil))
+        sub[soil] = code
+        self._removed_cells[code] += count
+        return count * self.cell_volume_m3
+
+    # --- queries ------------------------------------------------------------------------------
+
+    def is_free(self, box: Cuboid) -> bool:
+        """Tell whether no soil is left in `box` (only removed or object cells; empty box too)."""
+        sl = self.index_box(box)
+        if sl is None:
+            return True
+        return not bool(np.any((self._removed_by[sl] == 0) & (self._object_id[sl] == 0)))
+
+    def object_cells_in(self, box: Cuboid) -> npt.NDArray[np.int16]:
+        """Return the object ids present in `box`'s cells (sorted, without 0)."""
+        sl = self.index_box(box)
+        if sl is None:
+            return np.zeros(0, dtype=np.int16)
+        ids = np.unique(self._object_id[sl])
+        return ids[ids > 0]
+
+    def object_cell_bounds(self, box: Cuboid, object_id: int) -> Cuboid | None:
+        """Bounding box of object `object_id`'s cells inside `box`, or None."""
+        sl = self.index_box(box)
+        if sl is None:
+            return None
+        idx = np.argwhere(self._object_id[sl] == object_id)
+        if idx.size == 0:
+            return None
+        offset = np.array([s.start for s in sl])
+        return self.cells_to_box(idx.min(axis=0) + offset, idx.max(axis=0) + offset)
+
+    def bordering_object_cells(self, box: Cuboid) -> dict[int, tuple[np.ndarray, np.ndarray]]:
+        """Object cells within one cell of `box` that face a removed cell: id -> (lo, hi) indices.
+
+        Only a neighbourhood of `box` is looked at, so a pass costs what its size costs.
+        """
+        outer = self.index_box(box, grow_cells=2)
+        if outer is None:
+            return {}
+        obj = self._object_id[outer]
+        if not obj.any():
+            return {}
+        removed = self._removed_by[outer] > 0
+        near = np.zeros_like(removed)
+        # A cell borders removed soil when any of its six face neighbours is removed.
+        near[1:, :, :] |= removed[:-1, :, :]
+        near[:-1, :, :] |= removed[1:, :, :]
+        near[:, 1:, :] |= removed[:, :-1, :]
+        near[:, :-1, :] |= removed[:, 1:, :]
+        near[:, :, 1:] |= removed[:, :, :-1]
+        near[:, :, :-1] |= removed[:, :, 1:]
+        border = np.where(near, obj, 0)
+        # Keep only cells within one cell of the box: the outer ring saw half its neighbours.
+        inner = self.index_box(box, grow_cells=1)
+        assert inner is not None
+        mask = np.zeros_like(removed)
+        mask[
+            tuple(
+                slice(i.start - o.start, i.stop - o.start)
+                for i, o in zip(inner, outer, strict=True)
+            )
+        ] = True
+        border[~mask] = 0
+        offset = np.array([s.start for s in outer])
+        out: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+        for object_id in np.unique(border):
+            if object_id == 0:
+                continue
+            idx = np.argwhere(border == object_id)
+            out[int(object_id)] = (idx.min(axis=0) + offset, idx.max(axis=0) + offset)
+        return out
+
+    @property
+    def site_volume_m3(self) -> float:
+        """Volume of the gridded site [m^3]."""
+        return float(np.prod(self.shape)) * self.cell_volume_m3
+
+    @property
+    def excavated_m3(self) -> float:
+        """Soil removed by all tools [m^3]."""
+        return sum(self._removed_cells.values()) * self.cell_volume_m3
+
+    def excavated_m3_by_tool(self) -> dict[str, float]:
+        """Soil removed per tool name [m^3]."""
+        return {
+            name: self._removed_cells[c] * self.cell_volume_m3 for name, c in TOOL_CODES.items()
+        }
+
+    @property
+    def removed_mask(self) -> npt.NDArray[np.bool_]:
+        """True where soil was removed, indexed [i, j, k] (a fresh array)."""
+        return self._removed_by > 0
+
+    @property
+    def removed_by(self) -> npt.NDArray[np.uint8]:
+        """Read-only view: 0 present or object, 1 primary, 2 secondary."""
+        view = self._removed_by.view()
+        view.flags.writeable = False
+        return view
+
+    @property
+    def object_id(self) -> npt.NDArray[np.int16]:
+        """Read-only view: 0 soil, else 1 + the object's index in name order."""
+        view = self._object_id.view()
+        view.flags.writeable = False
+        return view

@@ -1,0 +1,91 @@
+"""Soil accounting on the occupancy grid."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from sim_fixtures import FT, IN, paper_example
+
+from rex_bt.geometry import Cuboid
+from rex_bt.sim.errors import SimulationError
+from rex_bt.sim.soil import SoilGrid
+from rex_bt.sim.truth import TrueObjects
+
+
+def grid() -> SoilGrid:
+    """Build the paper example's grid (1 in cells)."""
+    scenario = paper_example()
+    return SoilGrid(
+        scenario.site.bounds, scenario.soil_resolution_m, TrueObjects(scenario.objects).objects
+    )
+
+
+def test_grid_shape_and_object_cells() -> None:
+    """A 5 ft cube at 1 in is 60^3 cells and each 4 in pipe fills 16 cells per inch of length."""
+    soil = grid()
+    assert soil.shape == (60, 60, 60)
+    assert np.count_nonzero(soil.object_id) == 2 * 16 * 60
+    assert soil.site_volume_m3 == pytest.approx((5 * FT) ** 3)
+
+
+def test_removed_volume_is_swept_minus_object_cells() -> None:
+    """Removing a box through the obstruction removes exactly its cells minus the pipe's."""
+    soil = grid()
+    # 12 in cube of cells; the 4 in obstruction crosses it along y.
+    box = Cuboid((24 * IN, 0.0, -36 * IN), (36 * IN, 12 * IN, -24 * IN))
+    removed = soil.remove(box, "primary")
+    cells = 12 * 12 * 12 - 4 * 4 * 12
+    assert removed == cells * soil.cell_volume_m3
+    assert soil.excavated_m3 == removed
+    assert np.count_nonzero(soil.removed_mask) == cells
+
+
+def test_removing_twice_removes_nothing_more() -> None:
+    """The second removal of the same box removes nothing and keeps the first tool's mark."""
+    soil = grid()
+    box = Cuboid((0.0, 0.0, -6 * IN), (1.0, 1.0, 0.0))
+    first = soil.remove(box, "primary")
+    assert first > 0
+    assert soil.remove(box, "secondary") == 0.0
+    assert soil.excavated_m3_by_tool() == {"primary": first, "secondary": 0.0}
+
+
+def test_per_tool_volumes_add_up() -> None:
+    """Primary and secondary volumes sum to the total removed."""
+    soil = grid()
+    soil.remove(Cuboid((0.0, 0.0, -12 * IN), (30 * IN, 30 * IN, 0.0)), "primary")
+    soil.remove(Cuboid((20 * IN, 20 * IN, -20 * IN), (40 * IN, 40 * IN, -5 * IN)), "secondary")
+    by_tool = soil.excavated_m3_by_tool()
+    assert by_tool["primary"] + by_tool["secondary"] == pytest.approx(soil.excavated_m3)
+    assert by_tool["secondary"] > 0
+
+
+def test_boxes_outside_the_site_remove_nothing() -> None:
+    """A box above the surface or beside the site is empty; one straddling the edge is clipped."""
+    soil = grid()
+    assert soil.remove(Cuboid((0.0, 0.0, 0.0), (1.0, 1.0, 1.0)), "primary") == 0.0
+    straddle = Cuboid((-1.0, -1.0, -1 * IN), (1 * IN, 1 * IN, 1.0))
+    assert soil.remove(straddle, "primary") == soil.cell_volume_m3
+
+
+def test_is_free() -> None:
+    """A box is free once its soil is removed, even when an object's cells remain in it."""
+    soil = grid()
+    box = Cuboid((24 * IN, 0.0, -36 * IN), (36 * IN, 12 * IN, -24 * IN))
+    assert not soil.is_free(box)
+    soil.remove(box, "secondary")
+    assert soil.is_free(box)
+    assert soil.is_free(Cuboid((0.0, 0.0, 0.0), (1.0, 1.0, 1.0)))
+
+
+def test_unknown_tool_is_rejected() -> None:
+    """Only the two excavating tools remove soil."""
+    with pytest.raises(SimulationError, match="tool must be one of"):
+        grid().remove(Cuboid((0.0, 0.0, -1.0), (1.0, 1.0, 0.0)), "scanner")
+
+
+def test_read_only_views() -> None:
+    """The viewer's arrays cannot be written."""
+    soil = grid()
+    with pytest.raises(ValueError):
+        soil.removed_by[0, 0, 0] = 1
