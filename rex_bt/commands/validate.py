@@ -38,15 +38,19 @@ def _object(obj: BuriedObject) -> str:
     b = obj.bounds
     axis = principal_axis(b)
     across = 1 - axis
-    size = f"{format_ft_in(b.size[across])} x {format_ft_in(b.size[2])}"
     depth_axis = -b.center[2]
-    where = f"{AXES[across]} {format_ft_in(b.center[across])}"
+    if b.size[axis] >= 3.0 * max(b.size[across], b.size[2]):  # a pipe or cable
+        size = f"{format_ft_in(b.size[across])} x {format_ft_in(b.size[2])}"
+        where = f"along {AXES[axis]} at {AXES[across]} {format_ft_in(b.center[across])}"
+    else:  # a block: give its extent and centre
+        size = " x ".join(format_ft_in(v) for v in b.size)
+        where = f"block at x {format_ft_in(b.center[0])}, y {format_ft_in(b.center[1])}"
     gas = ", carries gas" if obj.carries_gas else ""
     mapped = "not preplanned"
     if obj.preplanned:
         mapped = f"preplanned ± {format_ft_in(obj.map_uncertainty_m)}"
     return (
-        f"  {obj.name}: {obj.role}, {obj.material}{gas}, {size}, along {AXES[axis]} at {where}, "
+        f"  {obj.name}: {obj.role}, {obj.material}{gas}, {size}, {where}, "
         f"depth {format_ft_in(depth_axis)} (top {format_ft_in(-b.hi[2])}), {mapped}"
     )
 
