@@ -1,0 +1,40 @@
+"""`rex new-world --seed N`: write a random valid world file (stdout, or --out FILE)."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import Any
+
+from rex_bt.errors import WorldFileError
+from rex_bt.worldgen import generate_world_text
+
+
+def register(subparsers: Any) -> None:
+    """Add the `new-world` subcommand."""
+    parser = subparsers.add_parser("new-world", help="generate a random valid world file")
+    parser.add_argument(
+        "--seed", type=int, required=True, help="random seed (same seed, same world)"
+    )
+    parser.add_argument("--obstructions", type=int, default=2, help="number of obstructions")
+    parser.add_argument("--out", type=Path, default=None, help="file to write (default: stdout)")
+    parser.add_argument(
+        "--site-ft", type=float, nargs=3, metavar=("X", "Y", "Z"), default=(5.0, 5.0, 5.0),
+        help="site length, width and depth [ft]",
+    )
+    parser.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Generate the world and print or write it."""
+    text = generate_world_text(args.seed, args.obstructions, tuple(args.site_ft))
+    if args.out is None:
+        print(text, end="")
+        return 0
+    try:
+        args.out.write_text(text, encoding="utf-8")
+    except OSError as err:
+        raise WorldFileError(
+            str(args.out), "(file)", "a writable path", err.strerror or "an error"
+        ) from None
+    return 0
