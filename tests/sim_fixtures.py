@@ -71,16 +71,18 @@ def pipe_along_y(
 
 
 def sensors() -> tuple[SensorSpec, ...]:
-    """Magnetometer (coarse), radar (fine), sonar (between); ranges cover a 5 ft site."""
+    """Return the loader's default sensors (rex_bt/scenario.py), copied to stand alone."""
     return (
-        SensorSpec("magnetometer", max_range_m=3.0, accuracy_m=0.05, min_size_at_1m_m=0.02),
-        SensorSpec("radar", max_range_m=3.0, accuracy_m=0.02, min_size_at_1m_m=0.05),
-        SensorSpec("sonar", max_range_m=2.5, accuracy_m=0.03, min_size_at_1m_m=0.04),
+        SensorSpec("magnetometer", max_range_m=2.5, accuracy_m=0.05, min_size_at_1m_m=0.02),
+        SensorSpec("radar", max_range_m=2.5, accuracy_m=0.03, min_size_at_1m_m=0.03),
+        SensorSpec("sonar", max_range_m=1.5, accuracy_m=0.04, min_size_at_1m_m=0.05),
     )
 
 
 def paper_example(
-    objects: tuple[BuriedObject, ...] | None = None, faults: tuple[Fault, ...] = ()
+    objects: tuple[BuriedObject, ...] | None = None,
+    faults: tuple[Fault, ...] = (),
+    depth_ft: float = SITE_FT,
 ) -> Scenario:
     """Build the 5 ft cube site with the steel target and the cast-iron obstruction above it."""
     if objects is None:
@@ -96,7 +98,7 @@ def paper_example(
         secondary=ExcavatorSpec("air_knife", 0.15, 0.15, 0.15, rate_m3_s=0.001, tolerance_m=0.0),
         tool_change_s=60.0,
     )
-    site = Site(SITE_FT * FT, SITE_FT * FT, SITE_FT * FT)
+    site = Site(SITE_FT * FT, SITE_FT * FT, depth_ft * FT)
     return Scenario(
         "paper_example",
         "tests/sim_fixtures.py",

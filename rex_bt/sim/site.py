@@ -22,7 +22,8 @@ from rex_bt.sim.soil import SoilGrid
 from rex_bt.sim.truth import TrueObjects
 from rex_bt.sim.work import DESTRUCTIVE_TOOLS, ExposureLog, execute_pass
 
-SENSOR_FAULT_KINDS = frozenset({"sensor", "sensor_fail", "sensor_failure", "sensor_off"})
+SCANNER_FAULT = "scanner_fault"  # detail names the sensor; no detail fails the whole scanner
+TOOL_FAULTS = {"primary": "primary_fault", "secondary": "secondary_fault"}
 _TIME_EPS_S = 1e-9
 
 
@@ -65,6 +66,9 @@ class SimulatedSite:
         self._strikes = 0
         self._min_primary_clearance_m = float("inf")
         self._gas = GasModel()
+        for fault in scenario.faults:
+            if fault.kind == "gas":  # an injected leak reads like a struck line
+                self._gas.strike(fault.at_s)
         target = scenario.target
         self._shell = ExposureShell(self.soil, target, self.truth.objects.index(target) + 1)
 
@@ -101,14 +105,7 @@ class SimulatedSite:
             raise SimulationError(f"time only runs forward: dt_s must be >= 0, got {dt_s}")
         job = self._job
         if isinstance(job, _WorkJob):
-            start_s = self._now_s - job.elapsed_s
-            job.elapsed_s += dt_s
-            while (
-                job.done < len(job.ends_s) and job.ends_s[job.done] <= job.elapsed_s + _TIME_EPS_S
-            ):
-                self._complete_pass(job, start_s + job.ends_s[job.done])
-            if job.done == len(job.ends_s):
-                self._finish_work(job, halted=False)
+            self._advance_work(job, dt_s)
         elif isinstance(job, _ScanJob):
             job.elapsed_s += dt_s
             if job.command.duration_s <= job.elapsed_s + _TIME_EPS_S:
@@ -130,6 +127,34 @@ class SimulatedSite:
             self._report = ScanReport(detections=(), sensors_used=(), faults=("halted",))
 
     # --- execution --------------------------------------------------------------------------------
+
+    def _advance_work(self, job: _WorkJob, dt_s: float) -> None:
+        start_s = self._now_s - job.elapsed_s  # when the command started
+        job.elapsed_s += dt_s
+        fault = TOOL_FAULTS[job.command.tool]
+        while job.done < len(job.ends_s):
+            pass_start_s = start_s + (job.ends_s[job.done - 1] if job.done else 0.0)
+            pass_end_s = start_s + job.ends_s[job.done]
+            due = job.ends_s[job.done] <= job.elapsed_s + _TIME_EPS_S
+            if self._active(fault, pass_start_s, min(pass_end_s, start_s + job.elapsed_s)):
+                # The tool failed during this pass: it stops there and its soil stays.
+                job.faults.append(fault)
+                self._finish_work(job, halted=True)
+                return
+            if not due:
+                return
+            self._complete_pass(job, pass_end_s)
+        self._finish_work(job, halted=False)
+
+    def _active(self, kind: str, from_s: float, to_s: float, detail: str | None = None) -> bool:
+        """Tell whether a fault of `kind` (and `detail`) is on at any time in [from_s, to_s]."""
+        return any(
+            f.kind == kind
+            and (detail is None or f.detail == detail)
+            and f.at_s <= to_s
+            and (f.until_s is None or f.until_s > from_s)
+            for f in self.scenario.faults
+        )
 
     def _complete_pass(self, job: _WorkJob, at_s: float) -> None:
         tool = job.command.tool
@@ -161,13 +186,13 @@ class SimulatedSite:
         )
 
     def failed_sensors(self, at_s: float) -> frozenset[str]:
-        """Return the sensor kinds a fault disables at `at_s` (kind `sensor_fail`, detail kind)."""
+        """Return the sensor kinds a `scanner_fault` disables at `at_s` (no detail: all of them)."""
+        kinds = {s.kind for s in self.scenario.tools.scanner.sensors}
         return frozenset(
-            f.detail
-            for f in self.scenario.faults
-            if f.kind in SENSOR_FAULT_KINDS
-            and f.at_s <= at_s
-            and (f.until_s is None or at_s < f.until_s)
+            k
+            for k in kinds
+            if self._active(SCANNER_FAULT, at_s, at_s, k)
+            or self._active(SCANNER_FAULT, at_s, at_s, "")
         )
 
     def _finish_scan(self, job: _ScanJob) -> None:
