@@ -1,0 +1,37 @@
+"""`rex compare [WORLD]`: the three control strategies on one world, as the paper's Figure 3-1."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from typing import Any
+
+from rex_bt.commands.run import add_run_options, exit_status, resolve_world, shown_result
+from rex_bt.report import check_claims, compare_as_json, format_compare
+
+
+def register(subparsers: Any) -> None:
+    """Add `rex compare`."""
+    parser = subparsers.add_parser("compare", help="element vs sequence vs volume (Figure 3-1)",
+                                   description=__doc__)
+    add_run_options(parser)
+    parser.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run every strategy; 0 when all expose the target and the paper's claims hold, else 1."""
+    from rex_bt.runner import STRATEGIES, run_scenario
+    from rex_bt.scenario import load_scenario
+
+    world = resolve_world(args.world)
+    scenario = load_scenario(world.path)
+    results = [shown_result(run_scenario(scenario, strategy=name, rules=args.rules,
+                                         seed=args.seed), world.shown)
+               for name in STRATEGIES]
+    if args.json:
+        doc = {"world": world.shown, "seed": args.seed, **compare_as_json(results)}
+        print(json.dumps(doc, indent=2, sort_keys=True))
+    else:
+        print(format_compare(results, paper_rows=world.is_paper_example))
+    worked = all(exit_status(r) == 0 for r in results)
+    return 0 if worked and all(c.holds for c in check_claims(results)) else 1

@@ -1,0 +1,43 @@
+"""`rex report LOG`: the listing and the statistics of a logged run, rebuilt from the log alone."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from typing import Any
+
+from rex_bt.log import read_log
+from rex_bt.report import format_report, result_from_events, result_from_json, site_of_log
+
+NAME = "report"
+
+
+def register(subparsers: Any) -> None:
+    """Add `rex report`, once (`run` registers it too, since the CLI's list may not name us)."""
+    if NAME in subparsers.choices:
+        return
+    parser = subparsers.add_parser(NAME, help="print the listing and statistics of a run log",
+                                   description=__doc__)
+    parser.add_argument("log", metavar="LOG", help="a log written by `rex run --log`")
+    parser.add_argument("--json", action="store_true", help="print the result as JSON")
+    parser.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Print what the log says; 0 if the target was exposed, 1 otherwise."""
+    log = read_log(args.log)
+    if log.result is not None:
+        result = result_from_json(log.result)
+    else:
+        result = result_from_events(log.events, log.header)
+        print(f"rex: {args.log} has no result line (the run did not finish); statistics rebuilt "
+              "from its events: clips, clearance, exposure and disagreement unknown",
+              file=sys.stderr)
+    if log.truncated:
+        print(f"rex: {args.log}: an incomplete last line was ignored", file=sys.stderr)
+    if args.json:
+        print(json.dumps(result.as_json(), indent=2, sort_keys=True))
+    else:
+        print(format_report(result, site_of_log(log)))
+    return 0 if result.outcome == "exposed" else 1

@@ -1,0 +1,130 @@
+"""`rex run [WORLD]`: one excavation; the explanation listing, the outcome and the statistics."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Callable
+from dataclasses import asdict, dataclass, replace
+from pathlib import Path
+from typing import Any, TextIO
+
+from rex_bt.commands import replay
+from rex_bt.errors import RexError, WorldFileError
+from rex_bt.log import LogWriter, make_header
+from rex_bt.report import format_report, result_from_json
+from rex_bt.results import RunResult
+
+DEFAULT_STRATEGY = "volume"
+DEFAULT_RULEBOOK = "paper1985"
+
+
+@dataclass(frozen=True)
+class WorldChoice:
+    """The world file to run and the name to show for it (as the user gave it)."""
+
+    path: Path
+    shown: str
+    is_paper_example: bool
+
+
+def resolve_world(arg: str | None) -> WorldChoice:
+    """Return the user's world file, or the repository's paper example when none is given."""
+    from rex_bt.runner import PAPER_EXAMPLE
+
+    if arg is None:
+        path, shown = Path(PAPER_EXAMPLE), f"{PAPER_EXAMPLE.parent.name}/{PAPER_EXAMPLE.name}"
+    else:
+        path, shown = Path(arg), arg
+    if not path.is_file():
+        raise WorldFileError(shown, "file", "an existing world file", "no such file")
+    return WorldChoice(path, shown, path.resolve() == Path(PAPER_EXAMPLE).resolve())
+
+
+def check_strategy(name: str) -> str:
+    """Return the strategy name, or raise a one-line error naming the valid ones."""
+    from rex_bt.runner import STRATEGIES
+
+    if name not in STRATEGIES:
+        raise RexError(f"unknown strategy {name!r}: expected one of {', '.join(STRATEGIES)}")
+    return name
+
+
+def add_run_options(parser: argparse.ArgumentParser) -> None:
+    """Add the options `run` and `compare` share: the world, the rulebook, the seed, --json."""
+    parser.add_argument("world", nargs="?", default=None,
+                        help="world file (default: the paper's example, worlds/paper_example.yaml)")
+    parser.add_argument("--rules", metavar="FILE", default=None,
+                        help=f"rulebook YAML (default: the built-in {DEFAULT_RULEBOOK})")
+    parser.add_argument("--seed", type=int, default=0, help="sensor noise seed (default 0)")
+    parser.add_argument("--json", action="store_true", help="print one JSON document instead")
+
+
+def register(subparsers: Any) -> None:
+    """Add `rex run` (and `rex report`, which the CLI's module list does not name)."""
+    parser = subparsers.add_parser("run", help="run one excavation and explain it",
+                                   description=__doc__)
+    add_run_options(parser)
+    parser.add_argument("--strategy", default=DEFAULT_STRATEGY,
+                        help=f"element | sequence | volume (default {DEFAULT_STRATEGY})")
+    parser.add_argument("--log", metavar="FILE", default=None,
+                        help="write a JSON-lines log, one line per tick, to FILE")
+    parser.add_argument("--trace", action="store_true",
+                        help="print the tree with its status whenever the running leaf changes")
+    parser.set_defaults(func=run)
+    replay.register(subparsers)
+
+
+def make_tracer(stream: TextIO) -> Callable[[str], None]:
+    """Make a `trace` callback printing each rendering of the tree, numbered."""
+    count = 0
+
+    def trace(tree: str) -> None:
+        nonlocal count
+        count += 1
+        print(f"--- tree #{count} ---\n{tree}", file=stream, flush=True)
+
+    return trace
+
+
+def shown_result(result: RunResult, world: str) -> RunResult:
+    """Return the result as printed and logged: world as given, numbers rounded as in JSON."""
+    return result_from_json(replace(result, world=world).as_json())
+
+
+def exit_status(result: RunResult) -> int:
+    """Return 0 when the target was exposed, 1 for any other outcome."""
+    return 0 if result.outcome == "exposed" else 1
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run one world with one strategy and print (or log) what happened."""
+    from rex_bt.runner import run_scenario
+    from rex_bt.scenario import load_scenario
+
+    strategy = check_strategy(args.strategy)
+    world = resolve_world(args.world)
+    scenario = load_scenario(world.path)
+    writer: LogWriter | None = None
+    if args.log:
+        header = make_header(world.shown, strategy, DEFAULT_RULEBOOK if args.rules is None
+                             else str(args.rules), args.seed, rules=args.rules,
+                             site=asdict(scenario.site))
+        writer = LogWriter(args.log, header)
+    trace = make_tracer(sys.stderr if args.json else sys.stdout) if args.trace else None
+    try:
+        raw = run_scenario(scenario, strategy=strategy, rules=args.rules, seed=args.seed,
+                           listeners=(writer,) if writer else (), trace=trace)
+        result = shown_result(raw, world.shown)
+    except BaseException:
+        if writer is not None:
+            writer.close(None)
+        raise
+    if writer is not None:
+        writer.close(result)
+    if args.json:
+        print(json.dumps(result.as_json(), indent=2, sort_keys=True))
+    else:
+        print(format_report(result, scenario.site))
+    return exit_status(result)

@@ -1,0 +1,187 @@
+"""The run log: JSON lines, a header, one line per tick of events, a footer with the result.
+
+The writer is a `Listener`. It buffers a tick's events and writes them as one line when the tick
+number changes (and on `close`), flushing every line, so a killed process leaves a log that is valid
+up to its last complete line. The reader stops at the first incomplete or unreadable line.
+
+Line shapes (each a JSON object with a `type`):
+  header  format, log_version, version, world, strategy, rulebook, rules, seed, site (or null)
+  tick    tick, t_s, events: [{t_s, kind, data}]
+  result  result (`RunResult.as_json()`)
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from types import TracebackType
+from typing import IO, Any
+
+from rex_bt import __version__
+from rex_bt.errors import RexError
+from rex_bt.events import Event
+from rex_bt.results import RunResult
+
+LOG_FORMAT = "rex-log"
+LOG_VERSION = 1
+
+
+class LogError(RexError):
+    """A log file cannot be written or is not a REX log."""
+
+
+def _plain(value: Any) -> Any:
+    """JSON-able form of an event payload: tuples to lists, numpy scalars/arrays to Python."""
+    if isinstance(value, float):
+        return round(value, 6) if math.isfinite(value) else None
+    if isinstance(value, bool | int | str) or value is None:
+        return value
+    if isinstance(value, dict):
+        return {str(k): _plain(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_plain(v) for v in value]
+    if hasattr(value, "tolist"):  # numpy arrays and scalars
+        return _plain(value.tolist())
+    if hasattr(value, "as_dict"):  # Cuboid and friends
+        return _plain(value.as_dict())
+    return str(value)
+
+
+def _dump(doc: dict[str, Any]) -> str:
+    return json.dumps(doc, sort_keys=True, separators=(",", ":"), allow_nan=False)
+
+
+def make_header(world: str, strategy: str, rulebook: str, seed: int, *,
+                rules: str | None = None, site: dict[str, float] | None = None) -> dict[str, Any]:
+    """Build the first line of a log: what was run, with which package version."""
+    return {
+        "type": "header", "format": LOG_FORMAT, "log_version": LOG_VERSION, "version": __version__,
+        "world": world, "strategy": strategy, "rulebook": rulebook, "rules": rules, "seed": seed,
+        "site": site,
+    }
+
+
+class LogWriter:
+    """A `Listener` writing the event stream of one run as JSON lines to `path`."""
+
+    def __init__(self, path: str | Path, header: dict[str, Any]) -> None:
+        self.path = Path(path)
+        try:
+            self._file: IO[str] | None = self.path.open("w", encoding="utf-8", buffering=1)
+        except OSError as err:
+            raise LogError(f"{path}: cannot write the log: {err.strerror}") from err
+        self._tick: int | None = None
+        self._buffer: list[Event] = []
+        self._write(header)
+
+    def _write(self, doc: dict[str, Any]) -> None:
+        if self._file is None:
+            raise LogError(f"{self.path}: the log is already closed")
+        self._file.write(_dump(doc) + "\n")
+        self._file.flush()
+
+    def __call__(self, event: Event) -> None:
+        """Take one event; write the previous tick's line when the tick number changes."""
+        if self._tick is not None and event.tick != self._tick:
+            self.flush()
+        self._tick = event.tick
+        self._buffer.append(event)
+
+    def flush(self) -> None:
+        """Write the buffered tick, if any, as one line."""
+        if not self._buffer:
+            return
+        first = self._buffer[0]
+        self._write({
+            "type": "tick", "tick": first.tick, "t_s": round(first.t_s, 6),
+            "events": [{"t_s": round(e.t_s, 6), "kind": e.kind, "data": _plain(e.data)}
+                       for e in self._buffer],
+        })
+        self._buffer = []
+
+    def close(self, result: RunResult | None = None) -> None:
+        """Write the last tick and, when the run finished, the result footer; idempotent."""
+        if self._file is None:
+            return
+        self.flush()
+        if result is not None:
+            self._write({"type": "result", "result": result.as_json()})
+        self._file.close()
+        self._file = None
+
+    def __enter__(self) -> LogWriter:
+        return self
+
+    def __exit__(self, exc_type: type[BaseException] | None, exc: BaseException | None,
+                 tb: TracebackType | None) -> None:
+        self.close()
+
+
+@dataclass(frozen=True)
+class TickRecord:
+    """One tick line of a log."""
+
+    tick: int
+    t_s: float
+    events: tuple[Event, ...]
+
+
+@dataclass(frozen=True)
+class RunLog:
+    """A log as read back: header, ticks, the result footer if the run finished."""
+
+    header: dict[str, Any]
+    ticks: tuple[TickRecord, ...]
+    result: dict[str, Any] | None  # `RunResult.as_json()`, None if the run did not finish
+    truncated: bool  # an incomplete or unreadable line was dropped
+
+    @property
+    def events(self) -> tuple[Event, ...]:
+        """Every event, in order."""
+        return tuple(e for t in self.ticks for e in t.events)
+
+
+def _tick_record(doc: dict[str, Any]) -> TickRecord:
+    tick = int(doc["tick"])
+    events = tuple(Event(float(e["t_s"]), tick, str(e["kind"]), dict(e.get("data", {})))
+                   for e in doc["events"])
+    return TickRecord(tick, float(doc["t_s"]), events)
+
+
+def read_log(path: str | Path) -> RunLog:
+    """Read a log, up to its last complete and readable line."""
+    try:
+        raw = Path(path).read_bytes()
+    except OSError as err:
+        raise LogError(f"{path}: cannot read the log: {err.strerror}") from err
+    lines = raw.split(b"\n")
+    truncated = lines[-1] != b""  # a last line without its newline was cut off mid-write
+    docs: list[dict[str, Any]] = []
+    for line in lines[:-1]:
+        try:
+            doc = json.loads(line)
+        except (UnicodeDecodeError, json.JSONDecodeError):
+            truncated = True
+            break
+        if not isinstance(doc, dict):
+            truncated = True
+            break
+        docs.append(doc)
+    if not docs or docs[0].get("type") != "header" or docs[0].get("format") != LOG_FORMAT:
+        raise LogError(f"{path}: not a REX log: expected a header line of format {LOG_FORMAT!r}")
+    ticks: list[TickRecord] = []
+    result: dict[str, Any] | None = None
+    for n, doc in enumerate(docs[1:], start=2):
+        kind = doc.get("type")
+        try:
+            if kind == "tick":
+                ticks.append(_tick_record(doc))
+            elif kind == "result":
+                result = dict(doc["result"])
+            else:
+                raise LogError(f"{path}:{n}: unknown line type {kind!r}")
+        except (KeyError, TypeError, ValueError) as err:
+            raise LogError(f"{path}:{n}: malformed {kind} line: {err}") from err
+    return RunLog(docs[0], tuple(ticks), result, truncated)

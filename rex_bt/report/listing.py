@@ -1,0 +1,106 @@
+"""The explanation listing (like the paper's 13 steps, section 3.3), outcome and statistics."""
+
+from __future__ import annotations
+
+import textwrap
+
+from rex_bt.report.text import format_duration, format_length, format_pct
+from rex_bt.results import RunResult, Step
+from rex_bt.scenario_types import Site
+from rex_bt.units import FT_M
+
+ACTIVITY_TITLES = {
+    "start": "Start",
+    "preplan": "Preplan",
+    "scan": "Scan",
+    "primary": "Primary Excavation",
+    "secondary": "Secondary Excavation",
+    "stop": "Stop",
+}
+WIDTH = 96
+
+# The REX field goal (paper, section 1): a 3 ft x 4 ft x 4 ft excavation in 30 minutes.
+FIELD_GOAL_PLAN_FT = (3.0, 4.0)
+FIELD_GOAL_DEPTH_FT = 4.0
+FIELD_GOAL_S = 30 * 60.0
+_PLAN_TOLERANCE_M = 0.0254  # a site within an inch of 3 x 4 ft counts as the field site
+
+
+def _step_lines(step: Step, number_width: int) -> list[str]:
+    title = ACTIVITY_TITLES.get(step.activity, step.activity.capitalize())
+    head = f"{step.n:>{number_width}}. {title}"
+    if step.region:
+        head += f" - {step.region}"
+    head += f"  [t {format_duration(step.t_s)}, rule {step.rule or 'n/a'}]"
+    indent = " " * (number_width + 2)
+    body = textwrap.wrap(step.reason, WIDTH - len(indent)) or ["(no reason given)"]
+    return [head, *(indent + line for line in body)]
+
+
+def format_listing(result: RunResult) -> str:
+    """Format the numbered steps: activity, region, simulated time, rule, and the reason."""
+    head = (f"REX run: {result.world}  strategy {result.strategy}  rulebook {result.rulebook}"
+            f"  seed {result.seed}")
+    width = len(str(max((s.n for s in result.steps), default=1)))
+    lines = [head, ""]
+    for step in result.steps:
+        lines += _step_lines(step, width)
+    if not result.steps:
+        lines.append("(no steps)")
+    return "\n".join(lines)
+
+
+def format_outcome(result: RunResult) -> str:
+    """Format one line: the outcome and why."""
+    return f"outcome: {result.outcome} - {result.reason}"
+
+
+def _is_field_site(site: Site) -> bool:
+    plan = sorted((site.length_x_m, site.width_y_m))
+    goal = sorted(d * FT_M for d in FIELD_GOAL_PLAN_FT)
+    return all(abs(a - b) <= _PLAN_TOLERANCE_M for a, b in zip(plan, goal, strict=True))
+
+
+def field_goal_line(result: RunResult, site: Site | None) -> str | None:
+    """Put the simulated time beside the paper's field goal, when the site is 3 x 4 ft."""
+    if site is None or not _is_field_site(site):
+        return None
+    minutes = result.stats.sim_time_s / 60.0
+    share = 100.0 * result.stats.sim_time_s / FIELD_GOAL_S
+    line = (f"field goal: {FIELD_GOAL_S / 60:.0f} min for 3x4x{FIELD_GOAL_DEPTH_FT:.0f} ft; "
+            f"this run: {minutes:.1f} min ({share:.0f}% of the goal)")
+    if abs(site.depth_m - FIELD_GOAL_DEPTH_FT * FT_M) > _PLAN_TOLERANCE_M:
+        line += f" on a site {site.depth_m / FT_M:.1f} ft deep"
+    return line
+
+
+def format_stats(result: RunResult, site: Site | None = None) -> str:
+    """Format the statistics: Figure 3-1's columns, then ours; the field goal if it applies."""
+    s = result.stats
+    rows = [
+        ("clips", str(s.clips)),
+        ("passed", str(s.passed)),
+        ("extensions", str(s.extensions)),
+        ("excavated", format_pct(s.excavated_pct) + " of the site"),
+        ("primary", format_pct(s.primary_pct) + " of the excavated soil"),
+        ("strikes", str(s.strikes)),
+        ("min clearance", format_length(s.min_clearance_m)
+         + ("" if s.min_clearance_m is not None else " (the primary never worked)")),
+        ("target exposed", format_pct(s.target_exposed_pct)),
+        ("simulated time", format_duration(s.sim_time_s)),
+        ("tool changes", str(s.tool_changes)),
+        ("ticks", str(s.ticks)),
+        ("model disagreement", format_length(s.model_disagreement_m)),
+    ]
+    label_width = max(len(label) for label, _ in rows)
+    lines = ["statistics (the paper's Figure 3-1, then ours):"]
+    lines += [f"  {label:<{label_width}}  {value}" for label, value in rows]
+    goal = field_goal_line(result, site)
+    if goal is not None:
+        lines.append(goal)
+    return "\n".join(lines)
+
+
+def format_report(result: RunResult, site: Site | None = None) -> str:
+    """Format listing, outcome and statistics: what `rex run` and `rex report` print."""
+    return "\n\n".join([format_listing(result), format_outcome(result), format_stats(result, site)])

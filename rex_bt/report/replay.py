@@ -1,0 +1,132 @@
+"""Rebuild a `RunResult` from its JSON document, from a log, or (partly) from the events alone."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Mapping
+from pathlib import Path
+from typing import Any, cast, get_args
+
+from rex_bt.errors import RexError
+from rex_bt.events import Event
+from rex_bt.log import LogError, RunLog, read_log
+from rex_bt.results import Outcome, RunResult, RunStats, Step
+from rex_bt.scenario_types import Site
+
+_OUTCOMES = get_args(Outcome)
+
+
+def _float_or_none(value: Any) -> float | None:
+    return None if value is None else float(value)
+
+
+def result_from_json(doc: Mapping[str, Any]) -> RunResult:
+    """Invert `RunResult.as_json()` (up to its rounding)."""
+    try:
+        outcome = str(doc["outcome"])
+        if outcome not in _OUTCOMES:
+            raise ValueError(f"outcome: expected one of {', '.join(_OUTCOMES)}, found {outcome!r}")
+        steps = tuple(
+            Step(int(s["n"]), str(s["activity"]), str(s["region"]), str(s["reason"]),
+                 str(s.get("rule", "")), float(s.get("t_s", 0.0)))
+            for s in doc["steps"]
+        )
+        st = doc["stats"]
+        stats = RunStats(
+            clips=int(st["clips"]), passed=int(st["passed"]), extensions=int(st["extensions"]),
+            excavated_pct=float(st["excavated_pct"]), primary_pct=float(st["primary_pct"]),
+            strikes=int(st["strikes"]), min_clearance_m=_float_or_none(st.get("min_clearance_m")),
+            target_exposed_pct=float(st["target_exposed_pct"]), sim_time_s=float(st["sim_time_s"]),
+            tool_changes=int(st["tool_changes"]), ticks=int(st["ticks"]),
+            model_disagreement_m=_float_or_none(st.get("model_disagreement_m")),
+        )
+        return RunResult(
+            world=str(doc["world"]), strategy=str(doc["strategy"]), rulebook=str(doc["rulebook"]),
+            seed=int(doc["seed"]), outcome=cast(Outcome, outcome), reason=str(doc["reason"]),
+            steps=steps, stats=stats,
+        )
+    except (KeyError, TypeError, ValueError) as err:
+        raise RexError(f"not a REX result document: {err}") from err
+
+
+def _site_volume_m3(header: Mapping[str, Any]) -> float | None:
+    site = header.get("site")
+    if not site:
+        return None
+    return float(site["length_x_m"]) * float(site["width_y_m"]) * float(site["depth_m"])
+
+
+def result_from_events(events: Iterable[Event], header: Mapping[str, Any]) -> RunResult:
+    """Rebuild what the events alone tell of a run that left no result (killed, interrupted).
+
+    Steps, passed, extensions, tool changes, excavated/primary %, strikes, simulated time and ticks
+    come from the events; clips, min clearance, target exposure and model disagreement are not in
+    the event stream and read as 0 / unknown.
+    """
+    steps: list[Step] = []
+    passed = extensions = tool_changes = strikes = 0
+    removed: dict[str, float] = {}
+    outcome: str | None = None
+    reason = ""
+    last_t, last_tick = 0.0, 0
+    for e in events:
+        last_t, last_tick = max(last_t, e.t_s), max(last_tick, e.tick)
+        d = e.data
+        if e.kind == "step":
+            steps.append(Step(int(d["n"]), str(d["activity"]), str(d.get("region", "")),
+                              str(d.get("reason", "")), str(d.get("rule", "")), e.t_s))
+        elif e.kind == "command":
+            passed += 1
+        elif e.kind == "report":
+            passed += 1
+            if d.get("kind") == "work":
+                strikes += len(d.get("contacts") or ())
+        elif e.kind == "world_model" and d.get("change") == "object_extended":
+            extensions += 1
+        elif e.kind == "tool_change":
+            tool_changes += 1
+        elif e.kind == "soil":
+            tool = str(d.get("tool", "?"))
+            removed[tool] = removed.get(tool, 0.0) + float(d.get("removed_m3", 0.0))
+        elif e.kind == "outcome":
+            outcome, reason = str(d["outcome"]), str(d.get("reason", ""))
+    total = sum(removed.values())
+    volume = _site_volume_m3(header)
+    excavated = 100.0 * total / volume if volume else math.nan
+    primary = 100.0 * removed.get("primary", 0.0) / total if total > 0 else 0.0
+    if outcome not in _OUTCOMES:
+        outcome = "halted"
+        reason = f"the log ends at tick {last_tick} without a result (the run did not finish)"
+    stats = RunStats(
+        clips=0, passed=passed, extensions=extensions, excavated_pct=excavated,
+        primary_pct=primary, strikes=strikes, min_clearance_m=None, target_exposed_pct=0.0,
+        sim_time_s=last_t, tool_changes=tool_changes, ticks=last_tick,
+        model_disagreement_m=None,
+    )
+    return RunResult(
+        world=str(header.get("world", "?")), strategy=str(header.get("strategy", "?")),
+        rulebook=str(header.get("rulebook", "?")), seed=int(header.get("seed", 0)),
+        outcome=cast(Outcome, outcome), reason=reason, steps=tuple(steps), stats=stats,
+    )
+
+
+def _result_of(log: RunLog, path: str | Path) -> RunResult:
+    if log.result is None:
+        return result_from_events(log.events, log.header)
+    try:
+        return result_from_json(log.result)
+    except RexError as err:
+        raise LogError(f"{path}: the result line is malformed: {err}") from err
+
+
+def result_from_log(path: str | Path) -> RunResult:
+    """Read the run's result from its log: the footer if the run finished, else the events."""
+    return _result_of(read_log(path), path)
+
+
+def site_of_log(log: RunLog) -> Site | None:
+    """Return the site recorded in the log's header, for the field-goal line."""
+    site = log.header.get("site")
+    if not site:
+        return None
+    return Site(float(site["length_x_m"]), float(site["width_y_m"]), float(site["depth_m"]))
