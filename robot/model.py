@@ -1,0 +1,193 @@
+"""The REX arm: URDF -> Pinocchio model + collision geometry, placed on the truck in the site frame.
+
+One URDF carries the three tools as fixed children of the flange; `RexArm` treats only the
+mounted tool's geometry as real (the others are in the rack), so a tool change is a name swap
+plus TOOL_CHANGE_S of simulated time. Joint order: slew, boom_lift, stick_fold,
+telescope_extend, wrist_pitch, wrist_yaw, tool_roll.
+"""
+
+from __future__ import annotations
+
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Final
+
+import numpy as np
+import pinocchio as pin
+
+from robot.errors import FrameNotFound, ShapeError, UnknownTool, UrdfError
+
+URDF_PATH: Final = Path(__file__).resolve().parent.parent / "urdf" / "rex_arm.urdf"
+TOOL_CHANGE_S: float = 90.0  # one tool change at the truck's rack [s]; callers may override
+TOOL_NAMES: Final = ("scanner", "primary", "secondary")
+HEADINGS: Final[dict[str, tuple[float, float, float]]] = {
+    "down": (0.0, 0.0, -1.0),
+    "+x": (1.0, 0.0, 0.0),
+    "-x": (-1.0, 0.0, 0.0),
+    "+y": (0.0, 1.0, 0.0),
+    "-y": (0.0, -1.0, 0.0),
+}
+# Hydraulic arm: accelerations reach full speed in about 1 s, jerk in about 0.5 s more.
+ACCEL_PER_VEL: Final = 1.0  # max acceleration = velocity limit * this [1/s]
+JERK_PER_ACCEL: Final = 4.0  # max jerk = acceleration limit * this [1/s]
+# Geometry of each tool: the shank (must stay in free space) and the cutting zone (may cut soil).
+TOOL_LINKS: Final[dict[str, tuple[tuple[str, ...], tuple[str, ...]]]] = {
+    "scanner": (("scanner", "scanner_head"), ()),
+    "primary": (("primary",), ("primary_cutter",)),
+    "secondary": (("secondary",), ("secondary_cutter",)),
+}
+ARM_LINKS: Final = ("turret", "boom", "stick", "telescope", "wrist_pitch_link", "wrist_yaw_link",
+                    "flange")
+TRUCK_LINKS: Final = ("base_link", "tool_rack")
+
+
+@dataclass(frozen=True)
+class TruckPlacement:
+    """The arm base frame in the site frame: position [m] and yaw about z [rad]."""
+
+    x_m: float
+    y_m: float
+    yaw_rad: float
+
+    def transform_base_to_site(self) -> pin.SE3:
+        """The base frame's pose in the site frame (the base origin is on the ground)."""
+        c, s = np.cos(self.yaw_rad), np.sin(self.yaw_rad)
+        rot = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+        return pin.SE3(rot, np.array([self.x_m, self.y_m, 0.0]))
+
+
+@dataclass(frozen=True)
+class ReachEnvelope:
+    """A sphere about the shoulder's circle that contains every reachable wrist point [m]."""
+
+    slew_centre_in_site: np.ndarray  # shoulder-height point on the slew axis
+    max_radius_m: float  # bound on |wrist - slew_centre|, conservative
+
+
+class RexArm:
+    """The arm's one state object: model, data and geometry, loaded once; not thread-safe."""
+
+    tool_names: tuple[str, ...] = TOOL_NAMES
+
+    def __init__(self, model: pin.Model, collision_model: pin.GeometryModel,
+                 placement: TruckPlacement):
+        self.model = model
+        self.data = model.createData()
+        self.collision_model = collision_model
+        self.collision_data = pin.GeometryData(collision_model)
+        self.placement = placement
+        self.q_lower: np.ndarray = model.lowerPositionLimit.copy()
+        self.q_upper: np.ndarray = model.upperPositionLimit.copy()
+        self.v_max: np.ndarray = model.velocityLimit.copy()
+        self.a_max: np.ndarray = self.v_max * ACCEL_PER_VEL
+        self.j_max: np.ndarray = self.a_max * JERK_PER_ACCEL
+        self.joint_names: tuple[str, ...] = tuple(model.names[1:])
+        self.revolute: np.ndarray = np.array(["telescope" not in n for n in self.joint_names])
+        self._frames = {f.name: i for i, f in enumerate(model.frames)}
+        # Boom up, stick folded back: the tool hangs 1.1 m above ground at the front bumper.
+        self.q_stow: np.ndarray = np.array([0.0, 1.35, 2.9, 0.0, 0.02, 0.0, 0.0])
+        self.envelope = self._envelope()
+
+    @classmethod
+    def load(cls, placement: TruckPlacement, urdf_path: Path | None = None) -> RexArm:
+        """Parse the URDF with the truck at `placement` in the site frame."""
+        path = urdf_path or URDF_PATH
+        try:
+            root = ET.parse(path).getroot()
+        except (OSError, ET.ParseError) as err:
+            raise UrdfError(f"cannot read URDF {path}: {err}") from err
+        joint = root.find("joint[@name='site_to_base']")
+        if joint is None:
+            raise UrdfError(f"{path}: needs a fixed joint 'site_to_base' from link 'site'")
+        origin = joint.find("origin")
+        if origin is None:
+            origin = ET.SubElement(joint, "origin")
+        origin.set("xyz", f"{placement.x_m!r} {placement.y_m!r} 0")
+        origin.set("rpy", f"0 0 {placement.yaw_rad!r}")
+        xml = ET.tostring(root, encoding="unicode")
+        try:
+            model = pin.buildModelFromXML(xml)
+            cmodel = pin.buildGeomFromUrdfString(model, xml, pin.GeometryType.COLLISION)
+        except (RuntimeError, ValueError) as err:
+            raise UrdfError(f"{path}: pinocchio could not build the model: {err}") from err
+        return cls(model, cmodel, placement)
+
+    # ---- names --------------------------------------------------------------------------
+    def frame_id(self, name: str) -> int:
+        """The Pinocchio frame index of `name`, or FrameNotFound listing the valid names."""
+        try:
+            return self._frames[name]
+        except KeyError:
+            raise FrameNotFound(name, sorted(self._frames)) from None
+
+    def check_tool(self, tool: str) -> str:
+        """`tool` if it is one of tool_names, else UnknownTool."""
+        if tool not in TOOL_NAMES:
+            raise UnknownTool(tool, TOOL_NAMES)
+        return tool
+
+    def tcp_frame(self, tool: str) -> int:
+        """The frame id of the tool's cutting point / sensor centre (local +z = working axis)."""
+        return self.frame_id(f"{self.check_tool(tool)}_tcp")
+
+    def check_q(self, q: np.ndarray) -> np.ndarray:
+        """`q` as a float array of length nq, or ShapeError."""
+        q = np.asarray(q, dtype=float)
+        if q.shape != (self.model.nq,):
+            raise ShapeError(f"{q.shape=} but the arm has nq={self.model.nq} "
+                             f"({', '.join(self.joint_names)})")
+        return q
+
+    # ---- kinematics ---------------------------------------------------------------------
+    def frame_pose_in_site(self, q: np.ndarray, frame: str | int) -> pin.SE3:
+        """Pose of a frame in the site frame at configuration q."""
+        fid = self.frame_id(frame) if isinstance(frame, str) else frame
+        pin.forwardKinematics(self.model, self.data, self.check_q(q))
+        return pin.updateFramePlacement(self.model, self.data, fid).copy()
+
+    def tool_position(self, q: np.ndarray, tool: str) -> np.ndarray:
+        """Cutting point (or sensor centre) of `tool` in the site frame [m]."""
+        return self.frame_pose_in_site(q, self.tcp_frame(tool)).translation.copy()
+
+    def tool_axis(self, q: np.ndarray, tool: str) -> np.ndarray:
+        """Unit working direction of `tool` in the site frame."""
+        return self.frame_pose_in_site(q, self.tcp_frame(tool)).rotation[:, 2].copy()
+
+    def frame_jacobian(self, q: np.ndarray, fid: int) -> np.ndarray:
+        """6 x nv Jacobian [v; w] of a frame, in LOCAL_WORLD_ALIGNED (site axes)."""
+        return pin.computeFrameJacobian(self.model, self.data, self.check_q(q), fid,
+                                        pin.LOCAL_WORLD_ALIGNED)
+
+    def update_geometry(self, q: np.ndarray) -> None:
+        """Run FK and place every collision geometry (read collision_data.oMg afterwards)."""
+        pin.forwardKinematics(self.model, self.data, q)
+        pin.updateGeometryPlacements(self.model, self.data, self.collision_model,
+                                     self.collision_data)
+
+    def geometry_ids(self, links: tuple[str, ...]) -> list[int]:
+        """Collision geometry indices of the given links, in the given order."""
+        return [self.collision_model.getGeometryId(f"{link}_0") for link in links]
+
+    def _envelope(self) -> ReachEnvelope:
+        jp = self.model.jointPlacements
+        slew_in_site = jp[1]
+        shoulder_in_slew = jp[2].translation
+        centre = slew_in_site.act(np.array([0.0, 0.0, shoulder_in_slew[2]]))
+        radius = (np.hypot(shoulder_in_slew[0], shoulder_in_slew[1]) + np.linalg.norm(jp[3].translation)
+                  + np.linalg.norm(jp[4].translation) + self.q_upper[3]
+                  + np.linalg.norm(jp[5].translation) + np.linalg.norm(jp[6].translation))
+        return ReachEnvelope(centre, float(radius))
+
+    def tool_reach_from_wrist_m(self, tool: str) -> float:
+        """Distance from the wrist-yaw joint to the tool's cutting point (straight tool) [m]."""
+        tcp = self.model.frames[self.tcp_frame(tool)]
+        tool_roll_to_tcp = np.linalg.norm(tcp.placement.translation)
+        return float(tool_roll_to_tcp + np.linalg.norm(self.model.jointPlacements[7].translation))
+
+    def within_envelope(self, position_in_site: np.ndarray, axis_in_site: np.ndarray,
+                        tool: str) -> bool:
+        """False when the target is certainly out of reach (wrist point beyond the envelope)."""
+        wrist = position_in_site - self.tool_reach_from_wrist_m(tool) * axis_in_site
+        return bool(np.linalg.norm(wrist - self.envelope.slew_centre_in_site)
+                    <= self.envelope.max_radius_m)

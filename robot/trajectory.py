@@ -1,0 +1,134 @@
+"""Jerk-limited joint trajectories: one ruckig calculate() per segment, chained rest-to-rest.
+
+Ruckig Community computes waypoint problems only via its cloud API, so each pair of waypoints is
+its own offline problem. With phase synchronisation and rest at both ends, every joint follows
+the same normalised profile, so a segment's joint path is the straight line between its
+waypoints: clearance can be checked along that line, and the position limits hold between two
+in-limit waypoints (ruckig ignores min/max_position; `check_limits` samples to prove it).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from ruckig import InputParameter, Result, Ruckig, Synchronization, Trajectory
+
+from robot.errors import RobotError
+
+
+class TrajectoryError(RobotError):
+    """Ruckig refused a segment (the message carries its result code and the waypoints)."""
+
+
+@dataclass(frozen=True)
+class JointLimits:
+    """Per-joint bounds: position [rad or m], velocity [/s], acceleration [/s^2], jerk [/s^3]."""
+
+    q_lower: np.ndarray
+    q_upper: np.ndarray
+    v_max: np.ndarray
+    a_max: np.ndarray
+    j_max: np.ndarray
+
+
+class JointTrajectory:
+    """Rest-to-rest segments through `waypoints`; `times[i]` is when waypoint i is reached [s]."""
+
+    def __init__(self, waypoints: np.ndarray, segments: Sequence[Trajectory]):
+        self.waypoints = np.asarray(waypoints, dtype=float)
+        self._segments = list(segments)
+        durations = [s.duration for s in self._segments]
+        self.times: np.ndarray = np.concatenate([[0.0], np.cumsum(durations)])
+        self.duration_s: float = float(self.times[-1])
+
+    def _locate(self, t_s: float) -> tuple[int, float]:
+        t = min(max(t_s, 0.0), self.duration_s)
+        i = int(np.searchsorted(self.times, t, side="right")) - 1
+        i = min(max(i, 0), len(self._segments) - 1)
+        return i, t - float(self.times[i])
+
+    def sample(self, t_s: float) -> np.ndarray:
+        """Joint positions at time t_s (clamped to [0, duration])."""
+        if not self._segments:
+            return self.waypoints[0].copy()
+        i, tau = self._locate(t_s)
+        return np.asarray(self._segments[i].at_time(tau)[0])
+
+    def sample_state(self, t_s: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Position, velocity and acceleration at time t_s."""
+        if not self._segments:
+            zero = np.zeros_like(self.waypoints[0])
+            return self.waypoints[0].copy(), zero, zero.copy()
+        i, tau = self._locate(t_s)
+        p, v, a = self._segments[i].at_time(tau)
+        return np.asarray(p), np.asarray(v), np.asarray(a)
+
+    def time_at_fraction(self, segment: int, s: float) -> float:
+        """The time [s] at which segment `segment` has covered fraction s of its straight path."""
+        seg = self._segments[segment]
+        q0, q1 = self.waypoints[segment], self.waypoints[segment + 1]
+        j = int(np.argmax(np.abs(q1 - q0)))
+        if abs(q1[j] - q0[j]) < 1e-12:
+            return float(self.times[segment])
+        lo, hi = 0.0, seg.duration
+        for _ in range(40):  # bisection: the profile is monotone along a rest-to-rest line
+            mid = 0.5 * (lo + hi)
+            frac = (seg.at_time(mid)[0][j] - q0[j]) / (q1[j] - q0[j])
+            lo, hi = (mid, hi) if frac < s else (lo, mid)
+        return float(self.times[segment] + 0.5 * (lo + hi))
+
+
+def plan_segments(waypoints: np.ndarray, limits: JointLimits) -> JointTrajectory:
+    """Time a sequence of configurations rest-to-rest, jerk-limited, phase-synchronised."""
+    wps = np.asarray(waypoints, dtype=float)
+    dof = wps.shape[1]
+    otg = Ruckig(dof)
+    inp = InputParameter(dof)
+    inp.max_velocity = limits.v_max.tolist()
+    inp.max_acceleration = limits.a_max.tolist()
+    inp.max_jerk = limits.j_max.tolist()
+    inp.synchronization = Synchronization.Phase
+    zero = [0.0] * dof
+    segments: list[Trajectory] = []
+    for k in range(len(wps) - 1):
+        inp.current_position = wps[k].tolist()
+        inp.target_position = wps[k + 1].tolist()
+        inp.current_velocity = inp.current_acceleration = zero
+        inp.target_velocity = inp.target_acceleration = zero
+        traj = Trajectory(dof)
+        result = otg.calculate(inp, traj)
+        if result != Result.Working:
+            raise TrajectoryError(f"ruckig returned {result} for segment {k}: "
+                                  f"{wps[k].round(4).tolist()} -> {wps[k + 1].round(4).tolist()}")
+        segments.append(traj)
+    return JointTrajectory(wps, segments)
+
+
+@dataclass(frozen=True)
+class LimitViolation:
+    """The first sampled limit breach: which joint, which quantity, when."""
+
+    joint: int
+    quantity: str  # "position", "velocity", "acceleration"
+    t_s: float
+    value: float
+    bound: float
+
+
+def check_limits(traj: JointTrajectory, limits: JointLimits, dt_s: float = 0.02,
+                 slack: float = 1e-6) -> LimitViolation | None:
+    """Sample the trajectory every dt_s and return the first limit it breaks, if any."""
+    n = max(2, int(np.ceil(traj.duration_s / dt_s)) + 1)
+    for t in np.linspace(0.0, traj.duration_s, n):
+        p, v, a = traj.sample_state(float(t))
+        for name, value, lo, hi in (("position", p, limits.q_lower, limits.q_upper),
+                                    ("velocity", v, -limits.v_max, limits.v_max),
+                                    ("acceleration", a, -limits.a_max, limits.a_max)):
+            bad = np.nonzero((value < lo - slack) | (value > hi + slack))[0]
+            if bad.size:
+                j = int(bad[0])
+                bound = float(lo[j] if value[j] < lo[j] else hi[j])
+                return LimitViolation(j, name, float(t), float(value[j]), bound)
+    return None
