@@ -1,0 +1,20 @@
+"""A decision of the knowledge: what to do next, where, and which rule said so."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from rex_bt.geometry import Cuboid
+
+
+@dataclass(frozen=True)
+class Decision:
+    """One planned operating domain (or a transition), explained for the listing."""
+
+    activity: str  # scan, primary, secondary, stop
+    region: str  # the domain's name, e.g. "origin corner"
+    rule: str  # the rule that fired
+    reason: str  # why, in a sentence
+    domain: Cuboid | None = None
+    heading: str = "down"
+    working_domain: str = ""  # for the secondary: the working domain it starts from

@@ -1,0 +1,125 @@
+"""Evaluation knowledge: after each activity, which path to enable next (paper 3.2.2-3.2.3).
+
+The evaluate state asks the planner for the next domain itself, as the paper's evaluation rules
+do, and keeps it pending for the next plan state.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from rex_bt.geometry import Cuboid
+from rex_bt.knowledge.decisions import Decision
+from rex_bt.knowledge.planning import Planner
+from rex_bt.world_model import WorldModel
+
+
+@dataclass(frozen=True)
+class Transition:
+    """The enabled path out of an evaluate state, and why."""
+
+    path: str  # scan, primary, secondary, stop
+    rule: str
+    reason: str
+    outcome: str | None = None  # set when path == "stop"
+
+
+class Knowledge:
+    """The rulebook's planning and evaluation, one object per run."""
+
+    def __init__(self, planner: Planner) -> None:
+        self.planner = planner
+        self.rules = planner.rules
+        self.scans_done = 0
+        self.pending: Decision | None = None
+
+    def after_preplan(self) -> Transition:
+        """Rule 1: after preplan, always scan."""
+        return Transition("scan", "preplan::always_scan", "gather information before excavating")
+
+    def after_scan(self, model: WorldModel) -> Transition:
+        """Rule 2: no target: scan again, then a top slice and a scan, then stop."""
+        self.scans_done += 1
+        if model.target is not None:
+            return self._next_work(model, "scan_eval::target_known")
+        if self.scans_done < self.rules.scans_before_top_slice:
+            return Transition("scan", "scan_eval::scan_again", "no target after the scan: scan again")
+        if "top slice" not in self.planner.decided:
+            top = self.planner.plan_top_slice(model)
+            if top is not None:
+                self.pending = top
+                return Transition(
+                    "primary", "scan_eval::top_slice_then_scan",
+                    "target still not found: cut a top slice, then scan closer",
+                )
+        return Transition(
+            "stop", "scan_eval::not_found",
+            f"target not found after {self.scans_done} scans and the top slice",
+            outcome="not_found",
+        )
+
+    def after_primary(self, model: WorldModel, region: str) -> Transition:
+        """Scan again after the top slice; all primary work before any secondary (rule 6)."""
+        if region == "top slice" and (self.rules.rescan_after_top_slice or model.target is None):
+            return Transition(
+                "scan", "prim_eval::top_slice_rescan",
+                "scan the top slice's floor: closer sensors, better bounds",
+            )
+        return self._next_work(model, "prim_eval::next")
+
+    def after_secondary(self, model: WorldModel) -> Transition:
+        """Rule 7, then rule 8: stop when the excavations run the target's length."""
+        return self._next_work(model, "sec_ex_eval::next")
+
+    def _next_work(self, model: WorldModel, rule: str) -> Transition:
+        primary = self.planner.next_primary(model)
+        if primary is not None:
+            self.pending = primary
+            return Transition("primary", rule, f"primary work left: {primary.region}")
+        secondary = self.planner.next_secondary(model)
+        if secondary is not None:
+            self.pending = secondary
+            return Transition("secondary", rule, "primary work done: secondary around the target")
+        return self._stop(model)
+
+    def plan(self, activity: str) -> Decision | None:
+        """The decision the evaluation left for this activity's plan state."""
+        decision, self.pending = self.pending, None
+        if decision is not None and decision.activity == activity:
+            return decision
+        return None
+
+    def _stop(self, model: WorldModel) -> Transition:
+        """Rule 8: exposed when the excavations run the target's whole length in the site."""
+        target = model.target
+        if target is None:
+            return Transition("stop", "stop::no_target", "no target known", outcome="not_found")
+        frame = self.planner.frame(model)
+        assert frame is not None
+        want = frame.along_range(Cuboid.intersection(target.bounds, model.site) or target.bounds)
+        covered = _covered_length(
+            [frame.along_range(d.region) for d in model.completed("secondary")], want
+        )
+        if covered >= (want[1] - want[0]) - 1e-3:
+            return Transition(
+                "stop", "stop::exposed",
+                "the excavations extend along the length of the target: excavation complete",
+                outcome="exposed",
+            )
+        return Transition(
+            "stop", "stop::unreachable",
+            f"no rule can clear the target along {frame.along_name} over "
+            f"{(want[1] - want[0] - covered):.2f} m of its length",
+            outcome="unreachable",
+        )
+
+
+def _covered_length(spans: list[tuple[float, float]], want: tuple[float, float]) -> float:
+    """Length of `want` covered by the union of `spans` [m]."""
+    clipped = sorted((max(a, want[0]), min(b, want[1])) for a, b in spans if b > want[0] and a < want[1])
+    total, end = 0.0, want[0]
+    for a, b in clipped:
+        if b > end:
+            total += b - max(a, end)
+            end = b
+    return total

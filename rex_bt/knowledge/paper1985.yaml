@@ -1,0 +1,22 @@
+# The 1985 knowledge (Fenves, Baker, Balash; DESIGN.md "The 1985 knowledge"), as data.
+# Change a threshold here (or in a copy passed with --rules FILE) and the planner follows.
+name: paper1985
+description: The rules of the 1985 Monitor/Controller, as the paper's section 3.2.3 gives them.
+units: in
+scan:
+  scans_before_top_slice: 2        # rule 2: no target after the first scan -> scan again
+  rescan_after_top_slice: true     # paper step 5: scan again from the top slice's floor
+top_slice:
+  min_depth_of_closest_object: 18  # rule 3: only if the closest known object is deeper than this
+  tolerance_above_object: 6        # rule 3: the slice stops this far above that object
+corners:
+  order: [origin, along_target]    # rule 4: the origin corner first, then along the target
+  clearance: 6                     # rule 4: the primary keeps this far from every known object
+  below_target: 4                  # rule 4: corners go this far below the target's bottom
+middle:
+  clearance_above_obstruction: 2   # rule 5: middle regions stop just above an obstruction
+secondary:
+  beyond_target: 2                 # rule 7: advance a face this far past the target's far face
+  merge_distance: 4                # SELP step 3: obstacles closer than this are one
+tolerance_zone:
+  width: 0                         # no destructive command inside this zone of a known object

@@ -1,0 +1,126 @@
+"""Rulebooks: every threshold and choice of the knowledge, loaded from YAML (`--rules FILE`)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from rex_bt.errors import RulebookError
+from rex_bt.units import UnitError, parse_length
+
+CORNERS = ("origin", "along_target")
+
+
+@dataclass(frozen=True)
+class Rulebook:
+    """The knowledge's parameters; lengths in metres."""
+
+    name: str
+    description: str
+    scans_before_top_slice: int
+    rescan_after_top_slice: bool
+    top_slice_min_depth_m: float
+    top_slice_tolerance_m: float
+    corner_order: tuple[str, ...]
+    corner_clearance_m: float
+    below_target_m: float
+    middle_clearance_m: float
+    beyond_target_m: float
+    merge_distance_m: float
+    tolerance_zone_m: float
+    source: str = "paper1985"
+
+
+_SCHEMA: dict[str, dict[str, str]] = {
+    "scan": {"scans_before_top_slice": "int", "rescan_after_top_slice": "bool"},
+    "top_slice": {"min_depth_of_closest_object": "length", "tolerance_above_object": "length"},
+    "corners": {"order": "corners", "clearance": "length", "below_target": "length"},
+    "middle": {"clearance_above_obstruction": "length"},
+    "secondary": {"beyond_target": "length", "merge_distance": "length"},
+    "tolerance_zone": {"width": "length"},
+}
+
+
+def load_rulebook(path: str | Path | None = None) -> Rulebook:
+    """The built-in `paper1985` when `path` is None, else the YAML file at `path`."""
+    if path is None:
+        text = resources.files("rex_bt.knowledge").joinpath("paper1985.yaml").read_text()
+        return parse_rulebook(text, "paper1985")
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as err:
+        raise RulebookError(f"{p}: cannot read rulebook: {err}") from err
+    return parse_rulebook(text, str(p))
+
+
+def parse_rulebook(text: str, source: str) -> Rulebook:
+    """Validate a rulebook's YAML text; errors name the file and the field."""
+    try:
+        doc = yaml.safe_load(text)
+    except yaml.YAMLError as err:
+        raise RulebookError(f"{source}: not valid YAML: {err}".splitlines()[0]) from err
+    if not isinstance(doc, dict):
+        raise RulebookError(f"{source}: expected a mapping of rule sections, found {doc!r:.40}")
+    unit = doc.get("units", "in")
+    known = {"name", "description", "units", *_SCHEMA}
+    for key in doc:
+        if key not in known:
+            raise RulebookError(f"{source}: {key}: unknown section; expected one of {sorted(known)}")
+    values: dict[str, Any] = {}
+    for section, fields in _SCHEMA.items():
+        body = doc.get(section)
+        if not isinstance(body, dict):
+            raise RulebookError(f"{source}: {section}: expected a mapping, found {body!r:.40}")
+        for key in body:
+            if key not in fields:
+                raise RulebookError(
+                    f"{source}: {section}.{key}: unknown rule; expected one of {sorted(fields)}"
+                )
+        for key, kind in fields.items():
+            if key not in body:
+                raise RulebookError(f"{source}: {section}.{key}: missing")
+            values[f"{section}.{key}"] = _value(body[key], kind, unit, f"{source}: {section}.{key}")
+    return Rulebook(
+        name=str(doc.get("name", Path(source).stem)),
+        description=str(doc.get("description", "")),
+        scans_before_top_slice=values["scan.scans_before_top_slice"],
+        rescan_after_top_slice=values["scan.rescan_after_top_slice"],
+        top_slice_min_depth_m=values["top_slice.min_depth_of_closest_object"],
+        top_slice_tolerance_m=values["top_slice.tolerance_above_object"],
+        corner_order=values["corners.order"],
+        corner_clearance_m=values["corners.clearance"],
+        below_target_m=values["corners.below_target"],
+        middle_clearance_m=values["middle.clearance_above_obstruction"],
+        beyond_target_m=values["secondary.beyond_target"],
+        merge_distance_m=values["secondary.merge_distance"],
+        tolerance_zone_m=values["tolerance_zone.width"],
+        source=source,
+    )
+
+
+def _value(raw: object, kind: str, unit: str, where: str) -> Any:
+    """One field, checked against its kind."""
+    if kind == "int":
+        if isinstance(raw, bool) or not isinstance(raw, int) or raw < 0:
+            raise RulebookError(f"{where}: expected a whole number >= 0, found {raw!r}")
+        return raw
+    if kind == "bool":
+        if not isinstance(raw, bool):
+            raise RulebookError(f"{where}: expected true or false, found {raw!r}")
+        return raw
+    if kind == "corners":
+        if not isinstance(raw, list) or not raw or any(c not in CORNERS for c in raw):
+            raise RulebookError(f"{where}: expected a list of {list(CORNERS)}, found {raw!r}")
+        return tuple(raw)
+    try:
+        length = parse_length(raw, unit)
+    except UnitError as err:
+        raise RulebookError(f"{where}: {err}") from err
+    if length < 0:
+        raise RulebookError(f"{where}: expected a length >= 0, found {raw!r}")
+    return length

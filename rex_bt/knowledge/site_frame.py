@@ -1,0 +1,74 @@
+"""The target-aligned view of the site that the planning rules reason in.
+
+`along` is the horizontal axis the target runs in, `across` the other; the excavation works on one
+side of the target (the origin's side when there is room for the tool, else the far side).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from rex_bt.geometry import Cuboid
+
+AXIS_NAMES = ("x", "y", "z")
+
+
+@dataclass(frozen=True)
+class TargetFrame:
+    """Axes and the working side, from the target's believed envelope."""
+
+    along: int  # 0 (x) or 1 (y)
+    across: int
+    side: int  # -1: the side towards across = 0 (the origin's); +1: the far side
+    site: Cuboid
+    target: Cuboid  # the target's envelope [m]
+
+    @staticmethod
+    def of(site: Cuboid, target: Cuboid, clearance_m: float, min_width_m: float) -> TargetFrame:
+        """Choose the axes from the target's long side, and the side with room for the tool."""
+        along = 0 if target.size[0] >= target.size[1] else 1
+        across = 1 - along
+        near_width = target.lo[across] - clearance_m - site.lo[across]
+        side = -1 if near_width >= min_width_m else +1
+        return TargetFrame(along, across, side, site, target)
+
+    @property
+    def along_name(self) -> str:
+        """'x' or 'y'."""
+        return AXIS_NAMES[self.along]
+
+    @property
+    def toward_target_heading(self) -> str:
+        """The heading that advances a face from the working side toward the target."""
+        sign = "+" if self.side < 0 else "-"
+        return f"{sign}{AXIS_NAMES[self.across]}"
+
+    def band(self, clearance_m: float) -> tuple[float, float]:
+        """The across-range of the working side, keeping `clearance_m` from the target."""
+        if self.side < 0:
+            return self.site.lo[self.across], self.target.lo[self.across] - clearance_m
+        return self.target.hi[self.across] + clearance_m, self.site.hi[self.across]
+
+    def beyond(self, beyond_m: float) -> float:
+        """The across-coordinate just past the target's far face."""
+        if self.side < 0:
+            return min(self.target.hi[self.across] + beyond_m, self.site.hi[self.across])
+        return max(self.target.lo[self.across] - beyond_m, self.site.lo[self.across])
+
+    def box(
+        self, along: tuple[float, float], across: tuple[float, float], z: tuple[float, float]
+    ) -> Cuboid:
+        """A cuboid from ranges in this frame."""
+        lo = [0.0, 0.0, min(z)]
+        hi = [0.0, 0.0, max(z)]
+        lo[self.along], hi[self.along] = min(along), max(along)
+        lo[self.across], hi[self.across] = min(across), max(across)
+        return Cuboid((lo[0], lo[1], lo[2]), (hi[0], hi[1], hi[2]))
+
+    def along_range(self, box: Cuboid) -> tuple[float, float]:
+        """`box`'s extent along the target."""
+        return box.lo[self.along], box.hi[self.along]
+
+    def across_range(self, box: Cuboid) -> tuple[float, float]:
+        """`box`'s extent across the target."""
+        return box.lo[self.across], box.hi[self.across]

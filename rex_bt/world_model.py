@@ -1,0 +1,207 @@
+"""What the supervisor believes: known objects, the target's identity, working and operating domains.
+
+It starts from the preplan only (utility-map objects, inflated by their uncertainty) and learns the
+rest from the ground's reports. It never reads the truth. Paper section 3.2.1.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from dataclasses import dataclass, replace
+from typing import Literal
+
+from rex_bt.geometry import Cuboid
+from rex_bt.interface import Detection
+from rex_bt.scenario_types import Scenario
+
+ObjectStatus = Literal["suspected", "detected", "exposed"]
+DomainStatus = Literal["inactive", "active", "completed"]
+STATUS_RANK = {"suspected": 0, "detected": 1, "exposed": 2}
+
+
+@dataclass(frozen=True)
+class KnownObject:
+    """An object as the supervisor believes it: best bounds, per-face uncertainty [m], status."""
+
+    name: str
+    role: Literal["target", "obstruction"]
+    bounds: Cuboid
+    uncertainty_m: float
+    status: ObjectStatus
+    source: str  # "map", a sensor kind, or "exposure"
+    ferrous: bool | None = None
+
+    @property
+    def envelope(self) -> Cuboid:
+        """Where the object may be: bounds inflated by the uncertainty."""
+        return self.bounds.inflated(self.uncertainty_m)
+
+    def summary(self) -> dict[str, object]:
+        """JSON-able description for events."""
+        return {
+            "name": self.name,
+            "role": self.role,
+            "status": self.status,
+            "bounds": self.bounds.as_dict(),
+            "uncertainty_m": round(self.uncertainty_m, 5),
+        }
+
+
+@dataclass(frozen=True)
+class Domain:
+    """A working (excavated) or operating (being worked) volume, named as the paper names them."""
+
+    name: str  # e.g. "top slice", "origin corner"
+    activity: str  # scan, primary, secondary
+    region: Cuboid
+    heading: str
+    status: DomainStatus
+    rule: str
+
+
+@dataclass(frozen=True)
+class ModelChange:
+    """One change to the world model, for the event stream."""
+
+    change: str
+    name: str
+    detail: dict[str, object]
+
+
+class WorldModel:
+    """The supervisor's database of the site (one instance per run, updated by evaluate leaves)."""
+
+    def __init__(self, site: Cuboid, target_name: str) -> None:
+        self.site = site
+        self.objects: dict[str, KnownObject] = {}
+        self.target_name = target_name  # the map's name for the target
+        self.target_identified = False
+        self.domains: list[Domain] = []
+        self.operating: Domain | None = None
+        self._found = 0
+
+    @classmethod
+    def from_preplan(cls, scenario: Scenario) -> WorldModel:
+        """The preplan: utility-map objects only, as suspected objects with their map uncertainty."""
+        model = cls(scenario.site.bounds, scenario.target.name)
+        for obj in scenario.objects:
+            if obj.preplanned:
+                model.objects[obj.name] = KnownObject(
+                    obj.name, obj.role, obj.bounds, obj.map_uncertainty_m, "suspected", "map"
+                )
+        return model
+
+    # -- queries ---------------------------------------------------------------------------
+    @property
+    def target(self) -> KnownObject | None:
+        """The target once a sensor or a tool has confirmed it; None before."""
+        if not self.target_identified:
+            return None
+        return self.objects.get(self.target_name)
+
+    @property
+    def suspected_target(self) -> KnownObject | None:
+        """The target as the map gives it, confirmed or not."""
+        return self.objects.get(self.target_name)
+
+    def obstructions(self) -> list[KnownObject]:
+        """Every known non-target object, by name."""
+        return [o for n, o in sorted(self.objects.items()) if n != self.target_name]
+
+    def completed(self, activity: str | None = None) -> list[Domain]:
+        """Completed working domains, in completion order."""
+        return [
+            d for d in self.domains
+            if d.status == "completed" and (activity is None or d.activity == activity)
+        ]
+
+    def has_completed(self, name: str) -> bool:
+        """True when a domain of this name is completed."""
+        return any(d.name == name and d.status == "completed" for d in self.domains)
+
+    def working_regions(self) -> list[Cuboid]:
+        """Excavated space the tools may move in (completed excavation domains)."""
+        return [d.region for d in self.completed() if d.activity != "scan"]
+
+    def floor_z_m(self) -> float:
+        """Bottom of the completed top slice, or the surface."""
+        top = [d for d in self.completed() if d.name == "top slice"]
+        return top[0].region.lo[2] if top else self.site.hi[2]
+
+    # -- updates ---------------------------------------------------------------------------
+    def activate(self, domain: Domain) -> ModelChange:
+        """Make `domain` the current operating domain."""
+        self.operating = replace(domain, status="active")
+        return ModelChange("domain_active", domain.name, {"region": domain.region.as_dict()})
+
+    def complete_operating(self) -> ModelChange | None:
+        """The operating domain becomes a completed working domain (paper 2.2)."""
+        if self.operating is None:
+            return None
+        done = replace(self.operating, status="completed")
+        self.domains.append(done)
+        self.operating = None
+        return ModelChange("domain_completed", done.name, {"region": done.region.as_dict()})
+
+    def integrate(self, detections: Iterable[Detection], exposed: bool = False) -> list[ModelChange]:
+        """Merge sensed or uncovered objects: match known ones, add new ones, confirm the target."""
+        changes: list[ModelChange] = []
+        ordered = sorted(detections, key=lambda d: (d.bounds.lo, d.bounds.hi, d.source))
+        for det in ordered:
+            match = self._match(det)
+            if match is None:
+                self._found += 1
+                name = f"found_{self._found}"
+                obj = KnownObject(
+                    name, "obstruction", det.bounds, det.uncertainty_m,
+                    "exposed" if exposed else "detected", det.source, det.ferrous,
+                )
+                self.objects[name] = obj
+                changes.append(ModelChange("object_added", name, obj.summary()))
+                continue
+            updated = self._update(match, det, exposed)
+            if updated != match:
+                self.objects[match.name] = updated
+                changes.append(ModelChange("object_updated", match.name, updated.summary()))
+            if match.name == self.target_name and not self.target_identified:
+                self.target_identified = True
+                changes.append(ModelChange("target_identified", match.name, updated.summary()))
+        return changes
+
+    def _match(self, det: Detection) -> KnownObject | None:
+        """The known object this detection is of: the largest envelope overlap, if any."""
+        best: tuple[float, str] | None = None
+        probe = det.bounds.inflated(det.uncertainty_m)
+        for name, obj in sorted(self.objects.items()):
+            common = probe.intersection(obj.envelope)
+            if common is not None and (best is None or common.volume > best[0]):
+                best = (common.volume, name)
+        return None if best is None else self.objects[best[1]]
+
+    def _update(self, known: KnownObject, det: Detection, exposed: bool) -> KnownObject:
+        """Take the better-founded estimate; a partial view (clipped to a domain) only grows it."""
+        status: ObjectStatus = "exposed" if exposed else "detected"
+        if STATUS_RANK[known.status] > STATUS_RANK[status]:
+            status = known.status
+        det_better = known.source == "map" or det.uncertainty_m <= known.uncertainty_m
+        best, other = (det.bounds, known.bounds) if det_better else (known.bounds, det.bounds)
+        unc = det.uncertainty_m if det_better else known.uncertainty_m
+        # a sensor beats the map outright; otherwise views of one pipe add up along its length
+        bounds = best if known.source == "map" else _hull_along_long_axis(best, other)
+        ferrous = det.ferrous if det.ferrous is not None else known.ferrous
+        return replace(known, bounds=bounds, uncertainty_m=unc, status=status,
+                       source=det.source, ferrous=ferrous)
+
+    def extend(self, name: str, bounds: Cuboid) -> ModelChange:
+        """Record an object extended through a site face (a continuous pipeline)."""
+        self.objects[name] = replace(self.objects[name], bounds=bounds)
+        return ModelChange("object_extended", name, self.objects[name].summary())
+
+
+def _hull_along_long_axis(primary: Cuboid, other: Cuboid) -> Cuboid:
+    """`primary`'s cross-section, with its long axis stretched to cover `other` too."""
+    axis = max(range(3), key=lambda i: primary.size[i])
+    lo, hi = list(primary.lo), list(primary.hi)
+    lo[axis] = min(lo[axis], other.lo[axis])
+    hi[axis] = max(hi[axis], other.hi[axis])
+    return Cuboid((lo[0], lo[1], lo[2]), (hi[0], hi[1], hi[2]))
