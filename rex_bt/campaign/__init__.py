@@ -1,0 +1,1 @@
+"""Campaigns: every world x strategy x rulebook, run headless in parallel, summarised, plotted."""

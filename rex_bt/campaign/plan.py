@@ -1,0 +1,137 @@
+"""The run matrix: which worlds, strategies, rulebooks and seeds a campaign covers."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+from rex_bt.errors import RexError
+
+STRATEGIES = ("element", "sequence", "volume")  # mirrors rex_bt.runner.STRATEGIES
+BUILTIN_RULEBOOK = "paper1985"
+_KNOWLEDGE_DIR = Path(__file__).resolve().parent.parent / "knowledge"
+
+Key = tuple[str, str, str, int]
+
+
+@dataclass(frozen=True)
+class Rulebook:
+    """A rulebook as a campaign names it: a label for the rows and what the runner is given."""
+
+    label: str  # "paper1985" or the file's stem
+    rules: str | None  # None for the built-in paper1985, else a file path
+
+
+@dataclass(frozen=True)
+class Task:
+    """One run of a campaign: a plain, picklable record sent to a worker."""
+
+    world_path: str  # absolute path of the world file
+    strategy: str
+    rulebook: str  # label
+    rules: str | None  # what `run_world(rules=...)` gets
+    seed: int
+
+    @property
+    def world(self) -> str:
+        """The world file's name, the first part of the key."""
+        return Path(self.world_path).name
+
+    @property
+    def key(self) -> Key:
+        """What identifies the run across resumes: world file name, strategy, rulebook, seed."""
+        return (self.world, self.strategy, self.rulebook, self.seed)
+
+
+def parse_strategies(text: str) -> tuple[str, ...]:
+    """`"element,volume"` -> ("element", "volume"), checked against the known strategies."""
+    names = tuple(dict.fromkeys(s.strip() for s in text.split(",") if s.strip()))
+    unknown = [n for n in names if n not in STRATEGIES]
+    if unknown or not names:
+        raise RexError(
+            f"--strategies: expected a comma-separated subset of {', '.join(STRATEGIES)}, "
+            f"found {text!r}"
+        )
+    return names
+
+
+def resolve_rulebooks(values: list[str] | None) -> tuple[Rulebook, ...]:
+    """Rulebook files (or built-in names) -> labelled rulebooks; the built-in one when none."""
+    if not values:
+        return (Rulebook(BUILTIN_RULEBOOK, None),)
+    books: list[Rulebook] = []
+    for value in values:
+        path = Path(value)
+        if path.is_file():
+            books.append(Rulebook(path.stem, str(path.resolve())))
+        elif value == BUILTIN_RULEBOOK:
+            books.append(Rulebook(BUILTIN_RULEBOOK, None))
+        elif (_KNOWLEDGE_DIR / f"{value}.yaml").is_file():
+            books.append(Rulebook(value, str(_KNOWLEDGE_DIR / f"{value}.yaml")))
+        else:
+            raise RexError(
+                f"--rules: expected a rulebook file or {BUILTIN_RULEBOOK}, found {value!r}"
+            )
+    labels = [b.label for b in books]
+    clashes = sorted({label for label in labels if labels.count(label) > 1})
+    if clashes:
+        raise RexError(f"--rules: two rulebooks share the name {clashes[0]!r}; rename one")
+    return tuple(books)
+
+
+def discover_worlds(folder: str | Path) -> tuple[Path, ...]:
+    """List the *.yaml files of a folder, sorted by name."""
+    root = Path(folder)
+    if not root.is_dir():
+        raise RexError(f"--worlds: expected a folder of *.yaml world files, found {str(root)!r}")
+    worlds = tuple(sorted(p.resolve() for p in root.glob("*.yaml") if p.is_file()))
+    if not worlds:
+        raise RexError(f"--worlds: no *.yaml world files in {str(root)!r}")
+    return worlds
+
+
+def world_file_name(seed: int) -> str:
+    """Name the file of the random world generated from `seed`."""
+    return f"world_{seed:05d}.yaml"
+
+
+def generate_worlds(folder: Path, count: int, seed: int, obstructions: int) -> tuple[Path, ...]:
+    """Write `count` random worlds, from generator seeds seed, seed+1, ..., into `folder`.
+
+    An existing file must hold the same text (a resumed campaign regenerates its worlds).
+    """
+    from rex_bt.worldgen import generate_world_text  # heavy import, only when needed
+
+    if count < 1:
+        raise RexError(f"--random: expected a number of worlds >= 1, found {count}")
+    folder.mkdir(parents=True, exist_ok=True)
+    paths: list[Path] = []
+    for world_seed in range(seed, seed + count):
+        path = folder / world_file_name(world_seed)
+        text = generate_world_text(world_seed, obstructions=obstructions)
+        if path.exists():
+            if path.read_text(encoding="utf-8") != text:
+                raise RexError(
+                    f"{path}: holds a different world than seed {world_seed} now generates; "
+                    "use a new --out"
+                )
+        else:
+            path.write_text(text, encoding="utf-8")
+        paths.append(path.resolve())
+    return tuple(paths)
+
+
+def build_plan(
+    worlds: tuple[Path, ...],
+    strategies: tuple[str, ...],
+    rulebooks: tuple[Rulebook, ...],
+    seed: int,
+) -> tuple[Task, ...]:
+    """Every world x strategy x rulebook at `seed`, sorted by key."""
+    tasks = [
+        Task(str(world), strategy, book.label, book.rules, seed)
+        for world in worlds
+        for strategy in strategies
+        for book in rulebooks
+    ]
+    return tuple(sorted(tasks, key=lambda t: t.key))

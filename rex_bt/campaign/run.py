@@ -1,0 +1,115 @@
+"""A whole campaign: plan, skip what is done, run the rest, store, summarise, plot."""
+
+from __future__ import annotations
+
+import os
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from rex_bt.campaign.execute import ERROR_OUTCOME, Row, run_tasks
+from rex_bt.campaign.plan import (
+    Task,
+    build_plan,
+    discover_worlds,
+    generate_worlds,
+    resolve_rulebooks,
+)
+from rex_bt.campaign.plots import write_plots
+from rex_bt.campaign.progress import Progress
+from rex_bt.campaign.store import RowStore, check_manifest, row_key, sort_rows
+from rex_bt.campaign.summary import GroupSummary, summarize, write_summary
+from rex_bt.errors import RexError
+
+
+@dataclass(frozen=True)
+class CampaignConfig:
+    """What `rex campaign` was asked, validated by `run_campaign`."""
+
+    out: Path
+    worlds: Path | None = None  # a folder of *.yaml, or ...
+    random: int | None = None  # ... this many generated worlds
+    seed: int = 0
+    obstructions: int = 2
+    strategies: tuple[str, ...] = ("element", "sequence", "volume")
+    rules: tuple[str, ...] = ()
+    workers: int = field(default_factory=lambda: os.cpu_count() or 1)
+    scheduler: str | None = None
+    resume: bool = False
+    progress: bool = False
+    plots: bool = True
+
+
+@dataclass(frozen=True)
+class CampaignResult:
+    """What a campaign left in its folder."""
+
+    rows: list[Row]  # sorted by key
+    ran: int  # runs executed now (the rest were resumed)
+    failed: int  # error rows among all rows
+    summaries: list[GroupSummary]
+    files: list[Path]
+    wall_s: float
+
+
+def plan_campaign(config: CampaignConfig) -> tuple[Task, ...]:
+    """Plan the campaign's tasks, generating the random worlds into OUT/worlds/ when asked."""
+    if (config.worlds is None) == (config.random is None):
+        raise RexError("campaign: expected exactly one of --worlds DIR and --random N")
+    if config.obstructions < 0:
+        raise RexError(f"--obstructions: expected >= 0, found {config.obstructions}")
+    if config.worlds is not None:
+        worlds = discover_worlds(config.worlds)
+    else:
+        assert config.random is not None
+        worlds = generate_worlds(config.out / "worlds", config.random, config.seed,
+                                 config.obstructions)
+    return build_plan(worlds, config.strategies, resolve_rulebooks(list(config.rules)),
+                      config.seed)
+
+
+def _manifest(config: CampaignConfig) -> dict[str, Any]:
+    return {
+        "worlds": str(config.worlds.resolve()) if config.worlds else None,
+        "random": config.random,
+        "seed": config.seed,
+        "obstructions": config.obstructions if config.random is not None else None,
+        "strategies": list(config.strategies),
+        "rules": [str(Path(r).resolve()) if Path(r).is_file() else r for r in config.rules],
+    }
+
+
+def run_campaign(config: CampaignConfig,
+                 on_row: Callable[[Row], None] | None = None) -> CampaignResult:
+    """Run every task of the campaign not already in OUT; write rows, summary and plots."""
+    start = time.monotonic()
+    check_manifest(config.out, _manifest(config), config.resume)
+    tasks = plan_campaign(config)
+    store = RowStore(config.out)
+    planned = {t.key for t in tasks}
+    previous = [r for r in store.existing_rows() if row_key(r) in planned] if config.resume else []
+    done = {row_key(r) for r in previous}
+    todo = [t for t in tasks if t.key not in done]
+    rows = list(previous)
+    progress = Progress(len(todo), enabled=config.progress)
+    store.open(rows)
+    try:
+        for row in run_tasks(todo, workers=config.workers, scheduler=config.scheduler):
+            store.append(row)
+            rows.append(row)
+            progress.advance(failed=row["outcome"] == ERROR_OUTCOME)
+            if on_row is not None:
+                on_row(row)
+    finally:
+        progress.close()
+        store.close()
+    rows = sort_rows(rows)
+    store.rewrite(rows)
+    summaries = summarize(rows)
+    files = [store.csv_path, store.jsonl_path, *write_summary(summaries, config.out)]
+    if config.plots:
+        files += write_plots(rows, config.out)
+    failed = sum(r["outcome"] == ERROR_OUTCOME for r in rows)
+    return CampaignResult(rows, len(todo), failed, summaries, files, time.monotonic() - start)

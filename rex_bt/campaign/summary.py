@@ -1,0 +1,196 @@
+"""Per strategy and rulebook: runs, outcomes, mean and 95% t-interval of each statistic, strikes."""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+from collections.abc import Iterable
+from dataclasses import dataclass
+from pathlib import Path
+
+from rex_bt.campaign.execute import ERROR_OUTCOME, STAT_FIELDS, Row
+
+OUTCOMES = ("exposed", "not_found", "unreachable", "halted", ERROR_OUTCOME)
+CONFIDENCE = 0.95
+
+
+def _betacf(a: float, b: float, x: float) -> float:
+    """Continued fraction of the incomplete beta function (modified Lentz)."""
+    tiny = 1e-300
+    c, d = 1.0, 1.0 - (a + b) * x / (a + 1.0)
+    d = 1.0 / (d if abs(d) > tiny else tiny)
+    h = d
+    for m in range(1, 300):
+        for num in (m * (b - m) * x / ((a + 2 * m - 1) * (a + 2 * m)),
+                    -(a + m) * (a + b + m) * x / ((a + 2 * m) * (a + 2 * m + 1))):
+            d = 1.0 + num * d
+            d = 1.0 / (d if abs(d) > tiny else tiny)
+            c = 1.0 + num / c
+            c = c if abs(c) > tiny else tiny
+            h *= d * c
+        if abs(d * c - 1.0) < 1e-15:
+            break
+    return h
+
+
+def _betainc(a: float, b: float, x: float) -> float:
+    """Evaluate the regularized incomplete beta function I_x(a, b)."""
+    if x <= 0.0:
+        return 0.0
+    if x >= 1.0:
+        return 1.0
+    log_front = (math.lgamma(a + b) - math.lgamma(a) - math.lgamma(b)
+                 + a * math.log(x) + b * math.log1p(-x))
+    if x < (a + 1.0) / (a + b + 2.0):
+        return math.exp(log_front) * _betacf(a, b, x) / a
+    return 1.0 - math.exp(log_front) * _betacf(b, a, 1.0 - x) / b
+
+
+def t_cdf(t: float, df: float) -> float:
+    """Student's t cumulative distribution function."""
+    tail = 0.5 * _betainc(df / 2.0, 0.5, df / (df + t * t))
+    return 1.0 - tail if t >= 0 else tail
+
+
+def t_critical(df: int, confidence: float = CONFIDENCE) -> float:
+    """Find the two-sided critical value t_{(1+confidence)/2, df} by bisection on the CDF."""
+    if df < 1:
+        raise ValueError(f"t_critical: expected df >= 1, got {df=}")
+    goal = 0.5 * (1.0 + confidence)
+    lo, hi = 0.0, 1e4
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if t_cdf(mid, df) < goal else (lo, mid)
+    return 0.5 * (lo + hi)
+
+
+@dataclass(frozen=True)
+class Estimate:
+    """Mean of one statistic over n runs with its 95% Student-t interval (None when n < 2)."""
+
+    n: int
+    mean: float | None
+    lo: float | None
+    hi: float | None
+
+
+def estimate(values: list[float]) -> Estimate:
+    """Mean and t-interval: mean ± t_{0.975, n-1} · s / √n."""
+    n = len(values)
+    if n == 0:
+        return Estimate(0, None, None, None)
+    mean = math.fsum(values) / n
+    if n == 1:
+        return Estimate(1, mean, None, None)
+    s = math.sqrt(math.fsum((v - mean) ** 2 for v in values) / (n - 1))
+    half = t_critical(n - 1) * s / math.sqrt(n)
+    return Estimate(n, mean, mean - half, mean + half)
+
+
+@dataclass(frozen=True)
+class GroupSummary:
+    """One strategy under one rulebook."""
+
+    strategy: str
+    rulebook: str
+    runs: int
+    outcomes: dict[str, int]
+    strikes_total: int
+    stats: dict[str, Estimate]
+
+
+def summarize(rows: Iterable[Row]) -> list[GroupSummary]:
+    """One summary per (strategy, rulebook), sorted; statistics over the runs that did not fail."""
+    groups: dict[tuple[str, str], list[Row]] = {}
+    for row in rows:
+        groups.setdefault((row["strategy"], row["rulebook"]), []).append(row)
+    summaries = []
+    for (strategy, rulebook), members in sorted(groups.items()):
+        done = [r for r in members if r["outcome"] != ERROR_OUTCOME]
+        outcomes = {o: sum(r["outcome"] == o for r in members) for o in OUTCOMES}
+        for r in members:  # an outcome the runner added later still gets counted
+            outcomes.setdefault(r["outcome"], sum(m["outcome"] == r["outcome"] for m in members))
+        stats = {
+            name: estimate([float(r[name]) for r in done if r.get(name) is not None])
+            for name in STAT_FIELDS
+        }
+        strikes = sum(int(r["strikes"]) for r in done if r.get("strikes") is not None)
+        summaries.append(GroupSummary(strategy, rulebook, len(members), outcomes, strikes, stats))
+    return summaries
+
+
+def _num(value: float | None, digits: int) -> str:
+    """`value` with at most `digits` decimals, trailing zeros dropped; "" for None."""
+    if value is None:
+        return ""
+    text = f"{value:.{digits}f}"
+    return text.rstrip("0").rstrip(".") if "." in text else text
+
+
+def summary_csv(summaries: list[GroupSummary]) -> str:
+    """One line per group: runs, outcome counts, strikes total, then n/mean/lo/hi per statistic."""
+    outcomes = _outcome_columns(summaries)
+    header = ["strategy", "rulebook", "runs", *outcomes, "strikes_total"]
+    for name in STAT_FIELDS:
+        header += [f"{name}_n", f"{name}_mean", f"{name}_lo95", f"{name}_hi95"]
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(header)
+    for g in summaries:
+        line: list[object] = [g.strategy, g.rulebook, g.runs,
+                              *(g.outcomes.get(o, 0) for o in outcomes), g.strikes_total]
+        for name in STAT_FIELDS:
+            e = g.stats[name]
+            line += [e.n, *(_num(v, 6) for v in (e.mean, e.lo, e.hi))]
+        writer.writerow(line)
+    return buffer.getvalue()
+
+
+def _outcome_columns(summaries: list[GroupSummary]) -> list[str]:
+    extra = sorted({o for g in summaries for o in g.outcomes} - set(OUTCOMES))
+    return [*OUTCOMES, *extra]
+
+
+def _short(value: float) -> str:
+    """Four significant figures, never in exponent form."""
+    return f"{value:.0f}" if abs(value) >= 1000 else f"{value:.4g}"
+
+
+def _cell(e: Estimate, runs: int) -> str:
+    if e.mean is None:
+        return "–"
+    text = _short(e.mean)
+    if e.lo is not None and e.hi is not None:
+        text += f" [{_short(e.lo)}, {_short(e.hi)}]"
+    if e.n != runs:
+        text += f" (n={e.n})"
+    return text
+
+
+def summary_markdown(summaries: list[GroupSummary]) -> str:
+    """Tabulate one column per group: counts, then `mean [lo, hi]` of each statistic."""
+    heads = [f"{g.strategy} / {g.rulebook}" for g in summaries]
+    lines = ["| | " + " | ".join(heads) + " |", "|---" * (len(heads) + 1) + "|"]
+
+    def add(label: str, cells: list[str]) -> None:
+        lines.append(f"| {label} | " + " | ".join(cells) + " |")
+
+    add("runs", [str(g.runs) for g in summaries])
+    for outcome in _outcome_columns(summaries):
+        add(outcome, [str(g.outcomes.get(outcome, 0)) for g in summaries])
+    add("strikes total", [str(g.strikes_total) for g in summaries])
+    for name in STAT_FIELDS:
+        add(name, [_cell(g.stats[name], g.runs - g.outcomes.get(ERROR_OUTCOME, 0))
+                   for g in summaries])
+    note = ("\nMean [95% Student-t interval: mean ± t(0.975, n−1)·s/√n] over the runs that did not "
+            "fail; (n=…) where a statistic is missing from some runs.\n")
+    return "\n".join(lines) + "\n" + note
+
+
+def write_summary(summaries: list[GroupSummary], out_dir: Path) -> tuple[Path, Path]:
+    """Write `summary.csv` and `summary.md`; return their paths."""
+    csv_path, md_path = out_dir / "summary.csv", out_dir / "summary.md"
+    csv_path.write_text(summary_csv(summaries), encoding="utf-8")
+    md_path.write_text(summary_markdown(summaries), encoding="utf-8")
+    return csv_path, md_path

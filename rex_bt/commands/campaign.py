@@ -1,0 +1,67 @@
+"""`rex campaign`: every world x strategy x rulebook, headless and in parallel, summarised."""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from pathlib import Path
+from typing import Any
+
+from rex_bt.campaign.plan import STRATEGIES, parse_strategies
+
+
+def register(subparsers: Any) -> None:
+    """Add the `campaign` parser."""
+    p = subparsers.add_parser(
+        "campaign",
+        help="run many worlds under each strategy and rulebook; summary and plots",
+        description="Run every combination of worlds, strategies and rulebooks headless, in "
+        "parallel (local processes, or a Dask cluster with --scheduler), writing runs.csv, "
+        "runs.jsonl, summary.csv, summary.md and PNG plots into --out.",
+    )
+    source = p.add_mutually_exclusive_group(required=True)
+    source.add_argument("--worlds", type=Path, metavar="DIR", help="a folder of *.yaml worlds")
+    source.add_argument("--random", type=int, metavar="N",
+                        help="N random worlds from generator seeds S..S+N-1, into OUT/worlds/")
+    p.add_argument("--seed", type=int, default=0, metavar="S",
+                   help="first generator seed, and the seed of every run (default 0)")
+    p.add_argument("--obstructions", type=int, default=2, metavar="K",
+                   help="obstructions per random world (default 2)")
+    p.add_argument("--strategies", type=parse_strategies, default=STRATEGIES,
+                   metavar="LIST", help="comma-separated, default " + ",".join(STRATEGIES))
+    p.add_argument("--rules", nargs="+", action="extend", default=[], metavar="FILE",
+                   help="rulebook files (default: the built-in paper1985)")
+    p.add_argument("--workers", type=int, default=os.cpu_count() or 1, metavar="K",
+                   help="local worker processes (default: the number of cores)")
+    p.add_argument("--scheduler", metavar="ADDRESS",
+                   help="run on this Dask distributed scheduler, e.g. tcp://10.0.0.5:8786")
+    p.add_argument("--out", type=Path, required=True, metavar="DIR", help="output folder")
+    p.add_argument("--resume", action="store_true",
+                   help="keep the finished rows in --out and run only the missing ones")
+    p.add_argument("--progress", action="store_true",
+                   help="show the progress bar even when stderr is not a terminal")
+    p.add_argument("--no-plots", dest="plots", action="store_false", help="skip the PNG plots")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the campaign, print the summary table and where the files are; 1 if any run failed."""
+    from rex_bt.campaign.run import CampaignConfig, run_campaign
+    from rex_bt.campaign.summary import summary_markdown
+
+    config = CampaignConfig(
+        out=args.out, worlds=args.worlds, random=args.random, seed=args.seed,
+        obstructions=args.obstructions, strategies=tuple(args.strategies),
+        rules=tuple(args.rules), workers=args.workers, scheduler=args.scheduler,
+        resume=args.resume, progress=args.progress or sys.stderr.isatty(), plots=args.plots,
+    )
+    result = run_campaign(config)
+    print(summary_markdown(result.summaries))
+    resumed = len(result.rows) - result.ran
+    print(f"{len(result.rows)} runs ({result.ran} now, {resumed} resumed, {result.failed} failed) "
+          f"in {result.wall_s:.1f} s; files in {args.out}:")
+    for path in result.files:
+        print(f"  {path}")
+    return 1 if result.failed else 0
+
