@@ -147,3 +147,10 @@ def test_obstruction_alone_is_seen_from_the_surface() -> None:
         pipe_along_y("o", "obstruction", "cast_iron", x_m=2.5 * FT, depth_m=2.5 * FT),
     )
     assert len(scan(scenario, ("magnetometer",)).detections) == 2
+
+
+def test_objects_above_the_array_are_not_seen() -> None:
+    """From 3 ft down the obstruction (2.5 ft down) is above the array; only the target is seen."""
+    scenario = paper_example()
+    (d,) = scan(scenario, z_m=-3 * FT).detections
+    assert d.bounds.overlaps(scenario.target.bounds)

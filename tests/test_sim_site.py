@@ -214,3 +214,13 @@ def test_true_bounds_by_name() -> None:
     assert set(bounds) == {"obstruction", "target"}
     assert bounds["target"].hi[2] == pytest.approx(-46 * IN)
     assert bounds["obstruction"].lo[0] == pytest.approx(2.5 * FT - 2 * IN)
+
+
+def test_scanner_cannot_dig() -> None:
+    """A work command for the scanner is refused with the tools that can dig."""
+    site = SimulatedSite(paper_example(), 0)
+    box = Cuboid((0.0, 0.0, -6 * IN), (6 * IN, 6 * IN, 0.0))
+    with pytest.raises(
+        SimulationError, match="work needs tool 'primary' or 'secondary', got 'scanner'"
+    ):
+        site.send(work("scanner", box))

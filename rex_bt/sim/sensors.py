@@ -5,7 +5,8 @@ face) it sees an object only if r <= `max_range_m` and the object's cross-sectio
 three edge lengths, so a pipe's diameter) is at least `min_size_at_1m_m * r`; the six faces it
 reports are off by Gaussian noise of sigma `accuracy_m * r`, clipped to 3 sigma, and the detection's
 `uncertainty_m` is that 3 sigma, so the truth always lies within the reported box grown by it.
-Which materials a kind sees is physics, fixed here:
+An object wholly above the array is not seen (it looks down); one straddling it is at range
+`MIN_RANGE_M`. Which materials a kind sees is physics, fixed here:
 
 - magnetometer: ferrous only (steel, cast iron);
 - radar: any dielectric contrast with soil, i.e. every listed material;
@@ -61,8 +62,8 @@ def cross_section_m(part: Cuboid) -> float:
 
 def can_see(spec: SensorSpec, obj: BuriedObject, part: Cuboid, sensor_z_m: float) -> bool:
     """Tell whether this sensor detects `part` of `obj` from `sensor_z_m`."""
-    if obj.material not in SEES_MATERIALS[spec.kind]:
-        return False
+    if obj.material not in SEES_MATERIALS[spec.kind] or part.lo[2] >= sensor_z_m:
+        return False  # the array looks down: not this material, or wholly above the array
     r = range_m(part, sensor_z_m)
     return r <= spec.max_range_m and cross_section_m(part) >= spec.min_size_at_1m_m * r
 

@@ -70,7 +70,7 @@ class SimulatedSite:
             if fault.kind == "gas":  # an injected leak reads like a struck line
                 self._gas.strike(fault.at_s)
         target = scenario.target
-        self._shell = ExposureShell(self.soil, target, self.truth.objects.index(target) + 1)
+        self.exposure_shell = ExposureShell(self.soil, target, self.truth.objects.index(target) + 1)
 
     # --- the Ground protocol --------------------------------------------------------------------
 
@@ -238,7 +238,7 @@ class SimulatedSite:
             strikes=self._strikes,
             strikes_by_object=dict(self._strikes_by_object),
             min_primary_clearance_m=self._min_primary_clearance_m,
-            target_exposed_pct=self._shell.cleared_pct(self.soil),
+            target_exposed_pct=self.exposure_shell.cleared_pct(self.soil),
             gas_ppm=self._gas.ppm(self._now_s),
             sim_time_s=self._now_s,
         )
