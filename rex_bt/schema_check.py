@@ -44,6 +44,16 @@ def read_world_text(path: str | Path) -> str:
     return text
 
 
+class _WorldLoader(yaml.SafeLoader):
+    """SafeLoader without implicit timestamps: world files hold no dates, and bad ones crash."""
+
+
+_WorldLoader.yaml_implicit_resolvers = {
+    first: [(tag, rx) for tag, rx in resolvers if tag != "tag:yaml.org,2002:timestamp"]
+    for first, resolvers in yaml.SafeLoader.yaml_implicit_resolvers.items()
+}
+
+
 class Doc:
     """A parsed world file: its data plus the YAML line of every field path."""
 
@@ -58,7 +68,7 @@ class Doc:
                 text[:bad].count("\n") + 1,
             )
         try:
-            loader = yaml.SafeLoader(text)
+            loader = _WorldLoader(text)
             try:
                 node = loader.get_single_node()
                 self._visited = 0
@@ -67,23 +77,28 @@ class Doc:
                 self.data: Any = None if node is None else loader.construct_document(node)
             finally:
                 loader.dispose()
+        except yaml.reader.ReaderError as err:
+            found = f"the unacceptable character {err.character!r}"
+            line = text[: err.position].count("\n") + 1
+            raise WorldFileError(source, "(yaml)", "YAML text", found, line) from None
         except yaml.MarkedYAMLError as err:
             mark = err.problem_mark or err.context_mark
             line = mark.line + 1 if mark is not None else None
-            problem = (err.problem or err.context or "a syntax error").strip()
+            problem = one_line(err.problem or err.context or "a syntax error")
             raise WorldFileError(source, "(yaml)", "valid YAML", problem, line) from None
         except WorldFileError:
             raise
         except (yaml.YAMLError, ValueError, TypeError, OverflowError, RecursionError) as err:
             # PyYAML raises ValueError for impossible dates, RecursionError for deep nesting
-            found = f"{type(err).__name__}: {err}"[:120]
+            found = one_line(f"{type(err).__name__}: {err}")
             raise WorldFileError(source, "(yaml)", "valid YAML", found) from None
 
     def _index(self, node: yaml.Node, path: str, depth: int) -> None:
         self._visited += 1
         if self._visited > MAX_NODES or depth > 50:
+            top_key = path.split("[")[0].split(".")[0] or "(top)"
             raise WorldFileError(
-                self.source, path or "(top)", "a small world file", "too many or too deeply "
+                self.source, top_key, "a small world file", "too many or too deeply "
                 "nested YAML nodes", node.start_mark.line + 1,
             )
         if isinstance(node, yaml.MappingNode):
@@ -93,7 +108,7 @@ class Doc:
                 sub = f"{path}.{key}" if path else str(key)
                 if key in seen and key != "<<":
                     raise WorldFileError(
-                        self.source, sub, "each key once", f"a duplicate key '{key}'",
+                        self.source, one_line(sub), "each key once", f"a duplicate key {key!r}",
                         key_node.start_mark.line + 1,
                     )
                 seen.add(key)
@@ -117,7 +132,15 @@ class Doc:
 
     def error(self, field: str, expected: str, found: str) -> WorldFileError:
         """Build the error for `field`, with its line."""
-        return WorldFileError(self.source, field, expected, found, self.line_of(field))
+        return WorldFileError(
+            self.source, one_line(field), one_line(expected), one_line(found), self.line_of(field)
+        )
+
+
+def one_line(text: str, limit: int = 160) -> str:
+    """Return `text` on one line (whitespace runs collapsed), cut to `limit` characters."""
+    flat = " ".join(text.split())
+    return flat if len(flat) <= limit else flat[: limit - 3] + "..."
 
 
 def describe_value(value: object) -> str:
@@ -158,11 +181,11 @@ class Section:
             if key not in allowed:
                 close = difflib.get_close_matches(key, allowed, n=1, cutoff=0.5)
                 hint = f" (did you mean '{close[0]}'?)" if close else ""
-                raise doc.error(sub, f"one of {', '.join(allowed)}{hint}", f"unknown key '{key}'")
+                raise doc.error(sub, f"one of {', '.join(allowed)}{hint}", f"unknown key {key!r}")
         for key in required:
             if key not in value:
                 sub = f"{path}.{key}" if path else key
-                raise doc.error(sub, f"the required key '{key}' in {where}", "it missing")
+                raise doc.error(sub, f"the required key '{key}' in {where}", "no such key")
         return Section(doc, path, value)
 
     def sub_path(self, key: str) -> str:
@@ -186,7 +209,7 @@ class Section:
         """Parse `key` with `parse` (which raises UnitError or ValueError), or give `default`."""
         if key not in self.data:
             if default is None:
-                raise self.doc.error(self.sub_path(key), f"the required key '{key}'", "it missing")
+                raise self.doc.error(self.sub_path(key), f"the required key '{key}'", "no such key")
             return default
         return convert_value(self.doc, self.sub_path(key), self.data[key], parse)
 

@@ -95,7 +95,10 @@ def parse_quantity(value: object, kind: QuantityKind, default_unit: str | None =
     if isinstance(value, bool) or not isinstance(value, int | float | str):
         raise UnitError(expected, f"{type(value).__name__} {value!r}"[:80])
     if isinstance(value, int | float):
-        number = float(value)
+        try:
+            number = float(value)
+        except OverflowError:
+            raise UnitError(expected, "a number too large") from None
         if not math.isfinite(number):
             raise UnitError(expected, repr(value))
         if number == 0.0:
