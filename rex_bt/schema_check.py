@@ -79,8 +79,8 @@ class Doc:
                 loader.dispose()
         except yaml.reader.ReaderError as err:
             found = f"the unacceptable character {err.character!r}"
-            line = text[: err.position].count("\n") + 1
-            raise WorldFileError(source, "(yaml)", "YAML text", found, line) from None
+            char_line = text[: err.position].count("\n") + 1
+            raise WorldFileError(source, "(yaml)", "YAML text", found, char_line) from None
         except yaml.MarkedYAMLError as err:
             mark = err.problem_mark or err.context_mark
             line = mark.line + 1 if mark is not None else None
