@@ -55,7 +55,7 @@ def _agree(results: list[RunResult], field: str) -> Claim:
     values = [float(getattr(r.stats, field)) for r in results]
     spread = max(values) - min(values) if values else 0.0
     return Claim(f"{field} agree within {AGREEMENT_POINTS} points", spread <= AGREEMENT_POINTS,
-                 f"spread {spread:.2f} ({', '.join(f'{v:.1f}' for v in values)})")
+                 f"spread {spread:.2f}: {', '.join(f'{v:.1f}' for v in values)}")
 
 
 def check_claims(results: Sequence[RunResult]) -> list[Claim]:

@@ -79,8 +79,7 @@ def result_from_events(events: Iterable[Event], header: Mapping[str, Any]) -> Ru
             passed += 1
         elif e.kind == "report":
             passed += 1
-            if d.get("kind") == "work":
-                strikes += len(d.get("contacts") or ())
+            strikes += len(d.get("contacts") or ())  # only a working tool reports contacts
         elif e.kind == "world_model" and d.get("change") == "object_extended":
             extensions += 1
         elif e.kind == "tool_change":
