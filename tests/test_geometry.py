@@ -94,7 +94,7 @@ def _brute_force_volume(boxes: list[Cuboid], n: int) -> float:
     for c in boxes:
         lo = [int(v) for v in c.lo]
         hi = [int(v) for v in c.hi]
-        grid[lo[0]:hi[0], lo[1]:hi[1], lo[2]:hi[2]] = True
+        grid[lo[0] : hi[0], lo[1] : hi[1], lo[2] : hi[2]] = True
     return float(grid.sum())
 
 

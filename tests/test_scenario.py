@@ -23,7 +23,9 @@ objects:
 """
 
 
-def _detects(sensor: SensorSpec, obj: BuriedObject, standoff_m: float, surface_z: float = 0.0) -> bool:
+def _detects(
+    sensor: SensorSpec, obj: BuriedObject, standoff_m: float, surface_z: float = 0.0
+) -> bool:
     """Apply the documented detection rule from a head at the surface plus stand-off."""
     if sensor.kind == "magnetometer" and not obj.ferrous:
         return False
@@ -34,12 +36,12 @@ def _detects(sensor: SensorSpec, obj: BuriedObject, standoff_m: float, surface_z
 
 @pytest.fixture(scope="module")
 def paper() -> Scenario:
-    """The paper's example world, loaded once."""
+    """Load the paper's example world once."""
     return load_scenario(WORLDS / "paper_example.yaml")
 
 
 def test_paper_example_site_and_objects(paper: Scenario) -> None:
-    """The paper example is a 5 ft cube with the target along x at 4 ft and the obstruction along y."""
+    """The paper example: a 5 ft cube, target along x at 4 ft, obstruction along y."""
     assert paper.site.length_x_m == pytest.approx(5 * FT_M)
     assert paper.site.depth_m == pytest.approx(5 * FT_M)
     target = paper.target
@@ -84,7 +86,9 @@ def test_nothing_detects_the_too_deep_target() -> None:
     """No default sensor reaches the 12 ft target of worlds/too_deep.yaml."""
     s = load_scenario(WORLDS / "too_deep.yaml")
     assert -s.target.bounds.center[2] == pytest.approx(12 * FT_M)
-    assert not any(_detects(k, s.target, s.tools.scanner.standoff_m) for k in s.tools.scanner.sensors)
+    assert not any(
+        _detects(k, s.target, s.tools.scanner.standoff_m) for k in s.tools.scanner.sensors
+    )
 
 
 def test_plastic_target_is_not_ferrous_but_radar_sees_it() -> None:
@@ -124,11 +128,16 @@ def test_faces_geometry_uses_depth_positive_down() -> None:
 
 def test_faults_parse() -> None:
     """Fault strings become Fault records with SI times and details."""
-    text = MINIMAL + "faults: [stop@300s, person@120s-180s, gas@10 min, scanner_fault@0s:magnetometer]\n"
+    text = (
+        MINIMAL
+        + "faults: [stop@300s, person@120s-180s, gas@10 min, scanner_fault@0s:magnetometer]\n"
+    )
     faults = load_scenario_text(text, "f.yaml").faults
     got = [(f.kind, f.at_s, f.until_s, f.detail) for f in faults]
     assert got == [
-        ("stop", 300.0, None, ""), ("person", 120.0, 180.0, ""), ("gas", 600.0, None, ""),
+        ("stop", 300.0, None, ""),
+        ("person", 120.0, 180.0, ""),
+        ("gas", 600.0, None, ""),
         ("scanner_fault", 0.0, None, "magnetometer"),
     ]
 
@@ -143,7 +152,9 @@ def test_sensor_overrides_keep_other_defaults() -> None:
 
 def test_units_free_file_with_explicit_units() -> None:
     """Without `units:`, every length carries its own unit and loads the same."""
-    text = MINIMAL.replace("units: ft\n", "").replace("5, width_y: 5, depth: 5", "5 ft, width_y: 60 in, depth: 1.524 m")
+    text = MINIMAL.replace("units: ft\n", "").replace(
+        "5, width_y: 5, depth: 5", "5 ft, width_y: 60 in, depth: 1.524 m"
+    )
     text = text.replace("[0, 3, 4], to: [5, 3, 4]", "[0, 3 ft, 4 ft], to: [5 ft, 3 ft, 4 ft]")
     assert load_scenario_text(text, "a.yaml").target == load_scenario_text(MINIMAL, "b.yaml").target
 

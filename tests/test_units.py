@@ -17,8 +17,15 @@ from rex_bt.units import (
 
 @pytest.mark.parametrize(
     ("text", "metres"),
-    [("5 ft", 1.524), ("4 in", 0.1016), ("0.1 m", 0.1), ("30 cm", 0.3), ("12mm", 0.012),
-     ("2 feet", 0.6096), ("-1.5 ft", -0.4572)],
+    [
+        ("5 ft", 1.524),
+        ("4 in", 0.1016),
+        ("0.1 m", 0.1),
+        ("30 cm", 0.3),
+        ("12mm", 0.012),
+        ("2 feet", 0.6096),
+        ("-1.5 ft", -0.4572),
+    ],
 )
 def test_lengths_with_units(text: str, metres: float) -> None:
     """Lengths written with a unit become metres."""
@@ -49,18 +56,24 @@ def test_bare_zero_needs_no_unit() -> None:
 
 @pytest.mark.parametrize(
     ("func", "text", "si"),
-    [(parse_duration, "90 s", 90.0), (parse_duration, "2 min", 120.0),
-     (parse_rate, "0.01 m3/s", 0.01), (parse_rate, "2 ft3/min", 2 * 0.3048**3 / 60),
-     (parse_speed, "0.2 m/s", 0.2), (parse_angle, "90 deg", math.pi / 2),
-     (parse_angle, "1.57 rad", 1.57)],
+    [
+        (parse_duration, "90 s", 90.0),
+        (parse_duration, "2 min", 120.0),
+        (parse_rate, "0.01 m3/s", 0.01),
+        (parse_rate, "2 ft3/min", 2 * 0.3048**3 / 60),
+        (parse_speed, "0.2 m/s", 0.2),
+        (parse_angle, "90 deg", math.pi / 2),
+        (parse_angle, "1.57 rad", 1.57),
+    ],
 )
 def test_other_quantities(func, text: str, si: float) -> None:  # type: ignore[no-untyped-def]
     """Durations, rates, speeds and angles become SI."""
     assert func(text) == pytest.approx(si)
 
 
-@pytest.mark.parametrize("bad", ["5 furlongs", "ft", "", "five ft", True, None, [1], "nan m",
-                                 float("inf"), "5 s"])
+@pytest.mark.parametrize(
+    "bad", ["5 furlongs", "ft", "", "five ft", True, None, [1], "nan m", float("inf"), "5 s"]
+)
 def test_bad_lengths_raise_unit_error(bad: object) -> None:
     """Unknown units, wrong kinds, non-numbers and non-finite values raise UnitError."""
     with pytest.raises(UnitError):
@@ -75,7 +88,13 @@ def test_wrong_kind_of_unit_is_named() -> None:
 
 @pytest.mark.parametrize(
     ("metres", "text"),
-    [(1.524, "5 ft"), (0.762, "2 ft 6 in"), (0.1016, "4 in"), (0.0, "0 in"), (-0.9, "-2 ft 11.4 in")],
+    [
+        (1.524, "5 ft"),
+        (0.762, "2 ft 6 in"),
+        (0.1016, "4 in"),
+        (0.0, "0 in"),
+        (-0.9, "-2 ft 11.4 in"),
+    ],
 )
 def test_format_ft_in(metres: float, text: str) -> None:
     """Lengths print in feet and inches to a tenth of an inch."""

@@ -1,4 +1,4 @@
-"""Tests of `rex validate`: valid worlds summarise in ft/in; every malformed file is one error line."""
+"""Tests of `rex validate`: valid worlds summarise in ft/in; malformed ones give one line."""
 
 import random
 import subprocess
@@ -48,81 +48,168 @@ def test_validate_paper_example_prints_feet_and_inches(capsys: pytest.CaptureFix
 
 # (case id, file text or bytes, field the error must name, exact message after "rex: FILE")
 MALFORMED: list[tuple[str, str | bytes, str, str | None]] = [
-    ("yaml_syntax", "site: {length_x: 5\nobjects: [\n", "(yaml)",
-     ":2: (yaml): expected valid YAML, found expected ',' or '}', but got ':'"),
-    ("empty", "", "(top)", ": (top): expected a mapping with keys site, objects, found an empty file"),
-    ("binary_junk", b"\xff\xfe\x00\x01junk\x80", "(file)",
-     ":1: (file): expected UTF-8 text, found undecodable byte 0xff at offset 0"),
+    (
+        "yaml_syntax",
+        "site: {length_x: 5\nobjects: [\n",
+        "(yaml)",
+        ":2: (yaml): expected valid YAML, found expected ',' or '}', but got ':'",
+    ),
+    (
+        "empty",
+        "",
+        "(top)",
+        ": (top): expected a mapping with keys site, objects, found an empty file",
+    ),
+    (
+        "binary_junk",
+        b"\xff\xfe\x00\x01junk\x80",
+        "(file)",
+        ":1: (file): expected UTF-8 text, found undecodable byte 0xff at offset 0",
+    ),
     ("control_chars", "site: \x01\x02\n", "(file)", None),
     ("top_is_list", "- 1\n- 2\n", "(top)", None),
-    ("unknown_key", _edit("section: [4 in, 4 in]}   # axis", "sectoin: [4 in, 4 in]}   # axis"),
-     "objects[0].two_point.sectoin",
-     ":18: objects[0].two_point.sectoin: expected one of from, to, section "
-     "(did you mean 'section'?), found unknown key 'sectoin'"),
+    (
+        "unknown_key",
+        _edit("section: [4 in, 4 in]}   # axis", "sectoin: [4 in, 4 in]}   # axis"),
+        "objects[0].two_point.sectoin",
+        ":18: objects[0].two_point.sectoin: expected one of from, to, section "
+        "(did you mean 'section'?), found unknown key 'sectoin'",
+    ),
     ("unknown_top_key", _edit("soil_resolution:", "soil_resolutoin:"), "soil_resolutoin", None),
-    ("missing_key", _edit("    role: target\n", ""), "objects[0].role",
-     ":14: objects[0].role: expected the required key 'role' in objects[0], found no such key"),
+    (
+        "missing_key",
+        _edit("    role: target\n", ""),
+        "objects[0].role",
+        ":14: objects[0].role: expected the required key 'role' in objects[0], found no such key",
+    ),
     ("missing_site", _edit("site: {length_x: 5, width_y: 5, depth: 5}\n", ""), "site", None),
-    ("wrong_type_bool", _edit("carries_gas: true", "carries_gas: 3"), "objects[0].carries_gas",
-     ":17: objects[0].carries_gas: expected true or false, found the int 3"),
-    ("wrong_type_section", _edit("section: [4 in, 4 in]}   # axis", "section: 4 in}   # axis"),
-     "objects[0].two_point.section",
-     ":18: objects[0].two_point.section: expected a list of 2 lengths, found the string '4 in'"),
-    ("objects_not_list", "units: ft\nsite: {length_x: 5, width_y: 5, depth: 5}\nobjects: 3\n",
-     "objects", ":3: objects: expected a list, found the int 3"),
-    ("bad_unit", _edit("section: [4 in, 4 in]}   # axis", "section: [4 furlong, 4 in]}   # axis"),
-     "objects[0].two_point.section[0]",
-     ":18: objects[0].two_point.section[0]: expected a length with a unit (m, cm, mm, in, ft), "
-     "e.g. '5 ft', found '4 furlong' (unknown length unit 'furlong')"),
-    ("missing_unit", _edit("units: ft\n", ""), "site.length_x",
-     ":5: site.length_x: expected a length with a unit (m, cm, mm, in, ft), e.g. '5 ft' "
-     "(or set a file-wide 'units:'), found the bare number 5 with no unit"),
+    (
+        "wrong_type_bool",
+        _edit("carries_gas: true", "carries_gas: 3"),
+        "objects[0].carries_gas",
+        ":17: objects[0].carries_gas: expected true or false, found the int 3",
+    ),
+    (
+        "wrong_type_section",
+        _edit("section: [4 in, 4 in]}   # axis", "section: 4 in}   # axis"),
+        "objects[0].two_point.section",
+        ":18: objects[0].two_point.section: expected a list of 2 lengths, found the string '4 in'",
+    ),
+    (
+        "objects_not_list",
+        "units: ft\nsite: {length_x: 5, width_y: 5, depth: 5}\nobjects: 3\n",
+        "objects",
+        ":3: objects: expected a list, found the int 3",
+    ),
+    (
+        "bad_unit",
+        _edit("section: [4 in, 4 in]}   # axis", "section: [4 furlong, 4 in]}   # axis"),
+        "objects[0].two_point.section[0]",
+        ":18: objects[0].two_point.section[0]: expected a length with a unit (m, cm, mm, in, ft), "
+        "e.g. '5 ft', found '4 furlong' (unknown length unit 'furlong')",
+    ),
+    (
+        "missing_unit",
+        _edit("units: ft\n", ""),
+        "site.length_x",
+        ":5: site.length_x: expected a length with a unit (m, cm, mm, in, ft), e.g. '5 ft' "
+        "(or set a file-wide 'units:'), found the bare number 5 with no unit",
+    ),
     ("bad_file_unit", _edit("units: ft", "units: feet"), "units", None),
     ("duration_unit", _edit("tool_change: 90 s", "tool_change: 90 ft"), "tools.tool_change", None),
-    ("negative_size", _edit("section: [4 in, 4 in]}   # axis", "section: [-4 in, 4 in]}   # axis"),
-     "objects[0].two_point.section[0]",
-     ":18: objects[0].two_point.section[0]: expected a positive size, found -0.1016 m"),
-    ("zero_site", _edit("depth: 5}", "depth: 0}"), "site.depth",
-     ":6: site.depth: expected a positive size, found 0 m"),
+    (
+        "negative_size",
+        _edit("section: [4 in, 4 in]}   # axis", "section: [-4 in, 4 in]}   # axis"),
+        "objects[0].two_point.section[0]",
+        ":18: objects[0].two_point.section[0]: expected a positive size, found -0.1016 m",
+    ),
+    (
+        "zero_site",
+        _edit("depth: 5}", "depth: 0}"),
+        "site.depth",
+        ":6: site.depth: expected a positive size, found 0 m",
+    ),
     ("diagonal_pipe", _edit("to: [5, 3, 4]", "to: [5, 4, 4]"), "objects[0].two_point.to", None),
-    ("no_target", _edit("role: target", "role: obstruction"), "objects",
-     ":13: objects: expected exactly one object with role: target, found 0 (none)"),
-    ("two_targets", _edit("role: obstruction", "role: target"), "objects[1].role",
-     ":21: objects[1].role: expected exactly one object with role: target, "
-     "found 2 (objects[0] 'gas_main', objects[1] 'water_line')"),
-    ("outside_site", _edit("from: [2.5, 0, 2.5], to: [2.5, 5, 2.5]", "from: [7, 0, 2.5], to: [7, 5, 2.5]"),
-     "objects[1]",
-     ":20: objects[1]: expected an object at least partly inside the site, "
-     "found 'water_line' wholly outside it"),
-    ("overlap", _edit("from: [2.5, 0, 2.5], to: [2.5, 5, 2.5]", "from: [2.5, 0, 4], to: [2.5, 5, 4]"),
-     "objects[1]",
-     ":20: objects[1]: expected objects that do not overlap, "
-     "found 'water_line' overlapping objects[0] 'gas_main' by 0.00105 m3"),
-    ("duplicate_name", _edit("name: water_line", "name: gas_main"), "objects[1].name",
-     ":20: objects[1].name: expected a unique object name, found 'gas_main', already used by objects[0]"),
-    ("truck_inside", _edit("x: -0.9 m", "x: 1 m"), "truck",
-     ":12: truck: expected the truck parked outside the site footprint (x <= 0 or x >= 1.524 m, "
-     "or y <= 0 or y >= 1.524 m), found x = 1 m, y = 0.762 m, inside the site"),
-    ("duplicate_key", _edit("  tool_change: 90 s\n", "  tool_change: 90 s\n  tool_change: 80 s\n"),
-     "tools.tool_change", ":12: tools.tool_change: expected each key once, found a duplicate key 'tool_change'"),
+    (
+        "no_target",
+        _edit("role: target", "role: obstruction"),
+        "objects",
+        ":13: objects: expected exactly one object with role: target, found 0 (none)",
+    ),
+    (
+        "two_targets",
+        _edit("role: obstruction", "role: target"),
+        "objects[1].role",
+        ":21: objects[1].role: expected exactly one object with role: target, "
+        "found 2 (objects[0] 'gas_main', objects[1] 'water_line')",
+    ),
+    (
+        "outside_site",
+        _edit("from: [2.5, 0, 2.5], to: [2.5, 5, 2.5]", "from: [7, 0, 2.5], to: [7, 5, 2.5]"),
+        "objects[1]",
+        ":20: objects[1]: expected an object at least partly inside the site, "
+        "found 'water_line' wholly outside it",
+    ),
+    (
+        "overlap",
+        _edit("from: [2.5, 0, 2.5], to: [2.5, 5, 2.5]", "from: [2.5, 0, 4], to: [2.5, 5, 4]"),
+        "objects[1]",
+        ":20: objects[1]: expected objects that do not overlap, "
+        "found 'water_line' overlapping objects[0] 'gas_main' by 0.00105 m3",
+    ),
+    (
+        "duplicate_name",
+        _edit("name: water_line", "name: gas_main"),
+        "objects[1].name",
+        ":20: objects[1].name: expected a unique object name, "
+        "found 'gas_main', already used by objects[0]",
+    ),
+    (
+        "truck_inside",
+        _edit("x: -0.9 m", "x: 1 m"),
+        "truck",
+        ":12: truck: expected the truck parked outside the site footprint (x <= 0 or x >= 1.524 m, "
+        "or y <= 0 or y >= 1.524 m), found x = 1 m, y = 0.762 m, inside the site",
+    ),
+    (
+        "duplicate_key",
+        _edit("  tool_change: 90 s\n", "  tool_change: 90 s\n  tool_change: 80 s\n"),
+        "tools.tool_change",
+        ":12: tools.tool_change: expected each key once, found a duplicate key 'tool_change'",
+    ),
     ("bad_material", _edit("material: steel", "material: steal"), "objects[0].material", None),
-    ("both_geometries", _edit("    map: {uncertainty: 3 in}", "    faces: {min_x: 0}\n    map: {}"),
-     "objects[0]", None),
+    (
+        "both_geometries",
+        _edit("    map: {uncertainty: 3 in}", "    faces: {min_x: 0}\n    map: {}"),
+        "objects[0]",
+        None,
+    ),
     ("bad_fault", PAPER + "faults: [stop@300]\n", "faults[0]", None),
     ("fault_kind", PAPER + "faults: [meteor@3 s]\n", "faults[0]", None),
-    ("faces_inverted", _edit(
-        "    two_point: {from: [2.5, 0, 2.5], to: [2.5, 5, 2.5], section: [4 in, 4 in]}",
-        "    faces: {min_x: 1, max_x: 1, min_y: 0, max_y: 1, min_depth: 1, max_depth: 2}"),
-     "objects[1].faces.max_x", None),
+    (
+        "faces_inverted",
+        _edit(
+            "    two_point: {from: [2.5, 0, 2.5], to: [2.5, 5, 2.5], section: [4 in, 4 in]}",
+            "    faces: {min_x: 1, max_x: 1, min_y: 0, max_y: 1, min_depth: 1, max_depth: 2}",
+        ),
+        "objects[1].faces.max_x",
+        None,
+    ),
     ("huge_number", _edit("depth: 5}", "depth: 1" + "0" * 400 + "}"), "site.depth", None),
     ("alias_bomb", "a: &a [*a]\n", "a", None),
 ]
 
 
-@pytest.mark.parametrize(("case", "content", "field", "message"), MALFORMED, ids=[m[0] for m in MALFORMED])
+@pytest.mark.parametrize(
+    ("case", "content", "field", "message"), MALFORMED, ids=[m[0] for m in MALFORMED]
+)
 def test_malformed_world_is_one_error_line(
-    case: str, content: str | bytes, field: str, message: str | None,
-    tmp_path: Path, capsys: pytest.CaptureFixture[str],
+    case: str,
+    content: str | bytes,
+    field: str,
+    message: str | None,
+    tmp_path: Path,
+    capsys: pytest.CaptureFixture[str],
 ) -> None:
     """Each malformed file exits 2 with one stderr line naming the file and the field."""
     path = tmp_path / f"{case}.yaml"
@@ -142,32 +229,65 @@ def test_malformed_world_is_one_error_line(
 def test_missing_file(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     """A path that does not exist is one line, exit 2."""
     path = tmp_path / "nope.yaml"
-    assert _run(capsys, path) == (2, "", f"rex: {path}: (file): expected an existing world file, found no such file\n")
+    assert _run(capsys, path) == (
+        2,
+        "",
+        f"rex: {path}: (file): expected an existing world file, found no such file\n",
+    )
 
 
 def test_directory(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     """A directory given as the world is one line, exit 2."""
-    assert _run(capsys, tmp_path) == (2, "", f"rex: {tmp_path}: (file): expected a world file, found a directory\n")
+    assert _run(capsys, tmp_path) == (
+        2,
+        "",
+        f"rex: {tmp_path}: (file): expected a world file, found a directory\n",
+    )
 
 
 def test_real_entry_point_subprocess(tmp_path: Path) -> None:
-    """`python -m rex_bt.cli validate` exits 0 on the paper world and 2 with one line on a bad one."""
+    """`python -m rex_bt.cli validate` exits 0 on the paper world, 2 and one line on a bad one."""
     ok = subprocess.run(
         [sys.executable, "-m", "rex_bt.cli", "validate", str(WORLDS / "paper_example.yaml")],
-        capture_output=True, text=True, timeout=120, check=False,
+        capture_output=True,
+        text=True,
+        timeout=120,
+        check=False,
     )
     assert ok.returncode == 0 and "gas_main: target" in ok.stdout
     bad = tmp_path / "bad.yaml"
     bad.write_text(_edit("role: target", "role: obstruction"))
     run = subprocess.run(
         [sys.executable, "-m", "rex_bt.cli", "validate", str(bad)],
-        capture_output=True, text=True, timeout=120, check=False,
+        capture_output=True,
+        text=True,
+        timeout=120,
+        check=False,
     )
     assert run.returncode == 2 and run.stdout == ""
-    assert run.stderr == f"rex: {bad}:13: objects: expected exactly one object with role: target, found 0 (none)\n"
+    assert (
+        run.stderr
+        == f"rex: {bad}:13: objects: expected exactly one object with role: target, "
+        "found 0 (none)\n"
+    )
 
 
-_JUNK: list[object] = [None, 0, -1, 1e400, 10**400, "x", "5 ft", [], {}, [1, 2], True, ".nan", {"a": 1}, "-3 in"]
+_JUNK: list[object] = [
+    None,
+    0,
+    -1,
+    1e400,
+    10**400,
+    "x",
+    "5 ft",
+    [],
+    {},
+    [1, 2],
+    True,
+    ".nan",
+    {"a": 1},
+    "-3 in",
+]
 
 
 def _mutate(data: object, rng: random.Random) -> object:
@@ -215,7 +335,11 @@ def test_fuzzed_worlds_load_or_raise_world_file_error() -> None:
             mutated = raw.decode("latin-1")
         else:
             i = rng.randrange(len(text))
-            mutated = text[:i] + rng.choice(["{", "[", ":", "- ", "\t", "&a ", "*a", "? ", "'", "|"]) + text[i:]
+            mutated = (
+                text[:i]
+                + rng.choice(["{", "[", ":", "- ", "\t", "&a ", "*a", "? ", "'", "|"])
+                + text[i:]
+            )
         try:
             load_scenario_text(mutated, "fuzz.yaml")
             outcomes["loaded"] += 1

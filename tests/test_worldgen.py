@@ -1,4 +1,4 @@
-"""Tests of rex_bt.worldgen and `rex new-world`: random worlds are valid, spaced and reproducible."""
+"""Tests of rex_bt.worldgen and `rex new-world`: random worlds valid, spaced, reproducible."""
 
 from pathlib import Path
 
@@ -29,18 +29,27 @@ def test_same_seed_same_text() -> None:
 
 
 def test_mix_of_preplanned_and_unmapped_obstructions() -> None:
-    """Across seeds, obstructions come both on and off the map, as pipes and rocks, along x and y."""
-    objs = [o for seed in range(30) for o in load_scenario_text(generate_world_text(seed, 3)).objects
-            if o.role == "obstruction"]
+    """Across seeds, obstructions are mapped and not, pipes and rocks, along x and y."""
+    objs = [
+        o
+        for seed in range(30)
+        for o in load_scenario_text(generate_world_text(seed, 3)).objects
+        if o.role == "obstruction"
+    ]
     assert {o.preplanned for o in objs} == {True, False}
     assert "rock" in {o.material for o in objs}
-    assert {o.bounds.size[0] > o.bounds.size[1] for o in objs if o.material != "rock"} == {True, False}
+    assert {o.bounds.size[0] > o.bounds.size[1] for o in objs if o.material != "rock"} == {
+        True,
+        False,
+    }
 
 
 def test_custom_site_size() -> None:
     """The site size follows site_ft."""
     s = load_scenario_text(generate_world_text(1, 1, site_ft=(3.0, 4.0, 4.0)))
-    assert (s.site.length_x_m, s.site.width_y_m, s.site.depth_m) == pytest.approx((0.9144, 1.2192, 1.2192))
+    assert (s.site.length_x_m, s.site.width_y_m, s.site.depth_m) == pytest.approx(
+        (0.9144, 1.2192, 1.2192)
+    )
 
 
 def test_impossible_request_is_a_rex_error() -> None:
