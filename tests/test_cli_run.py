@@ -215,7 +215,7 @@ def test_real_log_then_report(rex: Run, tmp_path: Path) -> None:
     assert rex("report", str(log)) == (status, out, "")
     kinds = {e["kind"] for line in log.read_text().splitlines()[1:-1]
              for e in json.loads(line)["events"]}
-    assert {"step", "command", "report"} <= kinds
+    assert {"step", "outcome"} <= kinds
 
 
 @trees

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, replace
@@ -88,9 +89,16 @@ def make_tracer(stream: TextIO) -> Callable[[str], None]:
     return trace
 
 
+def _finite_or_none(value: float | None) -> float | None:
+    return value if value is not None and math.isfinite(value) else None
+
+
 def shown_result(result: RunResult, world: str) -> RunResult:
     """Return the result as printed and logged: world as given, numbers rounded as in JSON."""
-    return result_from_json(replace(result, world=world).as_json())
+    stats = replace(result.stats,
+                    min_clearance_m=_finite_or_none(result.stats.min_clearance_m),
+                    model_disagreement_m=_finite_or_none(result.stats.model_disagreement_m))
+    return result_from_json(replace(result, world=world, stats=stats).as_json())
 
 
 def exit_status(result: RunResult) -> int:
