@@ -1,0 +1,67 @@
+"""The same campaign on the local pool, on a Dask cluster and as single runs gives the same rows."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from rex_bt.campaign.execute import ROW_FIELDS
+from rex_bt.campaign.run import CampaignConfig, run_campaign
+from rex_bt.campaign.store import read_jsonl, row_key
+from rex_bt.runner import run_world
+from rex_bt.scenario import load_scenario
+
+N_WORLDS = 24
+
+
+def _without_wall(rows: list[dict[str, Any]]) -> dict[tuple[str, str, str, int], dict[str, Any]]:
+    return {row_key(r): {k: v for k, v in r.items() if k != "wall_s"} for r in rows}
+
+
+@pytest.fixture(scope="module")
+def pool_campaign(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, list[dict[str, Any]]]:
+    """Run 24 random worlds under volume control on a two-process pool: folder and rows."""
+    out = tmp_path_factory.mktemp("pool")
+    result = run_campaign(CampaignConfig(out=out, random=N_WORLDS, seed=0, strategies=("volume",),
+                                         workers=2, plots=False))
+    assert result.ran == N_WORLDS
+    return out, result.rows
+
+
+@pytest.mark.slow
+def test_dask_local_cluster_gives_the_pool_rows(
+    pool_campaign: tuple[Path, list[dict[str, Any]]], tmp_path: Path
+) -> None:
+    """Through a two-worker Dask LocalCluster the campaign's rows equal the local pool's."""
+    distributed = pytest.importorskip("distributed")
+    pool_rows = pool_campaign[1]
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  host="127.0.0.1", dashboard_address=None) as cluster:
+        result = run_campaign(CampaignConfig(out=tmp_path, random=N_WORLDS, seed=0,
+                                             strategies=("volume",),
+                                             scheduler=cluster.scheduler_address, plots=False))
+    assert len(result.rows) == N_WORLDS
+    assert _without_wall(result.rows) == _without_wall(pool_rows)
+    assert _without_wall(read_jsonl(tmp_path / "runs.jsonl")) == _without_wall(pool_rows)
+
+
+@pytest.mark.slow
+def test_pool_rows_are_single_run_world_calls(
+    pool_campaign: tuple[Path, list[dict[str, Any]]],
+) -> None:
+    """Each pool row holds what one `run_world` call of its world returns."""
+    out, pool_rows = pool_campaign
+    assert [row_key(r) for r in pool_rows] == sorted(row_key(r) for r in pool_rows)
+    worlds = out / "worlds"
+    for row in pool_rows:
+        assert set(row) == set(ROW_FIELDS)
+        world = worlds / row["world"]
+        doc = run_world(world, strategy="volume", seed=0).as_json()
+        assert row["error"] is None, row["error"]
+        assert (row["outcome"], row["reason"], row["rulebook"]) == (
+            doc["outcome"], doc["reason"], doc["rulebook"])
+        assert {k: row[k] for k in doc["stats"]} == doc["stats"]
+        depth = -load_scenario(world).target.bounds.hi[2]
+        assert row["target_depth_m"] == pytest.approx(depth, abs=1e-4)
