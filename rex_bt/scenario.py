@@ -167,9 +167,7 @@ def _excavator(parent: Section, key: str, base: ExcavatorSpec) -> ExcavatorSpec:
 
 def _truck(sec: Section, site: Site) -> Truck:
     x = sec.convert("x", sec.doc_length, DEFAULT_TRUCK_X_M)
-    y = sec.convert("y", sec.doc_length, site.width_y_m / 2) if sec.has("y") else (
-        site.width_y_m / 2
-    )
+    y = sec.convert("y", sec.doc_length, site.width_y_m / 2)
     yaw = sec.convert("yaw", parse_angle, 0.0)
     if 0.0 < x < site.length_x_m and 0.0 < y < site.width_y_m:
         raise sec.doc.error(

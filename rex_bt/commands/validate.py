@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
+import sys
 from typing import Any
 
 from rex_bt.geometry import AXES, principal_axis
@@ -21,7 +23,11 @@ def register(subparsers: Any) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Load `args.world` (errors propagate as WorldFileError) and print its summary."""
-    print(summarise(load_scenario(args.world)))
+    text = summarise(load_scenario(args.world))
+    try:
+        print(text)
+    except BrokenPipeError:  # `rex validate w.yaml | head`: the reader left; not an error
+        sys.stdout = open(os.devnull, "w")  # noqa: SIM115 - keeps interpreter exit quiet
     return 0
 
 
