@@ -1,1 +1,1 @@
-"""REX machine layer: URDF, kinematics, IK, clearance, timing and motion. Imports nothing from rex_bt."""
+"""REX machine layer: URDF, kinematics, IK, clearance, timing, motion (never imports rex_bt)."""

@@ -9,7 +9,7 @@ class RobotError(Exception):
     """Base of every error raised by `robot`; the message says what to change."""
 
 
-class FrameNotFound(RobotError, KeyError):
+class FrameNotFound(RobotError, KeyError):  # noqa: N818 (the name the callers know)
     """A frame, link or tool name that the model does not have."""
 
     def __init__(self, name: str, frames: Iterable[str]):
@@ -21,7 +21,7 @@ class FrameNotFound(RobotError, KeyError):
         return str(self.args[0])
 
 
-class UnknownTool(RobotError, ValueError):
+class UnknownTool(RobotError, ValueError):  # noqa: N818
     """A tool name that is not one of RexArm.tool_names."""
 
     def __init__(self, name: str, tools: Iterable[str]):
@@ -29,7 +29,7 @@ class UnknownTool(RobotError, ValueError):
         super().__init__(f"no tool {name!r}; choose one of: {', '.join(tools)}")
 
 
-class UnknownHeading(RobotError, ValueError):
+class UnknownHeading(RobotError, ValueError):  # noqa: N818
     """A heading that is not one of the five the tools work along."""
 
     def __init__(self, heading: str, headings: Iterable[str]):

@@ -57,8 +57,14 @@ class ToolIk:
         self.restarts = restarts
         self.seed = seed
 
-    def solve(self, tool: str, position_in_site: np.ndarray, axis_in_site: np.ndarray,
-              q_seed: np.ndarray, rotation_in_site: np.ndarray | None = None) -> IkResult:
+    def solve(
+        self,
+        tool: str,
+        position_in_site: np.ndarray,
+        axis_in_site: np.ndarray,
+        q_seed: np.ndarray,
+        rotation_in_site: np.ndarray | None = None,
+    ) -> IkResult:
         """Solve for the tool's cutting point at a position with its axis along `axis_in_site`.
 
         With `rotation_in_site` (3x3, the tcp frame's full orientation) the roll is fixed too.
@@ -98,8 +104,14 @@ class ToolIk:
         _, q, e_p, e_a = best
         return IkResult(q, False, self._why(fid, q), e_p, e_a, iterations, self.restarts + 2)
 
-    def _dls(self, fid: int, q: np.ndarray, p_goal: np.ndarray, a_goal: np.ndarray,
-             r_goal: np.ndarray | None) -> tuple[np.ndarray, bool, int, float, float]:
+    def _dls(
+        self,
+        fid: int,
+        q: np.ndarray,
+        p_goal: np.ndarray,
+        a_goal: np.ndarray,
+        r_goal: np.ndarray | None,
+    ) -> tuple[np.ndarray, bool, int, float, float]:
         arm, model, data = self.arm, self.arm.model, self.arm.data
         lo, hi = arm.q_lower, arm.q_upper
         e_p = e_a = np.inf
@@ -149,9 +161,10 @@ def _dls_step(jac: np.ndarray, err: np.ndarray) -> np.ndarray:
     return np.asarray(jac.T @ np.linalg.solve(jjt, err))
 
 
-def analytic_seed(arm: RexArm, tool: str, position_in_site: np.ndarray,
-                  axis_in_site: np.ndarray) -> np.ndarray:
-    """An approximate solution from the planar boom-stick-telescope geometry (elbow up)."""
+def analytic_seed(
+    arm: RexArm, tool: str, position_in_site: np.ndarray, axis_in_site: np.ndarray
+) -> np.ndarray:
+    """Return an approximate solution from the planar boom-stick-telescope geometry (elbow up)."""
     base = arm.model.jointPlacements[1]  # slew joint in site; its z is the bed height
     p = base.actInv(position_in_site)
     a = base.rotation.T @ axis_in_site
@@ -169,9 +182,12 @@ def analytic_seed(arm: RexArm, tool: str, position_in_site: np.ndarray,
         length = stick0 + d
         if not abs(boom_len - length) <= dist <= boom_len + length:
             continue
-        elbow = np.arccos(np.clip((boom_len**2 + length**2 - dist**2) / (2 * boom_len * length), -1, 1))
-        at_shoulder = np.arccos(np.clip((boom_len**2 + dist**2 - length**2) / (2 * boom_len * dist),
-                                        -1, 1))
+        elbow = np.arccos(
+            np.clip((boom_len**2 + length**2 - dist**2) / (2 * boom_len * length), -1, 1)
+        )
+        at_shoulder = np.arccos(
+            np.clip((boom_len**2 + dist**2 - length**2) / (2 * boom_len * dist), -1, 1)
+        )
         boom, fold = np.arctan2(h, r) + at_shoulder, np.pi - elbow
         if arm.q_lower[1] <= boom <= arm.q_upper[1] and arm.q_lower[2] <= fold <= arm.q_upper[2]:
             q[1], q[2], q[3] = boom, fold, d
@@ -180,7 +196,9 @@ def analytic_seed(arm: RexArm, tool: str, position_in_site: np.ndarray,
     c, s = np.cos(slew), np.sin(slew)
     a_plane = np.array([c * a[0] + s * a[1], -s * a[0] + c * a[1], a[2]])
     ce, se = np.cos(stick_elev), np.sin(stick_elev)
-    a_stick = np.array([ce * a_plane[0] + se * a_plane[2], a_plane[1], -se * a_plane[0] + ce * a_plane[2]])
+    a_stick = np.array(
+        [ce * a_plane[0] + se * a_plane[2], a_plane[1], -se * a_plane[0] + ce * a_plane[2]]
+    )
     q[5] = np.arcsin(np.clip(a_stick[1], -1.0, 1.0))
     q[4] = np.arctan2(-a_stick[2], a_stick[0])
     q[6] = 0.0

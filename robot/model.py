@@ -37,8 +37,15 @@ TOOL_LINKS: Final[dict[str, tuple[tuple[str, ...], tuple[str, ...]]]] = {
     "primary": (("primary",), ("primary_cutter",)),
     "secondary": (("secondary",), ("secondary_cutter",)),
 }
-ARM_LINKS: Final = ("turret", "boom", "stick", "telescope", "wrist_pitch_link", "wrist_yaw_link",
-                    "flange")
+ARM_LINKS: Final = (
+    "turret",
+    "boom",
+    "stick",
+    "telescope",
+    "wrist_pitch_link",
+    "wrist_yaw_link",
+    "flange",
+)
 TRUCK_LINKS: Final = ("base_link", "tool_rack")
 
 
@@ -51,7 +58,7 @@ class TruckPlacement:
     yaw_rad: float
 
     def transform_base_to_site(self) -> pin.SE3:
-        """The base frame's pose in the site frame (the base origin is on the ground)."""
+        """Return the base frame's pose in the site frame (the base origin is on the ground)."""
         c, s = np.cos(self.yaw_rad), np.sin(self.yaw_rad)
         rot = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
         return pin.SE3(rot, np.array([self.x_m, self.y_m, 0.0]))
@@ -70,8 +77,9 @@ class RexArm:
 
     tool_names: tuple[str, ...] = TOOL_NAMES
 
-    def __init__(self, model: pin.Model, collision_model: pin.GeometryModel,
-                 placement: TruckPlacement):
+    def __init__(
+        self, model: pin.Model, collision_model: pin.GeometryModel, placement: TruckPlacement
+    ):
         self.model = model
         self.data = model.createData()
         self.collision_model = collision_model
@@ -115,7 +123,7 @@ class RexArm:
 
     # ---- names --------------------------------------------------------------------------
     def frame_id(self, name: str) -> int:
-        """The Pinocchio frame index of `name`, or FrameNotFound listing the valid names."""
+        """Return the Pinocchio frame index of `name`, or FrameNotFound listing the valid names."""
         try:
             return self._frames[name]
         except KeyError:
@@ -128,15 +136,16 @@ class RexArm:
         return tool
 
     def tcp_frame(self, tool: str) -> int:
-        """The frame id of the tool's cutting point / sensor centre (local +z = working axis)."""
+        """Return the frame id of the tool's cutting point / sensor centre (local +z = axis)."""
         return self.frame_id(f"{self.check_tool(tool)}_tcp")
 
     def check_q(self, q: np.ndarray) -> np.ndarray:
         """`q` as a float array of length nq, or ShapeError."""
         q = np.asarray(q, dtype=float)
         if q.shape != (self.model.nq,):
-            raise ShapeError(f"{q.shape=} but the arm has nq={self.model.nq} "
-                             f"({', '.join(self.joint_names)})")
+            raise ShapeError(
+                f"{q.shape=} but the arm has nq={self.model.nq} ({', '.join(self.joint_names)})"
+            )
         return q
 
     # ---- kinematics ---------------------------------------------------------------------
@@ -151,19 +160,21 @@ class RexArm:
         return self.frame_pose_in_site(q, self.tcp_frame(tool)).translation.copy()
 
     def tool_axis(self, q: np.ndarray, tool: str) -> np.ndarray:
-        """Unit working direction of `tool` in the site frame."""
+        """Return unit working direction of `tool` in the site frame."""
         return self.frame_pose_in_site(q, self.tcp_frame(tool)).rotation[:, 2].copy()
 
     def frame_jacobian(self, q: np.ndarray, fid: int) -> np.ndarray:
         """6 x nv Jacobian [v; w] of a frame, in LOCAL_WORLD_ALIGNED (site axes)."""
-        return pin.computeFrameJacobian(self.model, self.data, self.check_q(q), fid,
-                                        pin.LOCAL_WORLD_ALIGNED)
+        return pin.computeFrameJacobian(
+            self.model, self.data, self.check_q(q), fid, pin.LOCAL_WORLD_ALIGNED
+        )
 
     def update_geometry(self, q: np.ndarray) -> None:
         """Run FK and place every collision geometry (read collision_data.oMg afterwards)."""
         pin.forwardKinematics(self.model, self.data, q)
-        pin.updateGeometryPlacements(self.model, self.data, self.collision_model,
-                                     self.collision_data)
+        pin.updateGeometryPlacements(
+            self.model, self.data, self.collision_model, self.collision_data
+        )
 
     def geometry_ids(self, links: tuple[str, ...]) -> list[int]:
         """Collision geometry indices of the given links, in the given order."""
@@ -174,9 +185,14 @@ class RexArm:
         slew_in_site = jp[1]
         shoulder_in_slew = jp[2].translation
         centre = slew_in_site.act(np.array([0.0, 0.0, shoulder_in_slew[2]]))
-        radius = (np.hypot(shoulder_in_slew[0], shoulder_in_slew[1]) + np.linalg.norm(jp[3].translation)
-                  + np.linalg.norm(jp[4].translation) + self.q_upper[3]
-                  + np.linalg.norm(jp[5].translation) + np.linalg.norm(jp[6].translation))
+        radius = (
+            np.hypot(shoulder_in_slew[0], shoulder_in_slew[1])
+            + np.linalg.norm(jp[3].translation)
+            + np.linalg.norm(jp[4].translation)
+            + self.q_upper[3]
+            + np.linalg.norm(jp[5].translation)
+            + np.linalg.norm(jp[6].translation)
+        )
         return ReachEnvelope(centre, float(radius))
 
     def tool_reach_from_wrist_m(self, tool: str) -> float:
@@ -185,9 +201,11 @@ class RexArm:
         tool_roll_to_tcp = np.linalg.norm(tcp.placement.translation)
         return float(tool_roll_to_tcp + np.linalg.norm(self.model.jointPlacements[7].translation))
 
-    def within_envelope(self, position_in_site: np.ndarray, axis_in_site: np.ndarray,
-                        tool: str) -> bool:
-        """False when the target is certainly out of reach (wrist point beyond the envelope)."""
+    def within_envelope(
+        self, position_in_site: np.ndarray, axis_in_site: np.ndarray, tool: str
+    ) -> bool:
+        """Return False when the target is certainly out of reach (wrist beyond the envelope)."""
         wrist = position_in_site - self.tool_reach_from_wrist_m(tool) * axis_in_site
-        return bool(np.linalg.norm(wrist - self.envelope.slew_centre_in_site)
-                    <= self.envelope.max_radius_m)
+        return bool(
+            np.linalg.norm(wrist - self.envelope.slew_centre_in_site) <= self.envelope.max_radius_m
+        )

@@ -66,7 +66,7 @@ class JointTrajectory:
         return np.asarray(p), np.asarray(v), np.asarray(a)
 
     def time_at_fraction(self, segment: int, s: float) -> float:
-        """The time [s] at which segment `segment` has covered fraction s of its straight path."""
+        """Return the time [s] at which `segment` has covered fraction s of its straight path."""
         seg = self._segments[segment]
         q0, q1 = self.waypoints[segment], self.waypoints[segment + 1]
         j = int(np.argmax(np.abs(q1 - q0)))
@@ -100,8 +100,10 @@ def plan_segments(waypoints: np.ndarray, limits: JointLimits) -> JointTrajectory
         traj = Trajectory(dof)
         result = otg.calculate(inp, traj)
         if result != Result.Working:
-            raise TrajectoryError(f"ruckig returned {result} for segment {k}: "
-                                  f"{wps[k].round(4).tolist()} -> {wps[k + 1].round(4).tolist()}")
+            raise TrajectoryError(
+                f"ruckig returned {result} for segment {k}: "
+                f"{wps[k].round(4).tolist()} -> {wps[k + 1].round(4).tolist()}"
+            )
         segments.append(traj)
     return JointTrajectory(wps, segments)
 
@@ -117,15 +119,18 @@ class LimitViolation:
     bound: float
 
 
-def check_limits(traj: JointTrajectory, limits: JointLimits, dt_s: float = 0.02,
-                 slack: float = 1e-6) -> LimitViolation | None:
+def check_limits(
+    traj: JointTrajectory, limits: JointLimits, dt_s: float = 0.02, slack: float = 1e-6
+) -> LimitViolation | None:
     """Sample the trajectory every dt_s and return the first limit it breaks, if any."""
     n = max(2, int(np.ceil(traj.duration_s / dt_s)) + 1)
     for t in np.linspace(0.0, traj.duration_s, n):
         p, v, a = traj.sample_state(float(t))
-        for name, value, lo, hi in (("position", p, limits.q_lower, limits.q_upper),
-                                    ("velocity", v, -limits.v_max, limits.v_max),
-                                    ("acceleration", a, -limits.a_max, limits.a_max)):
+        for name, value, lo, hi in (
+            ("position", p, limits.q_lower, limits.q_upper),
+            ("velocity", v, -limits.v_max, limits.v_max),
+            ("acceleration", a, -limits.a_max, limits.a_max),
+        ):
             bad = np.nonzero((value < lo - slack) | (value > hi + slack))[0]
             if bad.size:
                 j = int(bad[0])

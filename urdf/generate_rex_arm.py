@@ -26,7 +26,9 @@ def _cyl_x_inertia(m: float, r: float, length: float) -> tuple[float, float, flo
     return (m * r**2 / 2, side, side)
 
 
-def _inertial(m: float, xyz: tuple[float, float, float], inertia: tuple[float, float, float]) -> str:
+def _inertial(
+    m: float, xyz: tuple[float, float, float], inertia: tuple[float, float, float]
+) -> str:
     ixx, iyy, izz = inertia
     return (
         f'    <inertial><origin xyz="{xyz[0]:.4f} {xyz[1]:.4f} {xyz[2]:.4f}"/><mass value="{m}"/>'
@@ -42,36 +44,63 @@ def _shape(kind: str, xyz: tuple[float, float, float], rpy: str, geom: str, colo
     return vis + col if kind == "both" else col
 
 
-def box_link(name: str, m: float, size: tuple[float, float, float], centre: tuple[float, float, float],
-             colour: str) -> str:
-    """A link whose geometry is one box."""
+def box_link(
+    name: str,
+    m: float,
+    size: tuple[float, float, float],
+    centre: tuple[float, float, float],
+    colour: str,
+) -> str:
+    """Return a link whose geometry is one box."""
     geom = f'<box size="{size[0]} {size[1]} {size[2]}"/>'
-    return (f'  <link name="{name}">\n' + _inertial(m, centre, _box_inertia(m, *size))
-            + _shape("both", centre, "0 0 0", geom, colour) + "  </link>\n")
+    return (
+        f'  <link name="{name}">\n'
+        + _inertial(m, centre, _box_inertia(m, *size))
+        + _shape("both", centre, "0 0 0", geom, colour)
+        + "  </link>\n"
+    )
 
 
 def cyl_x_link(name: str, m: float, r: float, length: float, x0: float, colour: str) -> str:
-    """A link whose geometry is one cylinder along local x starting at x0."""
+    """Return a link whose geometry is one cylinder along local x starting at x0."""
     centre = (x0 + length / 2, 0.0, 0.0)
     geom = f'<cylinder radius="{r}" length="{length}"/>'
-    return (f'  <link name="{name}">\n' + _inertial(m, centre, _cyl_x_inertia(m, r, length))
-            + _shape("both", centre, f"0 {HALF_PI} 0", geom, colour) + "  </link>\n")
+    return (
+        f'  <link name="{name}">\n'
+        + _inertial(m, centre, _cyl_x_inertia(m, r, length))
+        + _shape("both", centre, f"0 {HALF_PI} 0", geom, colour)
+        + "  </link>\n"
+    )
 
 
 def cyl_z_link(name: str, m: float, r: float, length: float) -> str:
-    """A link whose geometry is one upright cylinder standing on the link origin."""
+    """Return a link whose geometry is one upright cylinder standing on the link origin."""
     centre = (0.0, 0.0, length / 2)
     geom = f'<cylinder radius="{r}" length="{length}"/>'
     axial, side, _ = _cyl_x_inertia(m, r, length)
-    return (f'  <link name="{name}">\n' + _inertial(m, centre, (side, side, axial))
-            + _shape("both", centre, "0 0 0", geom, "yellow") + "  </link>\n")
+    return (
+        f'  <link name="{name}">\n'
+        + _inertial(m, centre, (side, side, axial))
+        + _shape("both", centre, "0 0 0", geom, "yellow")
+        + "  </link>\n"
+    )
 
 
-def joint(name: str, kind: str, parent: str, child: str, xyz: tuple[float, float, float],
-          axis: str = "", limit: tuple[float, float, float, float] | None = None, rpy: str = "0 0 0") -> str:
-    """A URDF joint; limit = (lower, upper, velocity, effort)."""
-    out = (f'  <joint name="{name}" type="{kind}"><parent link="{parent}"/><child link="{child}"/>'
-           f'<origin xyz="{xyz[0]} {xyz[1]} {xyz[2]}" rpy="{rpy}"/>')
+def joint(
+    name: str,
+    kind: str,
+    parent: str,
+    child: str,
+    xyz: tuple[float, float, float],
+    axis: str = "",
+    limit: tuple[float, float, float, float] | None = None,
+    rpy: str = "0 0 0",
+) -> str:
+    """Return a URDF joint; limit = (lower, upper, velocity, effort)."""
+    out = (
+        f'  <joint name="{name}" type="{kind}"><parent link="{parent}"/><child link="{child}"/>'
+        f'<origin xyz="{xyz[0]} {xyz[1]} {xyz[2]}" rpy="{rpy}"/>'
+    )
     if axis:
         out += f'<axis xyz="{axis}"/>'
     if limit:
@@ -81,16 +110,22 @@ def joint(name: str, kind: str, parent: str, child: str, xyz: tuple[float, float
 
 
 def tcp(tool: str, x: float) -> str:
-    """The tool frame: origin at the cutting point / sensor centre, local +z = working direction."""
-    return (f'  <link name="{tool}_tcp"/>\n'
-            + joint(f"{tool}_tcp_joint", "fixed", tool, f"{tool}_tcp", (x, 0, 0), rpy=f"0 {HALF_PI} 0"))
+    """Return the tool frame: origin at the cutting point / sensor centre, +z = working axis."""
+    return f'  <link name="{tool}_tcp"/>\n' + joint(
+        f"{tool}_tcp_joint", "fixed", tool, f"{tool}_tcp", (x, 0, 0), rpy=f"0 {HALF_PI} 0"
+    )
 
 
 def build() -> str:
-    """The whole URDF as a string."""
+    """Return the whole URDF as a string."""
     parts = ['<?xml version="1.0"?>\n<robot name="rex_arm">\n']
-    for name, rgba in [("grey", "0.4 0.4 0.4 1"), ("yellow", "0.9 0.7 0.1 1"),
-                       ("steel", "0.7 0.7 0.75 1"), ("blue", "0.2 0.3 0.8 1"), ("red", "0.8 0.2 0.2 1")]:
+    for name, rgba in [
+        ("grey", "0.4 0.4 0.4 1"),
+        ("yellow", "0.9 0.7 0.1 1"),
+        ("steel", "0.7 0.7 0.75 1"),
+        ("blue", "0.2 0.3 0.8 1"),
+        ("red", "0.8 0.2 0.2 1"),
+    ]:
         parts.append(f'  <material name="{name}"><color rgba="{rgba}"/></material>\n')
     parts.append('  <link name="site"/>\n')
     parts.append(joint("site_to_base", "fixed", "site", "base_link", (0, 0, 0)))
@@ -100,26 +135,89 @@ def build() -> str:
     parts.append(joint("rack_joint", "fixed", "base_link", "tool_rack", (0, 0, 0)))
     # Slew turret on the bed (bed top at 1.1 m); shoulder 1.6 m above the ground.
     parts.append(cyl_z_link("turret", 400.0, 0.4, 0.5))
-    parts.append(joint("slew", "revolute", "base_link", "turret", (0, 0, 1.1), "0 0 1",
-                       (-3.05, 3.05, 0.6, 30000.0)))
+    parts.append(
+        joint(
+            "slew",
+            "revolute",
+            "base_link",
+            "turret",
+            (0, 0, 1.1),
+            "0 0 1",
+            (-3.05, 3.05, 0.6, 30000.0),
+        )
+    )
     parts.append(box_link("boom", 350.0, (2.2, 0.25, 0.3), (1.1, 0.0, 0.0), "yellow"))
-    parts.append(joint("boom_lift", "revolute", "turret", "boom", (0.25, 0, 0.5), "0 -1 0",
-                       (-0.6, 1.4, 0.4, 60000.0)))
+    parts.append(
+        joint(
+            "boom_lift",
+            "revolute",
+            "turret",
+            "boom",
+            (0.25, 0, 0.5),
+            "0 -1 0",
+            (-0.6, 1.4, 0.4, 60000.0),
+        )
+    )
     parts.append(box_link("stick", 180.0, (1.5, 0.2, 0.22), (0.75, 0.0, 0.0), "yellow"))
-    parts.append(joint("stick_fold", "revolute", "boom", "stick", (2.2, 0, 0), "0 1 0",
-                       (0.1, 2.95, 0.5, 30000.0)))
+    parts.append(
+        joint(
+            "stick_fold",
+            "revolute",
+            "boom",
+            "stick",
+            (2.2, 0, 0),
+            "0 1 0",
+            (0.1, 2.95, 0.5, 30000.0),
+        )
+    )
     parts.append(box_link("telescope", 90.0, (1.3, 0.14, 0.14), (0.65, 0.0, 0.0), "steel"))
-    parts.append(joint("telescope_extend", "prismatic", "stick", "telescope", (0.2, 0, 0), "1 0 0",
-                       (0.0, 1.2, 0.3, 20000.0)))
+    parts.append(
+        joint(
+            "telescope_extend",
+            "prismatic",
+            "stick",
+            "telescope",
+            (0.2, 0, 0),
+            "1 0 0",
+            (0.0, 1.2, 0.3, 20000.0),
+        )
+    )
     parts.append(box_link("wrist_pitch_link", 30.0, (0.12, 0.16, 0.16), (0.06, 0.0, 0.0), "blue"))
-    parts.append(joint("wrist_pitch", "revolute", "telescope", "wrist_pitch_link", (1.3, 0, 0), "0 1 0",
-                       (-2.6, 2.6, 1.0, 4000.0)))
+    parts.append(
+        joint(
+            "wrist_pitch",
+            "revolute",
+            "telescope",
+            "wrist_pitch_link",
+            (1.3, 0, 0),
+            "0 1 0",
+            (-2.6, 2.6, 1.0, 4000.0),
+        )
+    )
     parts.append(box_link("wrist_yaw_link", 25.0, (0.12, 0.15, 0.15), (0.06, 0.0, 0.0), "blue"))
-    parts.append(joint("wrist_yaw", "revolute", "wrist_pitch_link", "wrist_yaw_link", (0.12, 0, 0),
-                       "0 0 1", (-2.9, 2.9, 1.0, 3000.0)))
+    parts.append(
+        joint(
+            "wrist_yaw",
+            "revolute",
+            "wrist_pitch_link",
+            "wrist_yaw_link",
+            (0.12, 0, 0),
+            "0 0 1",
+            (-2.9, 2.9, 1.0, 3000.0),
+        )
+    )
     parts.append(cyl_x_link("flange", 15.0, 0.09, 0.06, 0.0, "blue"))
-    parts.append(joint("tool_roll", "revolute", "wrist_yaw_link", "flange", (0.12, 0, 0), "1 0 0",
-                       (-3.1, 3.1, 1.5, 1500.0)))
+    parts.append(
+        joint(
+            "tool_roll",
+            "revolute",
+            "wrist_yaw_link",
+            "flange",
+            (0.12, 0, 0),
+            "1 0 0",
+            (-3.1, 3.1, 1.5, 1500.0),
+        )
+    )
     # Scanner: a 0.35 m bracket and a flat 0.6 x 0.6 m sensor array facing along the tool axis.
     parts.append(cyl_x_link("scanner", 20.0, 0.04, 0.35, 0.06, "red"))
     parts.append(box_link("scanner_head", 25.0, (0.08, 0.6, 0.6), (0.45, 0.0, 0.0), "red"))
@@ -136,7 +234,9 @@ def build() -> str:
     parts.append(cyl_x_link("secondary", 12.0, 0.03, 0.9, 0.06, "steel"))
     parts.append(cyl_x_link("secondary_cutter", 0.001, 0.05, 0.12, 0.96, "red"))
     parts.append(joint("secondary_mount", "fixed", "flange", "secondary", (0, 0, 0)))
-    parts.append(joint("secondary_cutter_joint", "fixed", "secondary", "secondary_cutter", (0, 0, 0)))
+    parts.append(
+        joint("secondary_cutter_joint", "fixed", "secondary", "secondary_cutter", (0, 0, 0))
+    )
     parts.append(tcp("secondary", 1.06))
     parts.append("</robot>\n")
     return "".join(parts)

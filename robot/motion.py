@@ -1,0 +1,221 @@
+"""Tool targets -> one checked, timed joint trajectory (IK + ruckig timing + sampled clearance).
+
+Each leg is a straight line in joint space (rest-to-rest, phase-synchronised ruckig segments), so
+clearance is checked on that line at a spacing that bounds how far any point of the arm moves
+between two samples. A leg that breaks a clearance rule is retried once as a detour the way an
+excavator operator would move: lift the tool straight up to a safe height, traverse, lower.
+"""
+
+from __future__ import annotations
+
+import weakref
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+import pinocchio as pin
+
+from robot.clearance import Box, ClearanceChecker, ClearanceReport
+from robot.ik import ToolIk
+from robot.model import RexArm
+from robot.trajectory import JointLimits, JointTrajectory, check_limits, plan_segments
+
+Vec3 = tuple[float, float, float]
+MAX_STEP_M = 0.05  # largest displacement of any arm point between clearance samples [m]
+MIN_STEP_M = 0.01  # floor, so a zero tolerance does not mean infinitely many samples [m]
+SAFE_HEIGHT_M = 0.3  # detours carry the tool's cutting point this high above ground [m]
+DETOUR_STEP_M = 0.15  # IK waypoint spacing along a detour's straight lines [m]
+GEOMETRY_MARGIN_M = 0.5  # how far collision geometry reaches beyond the tool point [m]
+_IK: weakref.WeakKeyDictionary[RexArm, ToolIk] = weakref.WeakKeyDictionary()
+
+
+@dataclass(frozen=True)
+class ToolTarget:
+    """Where the tool's cutting point goes (site frame [m]) and its working direction (unit)."""
+
+    position_m: Vec3
+    axis: Vec3
+
+
+@dataclass(frozen=True, eq=False)
+class MotionPlan:
+    """A checked, timed trajectory; min_clearance_m is to the closest buried box (inf if none)."""
+
+    trajectory: JointTrajectory
+    duration_s: float
+    q_end: np.ndarray
+    min_clearance_m: float
+    closest_pair: tuple[str, str]
+    samples: int = 0  # configurations checked for clearance
+
+
+@dataclass(frozen=True)
+class MotionFailure:
+    """Why no plan: an unreachable target, a clearance rule broken at t_s, or a joint limit."""
+
+    reason: Literal["unreachable", "clearance", "limit"]
+    message: str
+    target_index: int | None
+    t_s: float | None
+    pair: tuple[str, str] | None = None
+
+
+def limits_of(arm: RexArm) -> JointLimits:
+    """Return the arm's joint limits as a JointLimits record."""
+    return JointLimits(arm.q_lower, arm.q_upper, arm.v_max, arm.a_max, arm.j_max)
+
+
+def ik_for(arm: RexArm) -> ToolIk:
+    """Return the arm's IK solver (one per arm, deterministic)."""
+    solver = _IK.get(arm)
+    if solver is None:
+        solver = _IK[arm] = ToolIk(arm)
+    return solver
+
+
+def _reach_radii(arm: RexArm, tool: str, qs: Sequence[np.ndarray]) -> np.ndarray:
+    """Per joint: how far an arm point can be from that joint's axis [m] (1 for prismatic)."""
+    radii = np.where(arm.revolute, 0.0, 1.0)
+    fid = arm.tcp_frame(tool)
+    for q in qs:
+        pin.forwardKinematics(arm.model, arm.data, q)
+        tip = pin.updateFramePlacement(arm.model, arm.data, fid).translation
+        for j in range(arm.model.nq):
+            if arm.revolute[j]:
+                r = np.linalg.norm(tip - arm.data.oMi[j + 1].translation) + GEOMETRY_MARGIN_M
+                radii[j] = max(radii[j], r)
+    return radii
+
+
+def _leg_samples(
+    arm: RexArm, tool: str, q_a: np.ndarray, q_b: np.ndarray, step_m: float
+) -> np.ndarray:
+    """Return configurations along q_a -> q_b; no arm point moves more than step_m between two."""
+    bound_m = float(np.abs(q_b - q_a) @ _reach_radii(arm, tool, (q_a, q_b)))
+    n = max(1, int(np.ceil(bound_m / step_m)))
+    s = np.linspace(0.0, 1.0, n + 1)[:, None]
+    return np.asarray(q_a + s * (q_b - q_a))
+
+
+def _solve(
+    arm: RexArm, tool: str, target: ToolTarget, q_seed: np.ndarray
+) -> tuple[np.ndarray, str]:
+    res = ik_for(arm).solve(tool, np.asarray(target.position_m), np.asarray(target.axis), q_seed)
+    return res.q, ("" if res.converged else str(res.reason))
+
+
+def _detour(
+    arm: RexArm, tool: str, q_a: np.ndarray, target: ToolTarget, q_b: np.ndarray
+) -> list[np.ndarray] | None:
+    """IK waypoints lifting the tool from q_a to a safe height, across, and down to q_b."""
+    p_a, axis_a = arm.tool_position(q_a, tool), arm.tool_axis(q_a, tool)
+    p_b = np.asarray(target.position_m, dtype=float)
+    z_safe = max(SAFE_HEIGHT_M, p_a[2], p_b[2])
+    points: list[tuple[np.ndarray, np.ndarray]] = []
+    for start, end, axis in (
+        (p_a, np.array([p_a[0], p_a[1], z_safe]), axis_a),
+        (
+            np.array([p_a[0], p_a[1], z_safe]),
+            np.array([p_b[0], p_b[1], z_safe]),
+            np.asarray(target.axis, dtype=float),
+        ),
+        (np.array([p_b[0], p_b[1], z_safe]), p_b, np.asarray(target.axis)),
+    ):
+        n = max(1, int(np.ceil(np.linalg.norm(end - start) / DETOUR_STEP_M)))
+        points += [(start + (end - start) * k / n, axis) for k in range(1, n + 1)]
+    qs, q = [], q_a
+    for p, axis in points[:-1]:
+        step = ToolTarget((float(p[0]), float(p[1]), float(p[2])),
+                          (float(axis[0]), float(axis[1]), float(axis[2])))
+        q, why = _solve(arm, tool, step, q)
+        if why:
+            return None
+        qs.append(q)
+    return [*qs, q_b]
+
+
+def plan_motion(
+    arm: RexArm,
+    tool: str,
+    q_start: np.ndarray,
+    targets: Sequence[ToolTarget],
+    obstacles: Sequence[Box],
+    free_space: Sequence[Box],
+    site: Box,
+    max_step_m: float = MAX_STEP_M,
+    allow_detour: bool = True,
+    limit_dt_s: float = 0.1,
+) -> MotionPlan | MotionFailure:
+    """Plan q_start -> targets[0] -> ... as one trajectory, or say which rule prevents it."""
+    q_start = arm.check_q(q_start)
+    checker = ClearanceChecker(arm, tool, obstacles, free_space, site)
+    tols = [b.tolerance_m for b in obstacles if b.tolerance_m > 0]
+    step_m = max(MIN_STEP_M, min([max_step_m, *tols]))
+    waypoints, q = [q_start], q_start
+    n_samples = 0
+    worst = ClearanceReport(np.inf, ("", ""), None)
+    for i, target in enumerate(targets):
+        q_next, why = _solve(arm, tool, target, q)
+        if why:
+            return MotionFailure(
+                "unreachable",
+                f"target {i} at {target.position_m} axis {target.axis} for {tool}: {why}",
+                i,
+                None,
+            )
+        legs = [q, q_next]
+        rep, leg_qs = _check_legs(arm, tool, checker, legs, step_m)
+        if not rep.ok and allow_detour:
+            detour = _detour(arm, tool, q, target, q_next)
+            if detour is not None:
+                rep2, leg_qs2 = _check_legs(arm, tool, checker, [q, *detour], step_m)
+                if rep2.ok:
+                    rep, leg_qs, legs = rep2, leg_qs2, [q, *detour]
+        first_segment = len(waypoints) - 1
+        if not rep.ok:
+            assert rep.violation is not None
+            seg, frac = leg_qs[rep.violation.sample][1]
+            traj = plan_segments(np.array([*waypoints, *legs[1:]]), limits_of(arm))
+            t_s = traj.time_at_fraction(first_segment + seg, frac)
+            v = rep.violation
+            return MotionFailure(
+                "clearance",
+                f"{v.kind} rule broken on the way to target {i} "
+                f"at t = {t_s:.2f} s: {v.pair[0]} - {v.pair[1]} distance "
+                f"{v.distance_m:.3f} m, needs {v.required_m:.3f} m",
+                i,
+                t_s,
+                v.pair,
+            )
+        if rep.min_clearance_m < worst.min_clearance_m:
+            worst = rep
+        waypoints += legs[1:]
+        n_samples += len(leg_qs)
+        q = q_next
+    traj = plan_segments(np.array(waypoints), limits_of(arm))
+    breach = check_limits(traj, limits_of(arm), dt_s=limit_dt_s)
+    if breach is not None:
+        return MotionFailure(
+            "limit",
+            f"joint {arm.joint_names[breach.joint]} {breach.quantity} "
+            f"{breach.value:.4f} beyond {breach.bound:.4f} at t = {breach.t_s:.2f} s",
+            None,
+            breach.t_s,
+        )
+    return MotionPlan(
+        traj, traj.duration_s, q.copy(), worst.min_clearance_m, worst.closest_pair, n_samples
+    )
+
+
+def _check_legs(
+    arm: RexArm, tool: str, checker: ClearanceChecker, legs: list[np.ndarray], step_m: float
+) -> tuple[ClearanceReport, list[tuple[np.ndarray, tuple[int, float]]]]:
+    """Sample the straight joint legs and check them; each sample keeps (leg, fraction)."""
+    tagged: list[tuple[np.ndarray, tuple[int, float]]] = []
+    for k in range(len(legs) - 1):
+        qs = _leg_samples(arm, tool, legs[k], legs[k + 1], step_m)
+        fracs = np.linspace(0.0, 1.0, len(qs))
+        tagged += [(qq, (k, float(f))) for qq, f in zip(qs[1:], fracs[1:], strict=True)]
+    rep = checker.check_path(np.array([s for s, _ in tagged]))
+    return rep, tagged

@@ -1,0 +1,82 @@
+"""Tests for robot.clearance: coal distances against analytic values, soil and free space."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from robot_fixtures import SITE, arm
+
+from robot.clearance import Box, ClearanceChecker, soil_boxes, subtract
+from robot.ik import ToolIk
+from robot.model import RexArm
+
+__all__ = ["arm"]
+DOWN = np.array([0.0, 0.0, -1.0])
+
+
+def _auger_down(arm: RexArm) -> tuple[np.ndarray, np.ndarray]:
+    """Return a configuration with the tool exactly vertical (wrist pitch cancels the arm)."""
+    boom, fold = 0.8, 1.6
+    q = np.array([0.0, boom, fold, 0.3, boom - fold + np.pi / 2, 0.0, 0.0])
+    np.testing.assert_allclose(arm.tool_axis(q, "primary"), DOWN, atol=1e-12)
+    return q, arm.tool_position(q, "primary")
+
+
+def test_distance_to_box_matches_the_analytic_box_to_box_distance(arm: RexArm) -> None:
+    """With the auger straight down, its cutter-to-box distance equals the analytic gap."""
+    q, (x, y, z) = _auger_down(arm)
+    # Cutter: cylinder r = 0.15 from the tip z up 0.3 m; one box 0.4 m below, one 0.15 m beside.
+    below = Box((x - 0.2, y - 0.2, z - 0.8), (x + 0.2, y + 0.2, z - 0.4), "below")
+    beside = Box((x + 0.3, y - 0.1, z), (x + 0.5, y + 0.1, z + 0.2), "beside")
+    ck = ClearanceChecker(arm, "primary", [below, beside], [Box((0, 0, -2), (2, 2, 0))], SITE)
+    dist = ck.distances(q)
+    assert dist[("primary_cutter", "below")] == pytest.approx(0.4, abs=1e-6)
+    assert dist[("primary_cutter", "beside")] == pytest.approx(0.15, abs=1e-6)
+    report = ck.check(q)
+    assert report.ok and report.closest_pair == ("primary_cutter", "beside")
+    assert report.min_clearance_m == pytest.approx(0.15, abs=1e-6)
+
+
+def test_tolerance_violation_names_the_pair(arm: RexArm) -> None:
+    """A box closer than its tolerance is an obstacle violation naming the geometry and the box."""
+    q, (x, y, z) = _auger_down(arm)
+    pipe = Box((x - 0.2, y - 0.2, z - 0.3), (x + 0.2, y + 0.2, z - 0.1), "pipe", tolerance_m=0.15)
+    report = ClearanceChecker(arm, "primary", [pipe], [], SITE).check(q)
+    assert report.violation is not None and report.violation.kind == "obstacle"
+    assert report.violation.pair == ("primary_cutter", "pipe")
+    assert report.violation.distance_m == pytest.approx(0.1, abs=1e-6)
+
+
+def test_only_the_cutting_zone_may_enter_soil(arm: RexArm) -> None:
+    """The cutter may be in soil; the shank in soil is a soil violation unless the soil is free."""
+    ik = ToolIk(arm)
+    q_cut = ik.solve("primary", np.array([0.7, 0.7, -0.28]), DOWN, arm.q_stow).q
+    assert ClearanceChecker(arm, "primary", [], [], SITE).check(q_cut).ok
+    q_deep = ik.solve("primary", np.array([0.7, 0.7, -0.6]), DOWN, q_cut).q
+    report = ClearanceChecker(arm, "primary", [], [], SITE).check(q_deep)
+    assert report.violation is not None and report.violation.pair == ("primary", "soil")
+    hole = Box((0.5, 0.5, -0.35), (0.9, 0.9, 0.0), "hole")
+    assert ClearanceChecker(arm, "primary", [], [hole], SITE).check(q_deep).ok
+
+
+def test_soil_is_the_slab_minus_free_space() -> None:
+    """Soil boxes plus free boxes tile the slab: volumes add up and none overlaps a free box."""
+    free = (Box((0.2, 0.2, -0.6), (0.6, 0.6, 0.0)), Box((0.4, 0.4, -1.0), (1.0, 0.9, -0.3)))
+    soil = soil_boxes(SITE, free)
+    slab = soil_boxes(SITE, ())
+    free_union = free[0].volume_m3 + sum(b.volume_m3 for b in subtract(free[1], free[0]))
+    assert sum(b.volume_m3 for b in soil) == pytest.approx(slab[0].volume_m3 - free_union)
+    for s in soil:
+        for f in free:
+            overlap = np.minimum(s.hi, f.hi) - np.maximum(s.lo, f.lo)
+            assert np.any(overlap <= 1e-12)
+
+
+def test_tool_against_the_truck_is_a_self_violation(arm: RexArm) -> None:
+    """Folding the auger into the truck bed is reported as a self-collision with the truck."""
+    q = arm.q_stow.copy()
+    q[0] = 3.0  # slew round over the bed, tool hanging into it
+    q[3] = 0.8
+    report = ClearanceChecker(arm, "primary", [], [], SITE).check(q)
+    assert report.violation is not None and report.violation.kind == "self"
+    assert report.violation.pair[1] in ("base_link", "tool_rack")

@@ -1,0 +1,77 @@
+"""Tests for robot.ik: convergence over the site, out-of-reach reporting, full pose, determinism."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+from robot_fixtures import arm, site_grid
+
+from robot.ik import ToolIk
+from robot.model import HEADINGS, RexArm
+
+__all__ = ["arm"]
+
+
+def test_ik_converges_on_a_site_grid_for_each_tool(arm: RexArm) -> None:
+    """Each tool pointing down reaches every point of a 4^3 grid of the site, within 0.5 mm."""
+    ik = ToolIk(arm)
+    down = np.array(HEADINGS["down"])
+    for tool in arm.tool_names:
+        q = arm.q_stow
+        for p in site_grid(4):
+            res = ik.solve(tool, p, down, q)
+            assert res.converged, (tool, p, res.reason)
+            assert np.linalg.norm(arm.tool_position(res.q, tool) - p) < 5e-4
+            assert arm.tool_axis(res.q, tool) @ down > 1 - 1e-5
+            assert np.all(res.q >= arm.q_lower) and np.all(res.q <= arm.q_upper)
+            q = res.q
+
+
+def test_secondary_points_horizontal_deep_in_the_hole(arm: RexArm) -> None:
+    """The air knife can point along +-x and +-y at 4 ft depth across the middle of the site."""
+    ik = ToolIk(arm)
+    for heading in ("+x", "-x", "+y", "-y"):
+        for x in (0.4, 0.8, 1.2):
+            res = ik.solve(
+                "secondary", np.array([x, 0.76, -1.22]), np.array(HEADINGS[heading]), arm.q_stow
+            )
+            assert res.converged, (heading, x, res.reason)
+
+
+def test_out_of_reach_is_reported_quickly(arm: RexArm) -> None:
+    """A target 10 m away is out_of_reach without iterating (well under a millisecond)."""
+    ik = ToolIk(arm)
+    t0 = time.perf_counter()
+    res = ik.solve("primary", np.array([10.0, 0.0, -1.0]), np.array([0.0, 0.0, -1.0]), arm.q_stow)
+    elapsed = time.perf_counter() - t0
+    assert not res.converged and res.reason == "out_of_reach" and res.iterations == 0
+    assert elapsed < 2e-3
+
+
+def test_unreachable_inside_envelope_says_why(arm: RexArm) -> None:
+    """A target inside the envelope but beyond the joints' reach fails with a typed reason."""
+    res = ToolIk(arm, restarts=2).solve(
+        "primary", np.array([3.9, 0.76, -1.5]), np.array([0.0, 0.0, -1.0]), arm.q_stow
+    )
+    assert not res.converged and res.reason in ("joint_limit", "singular", "out_of_reach")
+
+
+def test_full_pose_ik_fixes_the_roll(arm: RexArm) -> None:
+    """With a rotation given, the tcp frame's whole orientation matches it."""
+    rng = np.random.default_rng(5)
+    q_goal = rng.uniform(arm.q_lower * 0.6, arm.q_upper * 0.6)
+    goal = arm.frame_pose_in_site(q_goal, arm.tcp_frame("primary"))
+    q_seed = q_goal + rng.normal(0.0, 0.2, 7)
+    res = ToolIk(arm).solve("primary", goal.translation, goal.rotation[:, 2], q_seed, goal.rotation)
+    assert res.converged
+    got = arm.frame_pose_in_site(res.q, arm.tcp_frame("primary"))
+    np.testing.assert_allclose(got.rotation, goal.rotation, atol=3e-3)
+
+
+def test_ik_is_deterministic(arm: RexArm) -> None:
+    """The same target and seed give bit-identical joint solutions, restarts included."""
+    p, a = np.array([1.4, 0.1, -1.45]), np.array([1.0, 0.0, 0.0])
+    q1 = ToolIk(arm).solve("primary", p, a, np.zeros(7)).q
+    q2 = ToolIk(arm).solve("primary", p, a, np.zeros(7)).q
+    assert q1.tobytes() == q2.tobytes()
