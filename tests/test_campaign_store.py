@@ -75,3 +75,11 @@ def test_a_folder_with_rows_needs_resume_and_the_same_arguments(tmp_path: Path) 
     check_manifest(tmp_path, {"random": 4, "seed": 0}, resume=True)
     with pytest.raises(RexError, match=r"was started with other arguments \(seed\)"):
         check_manifest(tmp_path, {"random": 4, "seed": 1}, resume=True)
+
+
+def test_the_campaign_knows_the_runners_strategies() -> None:
+    """The campaign's list of strategies is the runner's."""
+    from rex_bt.campaign.plan import STRATEGIES
+    from rex_bt.runner import STRATEGIES as RUNNER_STRATEGIES
+
+    assert tuple(RUNNER_STRATEGIES) == STRATEGIES

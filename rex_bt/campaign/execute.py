@@ -4,8 +4,10 @@ from __future__ import annotations
 
 import multiprocessing
 import time
+from collections import deque
 from collections.abc import Iterator, Sequence
-from concurrent.futures import Future, ProcessPoolExecutor, as_completed
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
 from dataclasses import fields
 from typing import Any
 
@@ -28,61 +30,85 @@ def _base_row(task: Task) -> Row:
     return row
 
 
-def error_row(task: Task, err: BaseException, wall_s: float = 0.0) -> Row:
+def error_row(task: Task, err: BaseException | str, wall_s: float = 0.0) -> Row:
     """Make the row of a run that failed: outcome `error`, the exception as one line."""
     row = _base_row(task)
-    message = " ".join(str(err).split()) or "(no message)"
-    row.update(outcome=ERROR_OUTCOME, reason="the run failed", wall_s=round(wall_s, 4),
-               error=f"{type(err).__name__}: {message}")
+    if isinstance(err, BaseException):
+        message = " ".join(str(err).split()) or "(no message)"
+        err = f"{type(err).__name__}: {message}"
+    row.update(outcome=ERROR_OUTCOME, reason="the run failed", wall_s=round(wall_s, 4), error=err)
     return row
-
-
-def target_depth_m(world_path: str) -> float:
-    """Read the depth of the target's top face below the surface [m] from the world file."""
-    from rex_bt.scenario import load_scenario
-
-    return round(-load_scenario(world_path).target.bounds.hi[2], 4)
 
 
 def run_task(task: Task) -> Row:
     """Run one task headless and return its row; never raises for a failing run."""
     start = time.perf_counter()
     try:
-        from rex_bt.runner import run_world
+        from rex_bt.runner import run_scenario
+        from rex_bt.scenario import load_scenario, load_scenario_text
 
-        depth = target_depth_m(task.world_path)
-        result = run_world(task.world_path, strategy=task.strategy, rules=task.rules,
-                           seed=task.seed)
+        scenario = (load_scenario(task.world_path) if task.world_text is None
+                    else load_scenario_text(task.world_text, task.world_path))
+        result = run_scenario(scenario, strategy=task.strategy, rules=task.rules, seed=task.seed)
         doc = result.as_json()
     except Exception as err:  # one failing run is a row, not the end of the campaign
         return error_row(task, err, time.perf_counter() - start)
     row = _base_row(task)
-    row.update(outcome=doc["outcome"], reason=doc["reason"], target_depth_m=depth,
+    row.update(outcome=doc["outcome"], reason=doc["reason"],
+               target_depth_m=round(-scenario.target.bounds.hi[2], 4),
                wall_s=round(time.perf_counter() - start, 4))
     row.update({name: doc["stats"][name] for name in STAT_FIELDS})
     return row
 
 
+def _pool(workers: int) -> ProcessPoolExecutor:
+    return ProcessPoolExecutor(max_workers=workers,
+                               mp_context=multiprocessing.get_context("forkserver"))
+
+
 def run_local(tasks: Sequence[Task], workers: int) -> Iterator[Row]:
-    """Run on a local process pool of `workers` processes, yielding rows in completion order."""
+    """Run on a local process pool of `workers` processes, yielding rows in completion order.
+
+    At most `workers` runs are in flight, so when a run kills its process (a native crash) only
+    those few are suspects: each is retried alone, and the one that dies alone is an error row.
+    """
     if workers < 1:
         raise RexError(f"--workers: expected at least 1, found {workers}")
-    if not tasks:
-        return
-    context = multiprocessing.get_context("forkserver")
-    pool = ProcessPoolExecutor(max_workers=min(workers, len(tasks)), mp_context=context)
-    try:
-        futures: dict[Future[Row], Task] = {pool.submit(run_task, t): t for t in tasks}
-        for future in as_completed(futures):
-            yield _row_of(future, futures[future])
-    finally:
-        pool.shutdown(wait=True, cancel_futures=True)
+    queue = deque(tasks)
+    suspects: deque[Task] = deque()
+    while queue or suspects:
+        alone = bool(suspects)
+        source = suspects if alone else queue
+        pool = _pool(1 if alone else min(workers, len(queue)))
+        running: dict[Future[Row], Task] = {}
+        try:
+            while source or running:
+                while source and len(running) < (1 if alone else workers):
+                    task = source.popleft()
+                    running[pool.submit(run_task, task)] = task
+                finished, _ = wait(running, return_when=FIRST_COMPLETED)
+                broken = False
+                for future in finished:
+                    task = running.pop(future)
+                    try:
+                        yield future.result()
+                    except BrokenProcessPool:
+                        broken = True
+                        if alone:
+                            yield error_row(task, "WorkerDied: the run killed its worker process")
+                        else:
+                            suspects.append(task)
+                if broken:
+                    suspects.extend(running.values())
+                    break
+        finally:
+            pool.shutdown(wait=True, cancel_futures=True)
 
 
 def run_dask(tasks: Sequence[Task], address: str) -> Iterator[Row]:
     """Run on the Dask distributed scheduler at `address`, yielding rows in completion order.
 
-    Its workers must be able to import `rex_bt` (the same install as here).
+    Its workers need `rex_bt` installed (the same version); world files travel with the tasks.
     """
     try:
         import distributed
@@ -99,19 +125,14 @@ def run_dask(tasks: Sequence[Task], address: str) -> Iterator[Row]:
         by_key = {f.key: t for f, t in zip(futures, tasks, strict=True)}
         try:
             for future in distributed.as_completed(futures):
-                yield _row_of(future, by_key[future.key])
+                try:
+                    yield future.result()
+                except Exception as err:  # e.g. KilledWorker: one run lost, not the campaign
+                    yield error_row(by_key[future.key], err)
         finally:
             client.cancel(futures)
     finally:
         client.close()
-
-
-def _row_of(future: Any, task: Task) -> Row:
-    """Take the row a finished future holds, or make an error row when its worker died."""
-    try:
-        return dict(future.result())
-    except Exception as err:  # a crashed worker loses one run, not the campaign
-        return error_row(task, err)
 
 
 def run_tasks(tasks: Sequence[Task], *, workers: int, scheduler: str | None) -> Iterator[Row]:

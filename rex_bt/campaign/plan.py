@@ -26,11 +26,12 @@ class Rulebook:
 class Task:
     """One run of a campaign: a plain, picklable record sent to a worker."""
 
-    world_path: str  # absolute path of the world file
+    world_path: str  # absolute path of the world file, where the campaign runs
     strategy: str
     rulebook: str  # label
-    rules: str | None  # what `run_world(rules=...)` gets
+    rules: str | None  # what `run_scenario(rules=...)` gets
     seed: int
+    world_text: str | None = None  # the file's text, so that workers need no shared disk
 
     @property
     def world(self) -> str:
@@ -121,6 +122,14 @@ def generate_worlds(folder: Path, count: int, seed: int, obstructions: int) -> t
     return tuple(paths)
 
 
+def _read_text(path: Path) -> str | None:
+    """Read a world file as text; None when it cannot be (its run then fails with the reason)."""
+    try:
+        return path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError):
+        return None
+
+
 def build_plan(
     worlds: tuple[Path, ...],
     strategies: tuple[str, ...],
@@ -128,8 +137,9 @@ def build_plan(
     seed: int,
 ) -> tuple[Task, ...]:
     """Every world x strategy x rulebook at `seed`, sorted by key."""
+    texts = {world: _read_text(world) for world in worlds}
     tasks = [
-        Task(str(world), strategy, book.label, book.rules, seed)
+        Task(str(world), strategy, book.label, book.rules, seed, texts[world])
         for world in worlds
         for strategy in strategies
         for book in rulebooks
