@@ -16,6 +16,7 @@ DISTRIBUTIONS = (
     ("passed", "passed"),
 )
 LOG_SCALE = frozenset({"clips", "passed"})
+MARKERS = {"element": ("o", 70), "sequence": ("s", 32), "volume": ("D", 10)}
 COLOURS = {"element": "tab:red", "sequence": "tab:orange", "volume": "tab:blue"}
 
 
@@ -69,7 +70,11 @@ def plot_distributions(rows: list[Row], path: Path) -> Path | None:
 
 
 def plot_excavated_vs_depth(rows: list[Row], path: Path) -> Path | None:
-    """Excavated % against the target's depth, one colour per strategy (marker per rulebook)."""
+    """Scatter excavated % against the target's depth, coloured by strategy; a panel per rulebook.
+
+    Nested hollow markers keep coincident points of the three strategies visible (the excavated
+    result should not depend on the strategy).
+    """
     done = [r for r in rows if r["outcome"] != ERROR_OUTCOME
             and r.get("target_depth_m") is not None and r.get("excavated_pct") is not None]
     if not done:
@@ -77,19 +82,20 @@ def plot_excavated_vs_depth(rows: list[Row], path: Path) -> Path | None:
     plt = _pyplot()
     groups = _groups(done)
     books = sorted({p[1] for p in groups})
-    markers = "os^Dvx+*"
-    fig, ax = plt.subplots(figsize=(7, 5))
-    for strategy, book in groups:
-        pts = [r for r in done if r["strategy"] == strategy and r["rulebook"] == book]
-        ax.scatter([r["target_depth_m"] for r in pts], [r["excavated_pct"] for r in pts],
-                   s=18, alpha=0.6, color=COLOURS.get(strategy, "tab:gray"),
-                   marker=markers[books.index(book) % len(markers)],
-                   label=strategy if len(books) == 1 else f"{strategy} / {book}")
-    ax.set_xlabel("target depth (top face below surface) [m]")
-    ax.set_ylabel("excavated [%]")
-    ax.set_title("Excavated share of the site against target depth")
-    ax.grid(alpha=0.3)
-    ax.legend()
+    fig, axes = plt.subplots(1, len(books), figsize=(7 * len(books), 5), squeeze=False)
+    for ax, book in zip(axes[0], books, strict=True):
+        for strategy in [g[0] for g in groups if g[1] == book]:
+            pts = [r for r in done if r["strategy"] == strategy and r["rulebook"] == book]
+            marker, size = MARKERS.get(strategy, ("o", 20))
+            colour = COLOURS.get(strategy, "tab:gray")
+            ax.scatter([r["target_depth_m"] for r in pts], [r["excavated_pct"] for r in pts],
+                       s=size, marker=marker, facecolors="none", edgecolors=colour,
+                       linewidths=1.2, label=f"{strategy} ({len(pts)})")
+        ax.set_xlabel("target depth (top face below surface) [m]")
+        ax.set_ylabel("excavated [%]")
+        ax.set_title(f"Excavated share of the site against target depth ({book})")
+        ax.grid(alpha=0.3)
+        ax.legend()
     fig.tight_layout()
     fig.savefig(path, dpi=100)
     plt.close(fig)
