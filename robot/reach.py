@@ -1,0 +1,90 @@
+"""Reach: the share of a site each tool can work from the truck, per heading, and where not.
+
+A grid of cell centres is solved by IK with the tool axis along the heading, in serpentine order
+so each solve is seeded by its neighbour's solution (a few iterations each). Kinematic reach
+only: clearance depends on what has been excavated, which motion planning checks later.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from robot.clearance import Box
+from robot.ik import ToolIk
+from robot.model import HEADINGS, RexArm
+
+
+@dataclass(frozen=True)
+class DepthBand:
+    """One layer of the grid: its z range [m] and the share of its cells reached."""
+
+    z_lo_m: float
+    z_hi_m: float
+    share: float
+    missed_bounds: Box | None  # bounding box of the missed cells in this band
+
+
+@dataclass(frozen=True)
+class ReachShare:
+    """Kinematic reach of one tool along one heading over a site box."""
+
+    tool: str
+    heading: str
+    share: float  # reached cells / all cells
+    cells: int
+    resolution_m: float
+    bands: tuple[DepthBand, ...]  # top first
+
+    @property
+    def missed_bands(self) -> tuple[DepthBand, ...]:
+        """Return the bands with any cell out of reach."""
+        return tuple(b for b in self.bands if b.share < 1.0)
+
+
+def _cells(lo: float, hi: float, res: float) -> np.ndarray:
+    n = max(1, round((hi - lo) / res))
+    return lo + (np.arange(n) + 0.5) * (hi - lo) / n
+
+
+def reach_share(arm: RexArm, site: Box, tool: str, heading: str, resolution_m: float = 0.1,
+                ik: ToolIk | None = None) -> ReachShare:
+    """Solve IK at every cell centre of `site` with the tool axis along `heading`."""
+    solver = ik or ToolIk(arm, max_iterations=40, restarts=1)
+    axis = np.array(HEADINGS[heading])
+    xs = _cells(site.lo[0], site.hi[0], resolution_m)
+    ys = _cells(site.lo[1], site.hi[1], resolution_m)
+    zs = _cells(site.lo[2], site.hi[2], resolution_m)[::-1]
+    bands = []
+    q = arm.q_stow.copy()
+    total = 0
+    for kz, z in enumerate(zs):
+        missed = []
+        for ky, y in enumerate(ys if kz % 2 == 0 else ys[::-1]):
+            for x in xs if (ky + kz) % 2 == 0 else xs[::-1]:
+                res = solver.solve(tool, np.array([x, y, z]), axis, q)
+                if res.converged:
+                    q = res.q
+                else:
+                    missed.append((x, y))
+        n = len(xs) * len(ys)
+        total += n - len(missed)
+        half = (site.hi[2] - site.lo[2]) / len(zs) / 2
+        bounds = None
+        if missed:
+            m = np.array(missed)
+            bounds = Box((float(m[:, 0].min()), float(m[:, 1].min()), float(z - half)),
+                         (float(m[:, 0].max()), float(m[:, 1].max()), float(z + half)), "missed")
+        bands.append(DepthBand(float(z - half), float(z + half), 1.0 - len(missed) / n, bounds))
+    cells = len(xs) * len(ys) * len(zs)
+    return ReachShare(tool, heading, total / cells, cells, resolution_m, tuple(bands))
+
+
+def reach_table(arm: RexArm, site: Box, resolution_m: float = 0.1) -> list[ReachShare]:
+    """Return reach for every tool and heading (the scanner only looks down)."""
+    out = []
+    for tool in arm.tool_names:
+        for heading in HEADINGS if tool != "scanner" else ("down",):
+            out.append(reach_share(arm, site, tool, heading, resolution_m))
+    return out

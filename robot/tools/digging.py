@@ -1,0 +1,65 @@
+"""The excavators' local planner: layers top-down going down, slices when advancing a face."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from robot.clearance import Box
+from robot.motion import ToolTarget
+from robot.tools.passes import Element, PassPlan, bands, centres, check_element, check_heading
+
+
+def _target(p: np.ndarray, axis: np.ndarray) -> ToolTarget:
+    return ToolTarget((float(p[0]), float(p[1]), float(p[2])),
+                      (float(axis[0]), float(axis[1]), float(axis[2])))
+
+
+def dig_passes(volume: Box, heading: str, element_m: Element) -> list[PassPlan]:
+    """Plan the passes that remove `volume` with an excavator working along `heading`.
+
+    Down: layers of thickness reach_z from the top, each rastered boustrophedon in strips along x
+    of width reach_y, targets at element centres (spacing reach_x) on the layer's floor.
+    Horizontal (+-x, +-y): slices of depth reach_z along the heading from the near face, each
+    worked top-down in rows with targets on the slice's far face. Across the face the element is
+    reach_y wide and reach_x high for +-x, reach_x wide and reach_y high for +-y.
+    """
+    rx, ry, rz = check_element(element_m)
+    axis = check_heading(heading)
+    lo, hi = np.asarray(volume.lo, dtype=float), np.asarray(volume.hi, dtype=float)
+    plans: list[PassPlan] = []
+    if heading == "down":
+        for z_lo, z_hi in reversed(bands(lo[2], hi[2], rz)):
+            for k, (y_lo, y_hi) in enumerate(bands(lo[1], hi[1], ry)):
+                xs = centres(lo[0], hi[0], rx)
+                xs = xs if k % 2 == 0 else xs[::-1]
+                y_c = (y_lo + y_hi) / 2
+                targets = tuple(_target(np.array([x, y_c, z_lo]), axis) for x in xs)
+                swept = Box((float(lo[0]), y_lo, z_lo), (float(hi[0]), y_hi, z_hi),
+                            f"{volume.name}:layer")
+                plans.append(PassPlan(swept, targets))
+        return plans
+    along = 0 if heading in ("+x", "-x") else 1
+    across = 1 - along
+    wide, high = (ry, rx) if along == 0 else (rx, ry)
+    sign = 1.0 if heading.startswith("+") else -1.0
+    slices = bands(lo[along], hi[along], rz)
+    slices = slices if sign > 0 else slices[::-1]
+    for s_lo, s_hi in slices:
+        face = s_hi if sign > 0 else s_lo
+        for k, (z_lo, z_hi) in enumerate(reversed(bands(lo[2], hi[2], high))):
+            cs = centres(lo[across], hi[across], wide)
+            cs = cs if k % 2 == 0 else cs[::-1]
+            z_c = (z_lo + z_hi) / 2
+            face_targets: list[ToolTarget] = []
+            for c in cs:
+                p = np.empty(3)
+                p[along], p[across], p[2] = face, c, z_c
+                face_targets.append(_target(p, axis))
+            box_lo, box_hi = lo.copy(), hi.copy()
+            box_lo[along], box_hi[along] = s_lo, s_hi
+            box_lo[2], box_hi[2] = z_lo, z_hi
+            swept = Box((float(box_lo[0]), float(box_lo[1]), float(box_lo[2])),
+                        (float(box_hi[0]), float(box_hi[1]), float(box_hi[2])),
+                        f"{volume.name}:slice")
+            plans.append(PassPlan(swept, tuple(face_targets)))
+    return plans

@@ -1,0 +1,60 @@
+"""Pass records and the raster geometry shared by the tools' local planners."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from robot.clearance import Box
+from robot.errors import RobotError, UnknownHeading
+from robot.model import HEADINGS
+from robot.motion import ToolTarget
+
+Element = tuple[float, float, float]
+
+
+@dataclass(frozen=True)
+class PassPlan:
+    """One pass of a tool: the box its cutting zone (or sensor head) sweeps, and its targets."""
+
+    swept: Box
+    targets: tuple[ToolTarget, ...]
+
+
+@dataclass(frozen=True)
+class ToolGeometry:
+    """A tool's gross geometry [m]: shank length and the cutting zone beyond it."""
+
+    shank_length_m: float
+    zone_length_m: float  # along the tool axis, ending at the cutting point
+    zone_width_m: float  # across the axis
+
+
+def check_heading(heading: str) -> np.ndarray:
+    """Return the unit axis of a heading name, or UnknownHeading."""
+    if heading not in HEADINGS:
+        raise UnknownHeading(heading, HEADINGS)
+    return np.array(HEADINGS[heading])
+
+
+def check_element(element_m: Element) -> Element:
+    """Return the element if every size is positive, else RobotError."""
+    if len(element_m) != 3 or min(element_m) <= 0:
+        raise RobotError(f"element sizes must be three positive lengths [m], got {element_m}")
+    return element_m
+
+
+def bands(lo: float, hi: float, width: float) -> list[tuple[float, float]]:
+    """Split [lo, hi] into consecutive bands no wider than width (the last one may be narrower)."""
+    n = max(1, int(np.ceil((hi - lo) / width - 1e-9)))
+    edges = [lo + k * width for k in range(n)] + [hi]
+    return [(float(edges[k]), float(min(edges[k + 1], hi))) for k in range(n)]
+
+
+def centres(lo: float, hi: float, width: float) -> list[float]:
+    """Element centres along [lo, hi] for an element of the given width, ends included."""
+    if hi - lo <= width:
+        return [float(lo + hi) / 2]
+    n = int(np.ceil((hi - lo) / width - 1e-9))
+    return [float(c) for c in np.linspace(lo + width / 2, hi - width / 2, n)]
