@@ -61,7 +61,7 @@ class EventBus:
         """Call `listener` with every later event."""
         self._listeners.append(listener)
 
-    def emit(self, kind: str, **data: JSON) -> Event:
+    def emit(self, kind: str, /, **data: JSON) -> Event:
         """Publish one event at the current simulated time and tick."""
         event = Event(self.t_s, self.tick, kind, data)
         if self._record:

@@ -6,7 +6,15 @@ import numpy as np
 
 from robot.clearance import Box
 from robot.motion import ToolTarget
-from robot.tools.passes import Element, PassPlan, bands, centres, check_element, check_heading
+from robot.tools.passes import (
+    Element,
+    PassPlan,
+    band_centre,
+    bands,
+    centres,
+    check_element,
+    check_heading,
+)
 
 
 def _target(p: np.ndarray, axis: np.ndarray) -> ToolTarget:
@@ -32,7 +40,7 @@ def dig_passes(volume: Box, heading: str, element_m: Element) -> list[PassPlan]:
             for k, (y_lo, y_hi) in enumerate(bands(lo[1], hi[1], ry)):
                 xs = centres(lo[0], hi[0], rx)
                 xs = xs if k % 2 == 0 else xs[::-1]
-                y_c = (y_lo + y_hi) / 2
+                y_c = band_centre((y_lo, y_hi), lo[1], hi[1], ry)
                 targets = tuple(_target(np.array([x, y_c, z_lo]), axis) for x in xs)
                 swept = Box((float(lo[0]), y_lo, z_lo), (float(hi[0]), y_hi, z_hi),
                             f"{volume.name}:layer")
@@ -49,7 +57,7 @@ def dig_passes(volume: Box, heading: str, element_m: Element) -> list[PassPlan]:
         for k, (z_lo, z_hi) in enumerate(reversed(bands(lo[2], hi[2], high))):
             cs = centres(lo[across], hi[across], wide)
             cs = cs if k % 2 == 0 else cs[::-1]
-            z_c = (z_lo + z_hi) / 2
+            z_c = band_centre((z_lo, z_hi), lo[2], hi[2], high)
             face_targets: list[ToolTarget] = []
             for c in cs:
                 p = np.empty(3)

@@ -46,10 +46,19 @@ def check_element(element_m: Element) -> Element:
 
 
 def bands(lo: float, hi: float, width: float) -> list[tuple[float, float]]:
-    """Split [lo, hi] into consecutive bands no wider than width (the last one may be narrower)."""
+    """Split [lo, hi] into equal consecutive bands no wider than width (no thin slivers)."""
     n = max(1, int(np.ceil((hi - lo) / width - 1e-9)))
-    edges = [lo + k * width for k in range(n)] + [hi]
-    return [(float(edges[k]), float(min(edges[k + 1], hi))) for k in range(n)]
+    edges = np.linspace(lo, hi, n + 1)
+    return [(float(edges[k]), float(edges[k + 1])) for k in range(n)]
+
+
+def band_centre(band: tuple[float, float], lo: float, hi: float, width: float) -> float:
+    """Where a tool `width` wide works `band`: its centre, kept so the tool stays in [lo, hi]."""
+    c = (band[0] + band[1]) / 2
+    first, last = lo + width / 2, max(hi - width / 2, lo + width / 2)
+    if first > last:
+        return (lo + hi) / 2
+    return float(min(max(c, first), last))
 
 
 def centres(lo: float, hi: float, width: float) -> list[float]:

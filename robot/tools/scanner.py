@@ -7,7 +7,14 @@ import numpy as np
 from robot.clearance import Box
 from robot.errors import RobotError
 from robot.motion import ToolTarget
-from robot.tools.passes import Element, PassPlan, bands, check_element, check_heading
+from robot.tools.passes import (
+    Element,
+    PassPlan,
+    band_centre,
+    bands,
+    check_element,
+    check_heading,
+)
 
 HEAD_SIZE_M = (0.6, 0.6, 0.08)  # the array in the URDF: footprint x, y and thickness [m]
 DOWN = (0.0, 0.0, -1.0)
@@ -29,7 +36,8 @@ def plan_passes(volume: Box, heading: str, element_m: Element) -> list[PassPlan]
     x_last = float(max(hi[0] - head_x / 2, x_first))
     plans = []
     for k, (y_lo, y_hi) in enumerate(bands(lo[1], hi[1], head_y)):
-        y_c = (y_lo + y_hi) / 2
+        # the head's centre stays half a head inside the volume, so its housing clears the walls
+        y_c = band_centre((y_lo, y_hi), float(lo[1]), float(hi[1]), head_y)
         ends = [ToolTarget((x_first, y_c, z), DOWN), ToolTarget((x_last, y_c, z), DOWN)]
         ends = ends if k % 2 == 0 else ends[::-1]
         swept = Box((float(lo[0]), y_lo, z), (float(hi[0]), y_hi, z + HEAD_SIZE_M[2]),

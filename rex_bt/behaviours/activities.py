@@ -1,0 +1,84 @@
+"""The one-shot activities: start, preplan, stop, and the unreachable fallback."""
+
+from __future__ import annotations
+
+from py_trees.common import Status
+
+from rex_bt.behaviours.base import RexBehaviour
+from rex_bt.world_model import WorldModel
+
+
+class Start(RexBehaviour):
+    """Step 1: initialise the control structure."""
+
+    def __init__(self) -> None:
+        super().__init__("Start")
+
+    def update(self) -> Status:
+        """Welcome, and enable the path to preplan."""
+        ctx = self.ctx
+        ctx.add_step("start", "site", "initialise the control structure", "start::init")
+        ctx.path = "preplan"
+        return Status.SUCCESS
+
+
+class Preplan(RexBehaviour):
+    """Step 2: enter the utility map into the world model; the only path out is scan."""
+
+    def __init__(self) -> None:
+        super().__init__("Preplan")
+
+    def update(self) -> Status:
+        """Build the world model from the map (inflated by its uncertainty), never the truth."""
+        ctx = self.ctx
+        ctx.model = WorldModel.from_preplan(ctx.scenario)
+        names = sorted(ctx.model.objects)
+        ctx.add_step(
+            "preplan", "site",
+            f"obtain the target object as it was preplanned ({', '.join(names) or 'no map objects'})",
+            "preplan::map",
+        )
+        for obj in ctx.model.objects.values():
+            ctx.bus.emit("world_model", change="object_added", **obj.summary())
+        transition = ctx.knowledge.after_preplan()
+        ctx.path = transition.path
+        return Status.SUCCESS
+
+
+class StopActivity(RexBehaviour):
+    """The last step: stow the arm and end the run with the outcome the evaluation chose."""
+
+    def __init__(self) -> None:
+        super().__init__("Stop")
+
+    def update(self) -> Status:
+        """Stow (timed), then record the outcome."""
+        ctx = self.ctx
+        motion = ctx.machine.stow()
+        if motion is not None:
+            ctx.bus.emit("motion", tool=motion.tool, t0_s=round(ctx.clock_s, 3),
+                         duration_s=round(motion.duration_s, 3), times_s=list(motion.times_s),
+                         q=[list(q) for q in motion.q])
+            ctx.advance_clock(motion.duration_s)
+        ctx.decision = None
+        ctx.add_step("stop", "site", ctx.reason, "stop::" + (ctx.outcome or "stop"))
+        ctx.bus.emit("outcome", outcome=ctx.outcome, reason=ctx.reason)
+        return Status.SUCCESS
+
+
+class DeclareUnreachable(RexBehaviour):
+    """Fallback: the activity cannot be done by any tool; end `unreachable` with the reason."""
+
+    def __init__(self, activity: str) -> None:
+        super().__init__(f"{activity.capitalize()} unreachable")
+        self.activity = activity
+
+    def update(self) -> Status:
+        """Record why, and enable the stop path (the stop leaf stows the arm)."""
+        ctx = self.ctx
+        ctx.outcome = "unreachable"
+        ctx.reason = ctx.failure or f"{self.activity} could not be carried out"
+        ctx.failure = None
+        ctx.path = "stop"
+        self.feedback_message = ctx.reason
+        return Status.SUCCESS

@@ -1,0 +1,34 @@
+"""Conditions: which path the last evaluation enabled (the paper's state-transition paths)."""
+
+from __future__ import annotations
+
+from py_trees.common import Status
+
+from rex_bt.behaviours.base import RexBehaviour
+
+
+class PathEnabled(RexBehaviour):
+    """SUCCESS when the enabled path leads to `activity` (paper 3.2.2, outer level)."""
+
+    def __init__(self, activity: str) -> None:
+        super().__init__(f"{activity.capitalize()} enabled?")
+        self.activity = activity
+
+    def update(self) -> Status:
+        """Compare the enabled path with this branch's activity."""
+        if self.ctx.path == self.activity:
+            return Status.SUCCESS
+        self.feedback_message = f"path is {self.ctx.path}"
+        return Status.FAILURE
+
+
+class Failed(RexBehaviour):
+    """SUCCESS when the last activity failed with a reason (the fallback branches)."""
+
+    def __init__(self, activity: str) -> None:
+        super().__init__(f"{activity.capitalize()} failed?")
+        self.activity = activity
+
+    def update(self) -> Status:
+        """True once an operate or plan leaf recorded why it could not go on."""
+        return Status.SUCCESS if self.ctx.failure is not None else Status.FAILURE

@@ -1,0 +1,64 @@
+"""What every leaf shares during a run: one object, handed to `setup()`, read everywhere."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from rex_bt.events import EventBus
+from rex_bt.interface import CountingLink
+from rex_bt.knowledge.decisions import Decision
+from rex_bt.knowledge.evaluation import Knowledge
+from rex_bt.machine import Machine
+from rex_bt.results import Step
+from rex_bt.scenario_types import Scenario
+from rex_bt.strategies import Piece, Strategy
+from rex_bt.tally import Tally
+from rex_bt.world_model import WorldModel
+
+MAX_TICK_S = 5.0  # a tick never advances the simulated clock by more than this [s]
+
+
+@dataclass
+class RunContext:
+    """The run's state: world model, knowledge, strategy, machine, the counted link, the clock."""
+
+    scenario: Scenario
+    knowledge: Knowledge
+    strategy: Strategy
+    machine: Machine
+    link: CountingLink
+    bus: EventBus
+    tally: Tally
+    model: WorldModel
+    max_tick_s: float = MAX_TICK_S
+    clock_s: float = 0.0
+    steps: list[Step] = field(default_factory=list)
+    decision: Decision | None = None
+    pieces: list[Piece] = field(default_factory=list)
+    path: str = "start"
+    outcome: str | None = None
+    reason: str = ""
+    failure: str | None = None  # why the last activity could not be done
+    min_planned_clearance_m: float = float("inf")
+
+    def advance_clock(self, dt_s: float) -> None:
+        """Simulated time passes for the supervisor and its listeners."""
+        self.clock_s += dt_s
+        self.bus.t_s = self.clock_s
+
+    def add_step(self, activity: str, region: str, reason: str, rule: str) -> Step:
+        """One line of the explanation listing, published as a `step` event."""
+        step = Step(len(self.steps) + 1, activity, region, reason, rule, self.clock_s)
+        self.steps.append(step)
+        domain = self.decision.domain if self.decision is not None else None
+        self.bus.emit(
+            "step", n=step.n, activity=activity, region=region, reason=reason, rule=rule,
+            domain=domain.as_dict() if domain is not None and activity != "stop" else None,
+            heading=self.decision.heading if self.decision is not None else None,
+        )
+        return step
+
+    def publish_changes(self, changes: list) -> None:  # type: ignore[type-arg]
+        """World-model changes as events."""
+        for ch in changes:
+            self.bus.emit("world_model", **{**ch.detail, "change": ch.change, "name": ch.name})

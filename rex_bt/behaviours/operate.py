@@ -1,0 +1,178 @@
+"""Operate states: long-running leaves that execute the plan through the machine and the ground.
+
+Each tick spends at most `max_tick_s` of simulated time, so a guard above can halt promptly; a
+halt (`terminate(INVALID)`) stops the command under way where it is.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from py_trees.common import Status
+
+from rex_bt.behaviours.base import RexBehaviour
+from rex_bt.behaviours.plan import TOOL_OF, element_of
+from rex_bt.geometry import Cuboid
+from rex_bt.interface import Command, Report, ScanCommand, ScanReport, WorkCommand
+from rex_bt.machine import Prepared, Unworkable
+
+EPS_S = 1e-9
+SCAN_WALL_MARGIN_M = 0.10  # the scanner housing's clearance from excavation walls [m]
+
+
+def _inset_xy(box: Cuboid, margin_m: float) -> Cuboid:
+    """`box` shrunk horizontally by `margin_m` on each side (never past its centre)."""
+    c = box.center
+    lo = (min(box.lo[0] + margin_m, c[0]), min(box.lo[1] + margin_m, c[1]), box.lo[2])
+    hi = (max(box.hi[0] - margin_m, c[0]), max(box.hi[1] - margin_m, c[1]), box.hi[2])
+    return Cuboid(lo, hi)
+
+
+@dataclass
+class _Job:
+    """What the machine is doing now: a command under way, or a tool change."""
+
+    kind: str  # "command" or "tool_change"
+    remaining_s: float
+
+
+class Operate(RexBehaviour):
+    """Send each command in turn, let simulated time pass, read the reports."""
+
+    def __init__(self, activity: str) -> None:
+        super().__init__(f"Operate {activity}")
+        self.activity = activity
+        self.tool = TOOL_OF[activity]
+        self._queue: list = []  # type: ignore[type-arg]
+        self._job: _Job | None = None
+        self._sent = 0
+
+    def initialise(self) -> None:
+        """Take the planned commands; mount the tool (a change at the rack takes time)."""
+        ctx = self.ctx
+        self._queue = list(ctx.pieces)
+        self._sent = 0
+        self._job = None
+        before = ctx.machine.tool
+        change_s = ctx.machine.mount(self.tool)
+        if change_s > 0:
+            ctx.bus.emit("tool_change", from_tool=before, to_tool=self.tool,
+                         duration_s=round(change_s, 3))
+            self._job = _Job("tool_change", change_s)
+
+    def update(self) -> Status:
+        """Spend up to one tick's budget of simulated time on the commands."""
+        ctx = self.ctx
+        budget = ctx.max_tick_s
+        while budget > EPS_S:
+            if self._job is None:
+                if not self._queue:
+                    return Status.SUCCESS
+                failure = self._start(self._queue.pop(0))
+                if failure is not None:
+                    ctx.failure = failure
+                    self.feedback_message = failure
+                    return Status.FAILURE
+                continue
+            dt = min(budget, self._job.remaining_s)
+            ctx.link.advance(dt)
+            ctx.advance_clock(dt)
+            budget -= dt
+            self._job.remaining_s -= dt
+            if self._job.kind == "tool_change":
+                if self._job.remaining_s <= EPS_S:
+                    self._job = None
+                continue
+            report = ctx.link.poll()
+            if report is None and self._job.remaining_s <= EPS_S:
+                ctx.link.advance(1e-6)  # float sums of pass times may trail ours by an ulp
+                report = ctx.link.poll()
+            if report is not None:
+                self._receive(report)
+                self._job = None
+        self.feedback_message = f"{self._sent} sent, {len(self._queue)} to go"
+        return Status.RUNNING if (self._queue or self._job) else Status.SUCCESS
+
+    def terminate(self, new_status: Status) -> None:
+        """On a halt, stop the machine where it is; idempotent."""
+        if new_status == Status.INVALID and self._job is not None and self._job.kind == "command":
+            ctx = self.ctx
+            ctx.link.halt()
+            report = ctx.link.poll()
+            if report is not None:
+                self._receive(report)
+            ctx.bus.emit("halt", reason=f"{self.name} halted")
+        self._job = None
+
+    # -- helpers ---------------------------------------------------------------------------
+    def _start(self, piece: object) -> str | None:
+        """Prepare and send one command; the reason when the machine cannot do it."""
+        ctx = self.ctx
+        decision = ctx.decision
+        assert decision is not None
+        tools = ctx.scenario.tools
+        model = ctx.model
+        volume = piece.volume  # type: ignore[attr-defined]
+        if self.activity == "scan":
+            # the head's housing keeps off the pit walls; the array still sees the whole piece
+            sweep = _inset_xy(volume, SCAN_WALL_MARGIN_M) if volume.hi[2] < 0 else volume
+            prepared = ctx.machine.prepare(
+                "scanner", sweep, "down",
+                (tools.scanner.head_x_m, tools.scanner.head_y_m, tools.scanner.standoff_m), [],
+                model.working_regions())
+        else:
+            free = [*model.working_regions(), decision.domain]
+            obstacles = []
+            if self.activity == "primary":
+                width = ctx.knowledge.rules.tolerance_zone_m
+                obstacles = [(o.name, o.envelope, width) for o in model.objects.values()]
+            prepared = ctx.machine.prepare(
+                self.tool, volume, piece.heading,  # type: ignore[attr-defined]
+                element_of(tools, self.activity), obstacles, free)
+        if isinstance(prepared, Unworkable):
+            return (f"{self.tool} cannot work the {decision.region} ({prepared.reason}): "
+                    f"{prepared.message}")
+        command: Command
+        if self.activity == "scan":
+            sensors = tuple(s.kind for s in tools.scanner.sensors)
+            command = ScanCommand(volume, sensors, volume.hi[2] + tools.scanner.standoff_m,
+                                  prepared.duration_s)
+        else:
+            command = WorkCommand(self.tool, piece.heading, volume,  # type: ignore[arg-type,attr-defined]
+                                  prepared.passes)
+            if self.activity == "primary":
+                ctx.min_planned_clearance_m = min(ctx.min_planned_clearance_m,
+                                                  prepared.min_clearance_m)
+        ctx.link.send(command)
+        self._sent += 1
+        self._publish(command, prepared)
+        self._job = _Job("command", prepared.duration_s)
+        return None
+
+    def _publish(self, command: Command, prepared: Prepared) -> None:
+        ctx = self.ctx
+        heading = command.heading if isinstance(command, WorkCommand) else "down"
+        ctx.bus.emit("command", tool=self.tool, heading=heading, volume=command.domain.as_dict()
+                     if isinstance(command, ScanCommand) else command.volume.as_dict(),
+                     passes=len(prepared.passes), duration_s=round(prepared.duration_s, 3))
+        t0 = ctx.clock_s
+        for motion, work_pass in zip(prepared.motions, prepared.passes, strict=True):
+            ctx.bus.emit("motion", tool=motion.tool, t0_s=round(t0, 3),
+                         duration_s=round(motion.duration_s, 3), times_s=list(motion.times_s),
+                         q=[list(q) for q in motion.q], swept=work_pass.swept.as_dict())
+            t0 += work_pass.duration_s
+
+    def _receive(self, report: Report) -> None:
+        """The communication subgoal: read the reply and update the world model."""
+        ctx = self.ctx
+        if isinstance(report, ScanReport):
+            changes = ctx.model.integrate(report.detections)
+            ctx.bus.emit("report", kind="scan", detections=len(report.detections),
+                         faults=list(report.faults))
+        else:
+            changes = ctx.model.integrate(report.exposed, exposed=True)
+            strikes = [c for c in report.contacts if c.destructive]
+            ctx.bus.emit("report", kind="work", removed_m3=round(report.removed_m3, 6),
+                         contacts=len(report.contacts), strikes=len(strikes),
+                         halted=report.halted, faults=list(report.faults))
+        ctx.publish_changes(changes)

@@ -1,0 +1,59 @@
+"""Plan states: the next operating domain and tool heading, from the knowledge (paper 3.2.2)."""
+
+from __future__ import annotations
+
+from py_trees.common import Status
+
+from rex_bt.behaviours.base import RexBehaviour
+from rex_bt.world_model import Domain
+
+TOOL_OF = {"scan": "scanner", "primary": "primary", "secondary": "secondary"}
+
+
+def element_of(ctx_tools: object, activity: str) -> tuple[float, float, float]:
+    """The gross element a tool works without moving the arm [m] (paper 2.4.1)."""
+    from rex_bt.scenario_types import Tools
+
+    assert isinstance(ctx_tools, Tools)
+    if activity == "scan":
+        s = ctx_tools.scanner
+        return (s.head_x_m, s.head_y_m, 100.0)  # a scan element is a footprint, any depth
+    spec = ctx_tools.primary if activity == "primary" else ctx_tools.secondary
+    return (spec.reach_x_m, spec.reach_y_m, spec.reach_z_m)
+
+
+class Plan(RexBehaviour):
+    """Select the operating domain, decide the tool heading, tell the user; cut it into commands."""
+
+    def __init__(self, activity: str) -> None:
+        super().__init__(f"Plan {activity}")
+        self.activity = activity
+
+    def update(self) -> Status:
+        """Ask the knowledge, then the strategy; FAILURE (with the reason) when there is nothing."""
+        ctx = self.ctx
+        knowledge, model = ctx.knowledge, ctx.model
+        if self.activity == "scan":
+            decision = knowledge.planner.plan_scan(model, ctx.scenario.tools.scanner.standoff_m)
+        else:
+            decision = knowledge.plan(self.activity) or (
+                knowledge.planner.next_primary(model) if self.activity == "primary"
+                else knowledge.planner.next_secondary(model)
+            )
+        if decision is None or decision.domain is None:
+            ctx.failure = f"no {self.activity} domain left to plan"
+            return Status.FAILURE
+        ctx.decision = decision
+        ctx.publish_changes([model.activate(Domain(
+            decision.region, self.activity, decision.domain, decision.heading, "active",
+            decision.rule))])
+        ctx.add_step(self.activity, decision.region, decision.reason, decision.rule)
+        zones: dict[str, float] = {}
+        if self.activity == "primary":  # only the destructive tool keeps out of tolerance zones
+            zones = {o.name: knowledge.rules.tolerance_zone_m for o in model.objects.values()}
+        ctx.pieces = ctx.strategy.commands(
+            decision.domain, decision.heading, element_of(ctx.scenario.tools, self.activity),
+            model, zones, ctx.tally, scope=decision.region,
+        )
+        self.feedback_message = f"{decision.region}: {len(ctx.pieces)} command(s)"
+        return Status.SUCCESS

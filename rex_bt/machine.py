@@ -1,0 +1,150 @@
+"""The supervisor's handle on the machine: the mounted tool, the arm's state, timed motions.
+
+It turns a command volume into the tool's passes (the tool's local planner in `robot.tools`), each
+pass into a checked, timed trajectory (`robot.motion`), and adds the tool's working time. It keeps
+the arm's configuration between commands so that every motion starts where the last one ended.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from robot.clearance import Box
+from robot.model import RexArm, TruckPlacement
+from robot.motion import MotionFailure, MotionPlan, limits_of, plan_motion
+from robot.tools import primary, scanner, secondary
+from robot.trajectory import plan_segments
+from rex_bt.geometry import Cuboid
+from rex_bt.interface import WorkPass
+from rex_bt.scenario_types import Scenario
+
+_PLANNERS = {"scanner": scanner, "primary": primary, "secondary": secondary}
+MOTION_SAMPLES_PER_S = 2.0  # how densely motions are recorded for a viewer [1/s]
+
+
+@dataclass(frozen=True)
+class TimedMotion:
+    """A recorded motion, for the event stream: joint samples at simulated times."""
+
+    tool: str
+    duration_s: float
+    times_s: tuple[float, ...]
+    q: tuple[tuple[float, ...], ...]
+
+
+@dataclass(frozen=True)
+class Prepared:
+    """A command made executable: its timed passes and the motions that carry them out."""
+
+    passes: tuple[WorkPass, ...]
+    motions: tuple[TimedMotion, ...]
+    duration_s: float
+    min_clearance_m: float
+
+
+@dataclass(frozen=True)
+class Unworkable:
+    """The machine cannot do this command; `reason` says why (unreachable, clearance, limit)."""
+
+    reason: str
+    message: str
+
+
+def to_box(c: Cuboid, name: str = "", tolerance_m: float = 0.0) -> Box:
+    """A supervisor cuboid as the machine layer's plain box."""
+    return Box(c.lo, c.hi, name, tolerance_m)
+
+
+def to_cuboid(b: Box) -> Cuboid:
+    """A machine box as a supervisor cuboid."""
+    return Cuboid(tuple(map(float, b.lo)), tuple(map(float, b.hi)))  # type: ignore[arg-type]
+
+
+class Machine:
+    """The arm on its truck, with one tool mounted at a time."""
+
+    def __init__(self, scenario: Scenario, arm: RexArm | None = None) -> None:
+        t = scenario.truck
+        self.arm = arm or RexArm.load(TruckPlacement(t.x_m, t.y_m, t.yaw_rad))
+        self.site_box = to_box(scenario.site.bounds, "site")
+        self.tool_change_s = scenario.tools.tool_change_s
+        self.rates = {"primary": scenario.tools.primary.rate_m3_s,
+                      "secondary": scenario.tools.secondary.rate_m3_s}
+        self.q = np.array(self.arm.q_stow, dtype=float)
+        self.tool: str | None = None
+        self.tool_changes = 0
+
+    def mount(self, tool: str) -> float:
+        """Change to `tool` at the rack if it is not mounted; the time it takes [s]."""
+        if self.tool == tool:
+            return 0.0
+        first = self.tool is None
+        self.tool = tool
+        self.q = np.array(self.arm.q_stow, dtype=float)
+        if first:
+            return self.tool_change_s  # fetching the first tool is a change too
+        self.tool_changes += 1
+        return self.tool_change_s
+
+    def prepare(
+        self,
+        tool: str,
+        volume: Cuboid,
+        heading: str,
+        element_m: tuple[float, float, float],
+        obstacles: Sequence[tuple[str, Cuboid, float]],
+        free_space: Sequence[Cuboid],
+    ) -> Prepared | Unworkable:
+        """Passes from the tool's local planner, each timed by a checked trajectory plus cutting."""
+        planner = _PLANNERS[tool]
+        plans = planner.plan_passes(to_box(volume), heading, element_m)
+        boxes = [to_box(c, n, tol) for n, c, tol in obstacles]
+        free = [to_box(c) for c in free_space]
+        passes: list[WorkPass] = []
+        motions: list[TimedMotion] = []
+        q = self.q
+        min_clear = float("inf")
+        total = 0.0
+        rate = self.rates.get(tool)
+        for plan in plans:
+            result = plan_motion(
+                self.arm, tool, q, plan.targets, boxes, [*free, plan.swept], self.site_box
+            )
+            if isinstance(result, MotionFailure):
+                return Unworkable(result.reason, result.message)
+            swept = to_cuboid(plan.swept)
+            work_s = swept.volume / rate if rate else 0.0
+            duration = result.duration_s + work_s
+            passes.append(WorkPass(swept, duration))
+            motions.append(self._record(tool, result))
+            min_clear = min(min_clear, result.min_clearance_m)
+            total += duration
+            q = result.q_end
+        self.q = q
+        return Prepared(tuple(passes), tuple(motions), total, min_clear)
+
+    def stow(self) -> TimedMotion | None:
+        """Bring the arm back to its stowed configuration (a straight joint move)."""
+        if np.allclose(self.q, self.arm.q_stow):
+            return None
+        traj = plan_segments(np.vstack([self.q, self.arm.q_stow]), limits_of(self.arm))
+        self.q = np.array(self.arm.q_stow, dtype=float)
+        n = max(2, int(traj.duration_s * MOTION_SAMPLES_PER_S) + 1)
+        times = np.linspace(0.0, traj.duration_s, n)
+        return TimedMotion(
+            self.tool or "", traj.duration_s, tuple(float(t) for t in times),
+            tuple(tuple(float(v) for v in traj.sample(t)) for t in times),
+        )
+
+    def _record(self, tool: str, plan: MotionPlan) -> TimedMotion:
+        traj = plan.trajectory
+        n = max(2, int(plan.duration_s * MOTION_SAMPLES_PER_S) + 1)
+        times = np.linspace(0.0, plan.duration_s, n)
+        return TimedMotion(
+            tool, plan.duration_s, tuple(round(float(t), 4) for t in times),
+            tuple(tuple(round(float(v), 5) for v in traj.sample(t)) for t in times),
+        )
+

@@ -1,0 +1,172 @@
+"""The tick loop: build the run from a scenario, tick the tree to the end, collect the result."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from pathlib import Path
+
+import py_trees
+from py_trees.common import Status
+
+from rex_bt.behaviours.context import RunContext
+from rex_bt.events import EventBus, Listener
+from rex_bt.geometry import Cuboid
+from rex_bt.interface import CountingLink
+from rex_bt.knowledge.evaluation import Knowledge
+from rex_bt.knowledge.planning import Planner, ToolSizes
+from rex_bt.knowledge.rulebook import load_rulebook
+from rex_bt.machine import Machine
+from rex_bt.results import RunResult, RunStats
+from rex_bt.scenario import load_scenario
+from rex_bt.scenario_types import Scenario
+from rex_bt.sim.site import SimulatedSite
+from rex_bt.strategies import STRATEGIES, make_strategy
+from rex_bt.tally import Tally
+from rex_bt.trees import create_rex_tree
+from rex_bt.world_model import WorldModel
+
+PAPER_EXAMPLE = Path(__file__).resolve().parent.parent / "worlds" / "paper_example.yaml"
+STRATEGY_NAMES = tuple(STRATEGIES)
+MAX_TICKS = 200_000
+
+
+def build_context(
+    scenario: Scenario, strategy: str, rules: str | Path | None, seed: int, bus: EventBus
+) -> tuple[RunContext, SimulatedSite]:
+    """Everything a run needs; the ground is returned apart, for the report's truth metrics."""
+    if strategy not in STRATEGIES:
+        from rex_bt.errors import RexError
+
+        raise RexError(f"unknown strategy {strategy!r}; expected one of {', '.join(STRATEGIES)}")
+    rulebook = load_rulebook(rules)
+    ground = SimulatedSite(scenario, seed)
+    tally = Tally()
+    t = scenario.tools
+    sizes = ToolSizes(
+        (t.primary.reach_x_m, t.primary.reach_y_m, t.primary.reach_z_m),
+        (t.secondary.reach_x_m, t.secondary.reach_y_m, t.secondary.reach_z_m),
+        t.primary.tolerance_m,
+    )
+    ctx = RunContext(
+        scenario=scenario,
+        knowledge=Knowledge(Planner(rulebook, sizes, tally)),
+        strategy=make_strategy(strategy),
+        machine=Machine(scenario),
+        link=CountingLink(ground),
+        bus=bus,
+        tally=tally,
+        model=WorldModel(scenario.site.bounds, scenario.target.name),
+    )
+    return ctx, ground
+
+
+def run_scenario(
+    scenario: Scenario,
+    *,
+    strategy: str = "volume",
+    rules: str | Path | None = None,
+    seed: int = 0,
+    listeners: Sequence[Listener] = (),
+    trace: Callable[[str], None] | None = None,
+    max_ticks: int = MAX_TICKS,
+) -> RunResult:
+    """Run one excavation headless, to its outcome."""
+    bus = EventBus()
+    for listener in listeners:
+        bus.subscribe(listener)
+    ctx, ground = build_context(scenario, strategy, rules, seed, bus)
+    for listener in listeners:
+        attach = getattr(listener, "attach", None)
+        if callable(attach):  # viewers get read-only access to the soil and the arm model
+            attach(scenario=scenario, ground=ground, arm=ctx.machine.arm)
+    root = create_rex_tree()
+    tree = py_trees.trees.BehaviourTree(root)
+    tree.setup(context=ctx)
+    ticks = 0
+    last_tip = ""
+    while ctx.outcome is None or ctx.path != "done":
+        if ticks >= max_ticks:
+            root.stop(Status.INVALID)
+            ctx.outcome, ctx.reason = "halted", f"no outcome after {max_ticks} ticks"
+            break
+        bus.tick = ticks
+        tree.tick()
+        ticks += 1
+        tip = root.tip()
+        tip_name = tip.name if tip is not None else ""
+        if tip_name != last_tip:
+            last_tip = tip_name
+            text = py_trees.display.unicode_tree(root, show_status=True)
+            bus.emit("tree", tip=tip_name, ascii=text)
+            if trace is not None:
+                trace(text)
+        if root.status == Status.FAILURE and ctx.outcome is None:
+            root.stop(Status.INVALID)
+            ctx.outcome, ctx.reason = "halted", ctx.failure or "a safety guard halted the run"
+            break
+        if ctx.steps and ctx.steps[-1].activity == "stop":
+            ctx.path = "done"
+    return _result(scenario, strategy, seed, ctx, ground, ticks)
+
+
+def run_world(world: str | Path, **kwargs: object) -> RunResult:
+    """Load a world file (the one loader) and run it."""
+    return run_scenario(load_scenario(world), **kwargs)  # type: ignore[arg-type]
+
+
+def _result(
+    scenario: Scenario, strategy: str, seed: int, ctx: RunContext, ground: SimulatedSite,
+    ticks: int,
+) -> RunResult:
+    metrics = ground.metrics()
+    clearance = metrics.min_primary_clearance_m
+    stats = RunStats(
+        clips=ctx.tally.clips,
+        passed=ctx.link.passed,
+        extensions=ctx.tally.extensions,
+        excavated_pct=metrics.excavated_pct,
+        primary_pct=metrics.primary_pct,
+        strikes=metrics.strikes,
+        min_clearance_m=clearance if math.isfinite(clearance) else None,
+        target_exposed_pct=metrics.target_exposed_pct,
+        sim_time_s=ctx.clock_s,
+        tool_changes=ctx.machine.tool_changes,
+        ticks=ticks,
+        model_disagreement_m=model_disagreement(ctx.model, ground.true_object_bounds()),
+    )
+    return RunResult(
+        world=scenario.source,
+        strategy=strategy,
+        rulebook=ctx.knowledge.rules.name,
+        seed=seed,
+        outcome=ctx.outcome or "halted",  # type: ignore[arg-type]
+        reason=ctx.reason,
+        steps=tuple(ctx.steps),
+        stats=stats,
+    )
+
+
+def model_disagreement(model: WorldModel, truth: dict[str, Cuboid]) -> float | None:
+    """Largest face error [m], inside the site, between an exposed believed object and the truth."""
+    worst: float | None = None
+    for true_bounds in truth.values():
+        inside = true_bounds.intersection(model.site)
+        if inside is None:
+            continue
+        best = None
+        for obj in model.objects.values():
+            if obj.status != "exposed":
+                continue
+            common = obj.bounds.intersection(inside.inflated(obj.uncertainty_m + 0.05))
+            if common is not None and (best is None or common.volume > best[0]):
+                best = (common.volume, obj)
+        if best is None:
+            continue
+        believed = best[1].bounds.intersection(model.site) or best[1].bounds
+        err = max(
+            max(abs(a - b) for a, b in zip(believed.lo, inside.lo, strict=True)),
+            max(abs(a - b) for a, b in zip(believed.hi, inside.hi, strict=True)),
+        )
+        worst = err if worst is None else max(worst, err)
+    return worst
