@@ -52,7 +52,8 @@ def format_listing(result: RunResult) -> str:
 
 def format_outcome(result: RunResult) -> str:
     """Format one line: the outcome and why."""
-    return f"outcome: {result.outcome} - {result.reason}"
+    return "\n".join(textwrap.wrap(f"outcome: {result.outcome} - {result.reason}", WIDTH,
+                                   subsequent_indent="  "))
 
 
 def _is_field_site(site: Site) -> bool:
