@@ -8,6 +8,7 @@ import sys
 from collections.abc import Sequence
 
 from rex_bt.errors import RexError
+from robot.errors import RobotError
 
 # Each module exposes `register(subparsers)`, which adds its parser and sets `func(args) -> int`.
 COMMAND_MODULES = (
@@ -42,7 +43,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         return int(args.func(args))
-    except RexError as err:
+    except (RexError, RobotError) as err:
         print(f"rex: {err}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:

@@ -14,7 +14,7 @@ import numpy as np
 
 from robot.clearance import Box
 from robot.model import RexArm, TruckPlacement
-from robot.motion import MotionFailure, MotionPlan, limits_of, plan_motion
+from robot.motion import MotionFailure, MotionPlan, ToolTarget, limits_of, plan_motion
 from robot.tools import primary, scanner, secondary
 from robot.trajectory import plan_segments
 from rex_bt.geometry import Cuboid
@@ -23,6 +23,7 @@ from rex_bt.scenario_types import Scenario
 
 _PLANNERS = {"scanner": scanner, "primary": primary, "secondary": secondary}
 MOTION_SAMPLES_PER_S = 2.0  # how densely motions are recorded for a viewer [1/s]
+STOW_LIFT_Z_M = 0.3  # the tool rises to this height above the ground before stowing [m]
 
 
 @dataclass(frozen=True)
@@ -76,18 +77,19 @@ class Machine:
         self.q = np.array(self.arm.q_stow, dtype=float)
         self.tool: str | None = None
         self.tool_changes = 0
+        self.free_space: list[Box] = []  # the excavated space at the last command
 
-    def mount(self, tool: str) -> float:
-        """Change to `tool` at the rack if it is not mounted; the time it takes [s]."""
+    def mount(self, tool: str) -> tuple[float, TimedMotion | None]:
+        """Change to `tool` at the rack (stowing first) if it is not mounted; time [s], motion."""
         if self.tool == tool:
-            return 0.0
+            return 0.0, None
+        stowing = self.stow()
         first = self.tool is None
         self.tool = tool
-        self.q = np.array(self.arm.q_stow, dtype=float)
-        if first:
-            return self.tool_change_s  # fetching the first tool is a change too
-        self.tool_changes += 1
-        return self.tool_change_s
+        if not first:
+            self.tool_changes += 1  # fetching the first tool from the rack is not a change
+        moving_s = stowing.duration_s if stowing is not None else 0.0
+        return moving_s + self.tool_change_s, stowing
 
     def prepare(
         self,
@@ -103,6 +105,7 @@ class Machine:
         plans = planner.plan_passes(to_box(volume), heading, element_m)
         boxes = [to_box(c, n, tol) for n, c, tol in obstacles]
         free = [to_box(c) for c in free_space]
+        self.free_space = free
         passes: list[WorkPass] = []
         motions: list[TimedMotion] = []
         q = self.q
@@ -127,16 +130,29 @@ class Machine:
         return Prepared(tuple(passes), tuple(motions), total, min_clear)
 
     def stow(self) -> TimedMotion | None:
-        """Bring the arm back to its stowed configuration (a straight joint move)."""
+        """Lift the tool straight out to above the ground, then go to the stowed configuration."""
         if np.allclose(self.q, self.arm.q_stow):
             return None
-        traj = plan_segments(np.vstack([self.q, self.arm.q_stow]), limits_of(self.arm))
+        tool = self.tool or "primary"
+        p = self.arm.tool_position(self.q, tool)
+        axis = self.arm.tool_axis(self.q, tool)
+        lift = ToolTarget((float(p[0]), float(p[1]), max(float(p[2]), STOW_LIFT_Z_M)),
+                          (float(axis[0]), float(axis[1]), float(axis[2])))
+        free = [*self.free_space, to_box(Cuboid(
+            (float(p[0]) - 0.5, float(p[1]) - 0.5, float(p[2]) - 0.2),
+            (float(p[0]) + 0.5, float(p[1]) + 0.5, STOW_LIFT_Z_M + 1.0)))]
+        lifted = plan_motion(self.arm, tool, self.q, [lift], [], free, self.site_box)
+        waypoints = [self.q]
+        if isinstance(lifted, MotionPlan):
+            waypoints.append(lifted.q_end)  # else: already clear of the soil, go straight
+        waypoints.append(np.array(self.arm.q_stow, dtype=float))
+        traj = plan_segments(np.vstack(waypoints), limits_of(self.arm))
         self.q = np.array(self.arm.q_stow, dtype=float)
         n = max(2, int(traj.duration_s * MOTION_SAMPLES_PER_S) + 1)
         times = np.linspace(0.0, traj.duration_s, n)
         return TimedMotion(
-            self.tool or "", traj.duration_s, tuple(float(t) for t in times),
-            tuple(tuple(float(v) for v in traj.sample(t)) for t in times),
+            tool, traj.duration_s, tuple(round(float(t), 4) for t in times),
+            tuple(tuple(round(float(v), 5) for v in traj.sample(t)) for t in times),
         )
 
     def _record(self, tool: str, plan: MotionPlan) -> TimedMotion:

@@ -54,7 +54,11 @@ class Operate(RexBehaviour):
         self._sent = 0
         self._job = None
         before = ctx.machine.tool
-        change_s = ctx.machine.mount(self.tool)
+        change_s, stowing = ctx.machine.mount(self.tool)
+        if stowing is not None:
+            ctx.bus.emit("motion", tool=stowing.tool, t0_s=round(ctx.clock_s, 3),
+                         duration_s=round(stowing.duration_s, 3), times_s=list(stowing.times_s),
+                         q=[list(q) for q in stowing.q])
         if change_s > 0:
             ctx.bus.emit("tool_change", from_tool=before, to_tool=self.tool,
                          duration_s=round(change_s, 3))
