@@ -246,3 +246,20 @@ def test_real_compare(rex: Run) -> None:
     for name in ("element", "sequence", "volume"):
         assert any(line.startswith(name) for line in out.splitlines())
     assert out.count("claim:") == 4
+
+
+@real
+@pytest.mark.parametrize("argv", [("run", "--rules", "nowhere-rules.yaml"),
+                                  ("run", "--strategy", "shovel"),
+                                  ("compare", "nowhere.yaml")])
+def test_real_bad_input_exits_2(rex: Run, argv: tuple[str, ...]) -> None:
+    """With the real runner, a bad rulebook, strategy or world is one stderr line and status 2."""
+    status, out, err = rex(*argv)
+    assert status == 2 and out == "" and err.startswith("rex: ") and err.count("\n") == 1
+
+
+@real
+def test_real_field_world_shows_the_field_goal(rex: Run) -> None:
+    """The 3 x 4 ft REX field world prints its time beside the paper's 30-minute goal."""
+    _, out, _ = rex("run", str(REPO / "worlds" / "rex_field.yaml"))
+    assert "field goal: 30 min for 3x4x4 ft; this run: " in out

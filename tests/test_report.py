@@ -106,6 +106,8 @@ def test_field_goal_line_on_a_3x4_ft_site() -> None:
     assert line in format_stats(paper_result(), site)
     assert field_goal_line(paper_result(), Site(4 * FT_M, 3 * FT_M, 4 * FT_M)) == line
     assert field_goal_line(paper_result(), Site(5 * FT_M, 5 * FT_M, 5 * FT_M)) is None
+    halted = replace(paper_result(), outcome="halted")
+    assert field_goal_line(halted, site) == line + ", but the run ended halted"
 
 
 def test_report_joins_listing_outcome_stats() -> None:

@@ -72,6 +72,8 @@ def field_goal_line(result: RunResult, site: Site | None) -> str | None:
             f"this run: {minutes:.1f} min ({share:.0f}% of the goal)")
     if abs(site.depth_m - FIELD_GOAL_DEPTH_FT * FT_M) > _PLAN_TOLERANCE_M:
         line += f" on a site {site.depth_m / FT_M:.1f} ft deep"
+    if result.outcome != "exposed":
+        line += f", but the run ended {result.outcome}"
     return line
 
 
