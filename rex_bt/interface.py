@@ -89,6 +89,15 @@ class WorkReport:
 Report = ScanReport | WorkReport
 
 
+@dataclass(frozen=True)
+class SiteSensors:
+    """The site's monitoring sensors (paper 2.3.2): gas detector, perimeter, tool self-health."""
+
+    gas_ppm: float
+    person_in_zone: bool
+    tool_faults: tuple[str, ...] = ()  # "primary", "secondary", "scanner" or "scanner:<sensor>"
+
+
 class Ground(Protocol):
     """What the supervisor may do to the site: send, let time pass, read the one reply, halt."""
 
@@ -103,6 +112,9 @@ class Ground(Protocol):
 
     def halt(self) -> None:
         """Stop the command under way where it is; its report says `halted`."""
+
+    def sensors(self) -> SiteSensors:
+        """Read the monitoring sensors now (not a command: it does not count as a message)."""
 
 
 class CountingLink:
@@ -138,3 +150,7 @@ class CountingLink:
         """A halt is a command too."""
         self.sent += 1
         self._ground.halt()
+
+    def sensors(self) -> SiteSensors:
+        """Read the monitoring sensors; status monitoring, not counted in `passed`."""
+        return self._ground.sensors()

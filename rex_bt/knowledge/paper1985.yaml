@@ -9,6 +9,7 @@ scan:
 top_slice:
   min_depth_of_closest_object: 18  # rule 3: only if the closest known object is deeper than this
   tolerance_above_object: 6        # rule 3: the slice stops this far above that object
+  max_depth: 48                    # no slice deeper than the machine's working depth (4 ft)
 corners:
   order: [origin, along_target]    # rule 4: the origin corner first, then along the target
   clearance: 6                     # rule 4: the primary keeps this far from every known object
@@ -20,3 +21,9 @@ secondary:
   merge_distance: 4                # SELP step 3: obstacles closer than this are one
 tolerance_zone:
   width: 0                         # no destructive command inside this zone of a known object
+health:                            # paper 2.3.2, status monitoring: what follows a fault
+  gas_alarm_ppm: 1000              # the gas guard aborts above this reading
+  scanner_sensor: continue         # one scanner sensor failed: scan with the others
+  scanner: stop                    # the whole scanner failed: stop
+  primary: secondary               # the primary failed: the air knife alone, more slowly
+  secondary: stop                  # the air knife failed with work left near an object: stop

@@ -13,6 +13,8 @@ from rex_bt.errors import RulebookError
 from rex_bt.units import UnitError, parse_length
 
 CORNERS = ("origin", "along_target")
+SHIPPED = ("paper1985", "modern_18in")  # rulebooks shipped with the package, by name
+HEALTH_ACTIONS = ("continue", "secondary", "stop")  # what follows a tool's fault (issue 6)
 
 
 @dataclass(frozen=True)
@@ -25,6 +27,7 @@ class Rulebook:
     rescan_after_top_slice: bool
     top_slice_min_depth_m: float
     top_slice_tolerance_m: float
+    top_slice_max_depth_m: float
     corner_order: tuple[str, ...]
     corner_clearance_m: float
     below_target_m: float
@@ -33,23 +36,41 @@ class Rulebook:
     merge_distance_m: float
     tolerance_zone_m: float
     source: str = "paper1985"
+    gas_alarm_ppm: float = 1000.0  # the gas guard aborts above this reading [ppm]
+    on_scanner_sensor_fault: str = "continue"  # one sensor failed: scan with the others
+    on_scanner_fault: str = "stop"  # the whole scanner failed
+    on_primary_fault: str = "secondary"  # the air knife alone, more slowly
+    on_secondary_fault: str = "stop"  # work is left near an object
 
 
 _SCHEMA: dict[str, dict[str, str]] = {
     "scan": {"scans_before_top_slice": "int", "rescan_after_top_slice": "bool"},
-    "top_slice": {"min_depth_of_closest_object": "length", "tolerance_above_object": "length"},
+    "top_slice": {
+        "min_depth_of_closest_object": "length",
+        "tolerance_above_object": "length",
+        "max_depth": "length",
+    },
     "corners": {"order": "corners", "clearance": "length", "below_target": "length"},
     "middle": {"clearance_above_obstruction": "length"},
     "secondary": {"beyond_target": "length", "merge_distance": "length"},
     "tolerance_zone": {"width": "length"},
 }
+_OPTIONAL: dict[str, dict[str, str]] = {  # sections a rulebook may leave out (defaults above)
+    "health": {"gas_alarm_ppm": "number", "scanner_sensor": "action", "scanner": "action",
+               "primary": "action", "secondary": "action"},
+}
+_HEALTH_FIELDS = {"gas_alarm_ppm": "gas_alarm_ppm", "scanner_sensor": "on_scanner_sensor_fault",
+                  "scanner": "on_scanner_fault", "primary": "on_primary_fault",
+                  "secondary": "on_secondary_fault"}
 
 
 def load_rulebook(path: str | Path | None = None) -> Rulebook:
-    """The built-in `paper1985` when `path` is None, else the YAML file at `path`."""
+    """Load the built-in `paper1985` when `path` is None, a shipped rulebook by name, or a file."""
+    shipped = resources.files("rex_bt.knowledge")
     if path is None:
-        text = resources.files("rex_bt.knowledge").joinpath("paper1985.yaml").read_text()
-        return parse_rulebook(text, "paper1985")
+        return parse_rulebook(shipped.joinpath("paper1985.yaml").read_text(), "paper1985")
+    if isinstance(path, str) and path in SHIPPED and not Path(path).exists():
+        return parse_rulebook(shipped.joinpath(f"{path}.yaml").read_text(), path)
     p = Path(path)
     try:
         text = p.read_text(encoding="utf-8")
@@ -67,7 +88,7 @@ def parse_rulebook(text: str, source: str) -> Rulebook:
     if not isinstance(doc, dict):
         raise RulebookError(f"{source}: expected a mapping of rule sections, found {doc!r:.40}")
     unit = doc.get("units", "in")
-    known = {"name", "description", "units", *_SCHEMA}
+    known = {"name", "description", "units", *_SCHEMA, *_OPTIONAL}
     for key in doc:
         if key not in known:
             raise RulebookError(f"{source}: {key}: unknown section; expected one of {sorted(known)}")
@@ -85,13 +106,16 @@ def parse_rulebook(text: str, source: str) -> Rulebook:
             if key not in body:
                 raise RulebookError(f"{source}: {section}.{key}: missing")
             values[f"{section}.{key}"] = _value(body[key], kind, unit, f"{source}: {section}.{key}")
+    health = _health(doc.get("health", {}), unit, source)
     return Rulebook(
+        **health,
         name=str(doc.get("name", Path(source).stem)),
         description=str(doc.get("description", "")),
         scans_before_top_slice=values["scan.scans_before_top_slice"],
         rescan_after_top_slice=values["scan.rescan_after_top_slice"],
         top_slice_min_depth_m=values["top_slice.min_depth_of_closest_object"],
         top_slice_tolerance_m=values["top_slice.tolerance_above_object"],
+        top_slice_max_depth_m=values["top_slice.max_depth"],
         corner_order=values["corners.order"],
         corner_clearance_m=values["corners.clearance"],
         below_target_m=values["corners.below_target"],
@@ -103,8 +127,31 @@ def parse_rulebook(text: str, source: str) -> Rulebook:
     )
 
 
+def _health(body: object, unit: str, source: str) -> dict[str, Any]:
+    """Read the optional `health:` section as Rulebook keyword arguments."""
+    if not isinstance(body, dict):
+        raise RulebookError(f"{source}: health: expected a mapping, found {body!r:.40}")
+    fields = _OPTIONAL["health"]
+    out: dict[str, Any] = {}
+    for key, raw in body.items():
+        if key not in fields:
+            raise RulebookError(
+                f"{source}: health.{key}: unknown rule; expected one of {sorted(fields)}"
+            )
+        out[_HEALTH_FIELDS[key]] = _value(raw, fields[key], unit, f"{source}: health.{key}")
+    return out
+
+
 def _value(raw: object, kind: str, unit: str, where: str) -> Any:
     """One field, checked against its kind."""
+    if kind == "number":
+        if isinstance(raw, bool) or not isinstance(raw, int | float) or raw < 0:
+            raise RulebookError(f"{where}: expected a number >= 0, found {raw!r}")
+        return float(raw)
+    if kind == "action":
+        if raw not in HEALTH_ACTIONS:
+            raise RulebookError(f"{where}: expected one of {list(HEALTH_ACTIONS)}, found {raw!r}")
+        return raw
     if kind == "int":
         if isinstance(raw, bool) or not isinstance(raw, int) or raw < 0:
             raise RulebookError(f"{where}: expected a whole number >= 0, found {raw!r}")
