@@ -34,9 +34,8 @@ def emit_paper_run(bus: EventBus, result: RunResult) -> None:
             bus.emit("command", tool=step.activity, heading=None, volume={}, passes=1)
             bus.t_s += 30.0
             removed = 0.0 if step.activity == "scan" else 0.1
-            bus.emit("report", detections=[], removed_m3=removed, contacts=[], halted=False)
-            if removed:
-                bus.emit("soil", tool=step.activity, swept={}, removed_m3=removed)
+            bus.emit("report", kind="scan" if step.activity == "scan" else "work",
+                     detections=[], removed_m3=removed, contacts=[], halted=False)
         if step.n == 3:
             bus.emit("world_model", change="object_extended", name="obstruction",
                      role="obstruction", status="extended", bounds=None, uncertainty_m=0.05)
@@ -132,7 +131,7 @@ def test_events_alone_rebuild_steps_and_talk(tmp_path: Path) -> None:
     assert rebuilt.steps == result.steps
     assert rebuilt.outcome == "exposed"
     s = rebuilt.stats
-    assert (s.passed, s.extensions, s.tool_changes, s.ticks) == (20, 1, 1, 13)
+    assert (s.passed, s.extensions, s.tool_changes, s.ticks) == (20, 1, 1, 14)  # ticks from 0
     assert s.excavated_pct == pytest.approx(100 * 0.8 / 1.524**3)
     assert s.primary_pct == pytest.approx(50.0)
     assert result_from_log(path) == rebuilt

@@ -56,6 +56,13 @@ def _site_volume_m3(header: Mapping[str, Any]) -> float | None:
     return float(site["length_x_m"]) * float(site["width_y_m"]) * float(site["depth_m"])
 
 
+def _count(value: Any) -> int:
+    """Read a count written as a number or as a list of items."""
+    if value is None:
+        return 0
+    return int(value) if isinstance(value, int | float) else len(value)
+
+
 def result_from_events(events: Iterable[Event], header: Mapping[str, Any]) -> RunResult:
     """Rebuild what the events alone tell of a run that left no result (killed, interrupted).
 
@@ -65,10 +72,12 @@ def result_from_events(events: Iterable[Event], header: Mapping[str, Any]) -> Ru
     """
     steps: list[Step] = []
     passed = extensions = tool_changes = strikes = 0
-    removed: dict[str, float] = {}
+    by_soil: dict[str, float] = {}  # removed per tool from `soil` events, when the run emits them
+    by_report: dict[str, float] = {}  # else from work reports, charged to the last command's tool
+    tool = "?"
     outcome: str | None = None
     reason = ""
-    last_t, last_tick = 0.0, 0
+    last_t, last_tick = 0.0, -1
     for e in events:
         last_t, last_tick = max(last_t, e.t_s), max(last_tick, e.tick)
         d = e.data
@@ -77,29 +86,33 @@ def result_from_events(events: Iterable[Event], header: Mapping[str, Any]) -> Ru
                               str(d.get("reason", "")), str(d.get("rule", "")), e.t_s))
         elif e.kind == "command":
             passed += 1
+            tool = str(d.get("tool", "?"))
         elif e.kind == "report":
             passed += 1
-            strikes += len(d.get("contacts") or ())  # only a working tool reports contacts
+            strikes += _count(d.get("strikes", d.get("contacts")))
+            if d.get("removed_m3"):
+                by_report[tool] = by_report.get(tool, 0.0) + float(d["removed_m3"])
         elif e.kind == "world_model" and d.get("change") == "object_extended":
             extensions += 1
-        elif e.kind == "tool_change":
-            tool_changes += 1
+        elif e.kind == "tool_change" and d.get("from_tool") is not None:
+            tool_changes += 1  # mounting the first tool is no change
         elif e.kind == "soil":
-            tool = str(d.get("tool", "?"))
-            removed[tool] = removed.get(tool, 0.0) + float(d.get("removed_m3", 0.0))
+            name = str(d.get("tool", "?"))
+            by_soil[name] = by_soil.get(name, 0.0) + float(d.get("removed_m3", 0.0))
         elif e.kind == "outcome":
             outcome, reason = str(d["outcome"]), str(d.get("reason", ""))
+    removed = by_soil or by_report
     total = sum(removed.values())
     volume = _site_volume_m3(header)
     excavated = 100.0 * total / volume if volume else math.nan
     primary = 100.0 * removed.get("primary", 0.0) / total if total > 0 else 0.0
     if outcome not in _OUTCOMES:
         outcome = "halted"
-        reason = f"the log ends at tick {last_tick} without a result (the run did not finish)"
+        reason = f"the log ends at tick {max(last_tick, 0)} without a result (the run did not finish)"
     stats = RunStats(
         clips=0, passed=passed, extensions=extensions, excavated_pct=excavated,
         primary_pct=primary, strikes=strikes, min_clearance_m=None, target_exposed_pct=0.0,
-        sim_time_s=last_t, tool_changes=tool_changes, ticks=last_tick,
+        sim_time_s=last_t, tool_changes=tool_changes, ticks=last_tick + 1,
         model_disagreement_m=None,
     )
     return RunResult(
