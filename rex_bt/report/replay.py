@@ -108,7 +108,8 @@ def result_from_events(events: Iterable[Event], header: Mapping[str, Any]) -> Ru
     primary = 100.0 * removed.get("primary", 0.0) / total if total > 0 else 0.0
     if outcome not in _OUTCOMES:
         outcome = "halted"
-        reason = f"the log ends at tick {max(last_tick, 0)} without a result (the run did not finish)"
+        end = max(last_tick, 0)
+        reason = f"the log ends at tick {end} without a result (the run did not finish)"
     stats = RunStats(
         clips=0, passed=passed, extensions=extensions, excavated_pct=excavated,
         primary_pct=primary, strikes=strikes, min_clearance_m=None, target_exposed_pct=0.0,
