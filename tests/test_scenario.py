@@ -83,9 +83,9 @@ def test_sensor_defaults_match_the_paper(paper: Scenario) -> None:
 
 
 def test_nothing_detects_the_too_deep_target() -> None:
-    """No default sensor reaches the 12 ft target of worlds/too_deep.yaml."""
+    """No default sensor reaches the 14 ft target of worlds/too_deep.yaml."""
     s = load_scenario(WORLDS / "too_deep.yaml")
-    assert -s.target.bounds.center[2] == pytest.approx(12 * FT_M)
+    assert -s.target.bounds.center[2] == pytest.approx(14 * FT_M)
     assert not any(
         _detects(k, s.target, s.tools.scanner.standoff_m) for k in s.tools.scanner.sensors
     )

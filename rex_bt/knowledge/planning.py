@@ -77,6 +77,7 @@ class Planner:
             ))
             return None
         bottom = closest_z + max(r.top_slice_tolerance_m, r.tolerance_zone_m)
+        bottom = max(bottom, site.hi[2] - r.top_slice_max_depth_m)
         domain = Cuboid((site.lo[0], site.lo[1], bottom), (site.hi[0], site.hi[1], site.hi[2]))
         return Decision(
             "primary", "top slice", "prim_ex_plan::top_slice",
