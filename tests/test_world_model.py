@@ -1,0 +1,68 @@
+"""The world model holds what the supervisor believes, never more than it was told."""
+
+from __future__ import annotations
+
+import pytest
+
+from rex_bt.geometry import Cuboid
+from rex_bt.interface import Detection
+from rex_bt.world_model import Domain, KnownObject, WorldModel
+
+SITE = Cuboid((0.0, 0.0, -1.524), (1.524, 1.524, 0.0))
+MAP_TARGET = Cuboid((0.0, 0.85, -1.27), (1.524, 0.95, -1.17))
+
+
+def _model() -> WorldModel:
+    model = WorldModel(SITE, "gas_main")
+    model.objects["gas_main"] = KnownObject("gas_main", "target", MAP_TARGET, 0.076,
+                                            "suspected", "map")
+    return model
+
+
+def test_a_detection_of_the_mapped_target_identifies_it() -> None:
+    """A sensor report inside the map envelope confirms the target and replaces the map's bounds."""
+    model = _model()
+    seen = Cuboid((0.0, 0.86, -1.26), (1.524, 0.96, -1.16))
+    changes = model.integrate([Detection(seen, 0.03, "radar")])
+    assert [c.change for c in changes] == ["object_updated", "target_identified"]
+    target = model.target
+    assert target is not None and target.bounds == seen and target.uncertainty_m == 0.03
+    assert target.status == "detected"
+
+
+def test_an_unexpected_detection_becomes_a_new_obstruction() -> None:
+    """Something not on the map is added as found_1, an obstruction."""
+    model = _model()
+    pipe = Cuboid((0.7, 0.0, -0.8), (0.8, 1.524, -0.7))
+    changes = model.integrate([Detection(pipe, 0.03, "magnetometer", ferrous=True)])
+    assert [(c.change, c.name) for c in changes] == [("object_added", "found_1")]
+    assert model.objects["found_1"].role == "obstruction"
+    assert model.target is None
+
+
+def test_views_of_one_pipe_add_up_along_its_length() -> None:
+    """Two exposures of different stretches of the target merge into one longer object."""
+    model = _model()
+    model.integrate([Detection(Cuboid((0.0, 0.86, -1.26), (1.524, 0.96, -1.16)), 0.03, "radar")])
+    left = Cuboid((0.0, 0.861, -1.259), (0.5, 0.959, -1.161))
+    right = Cuboid((1.0, 0.861, -1.259), (1.524, 0.959, -1.161))
+    model.integrate([Detection(left, 0.0127, "exposure")], exposed=True)
+    model.integrate([Detection(right, 0.0127, "exposure")], exposed=True)
+    target = model.objects["gas_main"]
+    assert target.status == "exposed"
+    assert target.bounds.lo[0] == pytest.approx(0.0) and target.bounds.hi[0] == pytest.approx(1.524)
+    assert target.uncertainty_m == pytest.approx(0.0127)
+    assert len(model.objects) == 1
+
+
+def test_a_completed_operating_domain_becomes_a_working_domain() -> None:
+    """Completing the operating domain moves it to the working domains (paper 2.2)."""
+    model = _model()
+    region = Cuboid((0.0, 0.0, -0.5), (1.524, 1.524, 0.0))
+    model.activate(Domain("top slice", "primary", region, "down", "inactive", "r"))
+    assert model.operating is not None and model.operating.status == "active"
+    change = model.complete_operating()
+    assert change is not None and change.change == "domain_completed"
+    assert model.operating is None
+    assert model.working_regions() == [region]
+    assert model.floor_z_m() == pytest.approx(-0.5)
