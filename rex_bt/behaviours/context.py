@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 from rex_bt.events import EventBus
 from rex_bt.interface import CountingLink
@@ -40,6 +41,9 @@ class RunContext:
     reason: str = ""
     failure: str | None = None  # why the last activity could not be done
     min_planned_clearance_m: float = float("inf")
+    safety: Any = None  # rex_bt.safety.monitor.SafetyMonitor: sensor readings, faults, halts
+    interrupted: Any = None  # rex_bt.safety.interrupted.Interrupted: work a halt left undone
+    tool_override: dict[str, str] = field(default_factory=dict)  # activity -> tool (health rules)
 
     def advance_clock(self, dt_s: float) -> None:
         """Simulated time passes for the supervisor and its listeners."""
