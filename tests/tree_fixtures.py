@@ -1,0 +1,45 @@
+"""Tick a REX tree by hand and record what it does, tick by tick."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import py_trees
+
+from rex_bt.behaviours.context import RunContext
+from rex_bt.events import EventBus
+from rex_bt.runner import build_context
+from rex_bt.scenario import load_scenario_text
+from rex_bt.trees import create_rex_tree
+
+WORLDS = Path(__file__).resolve().parent.parent / "worlds"
+
+
+@dataclass
+class Ticked:
+    """The tip after each tick where it changed, and the clock after every tick."""
+
+    ctx: RunContext
+    tips: list[tuple[int, str]] = field(default_factory=list)
+    clock_s: list[float] = field(default_factory=list)
+
+
+def tick_world(text: str, strategy: str = "volume", max_ticks: int = 20_000) -> Ticked:
+    """Build a run from world text and tick it to its stop step."""
+    scenario = load_scenario_text(text, "test.yaml")
+    ctx, _ = build_context(scenario, strategy, None, 0, EventBus())
+    root = create_rex_tree()
+    tree = py_trees.trees.BehaviourTree(root)
+    tree.setup(context=ctx)
+    out = Ticked(ctx)
+    for tick in range(max_ticks):
+        tree.tick()
+        out.clock_s.append(ctx.clock_s)
+        tip = root.tip()
+        name = tip.name if tip is not None else ""
+        if not out.tips or out.tips[-1][1] != name:
+            out.tips.append((tick, name))
+        if ctx.steps and ctx.steps[-1].activity == "stop":
+            return out
+    raise AssertionError(f"no stop within {max_ticks} ticks")
