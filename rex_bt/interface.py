@@ -35,7 +35,7 @@ class WorkPass:
 
 @dataclass(frozen=True)
 class WorkCommand:
-    """Work `volume` with `tool` along `heading`, as these passes (from the tool's local planner)."""
+    """Work `volume` with `tool` along `heading`, as these passes (the tool's local plan)."""
 
     tool: ToolName
     heading: Heading

@@ -12,14 +12,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from rex_bt.geometry import Cuboid
+from rex_bt.interface import WorkPass
+from rex_bt.scenario_types import Scenario
 from robot.clearance import Box
 from robot.model import RexArm, TruckPlacement
 from robot.motion import MotionFailure, MotionPlan, ToolTarget, limits_of, plan_motion
 from robot.tools import primary, scanner, secondary
 from robot.trajectory import plan_segments
-from rex_bt.geometry import Cuboid
-from rex_bt.interface import WorkPass
-from rex_bt.scenario_types import Scenario
 
 _PLANNERS = {"scanner": scanner, "primary": primary, "secondary": secondary}
 MOTION_SAMPLES_PER_S = 2.0  # how densely motions are recorded for a viewer [1/s]

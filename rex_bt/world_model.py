@@ -1,4 +1,4 @@
-"""What the supervisor believes: known objects, the target's identity, working and operating domains.
+"""What the supervisor believes: known objects, the target's identity, working/operating domains.
 
 It starts from the preplan only (utility-map objects, inflated by their uncertainty) and learns the
 rest from the ground's reports. It never reads the truth. Paper section 3.2.1.
@@ -82,7 +82,7 @@ class WorldModel:
 
     @classmethod
     def from_preplan(cls, scenario: Scenario) -> WorldModel:
-        """The preplan: utility-map objects only, as suspected objects with their map uncertainty."""
+        """The preplan: utility-map objects only, suspected, with their map uncertainty."""
         model = cls(scenario.site.bounds, scenario.target.name)
         for obj in scenario.objects:
             if obj.preplanned:
@@ -143,7 +143,9 @@ class WorldModel:
         self.operating = None
         return ModelChange("domain_completed", done.name, {"region": done.region.as_dict()})
 
-    def integrate(self, detections: Iterable[Detection], exposed: bool = False) -> list[ModelChange]:
+    def integrate(
+        self, detections: Iterable[Detection], exposed: bool = False
+    ) -> list[ModelChange]:
         """Merge sensed or uncovered objects: match known ones, add new ones, confirm the target."""
         changes: list[ModelChange] = []
         ordered = sorted(detections, key=lambda d: (d.bounds.lo, d.bounds.hi, d.source))

@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import replace
 
 from knowledge_fixtures import dry_run
+
 from rex_bt.knowledge.rulebook import load_rulebook
 
 PAPER_STEPS = [

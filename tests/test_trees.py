@@ -1,11 +1,11 @@
-"""The tree encodes the paper's state-transition diagram; its fallbacks end the run with a reason."""
+"""The tree is the paper's state-transition diagram; its fallbacks end the run with a reason."""
 
 from __future__ import annotations
 
 import py_trees
+from tree_fixtures import WORLDS, tick_world
 
 from rex_bt.trees import create_rex_tree
-from tree_fixtures import WORLDS, tick_world
 
 
 def test_the_tree_renders_offline_without_setup() -> None:

@@ -34,8 +34,10 @@ class Preplan(RexBehaviour):
         ctx.model = WorldModel.from_preplan(ctx.scenario)
         names = sorted(ctx.model.objects)
         ctx.add_step(
-            "preplan", "site",
-            f"obtain the target object as it was preplanned ({', '.join(names) or 'no map objects'})",
+            "preplan",
+            "site",
+            "obtain the target object as it was preplanned "
+            f"({', '.join(names) or 'no map objects'})",
             "preplan::map",
         )
         for obj in ctx.model.objects.values():
@@ -56,9 +58,14 @@ class StopActivity(RexBehaviour):
         ctx = self.ctx
         motion = ctx.machine.stow()
         if motion is not None:
-            ctx.bus.emit("motion", tool=motion.tool, t0_s=round(ctx.clock_s, 3),
-                         duration_s=round(motion.duration_s, 3), times_s=list(motion.times_s),
-                         q=[list(q) for q in motion.q])
+            ctx.bus.emit(
+                "motion",
+                tool=motion.tool,
+                t0_s=round(ctx.clock_s, 3),
+                duration_s=round(motion.duration_s, 3),
+                times_s=list(motion.times_s),
+                q=[list(q) for q in motion.q],
+            )
             ctx.advance_clock(motion.duration_s)
         ctx.decision = None
         ctx.add_step("stop", "site", ctx.reason, "stop::" + (ctx.outcome or "stop"))

@@ -14,7 +14,7 @@ from rex_bt.results import Step
 from rex_bt.scenario_types import Scenario
 from rex_bt.strategies import Piece, Strategy
 from rex_bt.tally import Tally
-from rex_bt.world_model import WorldModel
+from rex_bt.world_model import ModelChange, WorldModel
 
 MAX_TICK_S = 5.0  # a tick never advances the simulated clock by more than this [s]
 
@@ -62,7 +62,7 @@ class RunContext:
         )
         return step
 
-    def publish_changes(self, changes: list) -> None:  # type: ignore[type-arg]
+    def publish_changes(self, changes: list[ModelChange]) -> None:
         """World-model changes as events."""
         for ch in changes:
             self.bus.emit("world_model", **{**ch.detail, "change": ch.change, "name": ch.name})

@@ -13,8 +13,17 @@ from py_trees.common import Status
 from rex_bt.behaviours.base import RexBehaviour
 from rex_bt.behaviours.plan import TOOL_OF, element_of
 from rex_bt.geometry import Cuboid
-from rex_bt.interface import Command, Report, ScanCommand, ScanReport, WorkCommand
+from rex_bt.interface import Command, Report, ScanCommand, ScanReport, WorkCommand, WorkReport
 from rex_bt.machine import Prepared, Unworkable
+from rex_bt.safety.interrupted import (
+    Interrupted,
+    Resend,
+    pose_at,
+    rest_of,
+    resume_command,
+    zone_violation,
+)
+from rex_bt.strategies import Piece
 
 EPS_S = 1e-9
 SCAN_WALL_MARGIN_M = 0.10  # the scanner housing's clearance from excavation walls [m]
@@ -43,9 +52,11 @@ class Operate(RexBehaviour):
         super().__init__(f"Operate {activity}")
         self.activity = activity
         self.tool = TOOL_OF[activity]
-        self._queue: list = []  # type: ignore[type-arg]
+        self._queue: list[Piece] = []
         self._job: _Job | None = None
         self._sent = 0
+        self._current: tuple[object, Command, Prepared] | None = None  # the command under way
+        self._resend: Resend | None = None  # the undone rest of a halted command
 
     def initialise(self) -> None:
         """Take the planned commands; mount the tool (a change at the rack takes time)."""
@@ -53,6 +64,11 @@ class Operate(RexBehaviour):
         self._queue = list(ctx.pieces)
         self._sent = 0
         self._job = None
+        self.tool = ctx.tool_override.get(self.activity, TOOL_OF[self.activity])
+        self._resend = None
+        if ctx.interrupted is not None and ctx.interrupted.activity == self.activity:
+            self._queue, self._resend = ctx.interrupted.take(self.tool)  # re-entry after a halt
+            ctx.interrupted = None
         before = ctx.machine.tool
         change_s, stowing = ctx.machine.mount(self.tool)
         if stowing is not None:
@@ -70,6 +86,9 @@ class Operate(RexBehaviour):
         budget = ctx.max_tick_s
         while budget > EPS_S:
             if self._job is None:
+                if self._resend is not None:
+                    self._send_rest(self._resend)
+                    continue
                 if not self._queue:
                     return Status.SUCCESS
                 failure = self._start(self._queue.pop(0))
@@ -94,29 +113,50 @@ class Operate(RexBehaviour):
             if report is not None:
                 self._receive(report)
                 self._job = None
+                if isinstance(report, WorkReport) and report.halted:  # the tool failed: hold
+                    self._hold(report)
+                    self.feedback_message = f"holding: {', '.join(report.faults)}"
+                    return Status.RUNNING
         self.feedback_message = f"{self._sent} sent, {len(self._queue)} to go"
         return Status.RUNNING if (self._queue or self._job) else Status.SUCCESS
 
     def terminate(self, new_status: Status) -> None:
-        """On a halt, stop the machine where it is; idempotent."""
+        """On a halt, stop the machine where it is and keep the undone work; idempotent."""
         if new_status == Status.INVALID and self._job is not None and self._job.kind == "command":
             ctx = self.ctx
+            if self._current is not None:  # the arm stops where its commanded motion is now
+                ctx.machine.q = pose_at(self._current[2],
+                                        self._current[2].duration_s - self._job.remaining_s)
             ctx.link.halt()
             report = ctx.link.poll()
             if report is not None:
                 self._receive(report)
-            ctx.bus.emit("halt", reason=f"{self.name} halted")
+                self._hold(report)
+            ctx.bus.emit("halt", reason=f"{self.name} halted",
+                         q=[round(float(v), 5) for v in ctx.machine.q])
+        if new_status == Status.INVALID and self.status == Status.RUNNING and (
+                self._resend is not None or self._queue):
+            self.ctx.interrupted = Interrupted(self.activity, self.tool, list(self._queue),
+                                               self._resend)
+            self._queue, self._resend = [], None
         self._job = None
 
     # -- helpers ---------------------------------------------------------------------------
-    def _start(self, piece: object) -> str | None:
+    def _start(self, piece: Piece) -> str | None:
         """Prepare and send one command; the reason when the machine cannot do it."""
         ctx = self.ctx
         decision = ctx.decision
         assert decision is not None
         tools = ctx.scenario.tools
         model = ctx.model
-        volume = piece.volume  # type: ignore[attr-defined]
+        volume = piece.volume
+        domain = decision.domain
+        assert domain is not None
+        if self.tool == "primary":  # the last line: nothing destructive into a tolerance zone
+            refused = zone_violation(volume, model, ctx.knowledge.rules.tolerance_zone_m)
+            if refused is not None:
+                ctx.bus.emit("guard", guard="tolerance zone", state="refused", detail=refused)
+                return refused
         if self.activity == "scan":
             # the head's housing keeps off the pit walls; the array still sees the whole piece
             sweep = _inset_xy(volume, SCAN_WALL_MARGIN_M) if volume.hi[2] < 0 else volume
@@ -125,14 +165,15 @@ class Operate(RexBehaviour):
                 (tools.scanner.head_x_m, tools.scanner.head_y_m, tools.scanner.standoff_m), [],
                 model.working_regions())
         else:
-            free = [*model.working_regions(), decision.domain]
+            free = [*model.working_regions(), domain]
             obstacles = []
             if self.activity == "primary":
                 width = ctx.knowledge.rules.tolerance_zone_m
                 obstacles = [(o.name, o.envelope, width) for o in model.objects.values()]
             prepared = ctx.machine.prepare(
-                self.tool, volume, piece.heading,  # type: ignore[attr-defined]
-                element_of(tools, self.activity), obstacles, free)
+                self.tool, volume, piece.heading,
+                element_of(tools, "secondary" if self.tool == "secondary" else self.activity),
+                obstacles, free)
         if isinstance(prepared, Unworkable):
             return (f"{self.tool} cannot work the {decision.region} ({prepared.reason}): "
                     f"{prepared.message}")
@@ -142,7 +183,7 @@ class Operate(RexBehaviour):
             command = ScanCommand(volume, sensors, volume.hi[2] + tools.scanner.standoff_m,
                                   prepared.duration_s)
         else:
-            command = WorkCommand(self.tool, piece.heading, volume,  # type: ignore[arg-type,attr-defined]
+            command = WorkCommand(self.tool, piece.heading, volume,  # type: ignore[arg-type]
                                   prepared.passes)
             if self.activity == "primary":
                 ctx.min_planned_clearance_m = min(ctx.min_planned_clearance_m,
@@ -151,7 +192,34 @@ class Operate(RexBehaviour):
         self._sent += 1
         self._publish(command, prepared)
         self._job = _Job("command", prepared.duration_s)
+        self._current = (piece, command, prepared)
         return None
+
+    def _hold(self, report: Report) -> None:
+        """Keep what the halted command left undone, to send again."""
+        if self._current is not None:
+            self._resend = rest_of(*self._current, report)
+        self._current = None
+
+    def _send_rest(self, resend: Resend) -> None:
+        """Send the undone rest of a halted command again, the arm moving back first."""
+        ctx = self.ctx
+        self._resend = None
+        command, back = resume_command(ctx.machine, resend)
+        if back is not None:
+            ctx.bus.emit("motion", tool=back.tool, t0_s=round(ctx.clock_s, 3),
+                         duration_s=round(back.duration_s, 3), times_s=list(back.times_s),
+                         q=[list(q) for q in back.q])
+        ctx.link.send(command)
+        self._sent += 1
+        duration = (command.duration_s if isinstance(command, ScanCommand)
+                    else sum(p.duration_s for p in command.passes))
+        ctx.bus.emit("command", tool=self.tool, heading=getattr(command, "heading", "down"),
+                     volume=(command.domain if isinstance(command, ScanCommand)
+                             else command.volume).as_dict(),
+                     passes=len(getattr(command, "passes", ())), duration_s=round(duration, 3),
+                     resent=True)
+        self._job = _Job("command", duration)
 
     def _publish(self, command: Command, prepared: Prepared) -> None:
         ctx = self.ctx

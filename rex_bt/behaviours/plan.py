@@ -5,6 +5,7 @@ from __future__ import annotations
 from py_trees.common import Status
 
 from rex_bt.behaviours.base import RexBehaviour
+from rex_bt.knowledge.decisions import Decision
 from rex_bt.world_model import Domain
 
 TOOL_OF = {"scan": "scanner", "primary": "primary", "secondary": "secondary"}
@@ -33,6 +34,7 @@ class Plan(RexBehaviour):
         """Ask the knowledge, then the strategy; FAILURE (with the reason) when there is nothing."""
         ctx = self.ctx
         knowledge, model = ctx.knowledge, ctx.model
+        decision: Decision | None
         if self.activity == "scan":
             decision = knowledge.planner.plan_scan(model, ctx.scenario.tools.scanner.standoff_m)
         else:

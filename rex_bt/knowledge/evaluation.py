@@ -43,17 +43,21 @@ class Knowledge:
         if model.target is not None:
             return self._next_work(model, "scan_eval::target_known")
         if self.scans_done < self.rules.scans_before_top_slice:
-            return Transition("scan", "scan_eval::scan_again", "no target after the scan: scan again")
+            return Transition(
+                "scan", "scan_eval::scan_again", "no target after the scan: scan again"
+            )
         if "top slice" not in self.planner.decided:
             top = self.planner.plan_top_slice(model)
             if top is not None:
                 self.pending = top
                 return Transition(
-                    "primary", "scan_eval::top_slice_then_scan",
+                    "primary",
+                    "scan_eval::top_slice_then_scan",
                     "target still not found: cut a top slice, then scan closer",
                 )
         return Transition(
-            "stop", "scan_eval::not_found",
+            "stop",
+            "scan_eval::not_found",
             f"target not found after {self.scans_done} scans and the top slice",
             outcome="not_found",
         )
@@ -62,7 +66,8 @@ class Knowledge:
         """Scan again after the top slice; all primary work before any secondary (rule 6)."""
         if region == "top slice" and (self.rules.rescan_after_top_slice or model.target is None):
             return Transition(
-                "scan", "prim_eval::top_slice_rescan",
+                "scan",
+                "prim_eval::top_slice_rescan",
                 "scan the top slice's floor: closer sensors, better bounds",
             )
         return self._next_work(model, "prim_eval::next")
@@ -102,12 +107,14 @@ class Knowledge:
         )
         if covered >= (want[1] - want[0]) - 1e-3:
             return Transition(
-                "stop", "stop::exposed",
+                "stop",
+                "stop::exposed",
                 "the excavations extend along the length of the target: excavation complete",
                 outcome="exposed",
             )
         return Transition(
-            "stop", "stop::unreachable",
+            "stop",
+            "stop::unreachable",
             f"no rule can clear the target along {frame.along_name} over "
             f"{(want[1] - want[0] - covered):.2f} m of its length",
             outcome="unreachable",
@@ -116,7 +123,9 @@ class Knowledge:
 
 def _covered_length(spans: list[tuple[float, float]], want: tuple[float, float]) -> float:
     """Length of `want` covered by the union of `spans` [m]."""
-    clipped = sorted((max(a, want[0]), min(b, want[1])) for a, b in spans if b > want[0] and a < want[1])
+    clipped = sorted(
+        (max(a, want[0]), min(b, want[1])) for a, b in spans if b > want[0] and a < want[1]
+    )
     total, end = 0.0, want[0]
     for a, b in clipped:
         if b > end:

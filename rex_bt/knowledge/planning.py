@@ -49,7 +49,9 @@ class Planner:
             region, why = "top surface", "perform a scan of the top surface"
         else:
             region = "top slice floor"
-            why = f"scan again from {_inches(-floor)} down, closer to the objects, for better bounds"
+            why = (
+                f"scan again from {_inches(-floor)} down, closer to the objects, for better bounds"
+            )
         return Decision("scan", region, "scan_plan::site", why, domain, "down")
 
     # -- primary ---------------------------------------------------------------------------
@@ -70,21 +72,28 @@ class Planner:
         depth = site.hi[2] - closest_z
         r = self.rules
         if depth <= r.top_slice_min_depth_m:
-            self.skipped.append(Decision(
-                "primary", "top slice", "prim_ex_plan::top_slice",
-                f"top slice skipped: closest object at {_inches(depth)} <= "
-                f"{_inches(r.top_slice_min_depth_m)}",
-            ))
+            self.skipped.append(
+                Decision(
+                    "primary",
+                    "top slice",
+                    "prim_ex_plan::top_slice",
+                    f"top slice skipped: closest object at {_inches(depth)} <= "
+                    f"{_inches(r.top_slice_min_depth_m)}",
+                )
+            )
             return None
         bottom = closest_z + max(r.top_slice_tolerance_m, r.tolerance_zone_m)
         bottom = max(bottom, site.hi[2] - r.top_slice_max_depth_m)
         domain = Cuboid((site.lo[0], site.lo[1], bottom), (site.hi[0], site.hi[1], site.hi[2]))
         return Decision(
-            "primary", "top slice", "prim_ex_plan::top_slice",
+            "primary",
+            "top slice",
+            "prim_ex_plan::top_slice",
             f"top cut over the site, as the closest object is at {_inches(depth)} > "
             f"{_inches(r.top_slice_min_depth_m)}; down to {_inches(r.top_slice_tolerance_m)} "
             "above it",
-            domain, "down",
+            domain,
+            "down",
         )
 
     def next_primary(self, model: WorldModel) -> Decision | None:
@@ -156,22 +165,34 @@ class Planner:
                 blocked_by.append(n)
         el = self.tools.primary
         if a_hi - a_lo < el[0] or c1 - c0 < el[1] or z_top - z_bot < el[2]:
-            self.skipped.append(Decision(
-                "primary", name, "prim_ex_plan::corner",
-                f"{name} too small for the primary tool", None))
+            self.skipped.append(
+                Decision(
+                    "primary",
+                    name,
+                    "prim_ex_plan::corner",
+                    f"{name} too small for the primary tool",
+                    None,
+                )
+            )
             return None
         domain = frame.box((a_lo, a_hi), (c0, c1), (z_bot, z_top))
-        why = f"excavate along the target from the {name}, to {_inches(-z_bot)} deep, below the target"
+        why = (
+            f"excavate along the target from the {name}, to {_inches(-z_bot)} deep, "
+            "below the target"
+        )
         if blocked_by:
             why += f"; stopped {_inches(clear)} short of {', '.join(sorted(set(blocked_by)))}"
         return Decision("primary", name, "prim_ex_plan::corner", why, domain, "down")
 
     def _origin_reaches_end(self, model: WorldModel, frame: TargetFrame) -> bool:
         done = [d for d in model.completed("primary") if d.name == "origin corner"]
-        return bool(done) and frame.along_range(done[0].region)[1] >= frame.along_range(model.site)[1] - 1e-6
+        return (
+            bool(done)
+            and frame.along_range(done[0].region)[1] >= frame.along_range(model.site)[1] - 1e-6
+        )
 
     def _middle(self, model: WorldModel, frame: TargetFrame) -> Decision | None:
-        """Rule 5: between the corners, parallel to the target, down to just above an obstruction."""
+        """Rule 5: between the corners, along the target, down to just above an obstruction."""
         corners = [d for d in model.completed("primary") if "corner" in d.name]
         if len(corners) < 2:
             return None
@@ -184,14 +205,20 @@ class Planner:
         z_bot = self._bottom_z(model, frame)
         column = frame.box(gap, (c0, c1), (z_bot, z_top))
         margin = max(self.rules.middle_clearance_m, self.rules.tolerance_zone_m)
-        hits = [(n, o) for n, o in self._obstacles(model, margin).items()
-                if self.tally.hits(column, o)]
+        hits = [
+            (n, o) for n, o in self._obstacles(model, margin).items() if self.tally.hits(column, o)
+        ]
         for _, o in hits:
             z_bot = max(z_bot, o.hi[2])
         if z_top - z_bot <= 1e-3:
-            self.skipped.append(Decision(
-                "primary", "middle", "prim_ex_plan::middle",
-                "middle skipped: no soil between the floor and the obstruction's tolerance"))
+            self.skipped.append(
+                Decision(
+                    "primary",
+                    "middle",
+                    "prim_ex_plan::middle",
+                    "middle skipped: no soil between the floor and the obstruction's tolerance",
+                )
+            )
             return None
         above = f" to just above {', '.join(sorted(n for n, _ in hits))}" if hits else ""
         why = f"excavate between the corners along {frame.along_name}{above}"
@@ -220,8 +247,14 @@ class Planner:
         r = self.rules
         obstacles = {o.name: o.envelope for o in model.obstructions()}
         boxes = plan_secondary(
-            frame, region, model.floor_z_m(), min(self._bottom_z(model, frame), region.lo[2]),
-            r.beyond_target_m, r.merge_distance_m, obstacles, self.tally,
+            frame,
+            region,
+            model.floor_z_m(),
+            min(self._bottom_z(model, frame), region.lo[2]),
+            r.beyond_target_m,
+            r.merge_distance_m,
+            obstacles,
+            self.tally,
         )
         out = []
         for k, b in enumerate(boxes, start=1):
@@ -231,10 +264,19 @@ class Planner:
                 why = f"excavate {what}, from the {wd_name}"
             else:
                 under = f" under {names}" if names else ""
-                why = (f"from the {wd_name}, advance its face{under} toward and beyond the "
-                       "target's far face")
-            out.append(Decision(
-                "secondary", f"{wd_name} / SELP box {k}", "sec_ex_plan::selp", why, b.region,
-                b.heading, working_domain=wd_name,
-            ))
+                why = (
+                    f"from the {wd_name}, advance its face{under} toward and beyond the "
+                    "target's far face"
+                )
+            out.append(
+                Decision(
+                    "secondary",
+                    f"{wd_name} / SELP box {k}",
+                    "sec_ex_plan::selp",
+                    why,
+                    b.region,
+                    b.heading,
+                    working_domain=wd_name,
+                )
+            )
         return out

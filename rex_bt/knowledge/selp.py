@@ -33,7 +33,7 @@ class BoundingExcavation:
 
 
 class LocalFrame:
-    """Step 1: origin at the working domain's face toward the target; u toward the target, w down."""
+    """Step 1: origin on the working domain's face toward the target; u toward it, w down."""
 
     def __init__(self, frame: TargetFrame, face_u0_m: float) -> None:
         self.frame = frame
@@ -49,7 +49,9 @@ class LocalFrame:
     def to_site(self, box: Cuboid) -> Cuboid:
         """Local -> site."""
         c_ends = sorted((self.origin + box.lo[0] * self.sign, self.origin + box.hi[0] * self.sign))
-        return self.frame.box((box.lo[1], box.hi[1]), (c_ends[0], c_ends[1]), (-box.hi[2], -box.lo[2]))
+        return self.frame.box(
+            (box.lo[1], box.hi[1]), (c_ends[0], c_ends[1]), (-box.hi[2], -box.lo[2])
+        )
 
 
 def plan_secondary(
@@ -86,8 +88,9 @@ def plan_secondary(
     cuts = sorted({p.local.hi[0] for p in path if u0 < p.local.hi[0] < u_end})
     for u1 in [*cuts, u_end]:
         slab = Cuboid((u0, a_lo, -floor_z_m), (u1, a_hi, -bottom_z_m))
-        candidates.append((slab, "toward_target", frame.toward_target_heading,
-                           _names_in(path, slab, tally)))
+        candidates.append(
+            (slab, "toward_target", frame.toward_target_heading, _names_in(path, slab, tally))
+        )
         u0 = u1
     # Step 6: back to site coordinates, degenerate volumes dropped.
     out: list[BoundingExcavation] = []
