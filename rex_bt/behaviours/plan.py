@@ -33,6 +33,9 @@ class Plan(RexBehaviour):
     def update(self) -> Status:
         """Ask the knowledge, then the strategy; FAILURE (with the reason) when there is nothing."""
         ctx = self.ctx
+        if ctx.interrupted is not None and ctx.interrupted.activity == self.activity:
+            self.feedback_message = "re-entering the halted activity: its plan stands"
+            return Status.SUCCESS
         knowledge, model = ctx.knowledge, ctx.model
         decision: Decision | None
         if self.activity == "scan":
