@@ -1,0 +1,43 @@
+"""Colours and materials of the scene, chosen far apart in hue so screenshots can be checked."""
+
+from __future__ import annotations
+
+import meshcat.geometry as g
+
+SOIL = 0x9A5B34  # reddish brown
+SITE_OUTLINE = 0x202020
+GROUND = 0xB8B8A8  # the surface around the site
+SOIL_OPACITY = 0.72  # see-through enough to show what is buried
+TARGET = 0x20C040  # green: the pipe to uncover
+OBSTRUCTION = 0xB030D0  # purple: anything else buried
+TRUTH = 0xFFFFFF  # the ghost of the real objects
+OPERATING = 0xFF6020  # the domain being worked
+WORKING = 0x30B0E0  # completed working domains
+BACKGROUND_TOP = (0.92, 0.94, 0.98)
+BACKGROUND_BOTTOM = (0.70, 0.74, 0.80)
+
+
+def solid(color: int) -> g.Material:
+    """An opaque, lit material."""
+    return g.MeshLambertMaterial(color=color)
+
+
+def soil() -> g.Material:
+    """The soil: slightly see-through, so buried objects show as the pit deepens."""
+    return g.MeshLambertMaterial(color=SOIL, opacity=SOIL_OPACITY, transparent=True)
+
+
+def translucent(color: int, opacity: float) -> g.Material:
+    """A see-through lit material (envelopes, domains)."""
+    return g.MeshLambertMaterial(color=color, opacity=opacity, transparent=True, depthWrite=False)
+
+
+def ghost() -> g.Material:
+    """The truth: a white wireframe, so the belief shows through it."""
+    return g.MeshBasicMaterial(color=TRUTH, wireframe=True, opacity=0.9, transparent=True)
+
+
+def rgba_to_int(rgba: tuple[float, float, float, float] | list[float]) -> int:
+    """0xRRGGBB from an RGBA tuple in [0, 1] (URDF material colours)."""
+    r, gr, b = (max(0, min(255, round(255 * c))) for c in list(rgba)[:3])
+    return (r << 16) | (gr << 8) | b
