@@ -18,9 +18,16 @@ from rex_bt.knowledge.planning import Planner, ToolSizes
 from rex_bt.knowledge.rulebook import load_rulebook
 from rex_bt.machine import Machine
 from rex_bt.results import RunResult, RunStats
+from rex_bt.safety.faults import FaultSchedule
+from rex_bt.safety.guards import create_guards
+from rex_bt.safety.halting import halt_reason, handle_halt
+from rex_bt.safety.monitor import SafetyMonitor
+from rex_bt.safety.operator import Operator
+from rex_bt.safety.sensed_site import SensedSite
 from rex_bt.scenario import load_scenario
 from rex_bt.scenario_types import Scenario
 from rex_bt.sim.site import SimulatedSite
+from rex_bt.state import STATE_VERSION, SavedRun, resume_context
 from rex_bt.strategies import STRATEGIES, make_strategy
 from rex_bt.tally import Tally
 from rex_bt.trees import create_rex_tree
@@ -41,6 +48,7 @@ def build_context(
         raise RexError(f"unknown strategy {strategy!r}; expected one of {', '.join(STRATEGIES)}")
     rulebook = load_rulebook(rules)
     ground = SimulatedSite(scenario, seed)
+    schedule = FaultSchedule.of(scenario)  # `stop` and `person`; the ground honours the rest
     tally = Tally()
     t = scenario.tools
     sizes = ToolSizes(
@@ -53,7 +61,8 @@ def build_context(
         knowledge=Knowledge(Planner(rulebook, sizes, tally)),
         strategy=make_strategy(strategy),
         machine=Machine(scenario),
-        link=CountingLink(ground),
+        link=CountingLink(SensedSite(ground, schedule)),
+        safety=SafetyMonitor(schedule),
         bus=bus,
         tally=tally,
         model=WorldModel(scenario.site.bounds, scenario.target.name),
@@ -70,20 +79,28 @@ def run_scenario(
     listeners: Sequence[Listener] = (),
     trace: Callable[[str], None] | None = None,
     max_ticks: int = MAX_TICKS,
+    guards: bool = True,
+    operator: Operator | None = None,
+    state_path: str | Path | None = None,
+    resume: SavedRun | None = None,
+    on_tick: Callable[[RunContext], None] | None = None,
 ) -> RunResult:
-    """Run one excavation headless, to its outcome."""
+    """Run one excavation headless, to its outcome (or carry a saved, halted one on)."""
     bus = EventBus()
     for listener in listeners:
         bus.subscribe(listener)
-    ctx, ground = build_context(scenario, strategy, rules, seed, bus)
+    ticks = 0
+    if resume is None:
+        ctx, ground = build_context(scenario, strategy, rules, seed, bus)
+    else:
+        ctx, ground, ticks = resume_context(resume, bus)
     for listener in listeners:
         attach = getattr(listener, "attach", None)
         if callable(attach):  # viewers get read-only access to the soil and the arm model
             attach(scenario=scenario, ground=ground, arm=ctx.machine.arm)
-    root = create_rex_tree()
+    root = create_rex_tree(create_guards() if guards else ())
     tree = py_trees.trees.BehaviourTree(root)
-    tree.setup(context=ctx)
-    ticks = 0
+    tree.setup(context=ctx, operator=operator)
     last_tip = ""
     while ctx.outcome is None or ctx.path != "done":
         if ticks >= max_ticks:
@@ -101,9 +118,15 @@ def run_scenario(
             bus.emit("tree", tip=tip_name, ascii=text)
             if trace is not None:
                 trace(text)
+        if on_tick is not None:
+            on_tick(ctx)
         if root.status == Status.FAILURE and ctx.outcome is None:
             root.stop(Status.INVALID)
-            ctx.outcome, ctx.reason = "halted", ctx.failure or "a safety guard halted the run"
+            saved = SavedRun(STATE_VERSION, ctx, ground, ticks, strategy, seed)
+            if guards and handle_halt(saved, operator, state_path):
+                continue  # the operator resumed
+            ctx.outcome, ctx.reason = "halted", halt_reason(ctx)
+            bus.emit("outcome", outcome=ctx.outcome, reason=ctx.reason)
             break
         if ctx.steps and ctx.steps[-1].activity == "stop":
             ctx.path = "done"

@@ -1,0 +1,56 @@
+"""What a halt does after py_trees has stopped the running leaf: the arm to a safe state."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from rex_bt.behaviours.context import RunContext
+from rex_bt.safety.monitor import SafetyMonitor
+from rex_bt.safety.operator import Operator
+from rex_bt.state import SavedRun, save_state
+
+
+def safe_state(ctx: RunContext) -> None:
+    """Motion stopped (done by the halt), tool off, then stow where stowing is safe."""
+    monitor = ctx.safety
+    person = isinstance(monitor, SafetyMonitor) and monitor.reading.person_in_zone
+    ctx.bus.emit("safe_state", tool_off=True, stowed=not person)
+    if person:  # never move the arm with someone in the danger zone
+        return
+    motion = ctx.machine.stow()
+    if motion is not None:
+        ctx.bus.emit("motion", tool=motion.tool, t0_s=round(ctx.clock_s, 3),
+                     duration_s=round(motion.duration_s, 3), times_s=list(motion.times_s),
+                     q=[list(q) for q in motion.q])
+        ctx.link.advance(motion.duration_s)
+        ctx.advance_clock(motion.duration_s)
+
+
+def halt_reason(ctx: RunContext) -> str:
+    """Why the tree failed: the guard's reason, else the activity's."""
+    monitor = ctx.safety
+    if isinstance(monitor, SafetyMonitor) and monitor.halt_kind is not None:
+        return monitor.halt_reason
+    return ctx.failure or "a safety guard halted the run"
+
+
+def resumable(ctx: RunContext) -> bool:
+    """Only an operator stop waits for Resume; gas and failed tools end the run."""
+    monitor = ctx.safety
+    return isinstance(monitor, SafetyMonitor) and monitor.halt_kind == "stop"
+
+
+def handle_halt(saved: SavedRun, operator: Operator | None,
+                state_path: str | Path | None) -> bool:
+    """After the tree halted: safe state, state to disk; True when the operator resumes."""
+    ctx = saved.ctx
+    ctx.bus.emit("halt", reason=halt_reason(ctx))
+    safe_state(ctx)
+    if state_path is not None:
+        save_state(state_path, saved)
+    if operator is None or not resumable(ctx) or not operator.wait_for_resume():
+        return False
+    assert isinstance(ctx.safety, SafetyMonitor)
+    ctx.safety.clear_halt()
+    ctx.bus.emit("resume", reason="the operator pressed Resume")
+    return True

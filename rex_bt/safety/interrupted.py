@@ -1,0 +1,113 @@
+"""Work a halt left undone, kept so the activity can be re-entered without re-planning.
+
+When a guard halts `Operate`, the ground's report says how many passes of the command under way
+were done; the rest of that command (`Resend`) and the commands not yet sent stay in
+`ctx.interrupted`. On re-entry the arm moves back from where it stopped to the start of the first
+undone pass, and the rest is sent again: the soil sees the same passes as in an unbroken run.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from rex_bt.geometry import Cuboid
+from rex_bt.interface import Command, ScanCommand, WorkCommand, WorkPass, WorkReport
+from rex_bt.machine import Machine, Prepared, TimedMotion
+from rex_bt.world_model import WorldModel
+
+
+@dataclass(frozen=True)
+class Resend:
+    """The undone rest of a halted command, and where the arm must be to carry it on."""
+
+    piece: object  # the strategy's Piece the command came from
+    command: Command
+    q_start: tuple[float, ...]  # the arm at the start of the first undone pass
+    q_end: tuple[float, ...]  # the arm at the end of the command
+
+
+@dataclass
+class Interrupted:
+    """An activity halted mid-way: its undone rest of a command and its commands not yet sent."""
+
+    activity: str
+    tool: str
+    queue: list[object] = field(default_factory=list)
+    resend: Resend | None = None
+
+    def take(self, tool: str) -> tuple[list[object], Resend | None]:
+        """The work to carry on with `tool`; another tool re-plans the whole halted piece."""
+        if self.resend is not None and tool != self.tool:
+            return [self.resend.piece, *self.queue], None
+        return list(self.queue), self.resend
+
+
+def pose_at(prepared: Prepared, elapsed_s: float) -> np.ndarray:
+    """The arm's commanded configuration `elapsed_s` [s] into a prepared command."""
+    start = 0.0
+    for motion, work_pass in zip(prepared.motions, prepared.passes, strict=True):
+        if elapsed_s < start + work_pass.duration_s:
+            return _sample(motion, elapsed_s - start)
+        start += work_pass.duration_s
+    return np.array(prepared.motions[-1].q[-1]) if prepared.motions else np.zeros(0)
+
+
+def _sample(motion: TimedMotion, t_s: float) -> np.ndarray:
+    """Linear interpolation of a recorded motion (the arm rests at its end while cutting)."""
+    times = np.asarray(motion.times_s)
+    q = np.asarray(motion.q)
+    return np.array([np.interp(t_s, times, q[:, j]) for j in range(q.shape[1])])
+
+
+def rest_of(piece: object, command: Command, prepared: Prepared, report: object) -> Resend | None:
+    """What is left of `command` after its halted `report` (None when nothing is left)."""
+    if not prepared.motions:
+        return None
+    q_end = tuple(prepared.motions[-1].q[-1])
+    if isinstance(command, ScanCommand):  # a halted scan saw nothing: sweep it again
+        return Resend(piece, command, tuple(prepared.motions[0].q[0]), q_end)
+    done = report.passes_done if isinstance(report, WorkReport) else 0
+    if done >= len(command.passes):
+        return None
+    rest = WorkCommand(command.tool, command.heading, command.volume, command.passes[done:])
+    return Resend(piece, rest, tuple(prepared.motions[done].q[0]), q_end)
+
+
+def resume_command(machine: Machine, resend: Resend) -> tuple[Command, TimedMotion | None]:
+    """The command to send again: its first pass starts with the move back from where the arm is."""
+    back = _joint_move(machine, np.array(resend.q_start))
+    extra = back.duration_s if back is not None else 0.0
+    machine.q = np.array(resend.q_end, dtype=float)
+    command = resend.command
+    if isinstance(command, ScanCommand):
+        return ScanCommand(command.domain, command.sensors, command.sensor_z_m,
+                           command.duration_s + extra), back
+    first = WorkPass(command.passes[0].swept, command.passes[0].duration_s + extra)
+    return WorkCommand(command.tool, command.heading, command.volume,
+                       (first, *command.passes[1:])), back
+
+
+def _joint_move(machine: Machine, q_to: np.ndarray) -> TimedMotion | None:
+    """A straight joint move from the arm's configuration to `q_to`, timed like a stow."""
+    from robot.motion import limits_of
+    from robot.trajectory import plan_segments
+
+    if np.allclose(machine.q, q_to):
+        return None
+    traj = plan_segments(np.vstack([machine.q, q_to]), limits_of(machine.arm))
+    n = max(2, int(traj.duration_s * 2.0) + 1)
+    times = np.linspace(0.0, traj.duration_s, n)
+    return TimedMotion(machine.tool or "", traj.duration_s, tuple(float(t) for t in times),
+                       tuple(tuple(float(v) for v in traj.sample(t)) for t in times))
+
+
+def zone_violation(volume: Cuboid, model: WorldModel, width_m: float) -> str | None:
+    """The last line: why a destructive command's volume may not be sent (None when it may)."""
+    for name, obj in sorted(model.objects.items()):
+        common = volume.intersection(obj.envelope.inflated(width_m))
+        if common is not None:
+            return (f"refused: the primary command {volume.as_dict()} enters {name}'s "
+                    f"{width_m:.3f} m tolerance zone by {common.volume:.2e} m3")
+    return None
