@@ -16,6 +16,7 @@ from rex_bt.errors import RexError, WorldFileError
 from rex_bt.log import LogWriter, make_header
 from rex_bt.report import format_report, result_from_json
 from rex_bt.results import RunResult
+from rex_bt.safety.cli_options import add_safety_arguments, apply_safety_arguments
 
 DEFAULT_STRATEGY = "volume"
 DEFAULT_RULEBOOK = "paper1985"
@@ -67,6 +68,7 @@ def register(subparsers: Any) -> None:
     parser = subparsers.add_parser("run", help="run one excavation and explain it",
                                    description=__doc__)
     add_run_options(parser)
+    add_safety_arguments(parser)
     parser.add_argument("--strategy", default=DEFAULT_STRATEGY,
                         help=f"element | sequence | volume (default {DEFAULT_STRATEGY})")
     parser.add_argument("--log", metavar="FILE", default=None,
@@ -113,7 +115,7 @@ def run(args: argparse.Namespace) -> int:
 
     strategy = check_strategy(args.strategy)
     world = resolve_world(args.world)
-    scenario = load_scenario(world.path)
+    scenario, safety = apply_safety_arguments(args, load_scenario(world.path))
     writer: LogWriter | None = None
     if args.log:
         header = make_header(world.shown, strategy, DEFAULT_RULEBOOK if args.rules is None
@@ -122,8 +124,9 @@ def run(args: argparse.Namespace) -> int:
         writer = LogWriter(args.log, header)
     trace = make_tracer(sys.stderr if args.json else sys.stdout) if args.trace else None
     try:
-        raw = run_scenario(scenario, strategy=strategy, rules=args.rules, seed=args.seed,
-                           listeners=(writer,) if writer else (), trace=trace)
+        raw = run_scenario(scenario, **{"strategy": strategy, "rules": args.rules,
+                                        "seed": args.seed, "listeners": (writer,) if writer
+                                        else (), "trace": trace, **safety})
         result = shown_result(raw, world.shown)
     except BaseException:
         if writer is not None:
