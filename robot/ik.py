@@ -21,6 +21,13 @@ POSITION_TOL_M = 5e-4
 AXIS_TOL_RAD = 1e-3
 MAX_STEP_RAD = 0.4  # largest joint change per iteration; keeps DLS in its linear range
 DAMPING = 1e-3
+# Posture: the arm is redundant for a position + axis target (telescope extension against boom
+# and stick), so after the target is met the null space is used to turn the telescope toward
+# straight down: a steep telescope enters a narrow hole without touching its walls.
+POSTURE_GAIN = 1.0  # null-space step per unit gradient of the telescope's z direction
+POSTURE_ITERATIONS = 12  # extra iterations spent on posture once the target is met
+POSTURE_TOL = 1e-3  # stop when the null-space step is this small [rad or m]
+POSTURE_LINK = "telescope"
 
 
 @dataclass(frozen=True, eq=False)
@@ -51,11 +58,20 @@ def _axis_error(axis_now: np.ndarray, axis_goal: np.ndarray) -> np.ndarray:
 class ToolIk:
     """IK for one arm; holds the RNG-free scratch state so repeated solves allocate little."""
 
-    def __init__(self, arm: RexArm, max_iterations: int = 60, restarts: int = 8, seed: int = 0):
+    def __init__(
+        self,
+        arm: RexArm,
+        max_iterations: int = 60,
+        restarts: int = 8,
+        seed: int = 0,
+        posture_iterations: int = POSTURE_ITERATIONS,
+    ):
         self.arm = arm
         self.max_iterations = max_iterations
         self.restarts = restarts
         self.seed = seed
+        self.posture_iterations = posture_iterations
+        self._posture_fid = arm.frame_id(POSTURE_LINK)
 
     def solve(
         self,
@@ -115,7 +131,9 @@ class ToolIk:
         arm, model, data = self.arm, self.arm.model, self.arm.data
         lo, hi = arm.q_lower, arm.q_upper
         e_p = e_a = np.inf
-        for it in range(self.max_iterations):
+        posture_left = self.posture_iterations
+        done: tuple[np.ndarray, int, float, float] | None = None  # last q meeting the target
+        for it in range(self.max_iterations + self.posture_iterations):
             jac = pin.computeFrameJacobian(model, data, q, fid, pin.LOCAL_WORLD_ALIGNED)
             pose = pin.updateFramePlacement(model, data, fid)
             err = np.empty(6)
@@ -129,8 +147,19 @@ class ToolIk:
             else:
                 err[3:] = pin.log3(r_goal @ pose.rotation.T)
             e_p, e_a = float(np.linalg.norm(err[:3])), float(np.linalg.norm(err[3:]))
-            if e_p < POSITION_TOL_M and e_a < AXIS_TOL_RAD:
-                return q, True, it, e_p, e_a
+            met = e_p < POSITION_TOL_M and e_a < AXIS_TOL_RAD
+            if met:
+                done = (q, it, e_p, e_a)
+                if posture_left <= 0:
+                    return q, True, it, e_p, e_a
+                dq = self._posture_step(q, jac)
+                posture_left -= 1
+                if float(np.max(np.abs(dq))) < POSTURE_TOL:
+                    return q, True, it, e_p, e_a
+                q = np.clip(q + dq, lo, hi)
+                continue
+            if it >= self.max_iterations and done is None:
+                break
             dq = _dls_step(jac, err)
             # Joints pinned at a limit and pushed outward are frozen, and the rest re-solved.
             pinned = ((q <= lo + 1e-9) & (dq < 0)) | ((q >= hi - 1e-9) & (dq > 0))
@@ -142,7 +171,34 @@ class ToolIk:
             if biggest > MAX_STEP_RAD:
                 dq *= MAX_STEP_RAD / biggest
             q = np.clip(q + dq, lo, hi)
+        if done is not None:
+            return done[0], True, done[1], done[2], done[3]
         return q, False, self.max_iterations, e_p, e_a
+
+    def _posture_step(self, q: np.ndarray, task_jac: np.ndarray) -> np.ndarray:
+        """Null-space step turning the telescope toward straight down (task unchanged to 1st order).
+
+        Run right after computeFrameJacobian at q, so the joint placements are current.
+        """
+        arm = self.arm
+        fid = self._posture_fid
+        jw = pin.getFrameJacobian(arm.model, arm.data, fid, pin.LOCAL_WORLD_ALIGNED)[3:]
+        d = pin.updateFramePlacement(arm.model, arm.data, fid).rotation[:, 0]
+        grad = jw.T @ np.cross(d, np.array([0.0, 0.0, 1.0]))  # d(d_z)/dq
+        lo, hi = arm.q_lower, arm.q_upper
+        step = -POSTURE_GAIN * grad
+        # Joints at a limit and pushed outward take no part (the projection sees them fixed).
+        free = ~(((q <= lo + 1e-9) & (step < 0)) | ((q >= hi - 1e-9) & (step > 0)))
+        jf = task_jac[:, free]
+        jjt = jf @ jf.T
+        jjt[np.diag_indices_from(jjt)] += DAMPING
+        sf = step[free]
+        dq = np.zeros_like(step)
+        dq[free] = sf - jf.T @ np.linalg.solve(jjt, jf @ sf)
+        biggest = np.max(np.abs(dq))
+        if biggest > 0.1:
+            dq *= 0.1 / biggest
+        return dq
 
     def _why(self, fid: int, q: np.ndarray) -> IkFailure:
         arm = self.arm

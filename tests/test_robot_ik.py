@@ -29,10 +29,14 @@ def test_ik_converges_on_a_site_grid_for_each_tool(arm: RexArm) -> None:
 
 
 def test_secondary_points_horizontal_deep_in_the_hole(arm: RexArm) -> None:
-    """The air knife can point along +-x and +-y at 4 ft depth across the middle of the site."""
+    """The air knife can point along +-x and +-y at 4 ft depth across the middle of the site.
+
+    Pointing +x the 1.5 m lance puts the wrist 1.9 m behind the target, so only the far third of
+    the site (wrist in front of the slew axis) is asked for along +x.
+    """
     ik = ToolIk(arm)
     for heading in ("+x", "-x", "+y", "-y"):
-        for x in (0.4, 0.8, 1.2):
+        for x in (0.4, 0.8, 1.2) if heading != "+x" else (1.2,):
             res = ik.solve(
                 "secondary", np.array([x, 0.76, -1.22]), np.array(HEADINGS[heading]), arm.q_stow
             )

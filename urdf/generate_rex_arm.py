@@ -170,7 +170,7 @@ def build() -> str:
             (0.1, 2.95, 0.5, 30000.0),
         )
     )
-    parts.append(box_link("telescope", 90.0, (1.3, 0.14, 0.14), (0.65, 0.0, 0.0), "steel"))
+    parts.append(box_link("telescope", 90.0, (1.3, 0.12, 0.12), (0.65, 0.0, 0.0), "steel"))
     parts.append(
         joint(
             "telescope_extend",
@@ -230,14 +230,16 @@ def build() -> str:
     parts.append(joint("primary_mount", "fixed", "flange", "primary", (0, 0, 0)))
     parts.append(joint("primary_cutter_joint", "fixed", "primary", "primary_cutter", (0, 0, 0)))
     parts.append(tcp("primary", 0.91))
-    # Secondary: air-knife lance, nozzle at 0.96 m; the jet cuts 0.1 m ahead of it.
-    parts.append(cyl_x_link("secondary", 12.0, 0.03, 0.9, 0.06, "steel"))
-    parts.append(cyl_x_link("secondary_cutter", 0.001, 0.05, 0.12, 0.96, "red"))
+    # Secondary: a 60 in (1.5 m) air-knife lance, nozzle at 1.56 m; the jet cuts 0.1 m ahead of it.
+    # The lance is longer than the site is deep, so the flange and wrist stay above ground when
+    # it works straight down next to a wall of the hole.
+    parts.append(cyl_x_link("secondary", 18.0, 0.03, 1.5, 0.06, "steel"))
+    parts.append(cyl_x_link("secondary_cutter", 0.001, 0.05, 0.12, 1.56, "red"))
     parts.append(joint("secondary_mount", "fixed", "flange", "secondary", (0, 0, 0)))
     parts.append(
         joint("secondary_cutter_joint", "fixed", "secondary", "secondary_cutter", (0, 0, 0))
     )
-    parts.append(tcp("secondary", 1.06))
+    parts.append(tcp("secondary", 1.66))
     parts.append("</robot>\n")
     return "".join(parts)
 

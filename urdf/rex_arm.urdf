@@ -37,9 +37,9 @@
   </link>
   <joint name="stick_fold" type="revolute"><parent link="boom"/><child link="stick"/><origin xyz="2.2 0 0" rpy="0 0 0"/><axis xyz="0 1 0"/><limit lower="0.1" upper="2.95" velocity="0.5" effort="30000.0"/></joint>
   <link name="telescope">
-    <inertial><origin xyz="0.6500 0.0000 0.0000"/><mass value="90.0"/><inertia ixx="0.2940" ixy="0" ixz="0" iyy="12.8220" iyz="0" izz="12.8220"/></inertial>
-    <visual><origin xyz="0.6500 0.0000 0.0000" rpy="0 0 0"/><geometry><box size="1.3 0.14 0.14"/></geometry><material name="steel"/></visual>
-    <collision><origin xyz="0.6500 0.0000 0.0000" rpy="0 0 0"/><geometry><box size="1.3 0.14 0.14"/></geometry></collision>
+    <inertial><origin xyz="0.6500 0.0000 0.0000"/><mass value="90.0"/><inertia ixx="0.2160" ixy="0" ixz="0" iyy="12.7830" iyz="0" izz="12.7830"/></inertial>
+    <visual><origin xyz="0.6500 0.0000 0.0000" rpy="0 0 0"/><geometry><box size="1.3 0.12 0.12"/></geometry><material name="steel"/></visual>
+    <collision><origin xyz="0.6500 0.0000 0.0000" rpy="0 0 0"/><geometry><box size="1.3 0.12 0.12"/></geometry></collision>
   </link>
   <joint name="telescope_extend" type="prismatic"><parent link="stick"/><child link="telescope"/><origin xyz="0.2 0 0" rpy="0 0 0"/><axis xyz="1 0 0"/><limit lower="0.0" upper="1.2" velocity="0.3" effort="20000.0"/></joint>
   <link name="wrist_pitch_link">
@@ -89,17 +89,17 @@
   <link name="primary_tcp"/>
   <joint name="primary_tcp_joint" type="fixed"><parent link="primary"/><child link="primary_tcp"/><origin xyz="0.91 0 0" rpy="0 1.5707963267948966 0"/></joint>
   <link name="secondary">
-    <inertial><origin xyz="0.5100 0.0000 0.0000"/><mass value="12.0"/><inertia ixx="0.0054" ixy="0" ixz="0" iyy="0.8127" iyz="0" izz="0.8127"/></inertial>
-    <visual><origin xyz="0.5100 0.0000 0.0000" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.03" length="0.9"/></geometry><material name="steel"/></visual>
-    <collision><origin xyz="0.5100 0.0000 0.0000" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.03" length="0.9"/></geometry></collision>
+    <inertial><origin xyz="0.8100 0.0000 0.0000"/><mass value="18.0"/><inertia ixx="0.0081" ixy="0" ixz="0" iyy="3.3790" iyz="0" izz="3.3790"/></inertial>
+    <visual><origin xyz="0.8100 0.0000 0.0000" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.03" length="1.5"/></geometry><material name="steel"/></visual>
+    <collision><origin xyz="0.8100 0.0000 0.0000" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.03" length="1.5"/></geometry></collision>
   </link>
   <link name="secondary_cutter">
-    <inertial><origin xyz="1.0200 0.0000 0.0000"/><mass value="0.001"/><inertia ixx="0.0000" ixy="0" ixz="0" iyy="0.0000" iyz="0" izz="0.0000"/></inertial>
-    <visual><origin xyz="1.0200 0.0000 0.0000" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.05" length="0.12"/></geometry><material name="red"/></visual>
-    <collision><origin xyz="1.0200 0.0000 0.0000" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.05" length="0.12"/></geometry></collision>
+    <inertial><origin xyz="1.6200 0.0000 0.0000"/><mass value="0.001"/><inertia ixx="0.0000" ixy="0" ixz="0" iyy="0.0000" iyz="0" izz="0.0000"/></inertial>
+    <visual><origin xyz="1.6200 0.0000 0.0000" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.05" length="0.12"/></geometry><material name="red"/></visual>
+    <collision><origin xyz="1.6200 0.0000 0.0000" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.05" length="0.12"/></geometry></collision>
   </link>
   <joint name="secondary_mount" type="fixed"><parent link="flange"/><child link="secondary"/><origin xyz="0 0 0" rpy="0 0 0"/></joint>
   <joint name="secondary_cutter_joint" type="fixed"><parent link="secondary"/><child link="secondary_cutter"/><origin xyz="0 0 0" rpy="0 0 0"/></joint>
   <link name="secondary_tcp"/>
-  <joint name="secondary_tcp_joint" type="fixed"><parent link="secondary"/><child link="secondary_tcp"/><origin xyz="1.06 0 0" rpy="0 1.5707963267948966 0"/></joint>
+  <joint name="secondary_tcp_joint" type="fixed"><parent link="secondary"/><child link="secondary_tcp"/><origin xyz="1.66 0 0" rpy="0 1.5707963267948966 0"/></joint>
 </robot>

@@ -6,7 +6,7 @@ from robot.clearance import Box
 from robot.tools.digging import dig_passes
 from robot.tools.passes import Element, PassPlan, ToolGeometry
 
-GEOMETRY = ToolGeometry(shank_length_m=0.9, zone_length_m=0.12, zone_width_m=0.1)  # as in the URDF
+GEOMETRY = ToolGeometry(shank_length_m=1.5, zone_length_m=0.12, zone_width_m=0.1)  # as in the URDF
 JET_REACH_M = 0.1  # the cutting point lies this far ahead of the nozzle
 
 
