@@ -153,9 +153,10 @@ class Perimeter(Guard):
         """Pause while someone is inside; carry on by itself once the zone is clear."""
         ctx = self.ctx
         if self.monitor.reading.person_in_zone:
+            if self.status == Status.RUNNING:  # already paused, the command halted last tick
+                ctx.link.advance(ctx.max_tick_s)  # the site's clock runs on while paused
+                ctx.advance_clock(ctx.max_tick_s)
             self.report("paused", "a person is inside the danger zone")
-            ctx.link.advance(ctx.max_tick_s)  # the site's clock runs on while paused
-            ctx.advance_clock(ctx.max_tick_s)
             return Status.RUNNING
         self.report("ok")
         return Status.SUCCESS
