@@ -49,6 +49,7 @@ class SceneListener:
     def __init__(self, sink: Sink) -> None:
         self.scene = Scene(sink)
         self.ground: Any = None
+        self.site: Any = None  # the scenario's Site, for the statistics' field-goal line
         self.steps: list[StepMark] = []
         self.tree = ""
         self.outcome: dict[str, Any] | None = None
@@ -59,6 +60,7 @@ class SceneListener:
     def attach(self, *, scenario: Any, ground: Any, arm: Any) -> None:
         """Draw the site, the soil, the ghost and the robot before the run starts."""
         self.ground = ground
+        self.site = scenario.site
         self.scene.target_name = scenario.target.name
         self.scene.draw_site(scenario.site.bounds)
         self._refresh_soil(0.0)

@@ -7,14 +7,33 @@ import meshcat.geometry as g
 SOIL = 0x9A5B34  # reddish brown
 SITE_OUTLINE = 0x202020
 GROUND = 0xB8B8A8  # the surface around the site
-SOIL_OPACITY = 0.72  # see-through enough to show what is buried
-TARGET = 0x20C040  # green: the pipe to uncover
-OBSTRUCTION = 0xB030D0  # purple: anything else buried
+SOIL_OPACITY = 0.7  # see-through enough to show what is buried
+TARGET = 0x10E040  # green: the pipe to uncover
+OBSTRUCTION = 0xC020E0  # purple: anything else buried
 TRUTH = 0xFFFFFF  # the ghost of the real objects
 OPERATING = 0xFF6020  # the domain being worked
 WORKING = 0x30B0E0  # completed working domains
 BACKGROUND_TOP = (0.92, 0.94, 0.98)
 BACKGROUND_BOTTOM = (0.70, 0.74, 0.80)
+
+
+# Draw order of the see-through layers: the soil writes no depth, so what the supervisor believes
+# (drawn after it) shows through the ground like an x-ray, while opaque things still hide it.
+ORDER_SOIL, ORDER_BELIEF, ORDER_ENVELOPE, ORDER_DOMAIN, ORDER_TRUTH = 1, 2, 3, 4, 5
+
+
+class OrderedMesh(g.Mesh):
+    """A mesh with a three.js `renderOrder` (transparent objects are drawn in that order)."""
+
+    def __init__(self, geometry: g.Geometry, material: g.Material, order: int) -> None:
+        super().__init__(geometry, material)
+        self.order = order
+
+    def lower(self) -> dict[str, object]:
+        """The object JSON with `renderOrder` added."""
+        data: dict[str, object] = super().lower()
+        data["object"]["renderOrder"] = self.order  # type: ignore[index]
+        return data
 
 
 def solid(color: int) -> g.Material:
@@ -24,7 +43,13 @@ def solid(color: int) -> g.Material:
 
 def soil() -> g.Material:
     """The soil: slightly see-through, so buried objects show as the pit deepens."""
-    return g.MeshLambertMaterial(color=SOIL, opacity=SOIL_OPACITY, transparent=True)
+    return g.MeshLambertMaterial(color=SOIL, opacity=SOIL_OPACITY, transparent=True,
+                                 depthWrite=False)
+
+
+def believed(color: int) -> g.Material:
+    """A believed object: opaque-looking, but drawn in the transparent pass, after the soil."""
+    return g.MeshLambertMaterial(color=color, opacity=1.0, transparent=True)
 
 
 def translucent(color: int, opacity: float) -> g.Material:

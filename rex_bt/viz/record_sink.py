@@ -63,8 +63,8 @@ class RecordSink:
             tracks.visible.append((0.0, False))
         tracks.visible.append((t_s, True))
 
-    def replace(self, path: str, geometry: g.Geometry | None, material: g.Material,
-                t_s: float) -> None:
+    def replace(self, path: str, geometry: g.Geometry | g.Object | None,
+                material: g.Material | None, t_s: float) -> None:
         """Show a new version of `path` from `t_s` (a sibling node), hiding the current one."""
         current = self._shown.get(path)
         if current is not None:

@@ -26,7 +26,7 @@ from rex_bt.viz.soil_mesh import Mesh, Region, exposed_faces, faces_mesh
 Matrix = npt.NDArray[np.float64]
 CHUNK_CELLS = 12  # soil is meshed in columns of 12 x 12 cells, so a cut re-sends only its columns
 ENVELOPE_OPACITY = 0.22
-DOMAIN_OPACITY = 0.16
+DOMAIN_OPACITY = 0.12
 _MIN_SIZE_M = 1e-4
 
 
@@ -39,8 +39,8 @@ class Sink(Protocol):
                material: g.Material | None, t_s: float) -> None:
         """Create the object at `path`, visible from `t_s`."""
 
-    def replace(self, path: str, geometry: g.Geometry | None, material: g.Material,
-                t_s: float) -> None:
+    def replace(self, path: str, geometry: g.Geometry | g.Object | None,
+                material: g.Material | None, t_s: float) -> None:
         """Swap the object at `path` from `t_s` on (None: nothing there any more)."""
 
     def pose(self, path: str, matrix: Matrix, t_s: float, *, hold: bool = True) -> None:
@@ -105,7 +105,7 @@ class Scene:
         """The true objects as a wireframe ghost (switch `truth` off in meshcat's controls)."""
         for name, box in sorted(objects.items()):
             path = f"truth/objects/{safe_name(name)}"
-            self.sink.define(path, g.Box([1.0, 1.0, 1.0]), palette.ghost(), 0.0)
+            self.sink.define(path, _box(palette.ghost(), palette.ORDER_TRUTH), None, 0.0)
             self.sink.pose(path, box_matrix(box), 0.0)
             self.nodes[path] = "truth"
 
@@ -134,7 +134,7 @@ class Scene:
                 continue
             mesh = faces_mesh(faces, grid.origin_m, grid.resolution_m, region)
             path = f"site/soil/{name}"
-            self.sink.replace(path, soil_geometry(mesh), palette.soil(), t_s)
+            self.sink.replace(path, soil_geometry(mesh), None, t_s)
             self.nodes[path] = "soil"
             sent += 1
         self._faces = faces
@@ -148,9 +148,9 @@ class Scene:
         key = safe_name(name)
         body, envelope = f"world_model/objects/{key}", f"world_model/envelopes/{key}"
         if body not in self.nodes:
-            self.sink.define(body, g.Box([1.0, 1.0, 1.0]), palette.solid(colour), t_s)
-            self.sink.define(envelope, g.Box([1.0, 1.0, 1.0]),
-                             palette.translucent(colour, ENVELOPE_OPACITY), t_s)
+            self.sink.define(body, _box(palette.believed(colour), palette.ORDER_BELIEF), None, t_s)
+            self.sink.define(envelope, _box(palette.translucent(colour, ENVELOPE_OPACITY),
+                                            palette.ORDER_ENVELOPE), None, t_s)
             self.nodes[body], self.nodes[envelope] = "belief", "envelope"
         self.sink.pose(body, box_matrix(bounds), t_s)
         self.sink.pose(envelope, box_matrix(bounds.inflated(uncertainty_m)), t_s)
@@ -164,8 +164,8 @@ class Scene:
                 self.sink.visible(path, False, t_s)
             return
         if path not in self.nodes:
-            self.sink.define(path, g.Box([1.0, 1.0, 1.0]),
-                             palette.translucent(palette.OPERATING, DOMAIN_OPACITY), t_s)
+            self.sink.define(path, _box(palette.translucent(palette.OPERATING, DOMAIN_OPACITY),
+                                        palette.ORDER_DOMAIN), None, t_s)
             self.nodes[path] = "operating"
         self.sink.pose(path, box_matrix(region), t_s)
         self.sink.visible(path, True, t_s)
@@ -178,8 +178,8 @@ class Scene:
         key = f"{key}{'' if n == 1 else f'_{n}'}"
         self._working.add(key)
         path = f"domains/working/{key}"
-        self.sink.define(path, g.Box([1.0, 1.0, 1.0]),
-                         palette.translucent(palette.WORKING, DOMAIN_OPACITY), t_s)
+        self.sink.define(path, _box(palette.translucent(palette.WORKING, DOMAIN_OPACITY),
+                                    palette.ORDER_DOMAIN), None, t_s)
         self.sink.pose(path, box_matrix(region), t_s)
         self.nodes[path] = "working"
 
@@ -222,19 +222,24 @@ def soil_chunks(shape: tuple[int, ...]) -> list[tuple[str, Region]]:
     return out
 
 
-def soil_geometry(mesh: Mesh) -> g.TriangularMeshGeometry | None:
-    """Meshcat geometry of a soil mesh; None when the column is empty."""
+def soil_geometry(mesh: Mesh) -> g.Mesh | None:
+    """Meshcat object of a soil mesh; None when the column is empty."""
     if mesh.is_empty:
         return None
-    return g.TriangularMeshGeometry(mesh.vertices, mesh.faces)
+    return palette.OrderedMesh(g.TriangularMeshGeometry(mesh.vertices, mesh.faces),
+                               palette.soil(), palette.ORDER_SOIL)
+
+
+def _box(material: g.Material, order: int) -> g.Mesh:
+    return palette.OrderedMesh(g.Box([1.0, 1.0, 1.0]), material, order)
 
 
 def place_camera(vis: meshcat.Visualizer, site: Cuboid) -> None:
     """Look at the site from above its far corner so that it fills the view (Z-up site frame)."""
     cx, cy, _ = site.center
     size = max(site.size)
-    target = (cx - 0.1 * size, cy + 0.05 * size, site.hi[2] - 0.4 * site.size[2])
-    offset = np.array([0.95, -1.25, 1.2]) * size  # site frame, from the target
+    target = (cx - 0.15 * size, cy + 0.1 * size, site.hi[2] - 0.45 * site.size[2])
+    offset = np.array([0.65, -0.95, 1.45]) * size  # site frame, from the target
     vis["/Cameras/default"].set_transform(tf.translation_matrix(target))
     # three.js is Y-up under "rotated": (x, y, z) in the site frame is (x, z, -y) there
     vis["/Cameras/default/rotated/<object>"].set_property(
