@@ -1,4 +1,4 @@
-"""Each guard, tick by tick: it halts the running leaf within one tick, the arm stops, the outcome."""
+"""Each guard, tick by tick: the running leaf halts within one tick, the arm stops, the outcome."""
 
 from __future__ import annotations
 
@@ -66,7 +66,7 @@ def test_operator_resume_reaches_the_unbroken_statistics() -> None:
 
 
 def test_perimeter_pauses_then_resumes_to_the_same_statistics() -> None:
-    """A person in the zone pauses all motion while time passes; the run then ends as without them."""
+    """A person in the zone pauses all motion while time passes; the run ends as without them."""
     result, rec = run_with(["person@300s-420s"])
     tick = _halt_tick(rec, "Danger zone clear", "paused")
     _assert_leaf_halted_in(rec, tick)
@@ -82,7 +82,7 @@ def test_perimeter_pauses_then_resumes_to_the_same_statistics() -> None:
 
 
 def test_gas_over_alarm_aborts_stows_and_ends_halted_with_the_reading() -> None:
-    """A gas reading over the rulebook's 1000 ppm halts the command in that tick and stows the arm."""
+    """Gas over the rulebook's 1000 ppm halts the command in that tick and stows the arm."""
     result, rec = run_with(["gas@300s"])
     tick = _halt_tick(rec, "Gas below alarm", "halted")
     _assert_leaf_halted_in(rec, tick)
