@@ -19,6 +19,7 @@ from robot.clearance import Box
 from robot.model import RexArm, TruckPlacement
 from robot.motion import MotionFailure, MotionPlan, ToolTarget, limits_of, plan_motion
 from robot.tools import primary, scanner, secondary
+from robot.tools.passes import PassPlan
 from robot.trajectory import plan_segments
 
 _PLANNERS = {"scanner": scanner, "primary": primary, "secondary": secondary}
@@ -44,6 +45,8 @@ class Prepared:
     motions: tuple[TimedMotion, ...]
     duration_s: float
     min_clearance_m: float
+    worked_heading: str  # the tool's own heading (the air knife may plunge instead)
+    q_end: np.ndarray
 
 
 @dataclass(frozen=True)
@@ -100,12 +103,32 @@ class Machine:
         obstacles: Sequence[tuple[str, Cuboid, float]],
         free_space: Sequence[Cuboid],
     ) -> Prepared | Unworkable:
-        """Passes from the tool's local planner, each timed by a checked trajectory plus cutting."""
+        """Passes from the tool's local planner, each timed by a checked trajectory plus cutting.
+
+        The air knife's own local knowledge: when a horizontal lance does not fit the pocket it
+        advances from (the straight lance needs its length behind the nozzle), it works the same
+        face slice by slice along the heading with the lance plunged down instead.
+        """
         planner = _PLANNERS[tool]
-        plans = planner.plan_passes(to_box(volume), heading, element_m)
         boxes = [to_box(c, n, tol) for n, c, tol in obstacles]
         free = [to_box(c) for c in free_space]
         self.free_space = free
+        plans = planner.plan_passes(to_box(volume), heading, element_m)
+        result = self._time_passes(tool, plans, boxes, free, heading)
+        if isinstance(result, Unworkable) and tool == "secondary" and heading != "down":
+            plunged = [
+                p for piece in _slices(volume, heading, element_m[2])
+                for p in planner.plan_passes(to_box(piece), "down", element_m)
+            ]
+            result = self._time_passes(tool, plunged, boxes, free, "down")
+        if isinstance(result, Prepared):
+            self.q = result.q_end
+        return result
+
+    def _time_passes(
+        self, tool: str, plans: Sequence[PassPlan], boxes: list[Box], free: list[Box],
+        heading: str,
+    ) -> Prepared | Unworkable:
         passes: list[WorkPass] = []
         motions: list[TimedMotion] = []
         q = self.q
@@ -126,8 +149,7 @@ class Machine:
             min_clear = min(min_clear, result.min_clearance_m)
             total += duration
             q = result.q_end
-        self.q = q
-        return Prepared(tuple(passes), tuple(motions), total, min_clear)
+        return Prepared(tuple(passes), tuple(motions), total, min_clear, heading, q)
 
     def stow(self) -> TimedMotion | None:
         """Lift the tool straight out to above the ground, then go to the stowed configuration."""
@@ -164,3 +186,14 @@ class Machine:
             tuple(tuple(round(float(v), 5) for v in traj.sample(t)) for t in times),
         )
 
+
+
+def _slices(volume: Cuboid, heading: str, depth_m: float) -> list[Cuboid]:
+    """`volume` cut across `heading` into slices `depth_m` thick, in the order the face advances."""
+    axis = {"+x": 0, "-x": 0, "+y": 1, "-y": 1}[heading]
+    lo, hi = volume.lo[axis], volume.hi[axis]
+    n = max(1, int(np.ceil((hi - lo) / depth_m - 1e-9)))
+    edges = np.linspace(lo, hi, n + 1)
+    cuts = [volume.with_face(axis, 0, float(edges[k])).with_face(axis, 1, float(edges[k + 1]))
+            for k in range(n)]
+    return cuts if heading.startswith("+") else cuts[::-1]
