@@ -239,7 +239,7 @@ def place_camera(vis: meshcat.Visualizer, site: Cuboid) -> None:
     cx, cy, _ = site.center
     size = max(site.size)
     target = (cx - 0.15 * size, cy + 0.1 * size, site.hi[2] - 0.45 * site.size[2])
-    offset = np.array([0.65, -0.95, 1.45]) * size  # site frame, from the target
+    offset = np.array([0.85, -1.2, 1.8]) * size  # site frame, from the target
     vis["/Cameras/default"].set_transform(tf.translation_matrix(target))
     # three.js is Y-up under "rotated": (x, y, z) in the site frame is (x, z, -y) there
     vis["/Cameras/default/rotated/<object>"].set_property(
