@@ -80,12 +80,12 @@ def test_recording_shows_soil_target_and_arm_and_plays(recording: tuple[Path, fl
 
 def test_recording_animation_runs_under_virtual_time(recording: tuple[Path, float],
                                                      tmp_path: Path) -> None:
-    """Without seeking, the page plays: shots after 0.5 s and 6 s of virtual time differ."""
+    """Without seeking, the page plays: shots after 0.5 s and 3 s of virtual time differ."""
     path, _ = recording
     from PIL import Image
 
     first = screenshot(path.as_uri(), tmp_path / "a.png", virtual_time_ms=500)
-    later = screenshot(path.as_uri(), tmp_path / "b.png", virtual_time_ms=6000)
+    later = screenshot(path.as_uri(), tmp_path / "b.png", virtual_time_ms=3000)
     a = np.asarray(Image.open(first).convert("RGB"))
     b = np.asarray(Image.open(later).convert("RGB"))
     assert np.any(a != b, axis=2).mean() > 0.001
