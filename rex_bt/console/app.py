@@ -1,0 +1,142 @@
+"""The console's web app (tornado) and the run it drives in a background thread."""
+
+from __future__ import annotations
+
+import asyncio
+import contextlib
+import threading
+import time
+from importlib import resources
+from typing import Any
+
+import tornado.httpserver
+import tornado.netutil
+import tornado.web
+
+from rex_bt.behaviours.context import RunContext
+from rex_bt.console.state import ConsoleState
+from rex_bt.events import Listener
+from rex_bt.results import RunResult
+from rex_bt.safety.operator import Operator
+from rex_bt.scenario_types import Scenario
+
+HOST = "127.0.0.1"  # never other interfaces
+
+
+class _Page(tornado.web.RequestHandler):
+    def initialize(self, console: ConsoleRun) -> None:
+        self.console = console
+
+    def get(self) -> None:
+        page = resources.files("rex_bt.console").joinpath("page.html").read_text()
+        self.set_header("Content-Type", "text/html; charset=utf-8")
+        self.write(page.replace("{{ viewer_url }}", self.console.viewer_url))
+
+
+class _State(_Page):
+    def get(self) -> None:
+        self.write(self.console.state.snapshot())
+
+
+class _Stop(_Page):
+    def post(self) -> None:
+        self.console.state.pressed_stop()
+        self.console.operator.stop()
+        self.write({"ok": True})
+
+
+class _Resume(_Page):
+    def post(self) -> None:
+        self.console.operator.resume()
+        self.write({"ok": True})
+
+
+class ConsoleRun:
+    """One run ticking in a thread at `speed` times simulated time, and its web app."""
+
+    def __init__(self, scenario: Scenario, *, viewer_url: str = "about:blank",
+                 listeners: tuple[Listener, ...] = (), speed: float = 60.0,
+                 run_kwargs: dict[str, Any] | None = None) -> None:
+        self.scenario = scenario
+        self.viewer_url = viewer_url
+        self.speed = speed
+        self.state = ConsoleState()
+        self.operator = Operator()
+        self.listeners = listeners
+        self.run_kwargs = run_kwargs or {}
+        self.result: RunResult | None = None
+        self.port = 0
+        self._threads: list[threading.Thread] = []
+        self._loop: asyncio.AbstractEventLoop | None = None
+        self._server: tornado.httpserver.HTTPServer | None = None
+        self._last: tuple[float, float] | None = None
+        self._closing = threading.Event()
+
+    def app(self) -> tornado.web.Application:
+        """The routes: the page, its JSON, Stop and Resume."""
+        args = {"console": self}
+        return tornado.web.Application([
+            (r"/", _Page, args), (r"/api/state", _State, args),
+            (r"/api/stop", _Stop, args), (r"/api/resume", _Resume, args),
+        ])
+
+    def _pace(self, ctx: RunContext) -> None:
+        """After each tick, sleep so simulated time runs at `speed` times the wall clock."""
+        now = time.monotonic()
+        if self._last is not None:
+            due = self._last[1] + (ctx.clock_s - self._last[0]) / self.speed
+            if due > now:
+                self._closing.wait(min(due - now, 2.0))
+        self._last = (ctx.clock_s, time.monotonic())
+
+    def _run(self) -> None:
+        from rex_bt.runner import run_scenario
+
+        try:
+            self.result = run_scenario(self.scenario, listeners=(self.state, *self.listeners),
+                                       operator=self.operator, on_tick=self._pace,
+                                       **self.run_kwargs)
+        except Exception as err:  # shown on the page, never a silent thread death
+            self.state.status, self.state.reason = "error", f"{type(err).__name__}: {err}"
+
+    def _serve(self, sockets: list[Any], ready: threading.Event) -> None:
+        loop = asyncio.new_event_loop()
+        asyncio.set_event_loop(loop)
+        self._loop = loop
+        self._server = tornado.httpserver.HTTPServer(self.app())
+        self._server.add_sockets(sockets)
+        ready.set()
+        loop.run_forever()
+        loop.close()
+
+    def start(self, port: int = 0) -> int:
+        """Serve on 127.0.0.1:`port` (0: a free one) and start the run; the port."""
+        sockets = tornado.netutil.bind_sockets(port, address=HOST)
+        self.port = sockets[0].getsockname()[1]
+        ready = threading.Event()
+        web = threading.Thread(target=self._serve, args=(sockets, ready), daemon=True,
+                               name="console-web")
+        web.start()
+        ready.wait(5)
+        run = threading.Thread(target=self._run, daemon=True, name="console-run")
+        run.start()
+        self._threads = [web, run]
+        return self.port
+
+    def stop(self) -> None:
+        """End the run (halted if it was waiting) and the web server; idempotent."""
+        self._closing.set()
+        self.operator.quit()
+        if not self.operator.stop_requested:
+            self.operator.stop("the console closed")
+        loop, server = self._loop, self._server
+        if loop is not None and server is not None and loop.is_running():
+            async def close() -> None:
+                server.stop()
+                await server.close_all_connections()
+                loop.stop()
+            with contextlib.suppress(RuntimeError):
+                asyncio.run_coroutine_threadsafe(close(), loop)
+        for thread in self._threads:
+            thread.join(timeout=10)
+        self._loop = self._server = None

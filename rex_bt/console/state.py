@@ -1,0 +1,61 @@
+"""What the console page shows, fed from the run's events (a listener; it never drives the run)."""
+
+from __future__ import annotations
+
+import threading
+from typing import Any
+
+from rex_bt.events import Event
+
+
+class ConsoleState:
+    """Thread-safe snapshot of the run for the page: tree, listing, guards, status."""
+
+    def __init__(self) -> None:
+        self._lock = threading.Lock()
+        self.status = "starting"  # running, halted, or the outcome
+        self.tree = ""
+        self.tip = ""
+        self.steps: list[dict[str, Any]] = []
+        self.guards: dict[str, dict[str, str]] = {}
+        self.reason = ""
+        self.t_s = 0.0
+        self.tick = 0
+        self.stop_tick: int | None = None  # the tick during which Stop was pressed
+        self.halt_tick: int | None = None  # the tick whose guard halted the run
+
+    def __call__(self, event: Event) -> None:
+        """Take one event."""
+        with self._lock:
+            self.t_s, self.tick = event.t_s, event.tick
+            d = event.data
+            if event.kind == "tree":
+                self.tree, self.tip = d["ascii"], d["tip"]
+                if self.status == "starting":
+                    self.status = "running"
+            elif event.kind == "step":
+                self.steps.append({"n": d["n"], "activity": d["activity"],
+                                   "region": d["region"], "reason": d["reason"]})
+            elif event.kind == "guard":
+                self.guards[d["guard"]] = {"state": d["state"], "detail": d.get("detail", "")}
+                if d["state"] == "halted" and d["guard"] == "Operator stop":
+                    self.halt_tick = event.tick
+            elif event.kind == "halt" and "q" not in d:
+                self.status, self.reason = "halted", d["reason"]
+            elif event.kind == "resume":
+                self.status, self.reason = "running", ""
+            elif event.kind == "outcome":
+                self.status, self.reason = str(d["outcome"]), str(d["reason"])
+
+    def pressed_stop(self) -> None:
+        """Note the tick during which Stop was pressed."""
+        with self._lock:
+            self.stop_tick = self.tick
+
+    def snapshot(self) -> dict[str, Any]:
+        """The page's JSON."""
+        with self._lock:
+            return {"status": self.status, "reason": self.reason, "tree": self.tree,
+                    "tip": self.tip, "steps": list(self.steps), "guards": dict(self.guards),
+                    "t_s": round(self.t_s, 1), "tick": self.tick, "stop_tick": self.stop_tick,
+                    "halt_tick": self.halt_tick}
