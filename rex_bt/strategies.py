@@ -136,8 +136,9 @@ def make_strategy(name: str) -> Strategy:
 
 
 def _cuts(lo: float, hi: float, step: float) -> list[tuple[float, float]]:
-    """[lo, hi] in equal steps no longer than `step`."""
-    n = max(1, math.ceil((hi - lo) / step - 1e-9))
+    """[lo, hi] in equal steps at least `step` long (one when shorter): no element is narrower
+    than the tool, so the tool never overhangs the domain's outer faces."""
+    n = max(1, math.floor((hi - lo) / step + 1e-9))
     width = (hi - lo) / n
     return [(lo + k * width, lo + (k + 1) * width) for k in range(n)]
 
@@ -148,14 +149,19 @@ def _grid(
     """Layers across the heading (top-down for `down`), each rastered in rows of elements."""
     depth_axis = HEADING_AXIS[heading]
     face_axes = [a for a in (0, 1, 2) if a != depth_axis]
-    # the row runs along the face's longer axis; with `strips` a row is one piece
-    face_axes.sort(key=lambda a: -domain.size[a])
-    row_axis, col_axis = face_axes
+    if 2 in face_axes:
+        # advancing a face: work each slice top-down, so a plunged tool only meets cleared soil
+        col_axis, row_axis = 2, face_axes[0]
+    else:
+        # digging down: rows run along the face's longer side; with `strips` a row is one piece
+        row_axis, col_axis = sorted(face_axes, key=lambda a: -domain.size[a])
     reach = {depth_axis: element_m[2], row_axis: element_m[0], col_axis: element_m[1]}
     layers = _cuts(domain.lo[depth_axis], domain.hi[depth_axis], reach[depth_axis])
     if heading in ("down", "-x", "-y"):
         layers.reverse()  # work from the face the tool meets first
     cols = _cuts(domain.lo[col_axis], domain.hi[col_axis], reach[col_axis])
+    if col_axis == 2:
+        cols.reverse()
     rows = [(domain.lo[row_axis], domain.hi[row_axis])] if strips else _cuts(
         domain.lo[row_axis], domain.hi[row_axis], reach[row_axis])
     out: list[Cuboid] = []

@@ -188,8 +188,12 @@ class WorldModel:
         det_better = known.source == "map" or det.uncertainty_m <= known.uncertainty_m
         best, other = (det.bounds, known.bounds) if det_better else (known.bounds, det.bounds)
         unc = det.uncertainty_m if det_better else known.uncertainty_m
-        # a sensor beats the map outright; otherwise views of one pipe add up along its length
-        bounds = best if known.source == "map" else _hull_along_long_axis(best, other)
+        if known.source == "map":
+            bounds = best  # a sensor beats the map outright
+        elif det.source == known.source and det.uncertainty_m == known.uncertainty_m:
+            bounds = _hull(best, other)  # two tiles of one sweep: together they are the view
+        else:
+            bounds = _hull_along_long_axis(best, other)  # the better cross-section, both lengths
         ferrous = det.ferrous if det.ferrous is not None else known.ferrous
         return replace(known, bounds=bounds, uncertainty_m=unc, status=status,
                        source=det.source, ferrous=ferrous)
@@ -198,6 +202,14 @@ class WorldModel:
         """Record an object extended through a site face (a continuous pipeline)."""
         self.objects[name] = replace(self.objects[name], bounds=bounds)
         return ModelChange("object_extended", name, self.objects[name].summary())
+
+
+def _hull(a: Cuboid, b: Cuboid) -> Cuboid:
+    """The smallest cuboid holding both."""
+    return Cuboid(
+        (min(a.lo[0], b.lo[0]), min(a.lo[1], b.lo[1]), min(a.lo[2], b.lo[2])),
+        (max(a.hi[0], b.hi[0]), max(a.hi[1], b.hi[1]), max(a.hi[2], b.hi[2])),
+    )
 
 
 def _hull_along_long_axis(primary: Cuboid, other: Cuboid) -> Cuboid:

@@ -7,7 +7,7 @@ site: {length_x: 5, width_y: 5, depth: 5}
 soil_resolution: 1 in
 tools:                      # the paper's tools; these are also the defaults, written out here
   primary: {kind: auger, reach: [1 ft, 1 ft, 6 in], rate: 0.003 m3/s, tolerance: 6 in}
-  secondary: {kind: air_knife, reach: [4 in, 4 in, 4 in], rate: 0.0005 m3/s, tolerance: 0 in}
+  secondary: {kind: air_knife, reach: [8 in, 8 in, 8 in], rate: 0.0005 m3/s, tolerance: 0 in}
   tool_change: 90 s
 truck: {x: -0.9 m, y: 2.5, yaw: 0 deg}   # arm base just off the origin edge, facing +x
 objects:

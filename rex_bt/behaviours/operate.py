@@ -29,12 +29,24 @@ EPS_S = 1e-9
 SCAN_WALL_MARGIN_M = 0.10  # the scanner housing's clearance from excavation walls [m]
 
 
-def _inset_xy(box: Cuboid, margin_m: float) -> Cuboid:
-    """`box` shrunk horizontally by `margin_m` on each side (never past its centre)."""
-    c = box.center
-    lo = (min(box.lo[0] + margin_m, c[0]), min(box.lo[1] + margin_m, c[1]), box.lo[2])
-    hi = (max(box.hi[0] - margin_m, c[0]), max(box.hi[1] - margin_m, c[1]), box.hi[2])
-    return Cuboid(lo, hi)
+def sweep_box(tile: Cuboid, pit: Cuboid, head_m: tuple[float, float], margin_m: float) -> Cuboid:
+    """Where the scanner head may sweep to see `tile` from inside `pit` without touching its walls.
+
+    The array sees the whole tile; the housing (at least a head wide) keeps `margin_m` off the
+    pit's walls, so a tile smaller than the head is swept from a head-sized box shifted inwards.
+    """
+    lo, hi = list(tile.lo), list(tile.hi)
+    for axis in (0, 1):
+        a = max(tile.lo[axis], pit.lo[axis] + margin_m)
+        b = min(tile.hi[axis], pit.hi[axis] - margin_m)
+        head = head_m[axis]
+        if b - a < head:
+            first = pit.lo[axis] + margin_m + head / 2
+            last = max(pit.hi[axis] - margin_m - head / 2, first)
+            centre = min(max((a + b) / 2, first), last)
+            a, b = centre - head / 2, centre + head / 2
+        lo[axis], hi[axis] = a, b
+    return Cuboid((lo[0], lo[1], lo[2]), (hi[0], hi[1], hi[2]))
 
 
 @dataclass
@@ -158,8 +170,10 @@ class Operate(RexBehaviour):
                 ctx.bus.emit("guard", guard="tolerance zone", state="refused", detail=refused)
                 return refused
         if self.activity == "scan":
-            # the head's housing keeps off the pit walls; the array still sees the whole piece
-            sweep = _inset_xy(volume, SCAN_WALL_MARGIN_M) if volume.hi[2] < 0 else volume
+            head = (tools.scanner.head_x_m, tools.scanner.head_y_m)
+            sweep = volume
+            if volume.hi[2] < 0:  # in the pit: the housing keeps off its walls
+                sweep = sweep_box(volume, model.site, head, SCAN_WALL_MARGIN_M)
             prepared = ctx.machine.prepare(
                 "scanner", sweep, "down",
                 (tools.scanner.head_x_m, tools.scanner.head_y_m, tools.scanner.standoff_m), [],

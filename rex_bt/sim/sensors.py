@@ -15,6 +15,7 @@ An object wholly above the array is not seen (it looks down); one straddling it 
 
 from __future__ import annotations
 
+import zlib
 from dataclasses import dataclass
 
 import numpy as np
@@ -68,15 +69,39 @@ def can_see(spec: SensorSpec, obj: BuriedObject, part: Cuboid, sensor_z_m: float
     return r <= spec.max_range_m and cross_section_m(part) >= spec.min_size_at_1m_m * r
 
 
+def sighting_rng(seed: int, obj: BuriedObject, kind: str, sensor_z_m: float) -> np.random.Generator:
+    """The noise of one sensor's reading of one object from one height.
+
+    It depends on what is sensed and from where, not on how the scanned area was tiled, so a
+    site scanned in one sweep or in many tiles gives the same readings (the strategies must
+    produce the same excavation).
+    """
+    key = [
+        seed,
+        zlib.crc32(obj.name.encode()),
+        zlib.crc32(kind.encode()),
+        int(round(sensor_z_m * 1000.0)) & 0xFFFFFFFF,
+    ]
+    return np.random.default_rng(key)
+
+
 def observe(
-    spec: SensorSpec, part: Cuboid, sensor_z_m: float, rng: np.random.Generator
+    spec: SensorSpec, obj: BuriedObject, part: Cuboid, sensor_z_m: float, seed: int
 ) -> Sighting:
-    """Perturb `part`'s six faces by this sensor's range-scaled noise (draws six normals)."""
+    """Perturb the object's six faces by this sensor's range-scaled noise, seen within `part`."""
     sigma = spec.accuracy_m * range_m(part, sensor_z_m)
     bound = NOISE_CLIP_SIGMA * sigma
+    rng = sighting_rng(seed, obj, spec.kind, sensor_z_m)
     noise = np.clip(rng.normal(0.0, 1.0, 6) * sigma, -bound, bound)
-    lo = np.array(part.lo) + noise[:3]
-    hi = np.array(part.hi) + noise[3:]
+    whole = obj.bounds
+    lo = np.array(whole.lo) + noise[:3]
+    hi = np.array(whole.hi) + noise[3:]
+    # only the part under the scanned footprint is reported (the array sees no further)
+    for axis in (0, 1):
+        if part.lo[axis] > whole.lo[axis]:
+            lo[axis] = max(lo[axis], part.lo[axis])
+        if part.hi[axis] < whole.hi[axis]:
+            hi[axis] = min(hi[axis], part.hi[axis])
     mid = 0.5 * (lo + hi)
     # Noise may cross two faces of a thin object; collapse them rather than build an invalid box.
     lo, hi = np.minimum(lo, mid), np.maximum(hi, mid)
@@ -101,7 +126,7 @@ def detect(
     objects: tuple[BuriedObject, ...],
     sensors: tuple[SensorSpec, ...],
     command: ScanCommand,
-    rng: np.random.Generator,
+    seed: int,
 ) -> tuple[Detection, ...]:
     """Detect `objects` (in the given order) with the working `sensors`, fused per object."""
     ordered = sorted(sensors, key=lambda s: s.kind)
@@ -114,7 +139,7 @@ def detect(
         ferrous: bool | None = None
         for spec in ordered:
             if can_see(spec, obj, part, command.sensor_z_m):
-                sightings.append(observe(spec, part, command.sensor_z_m, rng))
+                sightings.append(observe(spec, obj, part, command.sensor_z_m, seed))
                 if spec.kind == "magnetometer":
                     ferrous = True
             elif spec.kind == "magnetometer" and not obj.ferrous:

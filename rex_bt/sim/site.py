@@ -58,7 +58,7 @@ class SimulatedSite:
         self.scenario = scenario
         self.truth = TrueObjects(scenario.objects)
         self.soil = SoilGrid(scenario.site.bounds, scenario.soil_resolution_m, self.truth.objects)
-        self._rng = np.random.default_rng(seed)
+        self._seed = seed
         self._now_s = 0.0
         self._job: _WorkJob | _ScanJob | None = None
         self._report: Report | None = None
@@ -208,7 +208,7 @@ class SimulatedSite:
                 faults.append(f"{name}: failed")
             else:
                 working.append(fitted[name])
-        detections = detect(self.truth.objects, tuple(working), job.command, self._rng)
+        detections = detect(self.truth.objects, tuple(working), job.command, self._seed)
         self._report = ScanReport(
             detections=detections,
             sensors_used=tuple(s.kind for s in working),
