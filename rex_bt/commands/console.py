@@ -1,4 +1,4 @@
-"""`rex console [WORLD]`: the operator console on http://127.0.0.1:PORT/ (Stop, Resume, the view)."""
+"""`rex console [WORLD]`: the operator console on http://127.0.0.1:PORT/ (Stop, Resume, 3-D)."""
 
 from __future__ import annotations
 
