@@ -82,6 +82,7 @@ class ConsoleRun:
 
     def _pace(self, ctx: RunContext) -> None:
         """After each tick, sleep so simulated time runs at `speed` times the wall clock."""
+        self.state.ticked(ctx.bus.tick)
         now = time.monotonic()
         if self._last is not None:
             due = self._last[1] + (ctx.clock_s - self._last[0]) / self.speed

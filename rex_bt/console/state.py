@@ -21,6 +21,7 @@ class ConsoleState:
         self.reason = ""
         self.t_s = 0.0
         self.tick = 0
+        self.last_tick = 0
         self.stop_tick: int | None = None  # the tick during which Stop was pressed
         self.halt_tick: int | None = None  # the tick whose guard halted the run
 
@@ -47,10 +48,15 @@ class ConsoleState:
             elif event.kind == "outcome":
                 self.status, self.reason = str(d["outcome"]), str(d["reason"])
 
-    def pressed_stop(self) -> None:
-        """Note the tick during which Stop was pressed."""
+    def ticked(self, tick: int) -> None:
+        """The run finished tick `tick` (events come only on some ticks)."""
         with self._lock:
-            self.stop_tick = self.tick
+            self.last_tick = tick
+
+    def pressed_stop(self) -> None:
+        """Note the last tick finished when Stop was pressed."""
+        with self._lock:
+            self.stop_tick = self.last_tick
 
     def snapshot(self) -> dict[str, Any]:
         """The page's JSON."""
