@@ -127,9 +127,9 @@ class ConsoleRun:
     def stop(self) -> None:
         """End the run (halted if it was waiting) and the web server; idempotent."""
         self._closing.set()
-        self.operator.quit()
         if not self.operator.stop_requested:
             self.operator.stop("the console closed")
+        self.operator.quit()  # after stop(), which clears a pending Resume
         loop, server = self._loop, self._server
         if loop is not None and server is not None and loop.is_running():
             async def close() -> None:
