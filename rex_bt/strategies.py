@@ -136,8 +136,10 @@ def make_strategy(name: str) -> Strategy:
 
 
 def _cuts(lo: float, hi: float, step: float) -> list[tuple[float, float]]:
-    """[lo, hi] in equal steps at least `step` long (one when shorter): no element is narrower
-    than the tool, so the tool never overhangs the domain's outer faces."""
+    """[lo, hi] in equal steps at least `step` long (one when shorter).
+
+    No element is narrower than the tool, so the tool never overhangs the domain's outer faces.
+    """
     n = max(1, math.floor((hi - lo) / step + 1e-9))
     width = (hi - lo) / n
     return [(lo + k * width, lo + (k + 1) * width) for k in range(n)]

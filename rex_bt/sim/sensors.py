@@ -80,7 +80,7 @@ def sighting_rng(seed: int, obj: BuriedObject, kind: str, sensor_z_m: float) -> 
         seed,
         zlib.crc32(obj.name.encode()),
         zlib.crc32(kind.encode()),
-        int(round(sensor_z_m * 1000.0)) & 0xFFFFFFFF,
+        round(sensor_z_m * 1000.0) & 0xFFFFFFFF,
     ]
     return np.random.default_rng(key)
 
