@@ -17,6 +17,7 @@ from rex_bt.log import LogWriter, make_header
 from rex_bt.report import format_report, result_from_json
 from rex_bt.results import RunResult
 from rex_bt.safety.cli_options import add_safety_arguments, apply_safety_arguments
+from rex_bt.viz.cli_options import ResultHolder, add_viz_arguments, viz_session
 
 DEFAULT_STRATEGY = "volume"
 DEFAULT_RULEBOOK = "paper1985"
@@ -69,6 +70,7 @@ def register(subparsers: Any) -> None:
                                    description=__doc__)
     add_run_options(parser)
     add_safety_arguments(parser)
+    add_viz_arguments(parser)
     parser.add_argument("--strategy", default=DEFAULT_STRATEGY,
                         help=f"element | sequence | volume (default {DEFAULT_STRATEGY})")
     parser.add_argument("--log", metavar="FILE", default=None,
@@ -124,10 +126,13 @@ def run(args: argparse.Namespace) -> int:
         writer = LogWriter(args.log, header)
     trace = make_tracer(sys.stderr if args.json else sys.stdout) if args.trace else None
     try:
-        raw = run_scenario(scenario, **{"strategy": strategy, "rules": args.rules,
-                                        "seed": args.seed, "listeners": (writer,) if writer
-                                        else (), "trace": trace, **safety})
-        result = shown_result(raw, world.shown)
+        holder = ResultHolder()
+        with viz_session(args, holder) as viz:
+            listeners = ((writer,) if writer else ()) + tuple(viz)
+            raw = run_scenario(scenario, **{"strategy": strategy, "rules": args.rules,
+                                            "seed": args.seed, "listeners": listeners,
+                                            "trace": trace, **safety})
+            result = holder.result = shown_result(raw, world.shown)
     except BaseException:
         if writer is not None:
             writer.close(None)
