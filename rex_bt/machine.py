@@ -81,6 +81,7 @@ class Machine:
         self.tool: str | None = None
         self.tool_changes = 0
         self.free_space: list[Box] = []  # the excavated space at the last command
+        self._no_fit: set[tuple[str, str, tuple[Cuboid, ...]]] = set()  # pockets too small
 
     def mount(self, tool: str) -> tuple[float, TimedMotion | None]:
         """Change to `tool` at the rack (stowing first) if it is not mounted; time [s], motion."""
@@ -113,9 +114,13 @@ class Machine:
         boxes = [to_box(c, n, tol) for n, c, tol in obstacles]
         free = [to_box(c) for c in free_space]
         self.free_space = free
-        plans = planner.plan_passes(to_box(volume), heading, element_m)
-        result = self._time_passes(tool, plans, boxes, free, heading)
+        pocket = (tool, heading, tuple(free_space))
+        result: Prepared | Unworkable = Unworkable("clearance", "the lance does not fit here")
+        if pocket not in self._no_fit:
+            plans = planner.plan_passes(to_box(volume), heading, element_m)
+            result = self._time_passes(tool, plans, boxes, free, heading)
         if isinstance(result, Unworkable) and tool == "secondary" and heading != "down":
+            self._no_fit.add(pocket)  # the same pocket will not fit the lance next time either
             plunged = [
                 p for piece in _slices(volume, heading, element_m[2])
                 for p in planner.plan_passes(to_box(piece), "down", element_m)

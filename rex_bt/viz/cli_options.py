@@ -13,13 +13,14 @@ from collections.abc import Iterator
 from contextlib import ExitStack, contextmanager
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from rex_bt.errors import RexError
 from rex_bt.events import Listener
 from rex_bt.results import RunResult
-from rex_bt.viz.live import LiveServer, LiveViewer
-from rex_bt.viz.recorder import Recorder
+
+if TYPE_CHECKING:  # meshcat costs a quarter second to import: only when a viewer is asked for
+    from rex_bt.viz.recorder import Recorder
 
 DEFAULT_SPEED = 10.0
 
@@ -70,11 +71,15 @@ def viz_session(args: argparse.Namespace, result_holder: Any = None) -> Iterator
     recorder: Recorder | None = None
     with ExitStack() as stack:
         if viz:
+            from rex_bt.viz.live import LiveServer, LiveViewer
+
             server = stack.enter_context(LiveServer(getattr(args, "zmq_url", None)))
             print(f"rex: meshcat viewer at {server.url}", file=sys.stderr, flush=True)
             assert server.vis is not None
             listeners.append(LiveViewer(server.vis, speed))
         if html is not None:
+            from rex_bt.viz.recorder import Recorder
+
             recorder = Recorder()
             listeners.append(recorder)
         yield listeners
