@@ -28,7 +28,7 @@ def apply_safety_arguments(
     from rex_bt.errors import RexError
     from rex_bt.state import load_state
 
-    kwargs: dict[str, Any] = {"state_path": args.state}
+    kwargs: dict[str, Any] = {"state_path": args.state} if args.state else {}
     if args.resume:
         saved = load_state(args.resume)
         if args.fault:
