@@ -70,7 +70,7 @@ def main() -> None:
         print(f"Dask LocalCluster, {args.workers} worker processes x 1 thread:")
         with distributed.LocalCluster(n_workers=args.workers, threads_per_worker=1,
                                       processes=True, host="127.0.0.1",
-                                      dashboard_address=None) as cluster:
+                                      dashboard_address=":0") as cluster:
             dask_s = _campaign(root / "dask", args.worlds, args.strategies,
                                "--scheduler", cluster.scheduler_address)
         print(f"\n{'':18}{'wall [s]':>10}{'runs/s':>10}")

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -10,9 +9,9 @@ from pathlib import Path
 import pytest
 
 from rex_bt.campaign.store import read_jsonl
+from rex_bt.worldgen import generate_world_text
 
 REPO = Path(__file__).resolve().parent.parent
-PAPER_WORLD = REPO / "worlds" / "paper_example.yaml"
 
 
 @pytest.mark.slow
@@ -20,8 +19,8 @@ def test_a_malformed_world_is_a_failed_row_and_the_others_finish(tmp_path: Path)
     """Of two good worlds and one malformed YAML, the bad one is an `error` row with its message."""
     worlds = tmp_path / "worlds"
     worlds.mkdir()
-    shutil.copy(PAPER_WORLD, worlds / "a_paper.yaml")
-    shutil.copy(PAPER_WORLD, worlds / "c_paper.yaml")
+    for name, seed in (("a_good.yaml", 11), ("c_good.yaml", 14)):  # quick volume runs
+        (worlds / name).write_text(generate_world_text(seed), encoding="utf-8")
     (worlds / "b_broken.yaml").write_text("site: {length_x: [unclosed\n", encoding="utf-8")
     out = tmp_path / "out"
     done = subprocess.run(
@@ -32,13 +31,13 @@ def test_a_malformed_world_is_a_failed_row_and_the_others_finish(tmp_path: Path)
     assert done.returncode == 1, done.stderr  # 1: the campaign finished, some runs failed
     assert "3 runs (3 now, 0 resumed, 1 failed)" in done.stdout
     rows = {r["world"]: r for r in read_jsonl(out / "runs.jsonl")}
-    assert sorted(rows) == ["a_paper.yaml", "b_broken.yaml", "c_paper.yaml"]
+    assert sorted(rows) == ["a_good.yaml", "b_broken.yaml", "c_good.yaml"]
     broken = rows["b_broken.yaml"]
     assert broken["outcome"] == "error"
     assert broken["error"].startswith("WorldFileError: ")
     assert "b_broken.yaml" in broken["error"]
     assert broken["clips"] is None
-    for name in ("a_paper.yaml", "c_paper.yaml"):
+    for name in ("a_good.yaml", "c_good.yaml"):
         assert rows[name]["outcome"] != "error"
         assert rows[name]["error"] is None
     assert "| error | 1 |" in (out / "summary.md").read_text(encoding="utf-8")
