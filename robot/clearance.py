@@ -121,40 +121,69 @@ def _half_extents(shape: coal.CollisionGeometry) -> np.ndarray:
 
 
 def _aabb_gap(glo: np.ndarray, ghi: np.ndarray, blo: np.ndarray, bhi: np.ndarray) -> np.ndarray:
-    """Lower bound on the distance between AABBs: (G, 3) vs (B, 3) -> (G, B)."""
-    gap = np.maximum(blo[None] - ghi[:, None], glo[:, None] - bhi[None])
-    return np.linalg.norm(np.clip(gap, 0.0, None), axis=2)
+    """Lower bound on the distance between AABBs: (..., G, 3) vs (B, 3) -> (..., G, B)."""
+    gap = np.maximum(blo - ghi[..., None, :], glo[..., None, :] - bhi)
+    return np.linalg.norm(np.clip(gap, 0.0, None), axis=-1)
+
+
+def _aabb_touch(glo: np.ndarray, ghi: np.ndarray, blo: np.ndarray, bhi: np.ndarray) -> np.ndarray:
+    """AABBs overlap or touch: (..., G, 3) vs (B, 3) -> (..., G, B) bool (= a zero gap)."""
+    return np.asarray(np.all((blo <= ghi[..., None, :]) & (glo[..., None, :] <= bhi), axis=-1))
 
 
 class _Boxes:
-    """Axis-aligned boxes as arrays plus their coal shapes, for vectorised culling."""
+    """Axis-aligned boxes as arrays for vectorised culling; coal shapes built when first queried."""
 
     def __init__(self, boxes: Sequence[Box]):
         self.boxes = tuple(boxes)
         self.lo = np.array([b.lo for b in boxes], dtype=float).reshape(-1, 3)
         self.hi = np.array([b.hi for b in boxes], dtype=float).reshape(-1, 3)
         self.tol = np.array([b.tolerance_m for b in boxes], dtype=float)
-        self.shapes = [coal.Box(np.asarray(b.size, dtype=float)) for b in boxes]
-        self.poses = [coal.Transform3s(np.eye(3), b.centre) for b in boxes]
+        self._coal: dict[int, tuple[coal.Box, coal.Transform3s]] = {}
+
+    def coal(self, j: int) -> tuple[coal.Box, coal.Transform3s]:
+        """Box j as a coal shape and pose."""
+        shape_pose = self._coal.get(j)
+        if shape_pose is None:
+            b = self.boxes[j]
+            shape_pose = self._coal[j] = (
+                coal.Box(np.asarray(b.size, dtype=float)),
+                coal.Transform3s(np.eye(3), b.centre),
+            )
+        return shape_pose
+
+
+@lru_cache(maxsize=64)
+def _soil(site: Box, free_space: tuple[Box, ...]) -> _Boxes:
+    return _Boxes(soil_boxes(site, free_space))
 
 
 class _Poses:
     """coal transforms of one sample's placements, built only for the geometries queried."""
 
-    def __init__(self, placements: list[Any]):  # pin.SE3 (untyped)
-        self._placements = placements
+    def __init__(self, omg: Any, gids: Sequence[int]):  # pinocchio's oMg (untyped)
+        self._omg = omg
+        self._gids = gids
         self._cache: dict[int, coal.Transform3s] = {}
 
     def __getitem__(self, i: int) -> coal.Transform3s:
         pose = self._cache.get(i)
         if pose is None:
-            p = self._placements[i]
+            p = self._omg[self._gids[i]]
             pose = self._cache[i] = coal.Transform3s(p.rotation, p.translation)
         return pose
 
 
+AABB_MARGIN_M = 1e-9  # culling AABBs grow by this, so numpy FK rounding never culls a real pair
+
+
 class ClearanceChecker:
-    """All clearance rules for one tool against one set of obstacles and free space."""
+    """All clearance rules for one tool against one set of obstacles and free space.
+
+    A path is culled in numpy for all samples at once (batched FK, AABBs a hair larger than
+    exact so culling is conservative); only samples with a pair the AABBs cannot clear get
+    pinocchio placements and exact coal distances, in the same order as a per-sample check.
+    """
 
     def __init__(
         self,
@@ -172,11 +201,15 @@ class ClearanceChecker:
         geoms = arm.collision_model.geometryObjects
         self.shapes = [geoms[g].geometry for g in self.gids]
         self.half_local = np.array([_half_extents(s) for s in self.shapes])
+        self._parent = np.array([geoms[g].parentJoint for g in self.gids])
+        self._g_rot = np.array([geoms[g].placement.rotation for g in self.gids])
+        self._g_trans = np.array([geoms[g].placement.translation for g in self.gids])
         n_moving = len(ARM_LINKS) + len(shank) + len(cutter)
         self.moving = np.arange(n_moving)
         self.in_soil_rule = np.array([name not in cutter for name in self.links[:n_moving]])
+        self._soil_moving = self.moving[self.in_soil_rule]
         self.obstacles = _Boxes(obstacles)
-        self.soil = _Boxes(soil_boxes(site, tuple(free_space)))
+        self.soil = _soil(site, tuple(free_space))
         self.soil_slack_m = soil_slack_m
         idx = {name: i for i, name in enumerate(self.links)}
         tool_links = shank + cutter
@@ -189,14 +222,19 @@ class ClearanceChecker:
         self._req = coal.DistanceRequest()
         self._res = coal.DistanceResult()
 
-    def _poses(self, q: np.ndarray) -> tuple[_Poses, np.ndarray, np.ndarray]:
+    def _exact_poses(self, q: np.ndarray) -> _Poses:
+        """Pinocchio placements at q (the exact distances use these, never the numpy FK)."""
         self.arm.update_geometry(q)
-        omg = self.arm.collision_data.oMg
-        placements = [omg[g] for g in self.gids]
-        rots = np.array([p.rotation for p in placements])
-        centres = np.array([p.translation for p in placements])
-        half = np.einsum("gij,gj->gi", np.abs(rots), self.half_local)
-        return _Poses(placements), centres - half, centres + half
+        return _Poses(self.arm.collision_data.oMg, self.gids)
+
+    def _aabbs(self, qs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """World AABBs of every geometry at every sample: (N, G, 3) lo and hi, slightly grown."""
+        rots, trans = self.arm.joint_placements_batch(qs)
+        r_joint, t_joint = rots[:, self._parent], trans[:, self._parent]
+        centres = np.einsum("ngij,gj->ngi", r_joint, self._g_trans) + t_joint
+        r_geom = r_joint @ self._g_rot
+        half = np.einsum("ngij,gj->ngi", np.abs(r_geom), self.half_local) + AABB_MARGIN_M
+        return centres - half, centres + half
 
     def _distance(
         self,
@@ -210,10 +248,10 @@ class ClearanceChecker:
 
     def distances(self, q: np.ndarray) -> dict[tuple[str, str], float]:
         """Exact signed distance of every moving geometry to every buried box (for tests, views)."""
-        poses, _, _ = self._poses(np.asarray(q, dtype=float))
+        poses = self._exact_poses(np.asarray(q, dtype=float))
         obs = self.obstacles
         return {
-            (self.links[i], b.name): self._distance(i, poses[i], obs.shapes[j], obs.poses[j])
+            (self.links[i], b.name): self._distance(i, poses[i], *obs.coal(j))
             for i in map(int, self.moving)
             for j, b in enumerate(obs.boxes)
         }
@@ -224,44 +262,67 @@ class ClearanceChecker:
 
     def check_path(self, qs: np.ndarray, stop_at_first: bool = True) -> ClearanceReport:
         """All rules at every row of qs; the violation (if any) is the first in row order."""
+        qs = np.asarray(qs, dtype=float).reshape(-1, self.arm.model.nq)
         best, best_pair = np.inf, ("", "")
         first: Violation | None = None
-        obs, soil, mov = self.obstacles, self.soil, self.moving
+        n = len(qs)
+        if n == 0:
+            return ClearanceReport(float(best), best_pair, first)
+        obs, mov, sm = self.obstacles, self.moving, self._soil_moving
         max_tol = float(obs.tol.max()) if obs.tol.size else 0.0
-        for k, q in enumerate(qs):
-            poses, glo, ghi = self._poses(q)
+        glo, ghi = self._aabbs(qs)
+        # Obstacles: the smallest AABB gap of each sample decides whether it needs exact work.
+        gap_o = np.empty((n, 0, 0))
+        gmin_o = [np.inf] * n
+        if obs.boxes:
+            gap_o = _aabb_gap(glo[:, mov], ghi[:, mov], obs.lo, obs.hi)
+            gmin_o = gap_o.reshape(n, -1).min(axis=1).tolist()
+        # Soil: only boxes touching the whole path's bounding box can touch any sample.
+        soil_j = np.empty(0, dtype=int)
+        soil_touch = np.zeros((n, len(sm), 0), dtype=bool)
+        if self.soil.boxes:
+            path_lo, path_hi = glo[:, sm].min(axis=(0, 1)), ghi[:, sm].max(axis=(0, 1))
+            soil_j = np.nonzero(
+                np.all((self.soil.lo <= path_hi) & (path_lo <= self.soil.hi), axis=1)
+            )[0]
+            soil_touch = _aabb_touch(
+                glo[:, sm], ghi[:, sm], self.soil.lo[soil_j], self.soil.hi[soil_j]
+            )
+        soil_any = soil_touch.any(axis=(1, 2)).tolist()
+        si, sj = self._self_i, self._self_j
+        touching = np.asarray(
+            np.all((glo[:, si] <= ghi[:, sj]) & (glo[:, sj] <= ghi[:, si]), axis=2)
+        )
+        self_any = touching.any(axis=1).tolist()
+        for k in range(n):
+            near_obstacle = gmin_o[k] < max(best, max_tol)
+            if not (near_obstacle or soil_any[k] or self_any[k]):
+                continue
+            poses = self._exact_poses(qs[k])
             found: Violation | None = None
-            if obs.boxes:
-                gap = _aabb_gap(glo[mov], ghi[mov], obs.lo, obs.hi)
-                order = np.argsort(gap, axis=None)
-                for flat in order:
+            if near_obstacle:
+                gap = gap_o[k]
+                for flat in np.argsort(gap, axis=None):
                     i, j = divmod(int(flat), len(obs.boxes))
                     if gap[i, j] >= max(best, max_tol):
                         break
                     if gap[i, j] >= max(best, obs.tol[j]):
                         continue
-                    d = self._distance(i, poses[i], obs.shapes[j], obs.poses[j])
+                    d = self._distance(i, poses[i], *obs.coal(j))
                     pair = (self.links[i], obs.boxes[j].name)
                     if d < best:
                         best, best_pair = d, pair
                     if d < obs.tol[j] and found is None:
                         found = Violation("obstacle", pair, d, float(obs.tol[j]), k)
-            if found is None and soil.boxes:
-                sm = mov[self.in_soil_rule]
-                gap = _aabb_gap(glo[sm], ghi[sm], soil.lo, soil.hi)
-                for a, j in zip(*np.nonzero(gap <= 0.0), strict=True):
+            if found is None and soil_any[k]:
+                for a, jj in zip(*np.nonzero(soil_touch[k]), strict=True):
                     i = int(sm[a])
-                    d = self._distance(i, poses[i], soil.shapes[j], soil.poses[j])
+                    d = self._distance(i, poses[i], *self.soil.coal(int(soil_j[jj])))
                     if d < -self.soil_slack_m:
                         found = Violation("soil", (self.links[i], "soil"), d, -self.soil_slack_m, k)
                         break
-            if found is None:
-                touching = np.all(
-                    (glo[self._self_i] <= ghi[self._self_j])
-                    & (glo[self._self_j] <= ghi[self._self_i]),
-                    axis=1,
-                )
-                for p in np.nonzero(touching)[0]:
+            if found is None and self_any[k]:
+                for p in np.nonzero(touching[k])[0]:
                     i, j = self.self_pairs[p]
                     d = self._distance(i, poses[i], self.shapes[j], poses[j])
                     if d < 0.0:

@@ -72,6 +72,45 @@ class ReachEnvelope:
     max_radius_m: float  # bound on |wrist - slew_centre|, conservative
 
 
+@dataclass(frozen=True, eq=False)
+class _ChainLink:
+    """One 1-dof joint for batched FK: placement in its parent, axis, cross-product matrices."""
+
+    index: int
+    parent: int
+    iq: int
+    rotation: np.ndarray
+    translation: np.ndarray
+    axis: np.ndarray
+    revolute: bool
+    k: np.ndarray  # [axis]x
+    k2: np.ndarray  # [axis]x^2
+
+
+_AXES: Final = {"X": (1.0, 0.0, 0.0), "Y": (0.0, 1.0, 0.0), "Z": (0.0, 0.0, 1.0)}
+
+
+def _joint_chain(model: pin.Model) -> tuple[_ChainLink, ...]:
+    """The model's joints as _ChainLinks (RX/RY/RZ, revolute unaligned, PX/PY/PZ only)."""
+    out = []
+    for i in range(1, model.njoints):
+        joint = model.joints[i]
+        name = joint.shortname()
+        if name == "JointModelRevoluteUnaligned":
+            axis, revolute = np.asarray(joint.extract().axis, dtype=float), True
+        elif name[-2:-1] in "RP" and name[-1] in _AXES and name[:-2] == "JointModel":
+            axis, revolute = np.array(_AXES[name[-1]]), name[-2] == "R"
+        else:
+            raise UrdfError(f"joint {model.names[i]}: {name} is not supported by batched FK")
+        k = np.array([[0.0, -axis[2], axis[1]], [axis[2], 0.0, -axis[0]],
+                      [-axis[1], axis[0], 0.0]])
+        placement = model.jointPlacements[i]
+        out.append(_ChainLink(i, int(model.parents[i]), int(model.idx_qs[i]),
+                              placement.rotation.copy(), placement.translation.copy(),
+                              axis, revolute, k, k @ k))
+    return tuple(out)
+
+
 class RexArm:
     """The arm's one state object: model, data and geometry, loaded once; not thread-safe."""
 
@@ -96,6 +135,7 @@ class RexArm:
         # Boom up, stick folded back: the tool hangs 1.1 m above ground at the front bumper.
         self.q_stow: np.ndarray = np.array([0.0, 1.35, 2.9, 0.0, 0.02, 0.0, 0.0])
         self.envelope = self._envelope()
+        self._chain = _joint_chain(model)
 
     @classmethod
     def load(cls, placement: TruckPlacement, urdf_path: Path | None = None) -> RexArm:
@@ -175,6 +215,33 @@ class RexArm:
         pin.updateGeometryPlacements(
             self.model, self.data, self.collision_model, self.collision_data
         )
+
+    def joint_placements_batch(self, qs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Forward kinematics for many configurations at once, in numpy.
+
+        qs (N, nq) -> rotations (N, njoints, 3, 3) and translations (N, njoints, 3) of every
+        joint frame in the site frame (index 0 = universe). Agrees with pinocchio's oMi to
+        rounding (~1e-15); use pinocchio where bit-exact placements matter.
+        """
+        qs = np.asarray(qs, dtype=float).reshape(-1, self.model.nq)
+        n = len(qs)
+        rots = np.empty((n, self.model.njoints, 3, 3))
+        trans = np.empty((n, self.model.njoints, 3))
+        rots[:, 0] = np.eye(3)
+        trans[:, 0] = 0.0
+        for link in self._chain:
+            r_p, t_p = rots[:, link.parent], trans[:, link.parent]
+            r_j = r_p @ link.rotation  # parent * joint placement, (N, 3, 3)
+            t_j = r_p @ link.translation + t_p
+            x = qs[:, link.iq]
+            if link.revolute:
+                s, c = np.sin(x)[:, None, None], (1.0 - np.cos(x))[:, None, None]
+                rots[:, link.index] = r_j @ (np.eye(3) + s * link.k + c * link.k2)
+                trans[:, link.index] = t_j
+            else:
+                rots[:, link.index] = r_j
+                trans[:, link.index] = t_j + (r_j @ link.axis) * x[:, None]
+        return rots, trans
 
     def geometry_ids(self, links: tuple[str, ...]) -> list[int]:
         """Collision geometry indices of the given links, in the given order."""
