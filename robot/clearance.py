@@ -273,7 +273,7 @@ class ClearanceChecker:
         glo, ghi = self._aabbs(qs)
         # Obstacles: the smallest AABB gap of each sample decides whether it needs exact work.
         gap_o = np.empty((n, 0, 0))
-        gmin_o = [np.inf] * n
+        gmin_o: list[float] = [np.inf] * n
         if obs.boxes:
             gap_o = _aabb_gap(glo[:, mov], ghi[:, mov], obs.lo, obs.hi)
             gmin_o = gap_o.reshape(n, -1).min(axis=1).tolist()
@@ -288,12 +288,12 @@ class ClearanceChecker:
             soil_touch = _aabb_touch(
                 glo[:, sm], ghi[:, sm], self.soil.lo[soil_j], self.soil.hi[soil_j]
             )
-        soil_any = soil_touch.any(axis=(1, 2)).tolist()
+        soil_any: list[bool] = soil_touch.any(axis=(1, 2)).tolist()
         si, sj = self._self_i, self._self_j
         touching = np.asarray(
             np.all((glo[:, si] <= ghi[:, sj]) & (glo[:, sj] <= ghi[:, si]), axis=2)
         )
-        self_any = touching.any(axis=1).tolist()
+        self_any: list[bool] = touching.any(axis=1).tolist()
         for k in range(n):
             near_obstacle = gmin_o[k] < max(best, max_tol)
             if not (near_obstacle or soil_any[k] or self_any[k]):
