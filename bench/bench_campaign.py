@@ -33,7 +33,8 @@ def _campaign(out: Path, worlds: int, strategies: str, *extra: str) -> float:
 
 
 def _profile(worlds_dir: Path, runs: int, top: int) -> None:
-    from rex_bt.runner import STRATEGIES, run_world
+    from rex_bt.campaign.plan import STRATEGIES
+    from rex_bt.runner import run_world
 
     worlds = sorted(worlds_dir.glob("*.yaml"))[:runs]
     profiler = cProfile.Profile()
@@ -57,6 +58,8 @@ def main() -> None:
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--profile-runs", type=int, default=6)
     parser.add_argument("--top", type=int, default=25)
+    parser.add_argument("--repeats", type=int, default=1,
+                        help="alternate pool and Dask this many times; keep each one's best")
     args = parser.parse_args()
     import distributed
 
@@ -64,20 +67,22 @@ def main() -> None:
     with tempfile.TemporaryDirectory(prefix="bench_campaign_") as tmp:
         root = Path(tmp)
         print(f"{args.worlds} random worlds x {args.strategies} = {runs} runs")
-        print(f"local pool, {args.workers} processes:")
-        pool_s = _campaign(root / "pool", args.worlds, args.strategies,
-                           "--workers", str(args.workers))
-        print(f"Dask LocalCluster, {args.workers} worker processes x 1 thread:")
-        with distributed.LocalCluster(n_workers=args.workers, threads_per_worker=1,
-                                      processes=True, host="127.0.0.1",
-                                      dashboard_address=":0") as cluster:
-            dask_s = _campaign(root / "dask", args.worlds, args.strategies,
-                               "--scheduler", cluster.scheduler_address)
+        pool_s = dask_s = float("inf")
+        for i in range(args.repeats):
+            print(f"local pool, {args.workers} processes:")
+            pool_s = min(pool_s, _campaign(root / f"pool{i}", args.worlds, args.strategies,
+                                           "--workers", str(args.workers)))
+            print(f"Dask LocalCluster, {args.workers} worker processes x 1 thread:")
+            with distributed.LocalCluster(n_workers=args.workers, threads_per_worker=1,
+                                          processes=True, host="127.0.0.1",
+                                          dashboard_address=":0") as cluster:
+                dask_s = min(dask_s, _campaign(root / f"dask{i}", args.worlds, args.strategies,
+                                               "--scheduler", cluster.scheduler_address))
         print(f"\n{'':18}{'wall [s]':>10}{'runs/s':>10}")
         print(f"{'local pool':18}{pool_s:10.2f}{runs / pool_s:10.2f}")
         print(f"{'Dask LocalCluster':18}{dask_s:10.2f}{runs / dask_s:10.2f}")
         print(f"ratio Dask / pool (runs/s): {pool_s / dask_s:.3f}")
-        _profile(root / "pool" / "worlds", args.profile_runs, args.top)
+        _profile(root / "pool0" / "worlds", args.profile_runs, args.top)
 
 
 if __name__ == "__main__":
