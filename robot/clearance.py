@@ -288,12 +288,12 @@ class ClearanceChecker:
             soil_touch = _aabb_touch(
                 glo[:, sm], ghi[:, sm], self.soil.lo[soil_j], self.soil.hi[soil_j]
             )
-        soil_any: list[bool] = soil_touch.any(axis=(1, 2)).tolist()
+        soil_any: list[bool] = np.any(soil_touch, axis=(1, 2)).tolist()
         si, sj = self._self_i, self._self_j
         touching = np.asarray(
             np.all((glo[:, si] <= ghi[:, sj]) & (glo[:, sj] <= ghi[:, si]), axis=2)
         )
-        self_any: list[bool] = touching.any(axis=1).tolist()
+        self_any: list[bool] = np.any(touching, axis=1).tolist()
         for k in range(n):
             near_obstacle = gmin_o[k] < max(best, max_tol)
             if not (near_obstacle or soil_any[k] or self_any[k]):
