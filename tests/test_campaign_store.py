@@ -36,7 +36,7 @@ def test_strategies_and_rulebooks_are_checked() -> None:
     with pytest.raises(RexError, match=r"^--strategies: expected a comma-separated subset of "
                                        r"element, sequence, volume, found 'volum'$"):
         parse_strategies("volum")
-    with pytest.raises(RexError, match=r"^--rules: expected a rulebook file or paper1985"):
+    with pytest.raises(RexError, match=r"^--rules: expected a rulebook file or a shipped name"):
         resolve_rulebooks(["no/such/file.yaml"])
     assert resolve_rulebooks(None) == (Rulebook("paper1985", None),)
 
@@ -83,3 +83,14 @@ def test_the_campaign_knows_the_runners_strategies() -> None:
     from rex_bt.runner import STRATEGIES as RUNNER_STRATEGIES
 
     assert tuple(RUNNER_STRATEGIES) == STRATEGIES
+
+
+def test_rulebooks_are_checked_once_before_any_run(tmp_path: Path) -> None:
+    """A shipped rulebook is named as such; a malformed file stops the campaign before it starts."""
+    from rex_bt.errors import RulebookError
+
+    assert resolve_rulebooks(["modern_18in"]) == (Rulebook("modern_18in", "modern_18in"),)
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("rules: [1\n", encoding="utf-8")
+    with pytest.raises(RulebookError, match=r"bad.yaml: not valid YAML"):
+        resolve_rulebooks([str(bad)])

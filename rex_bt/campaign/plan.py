@@ -57,7 +57,13 @@ def parse_strategies(text: str) -> tuple[str, ...]:
 
 
 def resolve_rulebooks(values: list[str] | None) -> tuple[Rulebook, ...]:
-    """Rulebook files (or built-in names) -> labelled rulebooks; the built-in one when none."""
+    """Rulebook files (or shipped names) -> labelled rulebooks, each loaded once to check it.
+
+    The built-in paper1985 when none are given. A malformed file raises RulebookError here, once,
+    rather than failing every run.
+    """
+    from rex_bt.knowledge.rulebook import load_rulebook
+
     if not values:
         return (Rulebook(BUILTIN_RULEBOOK, None),)
     books: list[Rulebook] = []
@@ -68,11 +74,14 @@ def resolve_rulebooks(values: list[str] | None) -> tuple[Rulebook, ...]:
         elif value == BUILTIN_RULEBOOK:
             books.append(Rulebook(BUILTIN_RULEBOOK, None))
         elif (_KNOWLEDGE_DIR / f"{value}.yaml").is_file():
-            books.append(Rulebook(value, str(_KNOWLEDGE_DIR / f"{value}.yaml")))
+            books.append(Rulebook(value, value))  # shipped: the runner loads it by name
         else:
             raise RexError(
-                f"--rules: expected a rulebook file or {BUILTIN_RULEBOOK}, found {value!r}"
+                f"--rules: expected a rulebook file or a shipped name ({BUILTIN_RULEBOOK}, ...), "
+                f"found {value!r}"
             )
+    for book in books:
+        load_rulebook(book.rules)
     labels = [b.label for b in books]
     clashes = sorted({label for label in labels if labels.count(label) > 1})
     if clashes:

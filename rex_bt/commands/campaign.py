@@ -19,6 +19,7 @@ def register(subparsers: Any) -> None:
         description="Run every combination of worlds, strategies and rulebooks headless, in "
         "parallel (local processes, or a Dask cluster with --scheduler), writing runs.csv, "
         "runs.jsonl, summary.csv, summary.md and PNG plots into --out.",
+        epilog="Exit status: 0 every run finished, 1 some runs failed (error rows), 2 bad input.",
     )
     source = p.add_mutually_exclusive_group(required=True)
     source.add_argument("--worlds", type=Path, metavar="DIR", help="a folder of *.yaml worlds")
@@ -31,11 +32,11 @@ def register(subparsers: Any) -> None:
     p.add_argument("--strategies", type=parse_strategies, default=STRATEGIES,
                    metavar="LIST", help="comma-separated, default " + ",".join(STRATEGIES))
     p.add_argument("--rules", nargs="+", action="extend", default=[], metavar="FILE",
-                   help="rulebook files (default: the built-in paper1985)")
+                   help="rulebook files or shipped names (default: the built-in paper1985)")
     p.add_argument("--workers", type=int, default=os.cpu_count() or 1, metavar="K",
                    help="local worker processes (default: the number of cores)")
     p.add_argument("--scheduler", metavar="ADDRESS",
-                   help="run on this Dask distributed scheduler, e.g. tcp://10.0.0.5:8786")
+                   help="run on this Dask distributed scheduler, e.g. tcp://scheduler-host:8786")
     p.add_argument("--out", type=Path, required=True, metavar="DIR", help="output folder")
     p.add_argument("--resume", action="store_true",
                    help="keep the finished rows in --out and run only the missing ones")
