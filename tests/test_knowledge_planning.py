@@ -69,3 +69,22 @@ def test_every_shipped_world_ends_without_a_strike() -> None:
         _, outcome, _, site = dry_run(world)
         assert outcome in ("exposed", "unreachable"), world
         assert site.metrics().strikes == 0, world
+
+
+def test_improved_rules_trench_where_the_1985_rules_give_up() -> None:
+    """An obstruction over both corner bands: paper1985 stops unreachable, `improved` trenches."""
+    import tempfile
+    from pathlib import Path
+
+    from rex_bt.worldgen import generate_world_text
+
+    with tempfile.TemporaryDirectory() as tmp:
+        world = Path(tmp) / "random_11.yaml"
+        world.write_text(generate_world_text(11, obstructions=2))
+        steps, outcome, _, _ = dry_run(str(world))
+        assert outcome == "unreachable"
+        assert not any(a == "primary" for a, _ in steps)
+        steps, outcome, _, site = dry_run(str(world), load_rulebook("improved"))
+        assert outcome == "exposed"
+        assert ("secondary", "trench 1") in steps
+        assert site.metrics().strikes == 0

@@ -11,6 +11,7 @@ from dataclasses import dataclass
 from rex_bt.geometry import Cuboid
 from rex_bt.knowledge.decisions import Decision
 from rex_bt.knowledge.planning import Planner
+from rex_bt.knowledge.site_frame import uncovered_spans
 from rex_bt.world_model import WorldModel
 
 
@@ -102,9 +103,9 @@ class Knowledge:
         frame = self.planner.frame(model)
         assert frame is not None
         want = frame.along_range(Cuboid.intersection(target.bounds, model.site) or target.bounds)
-        covered = _covered_length(
-            [frame.along_range(d.region) for d in model.completed("secondary")], want
-        )
+        spans = [frame.along_range(d.region) for d in model.completed("secondary")]
+        missing = uncovered_spans(spans, want)
+        covered = (want[1] - want[0]) - sum(b - a for a, b in missing)
         if covered >= (want[1] - want[0]) - 1e-3:
             return Transition(
                 "stop",
@@ -119,16 +120,3 @@ class Knowledge:
             f"{(want[1] - want[0] - covered):.2f} m of its length",
             outcome="unreachable",
         )
-
-
-def _covered_length(spans: list[tuple[float, float]], want: tuple[float, float]) -> float:
-    """Length of `want` covered by the union of `spans` [m]."""
-    clipped = sorted(
-        (max(a, want[0]), min(b, want[1])) for a, b in spans if b > want[0] and a < want[1]
-    )
-    total, end = 0.0, want[0]
-    for a, b in clipped:
-        if b > end:
-            total += b - max(a, end)
-            end = b
-    return total

@@ -19,6 +19,7 @@ middle:
 secondary:
   beyond_target: 2                 # rule 7: advance a face this far past the target's far face
   merge_distance: 4                # SELP step 3: obstacles closer than this are one
+  trench_uncovered: true           # air-knife trench along what no domain reached 
 tolerance_zone:
   width: 18                        # no destructive command inside this zone of a known object
 health:                            # paper 2.3.2, status monitoring: what follows a fault

@@ -19,6 +19,7 @@ middle:
 secondary:
   beyond_target: 2                 # rule 7: advance a face this far past the target's far face
   merge_distance: 4                # SELP step 3: obstacles closer than this are one
+  trench_uncovered: false          # air-knife trench where no domain reached (not in 1985)
 tolerance_zone:
   width: 0                         # no destructive command inside this zone of a known object
 health:                            # paper 2.3.2, status monitoring: what follows a fault

@@ -8,7 +8,7 @@ from rex_bt.geometry import Cuboid
 from rex_bt.knowledge.decisions import Decision
 from rex_bt.knowledge.rulebook import Rulebook
 from rex_bt.knowledge.selp import plan_secondary
-from rex_bt.knowledge.site_frame import TargetFrame
+from rex_bt.knowledge.site_frame import TargetFrame, uncovered_spans
 from rex_bt.tally import Tally
 from rex_bt.units import m_to_in
 from rex_bt.world_model import WorldModel
@@ -239,7 +239,31 @@ class Planner:
                 self._secondary_queue.extend(self._selp(model, frame, wd.name, wd.region))
                 if self._secondary_queue:
                     break
+        if not self._secondary_queue and self.rules.trench_uncovered:
+            self._secondary_queue.extend(self._trenches(model, frame))
         return self._secondary_queue.pop(0) if self._secondary_queue else None
+
+    def _trenches(self, model: WorldModel, frame: TargetFrame) -> list[Decision]:
+        """Air-knife trenches along the lengths of the target no working domain reached."""
+        if "trench" in self.decided:
+            return []
+        self.decided.add("trench")
+        target = frame.target.intersection(model.site) or frame.target
+        spans = [frame.along_range(d.region) for d in model.completed("secondary")]
+        beyond = self.rules.beyond_target_m
+        across = (max(target.lo[frame.across] - beyond, model.site.lo[frame.across]),
+                  min(target.hi[frame.across] + beyond, model.site.hi[frame.across]))
+        z = (self._bottom_z(model, frame), model.floor_z_m())
+        out = []
+        for k, span in enumerate(uncovered_spans(spans, frame.along_range(target)), start=1):
+            out.append(Decision(
+                "secondary", f"trench {k}", "sec_ex_plan::trench",
+                f"no domain reached the target between {_inches(span[0])} and "
+                f"{_inches(span[1])} along {frame.along_name}: trench it with the air knife "
+                "from above",
+                frame.box(span, across, z), "down",
+            ))
+        return out
 
     def _selp(
         self, model: WorldModel, frame: TargetFrame, wd_name: str, region: Cuboid

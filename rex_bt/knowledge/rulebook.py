@@ -13,7 +13,7 @@ from rex_bt.errors import RulebookError
 from rex_bt.units import UnitError, parse_length
 
 CORNERS = ("origin", "along_target")
-SHIPPED = ("paper1985", "modern_18in")  # rulebooks shipped with the package, by name
+SHIPPED = ("paper1985", "modern_18in", "improved")  # rulebooks shipped with the package, by name
 HEALTH_ACTIONS = ("continue", "secondary", "stop")  # what follows a tool's fault (issue 6)
 
 
@@ -34,6 +34,7 @@ class Rulebook:
     middle_clearance_m: float
     beyond_target_m: float
     merge_distance_m: float
+    trench_uncovered: bool
     tolerance_zone_m: float
     source: str = "paper1985"
     gas_alarm_ppm: float = 1000.0  # the gas guard aborts above this reading [ppm]
@@ -52,7 +53,8 @@ _SCHEMA: dict[str, dict[str, str]] = {
     },
     "corners": {"order": "corners", "clearance": "length", "below_target": "length"},
     "middle": {"clearance_above_obstruction": "length"},
-    "secondary": {"beyond_target": "length", "merge_distance": "length"},
+    "secondary": {"beyond_target": "length", "merge_distance": "length",
+                  "trench_uncovered": "bool"},
     "tolerance_zone": {"width": "length"},
 }
 _OPTIONAL: dict[str, dict[str, str]] = {  # sections a rulebook may leave out (defaults above)
@@ -91,7 +93,9 @@ def parse_rulebook(text: str, source: str) -> Rulebook:
     known = {"name", "description", "units", *_SCHEMA, *_OPTIONAL}
     for key in doc:
         if key not in known:
-            raise RulebookError(f"{source}: {key}: unknown section; expected one of {sorted(known)}")
+            raise RulebookError(
+                f"{source}: {key}: unknown section; expected one of {sorted(known)}"
+            )
     values: dict[str, Any] = {}
     for section, fields in _SCHEMA.items():
         body = doc.get(section)
@@ -122,6 +126,7 @@ def parse_rulebook(text: str, source: str) -> Rulebook:
         middle_clearance_m=values["middle.clearance_above_obstruction"],
         beyond_target_m=values["secondary.beyond_target"],
         merge_distance_m=values["secondary.merge_distance"],
+        trench_uncovered=values["secondary.trench_uncovered"],
         tolerance_zone_m=values["tolerance_zone.width"],
         source=source,
     )

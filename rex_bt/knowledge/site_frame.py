@@ -72,3 +72,18 @@ class TargetFrame:
     def across_range(self, box: Cuboid) -> tuple[float, float]:
         """`box`'s extent across the target."""
         return box.lo[self.across], box.hi[self.across]
+
+
+def uncovered_spans(
+    spans: list[tuple[float, float]], want: tuple[float, float], min_m: float = 1e-3
+) -> list[tuple[float, float]]:
+    """The parts of `want` that no span covers, longer than `min_m`, in order."""
+    out: list[tuple[float, float]] = []
+    end = want[0]
+    for a, b in sorted(spans):
+        if a > end + min_m and end < want[1]:
+            out.append((end, min(a, want[1])))
+        end = max(end, b)
+    if want[1] - end > min_m:
+        out.append((end, want[1]))
+    return out

@@ -1,0 +1,68 @@
+"""Whole-process timing of `rex run` on the paper's example, per strategy.
+
+Run by hand: `python bench/bench_run.py [--repeat N] [WORLD]`. Each run is a fresh process
+(`python -m rex_bt.cli run --json`), timed by wall clock, with its own peak memory from
+`os.wait4`. The baseline measured in the same session is the bare start-up: a process that
+imports the same stack and exits; every run is also printed as a multiple of it.
+Targets on a 2-core machine: volume < 2 s, element < 5 s, peak memory < 500 MB.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+TARGETS_S = {"element": 5.0, "sequence": 5.0, "volume": 2.0}
+STARTUP = "import rex_bt.cli, rex_bt.runner, pinocchio, coal, ruckig, py_trees"
+
+
+def timed(argv: list[str]) -> tuple[float, float, bytes]:
+    """Wall time [s], peak RSS [MB] and stdout of one child process."""
+    t0 = time.perf_counter()
+    proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, cwd=ROOT)
+    assert proc.stdout is not None
+    out = proc.stdout.read()
+    _, _, usage = os.wait4(proc.pid, 0)
+    proc.returncode = 0
+    wall = time.perf_counter() - t0
+    return wall, usage.ru_maxrss / 1024.0, out  # ru_maxrss is in KiB on Linux
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("world", nargs="?", default="worlds/paper_example.yaml")
+    parser.add_argument("--repeat", type=int, default=3)
+    args = parser.parse_args()
+    py = sys.executable
+    base = [timed([py, "-c", STARTUP])[0] for _ in range(args.repeat)]
+    base_s = min(base)
+    print(f"world {args.world}; {args.repeat} runs each; {os.cpu_count()} cores")
+    print(f"baseline start-up (imports only): {base_s:.2f} s")
+    print(f"{'strategy':9} {'wall min':>9} {'median':>7} {'x start-up':>10} {'peak MB':>8} "
+          f"{'sim time':>9} {'sim/wall':>9} {'target':>7}")
+    for strategy in ("element", "sequence", "volume"):
+        walls, peaks = [], []
+        sim_s = 0.0
+        for _ in range(args.repeat):
+            wall, peak, out = timed([py, "-m", "rex_bt.cli", "run", args.world,
+                                     "--strategy", strategy, "--json"])
+            walls.append(wall)
+            peaks.append(peak)
+            sim_s = float(json.loads(out)["stats"]["sim_time_s"])
+        best = min(walls)
+        ok = "ok" if best < TARGETS_S[strategy] else "MISSED"
+        print(f"{strategy:9} {best:8.2f}s {statistics.median(walls):6.2f}s "
+              f"{best / base_s:9.1f}x {max(peaks):8.0f} {sim_s:8.0f}s {sim_s / best:8.0f}x "
+              f"{ok:>7}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

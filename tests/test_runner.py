@@ -1,0 +1,99 @@
+"""Whole runs: the paper's example under each strategy, and the other shipped worlds."""
+
+from __future__ import annotations
+
+from functools import cache
+from pathlib import Path
+
+import pytest
+
+from rex_bt.results import RunResult
+from rex_bt.runner import STRATEGY_NAMES, run_world
+
+WORLDS = Path(__file__).resolve().parent.parent / "worlds"
+PAPER_ORDER = [
+    ("start", "site"),
+    ("preplan", "site"),
+    ("scan", "top surface"),
+    ("primary", "top slice"),
+    ("scan", "top slice floor"),
+    ("primary", "origin corner"),
+    ("primary", "far corner along x"),
+    ("primary", "middle"),
+    ("secondary", "origin corner / SELP box 1"),
+    ("secondary", "far corner along x / SELP box 1"),
+    ("secondary", "middle / SELP box 1"),
+    ("secondary", "middle / SELP box 2"),
+    ("stop", "site"),
+]
+
+
+@cache
+def paper(strategy: str) -> RunResult:
+    """The paper's example, run once per strategy for the whole module."""
+    return run_world(WORLDS / "paper_example.yaml", strategy=strategy)
+
+
+@pytest.mark.parametrize("strategy", STRATEGY_NAMES)
+def test_paper_example_exposes_the_target_in_the_papers_13_steps(strategy: str) -> None:
+    """Each strategy: exposed, no strike, the whole target shell cleared, the paper's order."""
+    result = paper(strategy)
+    assert result.outcome == "exposed", result.reason
+    assert result.stats.strikes == 0
+    assert result.stats.target_exposed_pct == pytest.approx(100.0)
+    assert [(s.activity, s.region) for s in result.steps] == PAPER_ORDER
+    assert result.stats.min_clearance_m is not None and result.stats.min_clearance_m > 0.05
+
+
+def test_strategies_differ_only_in_the_supervisors_work() -> None:
+    """Figure 3-1's claims: clips and passed fall element > sequence > volume; the dig is equal."""
+    el, seq, vol = (paper(s).stats for s in ("element", "sequence", "volume"))
+    assert el.clips > seq.clips > vol.clips
+    assert el.passed > seq.passed > vol.passed
+    for stats in (el, seq):
+        assert stats.excavated_pct == pytest.approx(vol.excavated_pct, abs=0.5)
+        assert stats.primary_pct == pytest.approx(vol.primary_pct, abs=0.5)
+    assert min(el.extensions, seq.extensions, vol.extensions) >= 1
+
+
+def test_the_two_models_agree_at_the_end() -> None:
+    """Every exposed object is in the world model within a cell of the truth (paper 2.4.3)."""
+    stats = paper("volume").stats
+    assert stats.model_disagreement_m is not None
+    assert stats.model_disagreement_m <= 0.0254 + 1e-9
+
+
+def test_the_obstruction_is_found_by_the_first_scan() -> None:
+    """The unmapped water line enters the world model at the first scan, not before."""
+    seen: list[tuple[int, str]] = []
+
+    def listen(event):  # type: ignore[no-untyped-def]
+        if event.kind == "step":
+            seen.append((event.data["n"], "step"))
+        if event.kind == "world_model" and event.data["change"] == "object_added":
+            seen.append((event.data.get("n", 0), event.data["name"]))
+
+    run_world(WORLDS / "paper_example.yaml", strategy="volume", listeners=[listen])
+    names = [name for _, name in seen]
+    first_found = names.index("found_1")
+    assert names[:first_found].count("step") == 3  # start, preplan, scan
+
+
+def test_too_deep_target_is_not_found_after_the_fallback_sequence() -> None:
+    """Scan, scan again, top slice, scan, stop not_found; the arm stowed, nothing struck."""
+    result = run_world(WORLDS / "too_deep.yaml")
+    assert result.outcome == "not_found"
+    assert [s.activity for s in result.steps] == [
+        "start", "preplan", "scan", "scan", "primary", "scan", "stop"]
+    assert result.stats.strikes == 0
+
+
+@pytest.mark.parametrize("world", ["rex_field.yaml", "target_along_y.yaml",
+                                   "plastic_target.yaml", "rock_over_target.yaml"])
+def test_other_shipped_worlds_end_sensibly_without_a_strike(world: str) -> None:
+    """Exposed, or unreachable with a reason; never a strike."""
+    result = run_world(WORLDS / world)
+    assert result.outcome in ("exposed", "unreachable"), result.reason
+    if result.outcome == "unreachable":
+        assert result.reason
+    assert result.stats.strikes == 0
