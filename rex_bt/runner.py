@@ -33,7 +33,13 @@ from rex_bt.tally import Tally
 from rex_bt.trees import create_rex_tree
 from rex_bt.world_model import WorldModel
 
-PAPER_EXAMPLE = Path(__file__).resolve().parent.parent / "worlds" / "paper_example.yaml"
+_HERE = Path(__file__).resolve().parent
+# the repository's worlds/ (a checkout or an editable install), else the copy a wheel carries
+PAPER_EXAMPLE = next(
+    (p for p in (_HERE.parent / "worlds" / "paper_example.yaml",
+                 _HERE / "worlds" / "paper_example.yaml") if p.is_file()),
+    _HERE.parent / "worlds" / "paper_example.yaml",
+)
 STRATEGY_NAMES = tuple(STRATEGIES)
 MAX_TICKS = 200_000
 

@@ -18,7 +18,13 @@ import pinocchio as pin
 
 from robot.errors import FrameNotFound, ShapeError, UnknownTool, UrdfError
 
-URDF_PATH: Final = Path(__file__).resolve().parent.parent / "urdf" / "rex_arm.urdf"
+_HERE = Path(__file__).resolve().parent
+# the repository's urdf/ (a checkout or an editable install), else the copy a wheel carries
+URDF_PATH: Final = next(
+    (p for p in (_HERE.parent / "urdf" / "rex_arm.urdf", _HERE / "urdf" / "rex_arm.urdf")
+     if p.is_file()),
+    _HERE.parent / "urdf" / "rex_arm.urdf",
+)
 TOOL_CHANGE_S: float = 90.0  # one tool change at the truck's rack [s]; callers may override
 TOOL_NAMES: Final = ("scanner", "primary", "secondary")
 HEADINGS: Final[dict[str, tuple[float, float, float]]] = {

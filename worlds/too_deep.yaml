@@ -1,5 +1,5 @@
 # A target at 14 ft: beyond every default sensor's range (2.5 m = 8.2 ft plus stand-off), from the
-# surface and from the floor of the deepest top slice the rules allow (4 ft), so the scans find
+# surface and from the floor of the deepest top slice the rules allow (3 ft), so the scans find
 # nothing and the rules give up: not_found. The site is 16 ft deep to hold it.
 name: too_deep
 units: ft

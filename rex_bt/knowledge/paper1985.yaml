@@ -9,7 +9,7 @@ scan:
 top_slice:
   min_depth_of_closest_object: 18  # rule 3: only if the closest known object is deeper than this
   tolerance_above_object: 6        # rule 3: the slice stops this far above that object
-  max_depth: 48                    # no slice deeper than the machine's working depth (4 ft)
+  max_depth: 36                    # no slice deeper than 3 ft: the arm keeps clear of the walls
 corners:
   order: [origin, along_target]    # rule 4: the origin corner first, then along the target
   clearance: 6                     # rule 4: the primary keeps this far from every known object
