@@ -8,6 +8,7 @@ same inputs always give the same answer.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import Literal
 
@@ -43,10 +44,27 @@ class IkResult:
     attempts: int = field(default=1)
 
 
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """np.cross for two 3-vectors, bit for bit, without its axis handling (~10x faster)."""
+    a0, a1, a2 = a.tolist()
+    b0, b1, b2 = b.tolist()
+    return np.array([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0])
+
+
+def _norm(v: np.ndarray) -> float:
+    """np.linalg.norm of a 1-d array, bit for bit (it is sqrt(v.dot(v))), without its checks."""
+    return math.sqrt(v.dot(v))
+
+
+_Z = np.array([0.0, 0.0, 1.0])
+_EYE3 = np.eye(3)
+_DAMP6 = DAMPING * np.eye(6)  # adding 0.0 off the diagonal changes nothing
+
+
 def _axis_error(axis_now: np.ndarray, axis_goal: np.ndarray) -> np.ndarray:
     """Angular velocity (site frame) that turns axis_now onto axis_goal, magnitude = the angle."""
-    cross = np.cross(axis_now, axis_goal)
-    s, c = np.linalg.norm(cross), float(axis_now @ axis_goal)
+    cross = _cross(axis_now, axis_goal)
+    s, c = _norm(cross), float(axis_now @ axis_goal)
     if s < 1e-12:
         if c > 0:
             return np.zeros(3)
@@ -142,11 +160,11 @@ class ToolIk:
             if r_goal is None:
                 err[3:] = _axis_error(axis_now, a_goal)
                 # Roll about the tool axis is free: drop that direction from the angular rows.
-                proj = np.eye(3) - np.outer(axis_now, axis_now)
+                proj = _EYE3 - np.outer(axis_now, axis_now)
                 jac = np.vstack([jac[:3], proj @ jac[3:]])
             else:
                 err[3:] = pin.log3(r_goal @ pose.rotation.T)
-            e_p, e_a = float(np.linalg.norm(err[:3])), float(np.linalg.norm(err[3:]))
+            e_p, e_a = _norm(err[:3]), _norm(err[3:])
             met = e_p < POSITION_TOL_M and e_a < AXIS_TOL_RAD
             if met:
                 done = (q, it, e_p, e_a)
@@ -184,14 +202,13 @@ class ToolIk:
         fid = self._posture_fid
         jw = pin.getFrameJacobian(arm.model, arm.data, fid, pin.LOCAL_WORLD_ALIGNED)[3:]
         d = pin.updateFramePlacement(arm.model, arm.data, fid).rotation[:, 0]
-        grad = jw.T @ np.cross(d, np.array([0.0, 0.0, 1.0]))  # d(d_z)/dq
+        grad = jw.T @ _cross(d, _Z)  # d(d_z)/dq
         lo, hi = arm.q_lower, arm.q_upper
         step = -POSTURE_GAIN * grad
         # Joints at a limit and pushed outward take no part (the projection sees them fixed).
         free = ~(((q <= lo + 1e-9) & (step < 0)) | ((q >= hi - 1e-9) & (step > 0)))
         jf = task_jac[:, free]
-        jjt = jf @ jf.T
-        jjt[np.diag_indices_from(jjt)] += DAMPING
+        jjt = jf @ jf.T + _DAMP6
         sf = step[free]
         dq = np.zeros_like(step)
         dq[free] = sf - jf.T @ np.linalg.solve(jjt, jf @ sf)
@@ -212,8 +229,7 @@ class ToolIk:
 
 
 def _dls_step(jac: np.ndarray, err: np.ndarray) -> np.ndarray:
-    jjt = jac @ jac.T
-    jjt[np.diag_indices_from(jjt)] += DAMPING
+    jjt = jac @ jac.T + _DAMP6
     return np.asarray(jac.T @ np.linalg.solve(jjt, err))
 
 

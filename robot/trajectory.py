@@ -65,6 +65,20 @@ class JointTrajectory:
         p, v, a = self._segments[i].at_time(tau)
         return np.asarray(p), np.asarray(v), np.asarray(a)
 
+    def sample_states(self, times_s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Positions, velocities and accelerations (each (N, dof)) at many times (clamped)."""
+        times = np.asarray(times_s, dtype=float)
+        if not self._segments:
+            p = np.repeat(self.waypoints[:1], len(times), axis=0)
+            return p, np.zeros_like(p), np.zeros_like(p)
+        t = np.minimum(np.maximum(times, 0.0), self.duration_s)
+        seg = np.searchsorted(self.times, t, side="right") - 1
+        seg = np.clip(seg, 0, len(self._segments) - 1)
+        tau = (t - self.times[seg]).tolist()
+        states = [self._segments[i].at_time(x) for i, x in zip(seg.tolist(), tau, strict=True)]
+        p, v, a = (np.array([s[m] for s in states], dtype=float) for m in range(3))
+        return p, v, a
+
     def time_at_fraction(self, segment: int, s: float) -> float:
         """Return the time [s] at which `segment` has covered fraction s of its straight path."""
         seg = self._segments[segment]
@@ -122,18 +136,30 @@ class LimitViolation:
 def check_limits(
     traj: JointTrajectory, limits: JointLimits, dt_s: float = 0.02, slack: float = 1e-6
 ) -> LimitViolation | None:
-    """Sample the trajectory every dt_s and return the first limit it breaks, if any."""
+    """Sample the trajectory every dt_s and return the first limit it breaks, if any.
+
+    "First" is the earliest sample; within it position, then velocity, then acceleration,
+    then the lowest joint index.
+    """
     n = max(2, int(np.ceil(traj.duration_s / dt_s)) + 1)
-    for t in np.linspace(0.0, traj.duration_s, n):
-        p, v, a = traj.sample_state(float(t))
-        for name, value, lo, hi in (
-            ("position", p, limits.q_lower, limits.q_upper),
-            ("velocity", v, -limits.v_max, limits.v_max),
-            ("acceleration", a, -limits.a_max, limits.a_max),
-        ):
-            bad = np.nonzero((value < lo - slack) | (value > hi + slack))[0]
-            if bad.size:
-                j = int(bad[0])
-                bound = float(lo[j] if value[j] < lo[j] else hi[j])
-                return LimitViolation(j, name, float(t), float(value[j]), bound)
-    return None
+    times = np.linspace(0.0, traj.duration_s, n)
+    states = traj.sample_states(times)
+    checks = (
+        ("position", limits.q_lower, limits.q_upper),
+        ("velocity", -limits.v_max, limits.v_max),
+        ("acceleration", -limits.a_max, limits.a_max),
+    )
+    bad = [(value < lo - slack) | (value > hi + slack)
+           for value, (_, lo, hi) in zip(states, checks, strict=True)]
+    rows = np.nonzero(np.any(bad[0] | bad[1] | bad[2], axis=1))[0]
+    if rows.size == 0:
+        return None
+    k = int(rows[0])
+    for value, flags, (name, lo, hi) in zip(states, bad, checks, strict=True):
+        joints = np.nonzero(flags[k])[0]
+        if joints.size:
+            j = int(joints[0])
+            v = value[k]
+            bound = float(lo[j] if v[j] < lo[j] else hi[j])
+            return LimitViolation(j, name, float(times[k]), float(v[j]), bound)
+    raise AssertionError("unreachable: a flagged row has a flagged quantity")
