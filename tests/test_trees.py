@@ -38,3 +38,19 @@ def test_no_tick_advances_the_clock_more_than_five_seconds() -> None:
     run = tick_world(text)
     steps = [b - a for a, b in zip([0.0, *run.clock_s], run.clock_s, strict=False)]
     assert max(steps) <= 5.0 + 1e-9
+
+
+def test_a_target_too_deep_ends_not_found_tick_by_tick() -> None:
+    """Scan, scan again, top slice, scan, stop: the rule-2 fallback, at the ticks expected."""
+    run = tick_world((WORLDS / "too_deep.yaml").read_text())
+    assert run.tips == [
+        (0, "Start"), (1, "Preplan"),
+        (2, "Operate scan"), (22, "Evaluate scan"),
+        (23, "Operate scan"), (25, "Evaluate scan"),
+        (26, "Operate primary"), (228, "Evaluate primary"),
+        (229, "Operate scan"), (250, "Evaluate scan"),
+        (251, "Stop"),
+    ]
+    assert run.ctx.outcome == "not_found"
+    assert run.ctx.reason == "target not found after 3 scans and the top slice"
+    assert run.ctx.machine.q.tolist() == run.ctx.machine.arm.q_stow.tolist()
