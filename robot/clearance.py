@@ -9,6 +9,7 @@ bound culls pairs before the exact coal query, so a path of many samples stays c
 
 from __future__ import annotations
 
+from collections import OrderedDict
 from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import lru_cache
@@ -73,18 +74,43 @@ def subtract(a: Box, b: Box) -> list[Box]:
     return out
 
 
-@lru_cache(maxsize=64)
+_SOIL_CACHE: OrderedDict[tuple[Box, tuple[Box, ...]], tuple[Box, ...]] = OrderedDict()
+_SOIL_CACHE_SIZE = 256
+
+
 def soil_boxes(site: Box, free_space: tuple[Box, ...]) -> tuple[Box, ...]:
-    """Unexcavated soil: everything below z = 0 near the site, minus the free boxes."""
-    slab = Box(
-        (site.lo[0] - SOIL_APRON_M, site.lo[1] - SOIL_APRON_M, site.lo[2] - SOIL_APRON_M),
-        (site.hi[0] + SOIL_APRON_M, site.hi[1] + SOIL_APRON_M, 0.0),
-        "soil",
-    )
-    pieces = [slab]
-    for free in free_space:
-        pieces = [p for piece in pieces for p in subtract(piece, free)]
-    return tuple(p for p in pieces if p.volume_m3 > 1e-12)
+    """Unexcavated soil: everything below z = 0 near the site, minus the free boxes.
+
+    Callers pass a growing list (what is excavated so far plus the next pass), so results are
+    cached per prefix and only the free boxes past the longest cached prefix are subtracted.
+    Dropping empty pieces after each box gives the same pieces as dropping them at the end
+    (a piece of an empty box is empty).
+    """
+    free_space = tuple(free_space)
+    start = len(free_space)
+    while start >= 0 and (site, free_space[:start]) not in _SOIL_CACHE:
+        start -= 1
+    if start >= 0:
+        pieces = _SOIL_CACHE[(site, free_space[:start])]
+        _SOIL_CACHE.move_to_end((site, free_space[:start]))
+    else:
+        slab = Box(
+            (site.lo[0] - SOIL_APRON_M, site.lo[1] - SOIL_APRON_M, site.lo[2] - SOIL_APRON_M),
+            (site.hi[0] + SOIL_APRON_M, site.hi[1] + SOIL_APRON_M, 0.0),
+            "soil",
+        )
+        pieces = tuple(p for p in (slab,) if p.volume_m3 > 1e-12)
+        start = 0
+        _SOIL_CACHE[(site, ())] = pieces
+    for k in range(start, len(free_space)):
+        free = free_space[k]
+        pieces = tuple(
+            p for piece in pieces for p in subtract(piece, free) if p.volume_m3 > 1e-12
+        )
+        _SOIL_CACHE[(site, free_space[: k + 1])] = pieces
+    while len(_SOIL_CACHE) > _SOIL_CACHE_SIZE:
+        _SOIL_CACHE.popitem(last=False)
+    return pieces
 
 
 @dataclass(frozen=True)

@@ -8,6 +8,7 @@ excavator operator would move: lift the tool straight up to a safe height, trave
 
 from __future__ import annotations
 
+import math
 import weakref
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -78,13 +79,14 @@ def _reach_radii(arm: RexArm, tool: str, qs: Sequence[np.ndarray]) -> np.ndarray
     """Per joint: how far an arm point can be from that joint's axis [m] (1 for prismatic)."""
     radii = np.where(arm.revolute, 0.0, 1.0)
     fid = arm.tcp_frame(tool)
+    revolute = [j for j in range(arm.model.nq) if arm.revolute[j]]
     for q in qs:
         pin.forwardKinematics(arm.model, arm.data, q)
         tip = pin.updateFramePlacement(arm.model, arm.data, fid).translation
-        for j in range(arm.model.nq):
-            if arm.revolute[j]:
-                r = np.linalg.norm(tip - arm.data.oMi[j + 1].translation) + GEOMETRY_MARGIN_M
-                radii[j] = max(radii[j], r)
+        for j in revolute:
+            v = tip - arm.data.oMi[j + 1].translation
+            r = math.sqrt(v.dot(v)) + GEOMETRY_MARGIN_M  # = np.linalg.norm(v), without overhead
+            radii[j] = max(radii[j], r)
     return radii
 
 
@@ -175,7 +177,7 @@ def plan_motion(
         first_segment = len(waypoints) - 1
         if not rep.ok:
             assert rep.violation is not None
-            seg, frac = leg_qs[rep.violation.sample][1]
+            seg, frac = leg_qs[rep.violation.sample]
             traj = plan_segments(np.array([*waypoints, *legs[1:]]), limits_of(arm))
             t_s = traj.time_at_fraction(first_segment + seg, frac)
             v = rep.violation
@@ -210,12 +212,17 @@ def plan_motion(
 
 def _check_legs(
     arm: RexArm, tool: str, checker: ClearanceChecker, legs: list[np.ndarray], step_m: float
-) -> tuple[ClearanceReport, list[tuple[np.ndarray, tuple[int, float]]]]:
-    """Sample the straight joint legs and check them; each sample keeps (leg, fraction)."""
-    tagged: list[tuple[np.ndarray, tuple[int, float]]] = []
+) -> tuple[ClearanceReport, list[tuple[int, float]]]:
+    """Sample the straight joint legs and check them all in one path; each sample's (leg, fraction).
+
+    A leg's first sample is its start (the previous leg's end), so it is left out.
+    """
+    tags: list[tuple[int, float]] = []
+    samples: list[np.ndarray] = []
     for k in range(len(legs) - 1):
         qs = _leg_samples(arm, tool, legs[k], legs[k + 1], step_m)
         fracs = np.linspace(0.0, 1.0, len(qs))
-        tagged += [(qq, (k, float(f))) for qq, f in zip(qs[1:], fracs[1:], strict=True)]
-    rep = checker.check_path(np.array([s for s, _ in tagged]))
-    return rep, tagged
+        tags += [(k, f) for f in fracs[1:].tolist()]
+        samples.append(qs[1:])
+    rep = checker.check_path(np.concatenate(samples))
+    return rep, tags
