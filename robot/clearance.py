@@ -9,6 +9,7 @@ bound culls pairs before the exact coal query, so a path of many samples stays c
 
 from __future__ import annotations
 
+import weakref
 from collections import OrderedDict
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -49,7 +50,8 @@ class Box:
     @property
     def volume_m3(self) -> float:
         """Volume [m^3] (0 for an empty box)."""
-        return float(np.prod(np.clip(self.size, 0.0, None)))
+        sx, sy, sz = (max(h - lo, 0.0) for lo, h in zip(self.lo, self.hi, strict=True))
+        return float(sx * sy * sz)  # = np.prod(np.clip(self.size, 0, None)), same rounding
 
 
 def subtract(a: Box, b: Box) -> list[Box]:
@@ -200,6 +202,58 @@ class _Poses:
         return pose
 
 
+@dataclass(frozen=True, eq=False)
+class _ToolGeometry:
+    """What a checker needs of the arm with one tool mounted; fixed per arm and tool."""
+
+    links: tuple[str, ...]
+    gids: list[int]
+    shapes: list[coal.CollisionGeometry]
+    half_local: np.ndarray  # (G, 3) half extents in each geometry's frame
+    parent: np.ndarray  # (G,) parent joint
+    rot: np.ndarray  # (G, 3, 3) placement in the parent joint
+    trans: np.ndarray  # (G, 3)
+    moving: np.ndarray
+    in_soil_rule: np.ndarray
+    soil_moving: np.ndarray
+    self_pairs: list[tuple[int, int]]
+    self_i: np.ndarray
+    self_j: np.ndarray
+
+
+_TOOL_GEOMETRY: weakref.WeakKeyDictionary[RexArm, dict[str, _ToolGeometry]] = (
+    weakref.WeakKeyDictionary()
+)
+
+
+def _tool_geometry(arm: RexArm, tool: str) -> _ToolGeometry:
+    per_tool = _TOOL_GEOMETRY.setdefault(arm, {})
+    cached = per_tool.get(tool)
+    if cached is not None:
+        return cached
+    shank, cutter = TOOL_LINKS[arm.check_tool(tool)]
+    links: tuple[str, ...] = ARM_LINKS + shank + cutter + TRUCK_LINKS
+    gids = arm.geometry_ids(links)
+    geoms = arm.collision_model.geometryObjects
+    shapes = [geoms[g].geometry for g in gids]
+    n_moving = len(ARM_LINKS) + len(shank) + len(cutter)
+    moving = np.arange(n_moving)
+    in_soil_rule = np.array([name not in cutter for name in links[:n_moving]])
+    idx = {name: i for i, name in enumerate(links)}
+    self_pairs = [(idx[t], idx[o]) for t in shank + cutter for o in SELF_TOOL_LINKS + TRUCK_LINKS]
+    self_pairs += [(idx[a], idx[t]) for a in SELF_TRUCK_LINKS for t in TRUCK_LINKS]
+    geometry = per_tool[tool] = _ToolGeometry(
+        links, gids, shapes,
+        np.array([_half_extents(s) for s in shapes]),
+        np.array([geoms[g].parentJoint for g in gids]),
+        np.array([geoms[g].placement.rotation for g in gids]),
+        np.array([geoms[g].placement.translation for g in gids]),
+        moving, in_soil_rule, moving[in_soil_rule], self_pairs,
+        np.array([i for i, _ in self_pairs]), np.array([j for _, j in self_pairs]),
+    )
+    return geometry
+
+
 AABB_MARGIN_M = 1e-9  # culling AABBs grow by this, so numpy FK rounding never culls a real pair
 
 
@@ -221,30 +275,16 @@ class ClearanceChecker:
         soil_slack_m: float = SOIL_SLACK_M,
     ):
         self.arm = arm
-        shank, cutter = TOOL_LINKS[arm.check_tool(tool)]
-        self.links: tuple[str, ...] = ARM_LINKS + shank + cutter + TRUCK_LINKS
-        self.gids = arm.geometry_ids(self.links)
-        geoms = arm.collision_model.geometryObjects
-        self.shapes = [geoms[g].geometry for g in self.gids]
-        self.half_local = np.array([_half_extents(s) for s in self.shapes])
-        self._parent = np.array([geoms[g].parentJoint for g in self.gids])
-        self._g_rot = np.array([geoms[g].placement.rotation for g in self.gids])
-        self._g_trans = np.array([geoms[g].placement.translation for g in self.gids])
-        n_moving = len(ARM_LINKS) + len(shank) + len(cutter)
-        self.moving = np.arange(n_moving)
-        self.in_soil_rule = np.array([name not in cutter for name in self.links[:n_moving]])
-        self._soil_moving = self.moving[self.in_soil_rule]
+        g = _tool_geometry(arm, tool)
+        self.links, self.gids, self.shapes = g.links, g.gids, g.shapes
+        self.half_local, self._parent, self._g_rot, self._g_trans = (
+            g.half_local, g.parent, g.rot, g.trans
+        )
+        self.moving, self.in_soil_rule, self._soil_moving = g.moving, g.in_soil_rule, g.soil_moving
+        self.self_pairs, self._self_i, self._self_j = g.self_pairs, g.self_i, g.self_j
         self.obstacles = _Boxes(obstacles)
         self.soil = _soil(site, tuple(free_space))
         self.soil_slack_m = soil_slack_m
-        idx = {name: i for i, name in enumerate(self.links)}
-        tool_links = shank + cutter
-        self.self_pairs = [
-            (idx[t], idx[o]) for t in tool_links for o in SELF_TOOL_LINKS + TRUCK_LINKS
-        ]
-        self.self_pairs += [(idx[a], idx[t]) for a in SELF_TRUCK_LINKS for t in TRUCK_LINKS]
-        self._self_i = np.array([i for i, _ in self.self_pairs])
-        self._self_j = np.array([j for _, j in self.self_pairs])
         self._req = coal.DistanceRequest()
         self._res = coal.DistanceResult()
 

@@ -85,10 +85,11 @@ class _ChainLink:
     index: int
     parent: int
     iq: int
-    rotation: np.ndarray
+    rotation: np.ndarray | None  # None for the identity
     translation: np.ndarray
     axis: np.ndarray
     revolute: bool
+    aligned: int | None  # 0/1/2 for an x/y/z axis, else None
     k: np.ndarray  # [axis]x
     k2: np.ndarray  # [axis]x^2
 
@@ -111,9 +112,12 @@ def _joint_chain(model: pin.Model) -> tuple[_ChainLink, ...]:
         k = np.array([[0.0, -axis[2], axis[1]], [axis[2], 0.0, -axis[0]],
                       [-axis[1], axis[0], 0.0]])
         placement = model.jointPlacements[i]
+        rotation = placement.rotation.copy()
+        unit = [a for a in range(3) if np.array_equal(axis, np.eye(3)[a])]
         out.append(_ChainLink(i, int(model.parents[i]), int(model.idx_qs[i]),
-                              placement.rotation.copy(), placement.translation.copy(),
-                              axis, revolute, k, k @ k))
+                              None if np.array_equal(rotation, np.eye(3)) else rotation,
+                              placement.translation.copy(), axis, revolute,
+                              unit[0] if unit else None, k, k @ k))
     return tuple(out)
 
 
@@ -237,16 +241,24 @@ class RexArm:
         trans[:, 0] = 0.0
         for link in self._chain:
             r_p, t_p = rots[:, link.parent], trans[:, link.parent]
-            r_j = r_p @ link.rotation  # parent * joint placement, (N, 3, 3)
+            r_j = r_p if link.rotation is None else r_p @ link.rotation  # parent * placement
             t_j = r_p @ link.translation + t_p
             x = qs[:, link.iq]
-            if link.revolute:
-                s, c = np.sin(x)[:, None, None], (1.0 - np.cos(x))[:, None, None]
-                rots[:, link.index] = r_j @ (np.eye(3) + s * link.k + c * link.k2)
-                trans[:, link.index] = t_j
-            else:
+            if not link.revolute:
                 rots[:, link.index] = r_j
                 trans[:, link.index] = t_j + (r_j @ link.axis) * x[:, None]
+                continue
+            trans[:, link.index] = t_j
+            s, c = np.sin(x)[:, None], np.cos(x)[:, None]
+            out = rots[:, link.index]
+            if link.aligned is None:  # Rodrigues
+                out[:] = r_j @ (np.eye(3) + s[..., None] * link.k + (1.0 - c)[..., None] * link.k2)
+            else:  # about column a of r_j: the other two columns turn in their plane
+                a = link.aligned
+                u, v = (a + 1) % 3, (a + 2) % 3
+                out[:, :, a] = r_j[:, :, a]
+                out[:, :, u] = c * r_j[:, :, u] + s * r_j[:, :, v]
+                out[:, :, v] = c * r_j[:, :, v] - s * r_j[:, :, u]
         return rots, trans
 
     def geometry_ids(self, links: tuple[str, ...]) -> list[int]:
