@@ -15,6 +15,19 @@ from rex_bt.tally import Tally
 from rex_bt.world_model import Domain, WorldModel
 
 WORLDS = Path(__file__).resolve().parent.parent / "worlds"
+# The paper's section 3.3, steps 3 to 12: (activity, operating domain)
+PAPER_STEPS = [
+    ("scan", "top surface"),
+    ("primary", "top slice"),
+    ("scan", "top slice floor"),
+    ("primary", "origin corner"),
+    ("primary", "far corner along x"),
+    ("primary", "middle"),
+    ("secondary", "origin corner / SELP box 1"),
+    ("secondary", "far corner along x / SELP box 1"),
+    ("secondary", "middle / SELP box 1"),
+    ("secondary", "middle / SELP box 2"),
+]
 
 
 def sizes_of(scenario: Scenario) -> ToolSizes:

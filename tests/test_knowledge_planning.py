@@ -4,22 +4,9 @@ from __future__ import annotations
 
 from dataclasses import replace
 
-from knowledge_fixtures import dry_run
+from knowledge_fixtures import PAPER_STEPS, dry_run
 
 from rex_bt.knowledge.rulebook import load_rulebook
-
-PAPER_STEPS = [
-    ("scan", "top surface"),
-    ("primary", "top slice"),
-    ("scan", "top slice floor"),
-    ("primary", "origin corner"),
-    ("primary", "far corner along x"),
-    ("primary", "middle"),
-    ("secondary", "origin corner / SELP box 1"),
-    ("secondary", "far corner along x / SELP box 1"),
-    ("secondary", "middle / SELP box 1"),
-    ("secondary", "middle / SELP box 2"),
-]
 
 
 def test_paper_example_follows_the_papers_steps_3_to_12() -> None:

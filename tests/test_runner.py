@@ -6,26 +6,13 @@ from functools import cache
 from pathlib import Path
 
 import pytest
+from knowledge_fixtures import PAPER_STEPS
 
 from rex_bt.results import RunResult
 from rex_bt.runner import STRATEGY_NAMES, run_world
 
 WORLDS = Path(__file__).resolve().parent.parent / "worlds"
-PAPER_ORDER = [
-    ("start", "site"),
-    ("preplan", "site"),
-    ("scan", "top surface"),
-    ("primary", "top slice"),
-    ("scan", "top slice floor"),
-    ("primary", "origin corner"),
-    ("primary", "far corner along x"),
-    ("primary", "middle"),
-    ("secondary", "origin corner / SELP box 1"),
-    ("secondary", "far corner along x / SELP box 1"),
-    ("secondary", "middle / SELP box 1"),
-    ("secondary", "middle / SELP box 2"),
-    ("stop", "site"),
-]
+PAPER_ORDER = [("start", "site"), ("preplan", "site"), *PAPER_STEPS, ("stop", "site")]
 
 
 @cache
