@@ -148,6 +148,7 @@ class ToolIk:
     ) -> tuple[np.ndarray, bool, int, float, float]:
         arm, model, data = self.arm, self.arm.model, self.arm.data
         lo, hi = arm.q_lower, arm.q_upper
+        lo_pin, hi_pin = lo + 1e-9, hi - 1e-9
         e_p = e_a = np.inf
         posture_left = self.posture_iterations
         done: tuple[np.ndarray, int, float, float] | None = None  # last q meeting the target
@@ -172,23 +173,23 @@ class ToolIk:
                     return q, True, it, e_p, e_a
                 dq = self._posture_step(q, jac)
                 posture_left -= 1
-                if float(np.max(np.abs(dq))) < POSTURE_TOL:
+                if float(np.abs(dq).max()) < POSTURE_TOL:
                     return q, True, it, e_p, e_a
-                q = np.clip(q + dq, lo, hi)
+                q = np.minimum(np.maximum(q + dq, lo), hi)  # = np.clip, cheaper
                 continue
             if it >= self.max_iterations and done is None:
                 break
             dq = _dls_step(jac, err)
             # Joints pinned at a limit and pushed outward are frozen, and the rest re-solved.
-            pinned = ((q <= lo + 1e-9) & (dq < 0)) | ((q >= hi - 1e-9) & (dq > 0))
+            pinned = ((q <= lo_pin) & (dq < 0)) | ((q >= hi_pin) & (dq > 0))
             if pinned.any():
                 free = ~pinned
                 dq = np.zeros_like(dq)
                 dq[free] = _dls_step(jac[:, free], err)
-            biggest = np.max(np.abs(dq))
+            biggest = float(np.abs(dq).max())
             if biggest > MAX_STEP_RAD:
                 dq *= MAX_STEP_RAD / biggest
-            q = np.clip(q + dq, lo, hi)
+            q = np.minimum(np.maximum(q + dq, lo), hi)  # = np.clip, cheaper
         if done is not None:
             return done[0], True, done[1], done[2], done[3]
         return q, False, self.max_iterations, e_p, e_a
@@ -212,7 +213,7 @@ class ToolIk:
         sf = step[free]
         dq = np.zeros_like(step)
         dq[free] = sf - jf.T @ np.linalg.solve(jjt, jf @ sf)
-        biggest = np.max(np.abs(dq))
+        biggest = float(np.abs(dq).max())
         if biggest > 0.1:
             dq *= 0.1 / biggest
         return dq
