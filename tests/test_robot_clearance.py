@@ -80,3 +80,47 @@ def test_tool_against_the_truck_is_a_self_violation(arm: RexArm) -> None:
     report = ClearanceChecker(arm, "primary", [], [], SITE).check(q)
     assert report.violation is not None and report.violation.kind == "self"
     assert report.violation.pair[1] in ("base_link", "tool_rack")
+
+
+def test_a_path_check_agrees_with_checking_each_sample(arm: RexArm) -> None:
+    """check_path (culled for all samples at once) reports what per-sample checks report.
+
+    The first violation is the first sample that breaks a rule, with the same pair and
+    distance; without one, the closest approach is the minimum over the samples.
+    """
+    rng = np.random.default_rng(9)
+    obstacles = [Box((0.0, 0.9, -1.3), (SITE.hi[0], 1.0, -1.2), "pipe", 0.0),
+                 Box((0.7, 0.0, -0.86), (0.8, SITE.hi[1], -0.76), "cable", 0.15)]
+    free = [Box((0.2, 0.2, -0.6), (0.6, 0.6, 0.0), "hole")]
+    checker = ClearanceChecker(arm, "primary", obstacles, free, SITE)
+    ik = ToolIk(arm)
+    q_hole = ik.solve("primary", np.array([0.4, 0.4, -0.3]), DOWN, arm.q_stow).q
+    violations = 0
+    for _ in range(12):
+        q_b = np.clip(q_hole + rng.normal(0.0, 0.3, 7), arm.q_lower, arm.q_upper)
+        qs = q_hole + np.linspace(0.0, 1.0, 30)[:, None] * (q_b - q_hole)
+        path = checker.check_path(qs)
+        singles = [checker.check(q) for q in qs]
+        bad = [k for k, r in enumerate(singles) if not r.ok]
+        if bad:
+            violations += 1
+            assert path.violation is not None and path.violation.sample == bad[0]
+            v = singles[bad[0]].violation
+            assert v is not None
+            assert (path.violation.kind, path.violation.pair) == (v.kind, v.pair)
+            assert path.violation.distance_m == v.distance_m
+        else:
+            assert path.ok
+            assert path.min_clearance_m == min(r.min_clearance_m for r in singles)
+    assert 0 < violations < 12  # both branches were exercised
+
+
+def test_soil_boxes_are_the_same_whether_or_not_a_prefix_was_cached() -> None:
+    """The per-prefix cache gives the pieces a from-scratch subtraction gives."""
+    free = tuple(Box((0.1 * k, 0.1, -0.2 - 0.1 * k), (0.1 * k + 0.4, 0.7, 0.0), f"f{k}")
+                 for k in range(6))
+    warm = [soil_boxes(SITE, free[:m]) for m in range(len(free) + 1)]
+    pieces = [soil_boxes(SITE, ())[0]]  # from the slab, subtracting every box afresh
+    for f in free:
+        pieces = [p for piece in pieces for p in subtract(piece, f)]
+    assert warm[-1] == tuple(p for p in pieces if p.volume_m3 > 1e-12)

@@ -74,3 +74,14 @@ def test_errors_name_the_valid_choices(arm: RexArm) -> None:
         arm.tool_position(arm.q_stow, "bucket")
     with pytest.raises(UrdfError, match="cannot read URDF"):
         RexArm.load(TruckPlacement(0, 0, 0), urdf_path=__import__("pathlib").Path("/nope.urdf"))
+
+
+def test_batched_fk_matches_pinocchio(arm: RexArm) -> None:
+    """joint_placements_batch gives pinocchio's oMi for every joint, to rounding."""
+    qs = np.random.default_rng(5).uniform(arm.q_lower, arm.q_upper, size=(40, 7))
+    rots, trans = arm.joint_placements_batch(qs)
+    for k, q in enumerate(qs):
+        pin.forwardKinematics(arm.model, arm.data, q)
+        for i in range(arm.model.njoints):
+            np.testing.assert_allclose(rots[k, i], arm.data.oMi[i].rotation, atol=1e-12)
+            np.testing.assert_allclose(trans[k, i], arm.data.oMi[i].translation, atol=1e-12)
