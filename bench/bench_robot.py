@@ -16,7 +16,7 @@ from robot.clearance import Box, ClearanceChecker
 from robot.ik import ToolIk
 from robot.model import RexArm, TruckPlacement
 from robot.motion import MotionPlan, ToolTarget, limits_of, plan_motion
-from robot.trajectory import plan_segments
+from robot.trajectory import check_limits, plan_segments
 
 warnings.filterwarnings("ignore")
 L = 1.524
@@ -156,11 +156,28 @@ def bench_plan_motion(arm: RexArm, n: int = 100) -> None:
     rng = np.random.default_rng(4)
     jobs = [[ToolTarget((float(x), float(y), -0.5), down) for x, y in rng.uniform(0.2, 0.6, (4, 2))]
             for _ in range(n)]
+    best = np.inf
+    for _ in range(3):  # shared machine: take the fastest of three passes
+        t0 = time.perf_counter()
+        plans = [plan_motion(arm, "primary", start.q_end, j, obst, free, SITE) for j in jobs]
+        best = min(best, time.perf_counter() - t0)
+    ok = [p for p in plans if isinstance(p, MotionPlan)]
+    samples = sum(p.samples for p in ok) / max(1, len(ok))
+    print(f"{'plan_motion, 4-target element':<34} {best / n * 1e3:.2f} ms per call "
+          f"({len(ok)}/{n} planned, {samples:.0f} clearance samples each)")
+
+
+def bench_check_limits(arm: RexArm, n: int = 200) -> None:
+    rng = np.random.default_rng(5)
+    limits = limits_of(arm)
+    trajs = [plan_segments(rng.uniform(0.8 * arm.q_lower, 0.8 * arm.q_upper, size=(5, 7)), limits)
+             for _ in range(n)]
     t0 = time.perf_counter()
-    ok = sum(isinstance(plan_motion(arm, "primary", start.q_end, j, obst, free, SITE), MotionPlan)
-             for j in jobs)
-    ms = (time.perf_counter() - t0) / n * 1e3
-    print(f"{'plan_motion, 4-target element':<34} {ms:.2f} ms per call ({ok}/{n} planned)")
+    for traj in trajs:
+        check_limits(traj, limits, dt_s=0.1)
+    us = (time.perf_counter() - t0) / n * 1e6
+    mean_s = sum(t.duration_s for t in trajs) / n
+    print(f"{'check_limits every 0.1 s':<34} {us:.0f} us per {mean_s:.0f} s trajectory")
 
 
 def main() -> None:
@@ -170,6 +187,7 @@ def main() -> None:
     bench_clearance(arm)
     bench_trajectory(arm)
     bench_plan_motion(arm)
+    bench_check_limits(arm)
 
 
 if __name__ == "__main__":
