@@ -118,6 +118,9 @@ def run_scenario(
         ticks += 1
         tip = root.tip()
         tip_name = tip.name if tip is not None else ""
+        # one line per tick in a log: where the tree is, and the supervisor's running counts
+        bus.emit("tick", status=root.status.name, tip=tip_name, clips=ctx.tally.clips,
+                 passed=ctx.link.passed, extensions=ctx.tally.extensions)
         if tip_name != last_tip:
             last_tip = tip_name
             text = py_trees.display.unicode_tree(root, show_status=True)
