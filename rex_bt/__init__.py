@@ -1,3 +1,3 @@
-"""REX Monitor/Controller: a py_trees supervisor for a robotic excavator (Fenves, Baker, Balash 1985)."""
+"""REX Monitor/Controller: a py_trees supervisor for a robotic excavator (Fenves et al., 1985)."""
 
 __version__ = "0.1.0"

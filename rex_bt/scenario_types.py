@@ -11,7 +11,9 @@ from typing import Literal
 from rex_bt.geometry import Cuboid
 
 Role = Literal["target", "obstruction"]
-Material = Literal["steel", "cast_iron", "plastic", "concrete", "rock", "cable", "clay_tile", "wood"]
+Material = Literal[
+    "steel", "cast_iron", "plastic", "concrete", "rock", "cable", "clay_tile", "wood"
+]
 SensorKind = Literal["magnetometer", "radar", "sonar"]
 FERROUS_MATERIALS: frozenset[str] = frozenset({"steel", "cast_iron"})
 

@@ -1,0 +1,1 @@
+"""The `rex` subcommands, one module each."""
