@@ -149,8 +149,9 @@ class WorldModel:
         """Merge sensed or uncovered objects: match known ones, add new ones, confirm the target."""
         changes: list[ModelChange] = []
         ordered = sorted(detections, key=lambda d: (d.bounds.lo, d.bounds.hi, d.source))
-        for det in ordered:
-            match = self._match(det)
+        matches = self._assign(ordered)
+        for k, det in enumerate(ordered):
+            match = matches.get(k)
             if match is None:
                 self._found += 1
                 name = f"found_{self._found}"
@@ -170,15 +171,30 @@ class WorldModel:
                 changes.append(ModelChange("target_identified", match.name, updated.summary()))
         return changes
 
-    def _match(self, det: Detection) -> KnownObject | None:
-        """The known object this detection is of: the largest envelope overlap, if any."""
-        best: tuple[float, str] | None = None
-        probe = det.bounds.inflated(det.uncertainty_m)
-        for name, obj in sorted(self.objects.items()):
-            common = probe.intersection(obj.envelope)
-            if common is not None and (best is None or common.volume > best[0]):
-                best = (common.volume, name)
-        return None if best is None else self.objects[best[1]]
+    def _assign(self, detections: list[Detection]) -> dict[int, KnownObject]:
+        """Which known object each detection of one report is of: one-to-one, best overlap first.
+
+        A report's detections are of distinct objects (the sensors fuse per object), so two of
+        them never update one known object. A pair is a candidate only when one side's bounds lie
+        within the other's uncertainty envelope: two uncertain neighbours do not merge just
+        because their envelopes touch.
+        """
+        pairs: list[tuple[float, int, str]] = []
+        for k, det in enumerate(detections):
+            probe = det.bounds.inflated(det.uncertainty_m)
+            for name, obj in sorted(self.objects.items()):
+                if not (probe.overlaps(obj.bounds) or det.bounds.overlaps(obj.envelope)):
+                    continue
+                common = probe.intersection(obj.envelope)
+                if common is not None:
+                    pairs.append((-common.volume, k, name))
+        out: dict[int, KnownObject] = {}
+        taken: set[str] = set()
+        for _, k, name in sorted(pairs):
+            if k not in out and name not in taken:
+                out[k] = self.objects[name]
+                taken.add(name)
+        return out
 
     def _update(self, known: KnownObject, det: Detection, exposed: bool) -> KnownObject:
         """Take the better-founded estimate; a partial view (clipped to a domain) only grows it."""

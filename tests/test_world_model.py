@@ -66,3 +66,15 @@ def test_a_completed_operating_domain_becomes_a_working_domain() -> None:
     assert model.operating is None
     assert model.working_regions() == [region]
     assert model.floor_z_m() == pytest.approx(-0.5)
+
+
+def test_two_uncertain_neighbours_in_one_report_stay_two_objects() -> None:
+    """A pipe 11 in from the target is a new obstruction, not a second view of the target."""
+    model = _model()
+    target_seen = Cuboid((0.0, 0.927, -1.10), (1.524, 1.06, -1.07))
+    neighbour = Cuboid((0.0, 0.635, -1.22), (1.524, 0.737, -1.12))
+    changes = model.integrate([Detection(target_seen, 0.105, "radar"),
+                               Detection(neighbour, 0.11, "radar")])
+    assert ("object_added", "found_1") in [(c.change, c.name) for c in changes]
+    assert model.objects["found_1"].bounds == neighbour
+    assert model.objects["gas_main"].bounds == target_seen
