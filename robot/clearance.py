@@ -22,7 +22,10 @@ import numpy as np
 from robot.model import ARM_LINKS, TOOL_LINKS, TRUCK_LINKS, RexArm
 
 Vec3 = tuple[float, float, float]
-SOIL_SLACK_M = 0.01  # shank may graze soil this deep: it abuts the cutting zone that is cutting
+SOIL_SLACK_M = 0.01  # an arm link may graze soil this deep (the wall of a hole it works in)
+# A tool's shank follows its cutting zone into the cut (an auger's shaft, an air-knife lance), so
+# it may meet the soil the zone is loosening a little deeper; it carries no load from the soil.
+SHANK_SOIL_SLACK_M = 0.025
 SOIL_APRON_M = 10.0  # how far beyond the site the soil slab extends (all of it is soil)
 SELF_TOOL_LINKS = ("turret", "boom", "stick", "telescope")
 SELF_TRUCK_LINKS = ("stick", "telescope", "wrist_pitch_link", "wrist_yaw_link", "flange")
@@ -285,6 +288,9 @@ class ClearanceChecker:
         self.obstacles = _Boxes(obstacles)
         self.soil = _soil(site, tuple(free_space))
         self.soil_slack_m = soil_slack_m
+        shank = set(TOOL_LINKS[tool][0])
+        self._slack = [max(soil_slack_m, SHANK_SOIL_SLACK_M) if link in shank else soil_slack_m
+                       for link in self.links]
         self._req = coal.DistanceRequest()
         self._res = coal.DistanceResult()
 
@@ -384,8 +390,8 @@ class ClearanceChecker:
                 for a, jj in zip(*np.nonzero(soil_touch[k]), strict=True):
                     i = int(sm[a])
                     d = self._distance(i, poses[i], *self.soil.coal(int(soil_j[jj])))
-                    if d < -self.soil_slack_m:
-                        found = Violation("soil", (self.links[i], "soil"), d, -self.soil_slack_m, k)
+                    if d < -self._slack[i]:
+                        found = Violation("soil", (self.links[i], "soil"), d, -self._slack[i], k)
                         break
             if found is None and self_any[k]:
                 for p in np.nonzero(touching[k])[0]:

@@ -14,6 +14,7 @@ corners:
   order: [origin, along_target]    # rule 4: the origin corner first, then along the target
   clearance: 6                     # rule 4: the primary keeps this far from every known object
   below_target: 4                  # rule 4: corners go this far below the target's bottom
+  wall_margin: 2                   # corners keep off the site wall along the target (the arm)
 middle:
   clearance_above_obstruction: 2   # rule 5: middle regions stop just above an obstruction
 secondary:

@@ -142,7 +142,7 @@ class Planner:
         """Rule 4: from a site corner along the target, below it, clear of every known object."""
         site = model.site
         clear = self.clearance_m
-        c0, c1 = frame.band(clear)
+        c0, c1 = frame.band(clear, self.rules.wall_margin_m)
         z_top = model.floor_z_m()
         z_bot = self._bottom_z(model, frame)
         a_lo, a_hi = frame.along_range(site)
@@ -200,7 +200,7 @@ class Planner:
         gap = (spans[0][1], spans[-1][0])
         if gap[1] - gap[0] <= 1e-3:
             return None  # the corners' faces meet
-        c0, c1 = frame.band(self.clearance_m)
+        c0, c1 = frame.band(self.clearance_m, self.rules.wall_margin_m)
         z_top = model.floor_z_m()
         z_bot = self._bottom_z(model, frame)
         column = frame.box(gap, (c0, c1), (z_bot, z_top))

@@ -31,6 +31,7 @@ class Rulebook:
     corner_order: tuple[str, ...]
     corner_clearance_m: float
     below_target_m: float
+    wall_margin_m: float
     middle_clearance_m: float
     beyond_target_m: float
     merge_distance_m: float
@@ -51,7 +52,8 @@ _SCHEMA: dict[str, dict[str, str]] = {
         "tolerance_above_object": "length",
         "max_depth": "length",
     },
-    "corners": {"order": "corners", "clearance": "length", "below_target": "length"},
+    "corners": {"order": "corners", "clearance": "length", "below_target": "length",
+                "wall_margin": "length"},
     "middle": {"clearance_above_obstruction": "length"},
     "secondary": {"beyond_target": "length", "merge_distance": "length",
                   "trench_uncovered": "bool"},
@@ -123,6 +125,7 @@ def parse_rulebook(text: str, source: str) -> Rulebook:
         corner_order=values["corners.order"],
         corner_clearance_m=values["corners.clearance"],
         below_target_m=values["corners.below_target"],
+        wall_margin_m=values["corners.wall_margin"],
         middle_clearance_m=values["middle.clearance_above_obstruction"],
         beyond_target_m=values["secondary.beyond_target"],
         merge_distance_m=values["secondary.merge_distance"],

@@ -43,11 +43,16 @@ class TargetFrame:
         sign = "+" if self.side < 0 else "-"
         return f"{sign}{AXIS_NAMES[self.across]}"
 
-    def band(self, clearance_m: float) -> tuple[float, float]:
-        """The across-range of the working side, keeping `clearance_m` from the target."""
+    def band(self, clearance_m: float, wall_margin_m: float = 0.0) -> tuple[float, float]:
+        """The across-range of the working side, clear of the target and of the site wall.
+
+        It keeps `clearance_m` from the target and `wall_margin_m` from the wall parallel to it.
+        """
         if self.side < 0:
-            return self.site.lo[self.across], self.target.lo[self.across] - clearance_m
-        return self.target.hi[self.across] + clearance_m, self.site.hi[self.across]
+            return (self.site.lo[self.across] + wall_margin_m,
+                    self.target.lo[self.across] - clearance_m)
+        return (self.target.hi[self.across] + clearance_m,
+                self.site.hi[self.across] - wall_margin_m)
 
     def beyond(self, beyond_m: float) -> float:
         """The across-coordinate just past the target's far face."""
