@@ -116,8 +116,8 @@ class Cuboid:
         """Face values keyed like the paper's working memory (`min_x` ... `max_z`), in metres."""
         out: dict[str, float] = {}
         for i, axis in enumerate(AXES):
-            out[f"min_{axis}"] = round(self.lo[i], 6)
-            out[f"max_{axis}"] = round(self.hi[i], 6)
+            out[f"min_{axis}"] = round(float(self.lo[i]), 6)
+            out[f"max_{axis}"] = round(float(self.hi[i]), 6)
         return out
 
 
