@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
-from py_trees.common import Status
+from typing import ClassVar
+
+from py_trees.common import Access, Status
 
 from rex_bt.behaviours.base import RexBehaviour
 from rex_bt.world_model import WorldModel
@@ -11,6 +13,8 @@ from rex_bt.world_model import WorldModel
 class Start(RexBehaviour):
     """Step 1: initialise the control structure."""
 
+    BLACKBOARD: ClassVar[dict[str, Access]] = {"path": Access.WRITE}
+
     def __init__(self) -> None:
         super().__init__("Start")
 
@@ -18,12 +22,14 @@ class Start(RexBehaviour):
         """Welcome, and enable the path to preplan."""
         ctx = self.ctx
         ctx.add_step("start", "site", "initialise the control structure", "start::init")
-        ctx.path = "preplan"
+        self.enable("preplan")
         return Status.SUCCESS
 
 
 class Preplan(RexBehaviour):
     """Step 2: enter the utility map into the world model; the only path out is scan."""
+
+    BLACKBOARD: ClassVar[dict[str, Access]] = {"path": Access.WRITE}
 
     def __init__(self) -> None:
         super().__init__("Preplan")
@@ -43,7 +49,7 @@ class Preplan(RexBehaviour):
         for obj in ctx.model.objects.values():
             ctx.bus.emit("world_model", change="object_added", **obj.summary())
         transition = ctx.knowledge.after_preplan()
-        ctx.path = transition.path
+        self.enable(transition.path)
         return Status.SUCCESS
 
 
@@ -76,6 +82,8 @@ class StopActivity(RexBehaviour):
 class DeclareUnreachable(RexBehaviour):
     """Fallback: the activity cannot be done by any tool; end `unreachable` with the reason."""
 
+    BLACKBOARD: ClassVar[dict[str, Access]] = {"path": Access.WRITE}
+
     def __init__(self, activity: str) -> None:
         super().__init__(f"{activity.capitalize()} unreachable")
         self.activity = activity
@@ -86,6 +94,6 @@ class DeclareUnreachable(RexBehaviour):
         ctx.outcome = "unreachable"
         ctx.reason = ctx.failure or f"{self.activity} could not be carried out"
         ctx.failure = None
-        ctx.path = "stop"
+        self.enable("stop")
         self.feedback_message = ctx.reason
         return Status.SUCCESS

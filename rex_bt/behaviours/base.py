@@ -2,19 +2,27 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, ClassVar
 
 import py_trees
+from py_trees.common import Access
 
 from rex_bt.behaviours.context import RunContext
 
 
 class RexBehaviour(py_trees.behaviour.Behaviour):
-    """A leaf that reads and writes the run context (bound at `setup`, so trees render offline)."""
+    """A leaf that reads and writes the run context (bound at `setup`, so trees render offline).
+
+    The enabled path lives on the blackboard, in the run's own namespace; a leaf registers the
+    keys it uses with their access in `BLACKBOARD`.
+    """
+
+    BLACKBOARD: ClassVar[dict[str, Access]] = {}
 
     def __init__(self, name: str) -> None:
         super().__init__(name)
         self._ctx: RunContext | None = None
+        self.blackboard: py_trees.blackboard.Client | None = None
 
     def setup(self, **kwargs: Any) -> None:
         """Bind the run's context (`tree.setup(context=...)`)."""
@@ -22,6 +30,18 @@ class RexBehaviour(py_trees.behaviour.Behaviour):
         if not isinstance(context, RunContext):
             raise TypeError(f"{self.name}: setup needs context=RunContext, got {type(context)}")
         self._ctx = context
+        if self.BLACKBOARD:
+            self.blackboard = self.attach_blackboard_client(
+                name=self.name, namespace=context.blackboard_ns)
+            for key, access in self.BLACKBOARD.items():
+                self.blackboard.register_key(key=key, access=access)
+
+    def enable(self, activity: str) -> None:
+        """Enable the path to `activity` (a registered WRITE of `path`)."""
+        assert self.blackboard is not None, f"{self.name} has no blackboard access"
+        self.blackboard.path = activity
+        self.ctx.bus.emit("blackboard", key=f"{self.ctx.blackboard_ns}/path", value=activity,
+                          writer=self.name)
 
     @property
     def ctx(self) -> RunContext:

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
-from py_trees.common import Status
+from typing import ClassVar
+
+from py_trees.common import Access, Status
 
 from rex_bt.behaviours.base import RexBehaviour
 
@@ -10,15 +12,19 @@ from rex_bt.behaviours.base import RexBehaviour
 class PathEnabled(RexBehaviour):
     """SUCCESS when the enabled path leads to `activity` (paper 3.2.2, outer level)."""
 
+    BLACKBOARD: ClassVar[dict[str, Access]] = {"path": Access.READ}
+
     def __init__(self, activity: str) -> None:
         super().__init__(f"{activity.capitalize()} enabled?")
         self.activity = activity
 
     def update(self) -> Status:
         """Compare the enabled path with this branch's activity."""
-        if self.ctx.path == self.activity:
+        assert self.blackboard is not None
+        path = self.blackboard.path
+        if path == self.activity:
             return Status.SUCCESS
-        self.feedback_message = f"path is {self.ctx.path}"
+        self.feedback_message = f"path is {path}"
         return Status.FAILURE
 
 

@@ -2,8 +2,11 @@
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass, field
 from typing import Any
+
+from py_trees.blackboard import Blackboard
 
 from rex_bt.events import EventBus
 from rex_bt.interface import CountingLink
@@ -17,6 +20,7 @@ from rex_bt.tally import Tally
 from rex_bt.world_model import ModelChange, WorldModel
 
 MAX_TICK_S = 5.0  # a tick never advances the simulated clock by more than this [s]
+_RUN_IDS = itertools.count()  # each run's blackboard keys live in a namespace of their own
 
 
 @dataclass
@@ -36,7 +40,6 @@ class RunContext:
     steps: list[Step] = field(default_factory=list)
     decision: Decision | None = None
     pieces: list[Piece] = field(default_factory=list)
-    path: str = "start"
     outcome: str | None = None
     reason: str = ""
     failure: str | None = None  # why the last activity could not be done
@@ -44,6 +47,28 @@ class RunContext:
     safety: Any = None  # rex_bt.safety.monitor.SafetyMonitor: sensor readings, faults, halts
     interrupted: Any = None  # rex_bt.safety.interrupted.Interrupted: work a halt left undone
     tool_override: dict[str, str] = field(default_factory=dict)  # activity -> tool (health rules)
+    blackboard_ns: str = field(default_factory=lambda: f"/rex/run_{next(_RUN_IDS)}")
+
+    def __post_init__(self) -> None:
+        self.path = "start"
+
+    @property
+    def path(self) -> str:
+        """The enabled path (paper 3.2.2): the blackboard's `<namespace>/path`."""
+        return str(Blackboard.storage.get(f"{self.blackboard_ns}/path", "start"))
+
+    @path.setter
+    def path(self, activity: str) -> None:
+        Blackboard.set(f"{self.blackboard_ns}/path", activity)
+
+    def __getstate__(self) -> dict[str, Any]:
+        """A saved run carries its blackboard keys with it."""
+        return {**self.__dict__, "_blackboard_path": self.path}
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        path = state.pop("_blackboard_path", "start")
+        self.__dict__.update(state)
+        self.path = path
 
     def advance_clock(self, dt_s: float) -> None:
         """Simulated time passes for the supervisor and its listeners."""

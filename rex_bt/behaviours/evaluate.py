@@ -2,13 +2,17 @@
 
 from __future__ import annotations
 
-from py_trees.common import Status
+from typing import ClassVar
+
+from py_trees.common import Access, Status
 
 from rex_bt.behaviours.base import RexBehaviour
 
 
 class Evaluate(RexBehaviour):
     """Decide the next activity from the knowledge's evaluation rules (paper 3.2.3)."""
+
+    BLACKBOARD: ClassVar[dict[str, Access]] = {"path": Access.WRITE}
 
     def __init__(self, activity: str) -> None:
         super().__init__(f"Evaluate {activity}")
@@ -28,7 +32,7 @@ class Evaluate(RexBehaviour):
             transition = knowledge.after_primary(model, decision.region if decision else "")
         else:
             transition = knowledge.after_secondary(model)
-        ctx.path = transition.path
+        self.enable(transition.path)
         if transition.outcome is not None:
             ctx.outcome, ctx.reason = transition.outcome, transition.reason
         ctx.bus.emit("transition", path=transition.path, rule=transition.rule,
