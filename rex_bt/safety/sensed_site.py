@@ -38,5 +38,5 @@ class SensedSite:
     def sensors(self) -> SiteSensors:
         """Read the gas detector, the perimeter sensor and the tools' self-tests now."""
         now = self.site.now_s
-        gas = self.site._gas.ppm(now)  # the detector reads the ground's gas plume
+        gas = self.site.gas_ppm(now)
         return SiteSensors(gas, self.schedule.person_in_zone(now), self.schedule.tool_faults(now))

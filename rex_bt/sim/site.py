@@ -227,6 +227,10 @@ class SimulatedSite:
         """True while a command runs."""
         return self._job is not None
 
+    def gas_ppm(self, at_s: float | None = None) -> float:
+        """What a gas detector at the site reads [ppm] (a strike on a gas line raises it)."""
+        return self._gas.ppm(self._now_s if at_s is None else at_s)
+
     def metrics(self) -> GroundMetrics:
         """Return the truth metrics so far."""
         removed = self.soil.excavated_m3
