@@ -75,6 +75,7 @@ class Machine:
         self.arm = arm or RexArm.load(TruckPlacement(t.x_m, t.y_m, t.yaw_rad))
         self.site_box = to_box(scenario.site.bounds, "site")
         self.tool_change_s = scenario.tools.tool_change_s
+        self.sweep_speed_m_s = scenario.tools.scanner.sweep_speed_m_s
         self.rates = {"primary": scenario.tools.primary.rate_m3_s,
                       "secondary": scenario.tools.secondary.rate_m3_s}
         self.q = np.array(self.arm.q_stow, dtype=float)
@@ -147,8 +148,10 @@ class Machine:
             if isinstance(result, MotionFailure):
                 return Unworkable(result.reason, result.message)
             swept = to_cuboid(plan.swept)
-            work_s = swept.volume / rate if rate else 0.0
-            duration = result.duration_s + work_s
+            if tool == "scanner":  # the sensors read while the head sweeps its lane slowly
+                duration = max(result.duration_s, max(swept.size[:2]) / self.sweep_speed_m_s)
+            else:  # the arm places the tool, then the tool cuts at its rate
+                duration = result.duration_s + (swept.volume / rate if rate else 0.0)
             passes.append(WorkPass(swept, duration))
             motions.append(self._record(tool, result))
             min_clear = min(min_clear, result.min_clearance_m)

@@ -45,11 +45,11 @@ def test_a_target_too_deep_ends_not_found_tick_by_tick() -> None:
     run = tick_world((WORLDS / "too_deep.yaml").read_text())
     assert run.tips == [
         (0, "Start"), (1, "Preplan"),
-        (2, "Operate scan"), (22, "Evaluate scan"),
-        (23, "Operate scan"), (25, "Evaluate scan"),
-        (26, "Operate primary"), (228, "Evaluate primary"),
-        (229, "Operate scan"), (250, "Evaluate scan"),
-        (251, "Stop"),
+        (2, "Operate scan"), (29, "Evaluate scan"),
+        (30, "Operate scan"), (39, "Evaluate scan"),
+        (40, "Operate primary"), (242, "Evaluate primary"),
+        (243, "Operate scan"), (270, "Evaluate scan"),
+        (271, "Stop"),
     ]
     assert run.ctx.outcome == "not_found"
     assert run.ctx.reason == "target not found after 3 scans and the top slice"
