@@ -55,9 +55,11 @@ def bands(lo: float, hi: float, width: float) -> list[tuple[float, float]]:
 def band_centre(band: tuple[float, float], lo: float, hi: float, width: float) -> float:
     """Where a tool `width` wide works `band`: its centre, kept so the tool stays in [lo, hi]."""
     c = (band[0] + band[1]) / 2
-    first, last = lo + width / 2, max(hi - width / 2, lo + width / 2)
+    first, last = lo + width / 2, hi - width / 2
     if first > last:
-        return (lo + hi) / 2
+        # Narrower than the tool: centred, it overhangs both sides equally (at lo + width / 2
+        # it would stick out of hi by up to a whole tool width, into the soil beyond).
+        return float(lo + hi) / 2
     return float(min(max(c, first), last))
 
 
