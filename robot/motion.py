@@ -4,6 +4,13 @@ Each leg is a straight line in joint space (rest-to-rest, phase-synchronised ruc
 clearance is checked on that line at a spacing that bounds how far any point of the arm moves
 between two samples. A leg that breaks a clearance rule is retried once as a detour the way an
 excavator operator would move: lift the tool straight up to a safe height, traverse, lower.
+
+A target may allow its axis a small tilt (`ToolTarget.axis_tolerance_rad`, set by the tools' local
+planners): when the exact axis puts the arm in soil or the way there fails, the axis is tilted a
+degree at a time, first in the arm's vertical plane (which moves the wrist, and so the telescope,
+toward or away from the truck), then across it, and the first tilt that plans is used. Deep in a
+hole next to its far wall the telescope is at its full extension and still ~22 deg off vertical,
+so only a tilted tool keeps it out of the wall.
 """
 
 from __future__ import annotations
@@ -28,6 +35,7 @@ MIN_STEP_M = 0.01  # floor, so a zero tolerance does not mean infinitely many sa
 SAFE_HEIGHT_M = 0.3  # detours carry the tool's cutting point this high above ground [m]
 DETOUR_STEP_M = 0.15  # IK waypoint spacing along a detour's straight lines [m]
 GEOMETRY_MARGIN_M = 0.5  # how far collision geometry reaches beyond the tool point [m]
+TILT_STEP_RAD = math.radians(1.0)  # tilted-axis retries go this far apart [rad]
 _IK: weakref.WeakKeyDictionary[RexArm, ToolIk] = weakref.WeakKeyDictionary()
 
 
@@ -37,6 +45,7 @@ class ToolTarget:
 
     position_m: Vec3
     axis: Vec3
+    axis_tolerance_rad: float = 0.0  # the axis may tilt this far if the exact one cannot plan
 
 
 @dataclass(frozen=True, eq=False)
@@ -137,6 +146,81 @@ def _detour(
     return [*qs, q_b]
 
 
+def _tilted_axes(arm: RexArm, target: ToolTarget) -> list[Vec3]:
+    """Axes within the target's tolerance, smallest tilt first: in the arm plane, then across."""
+    a = np.asarray(target.axis, dtype=float)
+    a = a / np.linalg.norm(a)
+    n = math.floor(target.axis_tolerance_rad / TILT_STEP_RAD + 1e-9)
+    if n <= 0:
+        return []
+    slew = arm.model.jointPlacements[1].translation
+    radial = np.asarray(target.position_m, dtype=float) - slew
+    radial[2] = 0.0
+    u = radial - (radial @ a) * a  # the arm plane's direction across the axis
+    if np.linalg.norm(u) < 1e-6:
+        u = np.cross(a, [0.0, 0.0, 1.0]) if abs(a[2]) < 0.9 else np.array([1.0, 0.0, 0.0])
+        u = u - (u @ a) * a
+    u = u / np.linalg.norm(u)
+    v = np.cross(a, u)
+    out: list[Vec3] = []
+    for k in range(1, n + 1):
+        c, s = math.cos(k * TILT_STEP_RAD), math.sin(k * TILT_STEP_RAD)
+        for d in (u, -u, v, -v):
+            t = c * a + s * d
+            out.append((float(t[0]), float(t[1]), float(t[2])))
+    return out
+
+
+def _reach(
+    arm: RexArm,
+    tool: str,
+    checker: ClearanceChecker,
+    q: np.ndarray,
+    target: ToolTarget,
+    step_m: float,
+    allow_detour: bool,
+) -> tuple[np.ndarray | None, str, ClearanceReport, list[tuple[int, float]], list[np.ndarray]]:
+    """IK for one target and a checked way there (straight, else the detour).
+
+    Returns (q_next or None if IK fails, IK failure text, report, sample tags, legs).
+    """
+    q_next, why = _solve(arm, tool, target, q)
+    if why:
+        return None, why, ClearanceReport(np.inf, ("", ""), None), [], []
+    legs = [q, q_next]
+    rep, leg_qs = _check_legs(arm, tool, checker, legs, step_m)
+    if not rep.ok and allow_detour:
+        detour = _detour(arm, tool, q, target, q_next)
+        if detour is not None:
+            rep2, leg_qs2 = _check_legs(arm, tool, checker, [q, *detour], step_m)
+            if rep2.ok:
+                rep, leg_qs, legs = rep2, leg_qs2, [q, *detour]
+    return q_next, "", rep, leg_qs, legs
+
+
+def _reach_tilted(
+    arm: RexArm,
+    tool: str,
+    checker: ClearanceChecker,
+    q: np.ndarray,
+    target: ToolTarget,
+    step_m: float,
+    allow_detour: bool,
+) -> tuple[np.ndarray, ClearanceReport, list[tuple[int, float]], list[np.ndarray]] | None:
+    """The first tilted axis within tolerance whose end is clear and whose way there plans."""
+    for axis in _tilted_axes(arm, target):
+        tilted = ToolTarget(target.position_m, axis)
+        q_alt, why = _solve(arm, tool, tilted, q)
+        if why or not checker.check(q_alt).ok:
+            continue  # a configuration in the soil: no way there can be clear
+        q_next, why, rep, leg_qs, legs = _reach(
+            arm, tool, checker, q, tilted, step_m, allow_detour
+        )
+        if q_next is not None and rep.ok:
+            return q_next, rep, leg_qs, legs
+    return None
+
+
 def plan_motion(
     arm: RexArm,
     tool: str,
@@ -158,22 +242,21 @@ def plan_motion(
     n_samples = 0
     worst = ClearanceReport(np.inf, ("", ""), None)
     for i, target in enumerate(targets):
-        q_next, why = _solve(arm, tool, target, q)
-        if why:
+        solved, why, rep, leg_qs, legs = _reach(
+            arm, tool, checker, q, target, step_m, allow_detour
+        )
+        if solved is None:
             return MotionFailure(
                 "unreachable",
                 f"target {i} at {target.position_m} axis {target.axis} for {tool}: {why}",
                 i,
                 None,
             )
-        legs = [q, q_next]
-        rep, leg_qs = _check_legs(arm, tool, checker, legs, step_m)
-        if not rep.ok and allow_detour:
-            detour = _detour(arm, tool, q, target, q_next)
-            if detour is not None:
-                rep2, leg_qs2 = _check_legs(arm, tool, checker, [q, *detour], step_m)
-                if rep2.ok:
-                    rep, leg_qs, legs = rep2, leg_qs2, [q, *detour]
+        q_next = solved
+        if not rep.ok:
+            tilted = _reach_tilted(arm, tool, checker, q, target, step_m, allow_detour)
+            if tilted is not None:
+                q_next, rep, leg_qs, legs = tilted
         first_segment = len(waypoints) - 1
         if not rep.ok:
             assert rep.violation is not None

@@ -16,10 +16,14 @@ from robot.tools.passes import (
     check_heading,
 )
 
+# An auger or a lance may work a few degrees off its heading (the cutting point stays on target):
+# deep next to a hole's far wall the arm cannot hold the tool exactly plumb out of the wall.
+AXIS_TOLERANCE_RAD = float(np.radians(5.0))
+
 
 def _target(p: np.ndarray, axis: np.ndarray) -> ToolTarget:
     return ToolTarget((float(p[0]), float(p[1]), float(p[2])),
-                      (float(axis[0]), float(axis[1]), float(axis[2])))
+                      (float(axis[0]), float(axis[1]), float(axis[2])), AXIS_TOLERANCE_RAD)
 
 
 def dig_passes(volume: Box, heading: str, element_m: Element) -> list[PassPlan]:
