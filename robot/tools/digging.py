@@ -16,14 +16,15 @@ from robot.tools.passes import (
     check_heading,
 )
 
-# An auger or a lance may work a few degrees off its heading (the cutting point stays on target):
-# deep next to a hole's far wall the arm cannot hold the tool exactly plumb out of the wall.
-AXIS_TOLERANCE_RAD = float(np.radians(5.0))
+# Working down, an auger or a lance may lean a few degrees off plumb (the cutting point stays on
+# target): deep next to a hole's far wall the arm cannot hold the tool plumb and its telescope out
+# of the wall. Horizontal headings keep their exact axis (the air knife plunges instead).
+PLUMB_TOLERANCE_RAD = float(np.radians(5.0))
 
 
-def _target(p: np.ndarray, axis: np.ndarray) -> ToolTarget:
+def _target(p: np.ndarray, axis: np.ndarray, tolerance_rad: float = 0.0) -> ToolTarget:
     return ToolTarget((float(p[0]), float(p[1]), float(p[2])),
-                      (float(axis[0]), float(axis[1]), float(axis[2])), AXIS_TOLERANCE_RAD)
+                      (float(axis[0]), float(axis[1]), float(axis[2])), tolerance_rad)
 
 
 def dig_passes(volume: Box, heading: str, element_m: Element) -> list[PassPlan]:
@@ -45,7 +46,8 @@ def dig_passes(volume: Box, heading: str, element_m: Element) -> list[PassPlan]:
                 xs = centres(lo[0], hi[0], rx)
                 xs = xs if k % 2 == 0 else xs[::-1]
                 y_c = band_centre((y_lo, y_hi), lo[1], hi[1], ry)
-                targets = tuple(_target(np.array([x, y_c, z_lo]), axis) for x in xs)
+                targets = tuple(_target(np.array([x, y_c, z_lo]), axis, PLUMB_TOLERANCE_RAD)
+                                for x in xs)
                 swept = Box((float(lo[0]), y_lo, z_lo), (float(hi[0]), y_hi, z_hi),
                             f"{volume.name}:layer")
                 plans.append(PassPlan(swept, targets))
