@@ -10,7 +10,9 @@ planners): when the exact axis puts the arm in soil or the way there fails, the 
 degree at a time, first in the arm's vertical plane (which moves the wrist, and so the telescope,
 toward or away from the truck), then across it, and the first tilt that plans is used. Deep in a
 hole next to its far wall the telescope is at its full extension and still ~22 deg off vertical,
-so only a tilted tool keeps it out of the wall.
+so only a tilted tool keeps it out of the wall. Likewise a target may slide sideways up to
+`ToolTarget.slide_m` per site axis (a pass narrower than the tool's cut is covered wherever the
+tool stands within that slack): tried after the tilts, the exact axis kept.
 """
 
 from __future__ import annotations
@@ -46,6 +48,7 @@ class ToolTarget:
     position_m: Vec3
     axis: Vec3
     axis_tolerance_rad: float = 0.0  # the axis may tilt this far if the exact one cannot plan
+    slide_m: Vec3 = (0.0, 0.0, 0.0)  # and the point may move this far along x, y, z [m]
 
 
 @dataclass(frozen=True, eq=False)
@@ -116,23 +119,34 @@ def _solve(
     return res.q, ("" if res.converged else str(res.reason))
 
 
+def _bore_mouth(p: np.ndarray, axis: np.ndarray, z_safe: float) -> np.ndarray:
+    """Where the line back along a tool's axis from p meets the ground (p itself if plumb/above)."""
+    if p[2] >= 0.0 or axis[2] > -0.5 or abs(axis[0]) + abs(axis[1]) < 1e-3:
+        return p.copy()
+    return np.asarray(p + axis * (min(0.0, z_safe) - p[2]) / axis[2])
+
+
 def _detour(
     arm: RexArm, tool: str, q_a: np.ndarray, target: ToolTarget, q_b: np.ndarray
 ) -> list[np.ndarray] | None:
     """IK waypoints lifting the tool from q_a to a safe height, across, and down to q_b."""
     p_a, axis_a = arm.tool_position(q_a, tool), arm.tool_axis(q_a, tool)
     p_b = np.asarray(target.position_m, dtype=float)
+    axis_b = np.asarray(target.axis, dtype=float)
     z_safe = max(SAFE_HEIGHT_M, p_a[2], p_b[2])
+    # A tool leaning off plumb leaves (and enters) the ground along its own axis, so its shank
+    # stays in the bore it came down; a plumb one goes straight up, the same line.
+    out_a, in_b = _bore_mouth(p_a, axis_a, z_safe), _bore_mouth(p_b, axis_b, z_safe)
     points: list[tuple[np.ndarray, np.ndarray]] = []
     for start, end, axis in (
-        (p_a, np.array([p_a[0], p_a[1], z_safe]), axis_a),
-        (
-            np.array([p_a[0], p_a[1], z_safe]),
-            np.array([p_b[0], p_b[1], z_safe]),
-            np.asarray(target.axis, dtype=float),
-        ),
-        (np.array([p_b[0], p_b[1], z_safe]), p_b, np.asarray(target.axis)),
+        (p_a, out_a, axis_a),
+        (out_a, np.array([out_a[0], out_a[1], z_safe]), axis_a),
+        (np.array([out_a[0], out_a[1], z_safe]), np.array([in_b[0], in_b[1], z_safe]), axis_b),
+        (np.array([in_b[0], in_b[1], z_safe]), in_b, axis_b),
+        (in_b, p_b, axis_b),
     ):
+        if np.linalg.norm(end - start) < 1e-9:
+            continue
         n = max(1, int(np.ceil(np.linalg.norm(end - start) / DETOUR_STEP_M)))
         points += [(start + (end - start) * k / n, axis) for k in range(1, n + 1)]
     qs, q = [], q_a
@@ -207,9 +221,14 @@ def _reach_tilted(
     step_m: float,
     allow_detour: bool,
 ) -> tuple[np.ndarray, ClearanceReport, list[tuple[int, float]], list[np.ndarray]] | None:
-    """The first tilted axis within tolerance whose end is clear and whose way there plans."""
-    for axis in _tilted_axes(arm, target):
-        tilted = ToolTarget(target.position_m, axis)
+    """The first tilted axis (then slid point) within tolerance whose end is clear and way plans."""
+    variants = [ToolTarget(target.position_m, axis) for axis in _tilted_axes(arm, target)]
+    for i, slack in enumerate(target.slide_m):
+        for sign in (-1.0, 1.0) if slack > 0 else ():
+            p = list(target.position_m)
+            p[i] += sign * slack
+            variants.append(ToolTarget((p[0], p[1], p[2]), target.axis))
+    for tilted in variants:
         q_alt, why = _solve(arm, tool, tilted, q)
         if why or not checker.check(q_alt).ok:
             continue  # a configuration in the soil: no way there can be clear

@@ -22,9 +22,20 @@ from robot.tools.passes import (
 PLUMB_TOLERANCE_RAD = float(np.radians(5.0))
 
 
-def _target(p: np.ndarray, axis: np.ndarray, tolerance_rad: float = 0.0) -> ToolTarget:
+def _target(
+    p: np.ndarray, axis: np.ndarray, tolerance_rad: float = 0.0,
+    slide_m: tuple[float, float, float] = (0.0, 0.0, 0.0),
+) -> ToolTarget:
     return ToolTarget((float(p[0]), float(p[1]), float(p[2])),
-                      (float(axis[0]), float(axis[1]), float(axis[2])), tolerance_rad)
+                      (float(axis[0]), float(axis[1]), float(axis[2])), tolerance_rad, slide_m)
+
+
+def _slack(extent: float, width: float) -> float:
+    """How far a tool `width` wide may slide across a pass `extent` wide and still cover it.
+
+    Half the overhang, so the cut still overlaps both sides of the pass with margin.
+    """
+    return float(max(0.0, (width - extent) / 4))
 
 
 def dig_passes(volume: Box, heading: str, element_m: Element) -> list[PassPlan]:
@@ -46,8 +57,11 @@ def dig_passes(volume: Box, heading: str, element_m: Element) -> list[PassPlan]:
                 xs = centres(lo[0], hi[0], rx)
                 xs = xs if k % 2 == 0 else xs[::-1]
                 y_c = band_centre((y_lo, y_hi), lo[1], hi[1], ry)
-                targets = tuple(_target(np.array([x, y_c, z_lo]), axis, PLUMB_TOLERANCE_RAD)
-                                for x in xs)
+                slide = (_slack(float(hi[0] - lo[0]), rx), _slack(y_hi - y_lo, ry), 0.0)
+                targets = tuple(
+                    _target(np.array([x, y_c, z_lo]), axis, PLUMB_TOLERANCE_RAD, slide)
+                    for x in xs
+                )
                 swept = Box((float(lo[0]), y_lo, z_lo), (float(hi[0]), y_hi, z_hi),
                             f"{volume.name}:layer")
                 plans.append(PassPlan(swept, targets))
