@@ -114,7 +114,17 @@ def run_scenario(
             ctx.outcome, ctx.reason = "halted", f"no outcome after {max_ticks} ticks"
             break
         bus.tick = ticks
-        tree.tick()
+        try:
+            tree.tick()
+        except Exception as err:  # a fault in a leaf: halt the arm, keep the model and the log
+            tip = root.tip()
+            root.stop(Status.INVALID)  # terminate(INVALID) halts the command under way
+            ctx.outcome = "halted"
+            ctx.reason = (f"fault in {tip.name if tip is not None else 'the tree'}: "
+                          f"{type(err).__name__}: {err}")
+            bus.emit("outcome", outcome=ctx.outcome, reason=ctx.reason)
+            ticks += 1
+            break
         ticks += 1
         tip = root.tip()
         tip_name = tip.name if tip is not None else ""
