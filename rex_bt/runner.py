@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import math
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -20,14 +21,14 @@ from rex_bt.machine import Machine
 from rex_bt.results import RunResult, RunStats
 from rex_bt.safety.faults import FaultSchedule
 from rex_bt.safety.guards import create_guards
-from rex_bt.safety.halting import halt_reason, handle_halt
+from rex_bt.safety.halting import halt_reason, handle_halt, safe_state
 from rex_bt.safety.monitor import SafetyMonitor
 from rex_bt.safety.operator import Operator
 from rex_bt.safety.sensed_site import SensedSite
 from rex_bt.scenario import load_scenario
 from rex_bt.scenario_types import Scenario
 from rex_bt.sim.site import SimulatedSite
-from rex_bt.state import STATE_VERSION, SavedRun, resume_context
+from rex_bt.state import STATE_VERSION, SavedRun, resume_context, save_state
 from rex_bt.strategies import STRATEGIES, make_strategy
 from rex_bt.tally import Tally
 from rex_bt.trees import create_rex_tree
@@ -122,6 +123,10 @@ def run_scenario(
             ctx.outcome = "halted"
             ctx.reason = (f"fault in {tip.name if tip is not None else 'the tree'}: "
                           f"{type(err).__name__}: {err}")
+            with contextlib.suppress(Exception):  # stow if the machine still can
+                safe_state(ctx)
+            if state_path is not None:
+                save_state(state_path, SavedRun(STATE_VERSION, ctx, ground, ticks, strategy, seed))
             bus.emit("outcome", outcome=ctx.outcome, reason=ctx.reason)
             ticks += 1
             break
