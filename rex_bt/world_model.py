@@ -17,6 +17,7 @@ from rex_bt.scenario_types import Scenario
 ObjectStatus = Literal["suspected", "detected", "exposed"]
 DomainStatus = Literal["inactive", "active", "completed"]
 STATUS_RANK = {"suspected": 0, "detected": 1, "exposed": 2}
+PIPE_ASPECT = 3.0  # an object this many times longer than wide is a pipe (continuous along it)
 
 
 @dataclass(frozen=True)
@@ -183,11 +184,13 @@ class WorldModel:
         for k, det in enumerate(detections):
             probe = det.bounds.inflated(det.uncertainty_m)
             for name, obj in sorted(self.objects.items()):
-                if not (probe.overlaps(obj.bounds) or det.bounds.overlaps(obj.envelope)):
-                    continue
                 common = probe.intersection(obj.envelope)
-                if common is not None:
+                if common is not None and (
+                    probe.overlaps(obj.bounds) or det.bounds.overlaps(obj.envelope)
+                ):
                     pairs.append((-common.volume, k, name))
+                elif _collinear(probe, obj):  # the next stretch of a known pipe
+                    pairs.append((0.0, k, name))
         out: dict[int, KnownObject] = {}
         taken: set[str] = set()
         for _, k, name in sorted(pairs):
@@ -218,6 +221,22 @@ class WorldModel:
         """Record an object extended through a site face (a continuous pipeline)."""
         self.objects[name] = replace(self.objects[name], bounds=bounds)
         return ModelChange("object_extended", name, self.objects[name].summary())
+
+
+def _collinear(probe: Cuboid, obj: KnownObject) -> bool:
+    """True when `probe` lies on the line of pipe `obj` (a pipeline is continuous).
+
+    Its cross-section is within the pipe's envelope, anywhere along the pipe's axis.
+    """
+    axis = max(range(3), key=lambda i: obj.bounds.size[i])
+    others = [i for i in range(3) if i != axis]
+    if obj.bounds.size[axis] < PIPE_ASPECT * max(obj.bounds.size[i] for i in others):
+        return False
+    env = obj.envelope
+    return all(probe.lo[i] < env.hi[i] and env.lo[i] < probe.hi[i] for i in others) and (
+        probe.size[axis] >= PIPE_ASPECT * max(probe.size[i] for i in others)
+        or probe.size[axis] >= max(obj.bounds.size[i] for i in others)
+    )
 
 
 def _hull(a: Cuboid, b: Cuboid) -> Cuboid:

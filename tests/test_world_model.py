@@ -78,3 +78,15 @@ def test_two_uncertain_neighbours_in_one_report_stay_two_objects() -> None:
     assert ("object_added", "found_1") in [(c.change, c.name) for c in changes]
     assert model.objects["found_1"].bounds == neighbour
     assert model.objects["gas_main"].bounds == target_seen
+
+
+def test_the_next_stretch_of_a_pipe_is_the_same_pipe() -> None:
+    """An exposure further along a known pipe's line extends it; it is not a new object."""
+    model = _model()
+    model.integrate([Detection(Cuboid((0.0, 0.86, -1.26), (0.7, 0.96, -1.16)), 0.0127,
+                               "exposure")], exposed=True)
+    far = Cuboid((0.76, 0.86, -1.26), (1.524, 0.96, -1.16))
+    changes = model.integrate([Detection(far, 0.0127, "exposure")], exposed=True)
+    assert [c.name for c in changes] == ["gas_main"]
+    assert model.objects["gas_main"].bounds.hi[0] == pytest.approx(1.524)
+    assert len(model.objects) == 1
