@@ -226,14 +226,14 @@ class WorldModel:
 def _collinear(probe: Cuboid, obj: KnownObject) -> bool:
     """True when `probe` lies on the line of pipe `obj` (a pipeline is continuous).
 
-    Its cross-section is within the pipe's envelope, anywhere along the pipe's axis.
+    Its cross-section (grown by its own uncertainty) meets the pipe's, anywhere along the axis.
     """
     axis = max(range(3), key=lambda i: obj.bounds.size[i])
     others = [i for i in range(3) if i != axis]
     if obj.bounds.size[axis] < PIPE_ASPECT * max(obj.bounds.size[i] for i in others):
         return False
-    env = obj.envelope
-    return all(probe.lo[i] < env.hi[i] and env.lo[i] < probe.hi[i] for i in others) and (
+    b = obj.bounds  # the cross-sections themselves must meet, not just the two envelopes
+    return all(probe.lo[i] < b.hi[i] and b.lo[i] < probe.hi[i] for i in others) and (
         probe.size[axis] >= PIPE_ASPECT * max(probe.size[i] for i in others)
         or probe.size[axis] >= max(obj.bounds.size[i] for i in others)
     )
@@ -248,8 +248,12 @@ def _hull(a: Cuboid, b: Cuboid) -> Cuboid:
 
 
 def _hull_along_long_axis(primary: Cuboid, other: Cuboid) -> Cuboid:
-    """`primary`'s cross-section, with its long axis stretched to cover `other` too."""
-    axis = max(range(3), key=lambda i: primary.size[i])
+    """`primary`'s cross-section, stretched along the pipe's axis to cover `other` too.
+
+    The axis is the longer box's: a short close-up view of a long pipe must not turn it.
+    """
+    longer = primary if max(primary.size) >= max(other.size) else other
+    axis = max(range(3), key=lambda i: longer.size[i])
     lo, hi = list(primary.lo), list(primary.hi)
     lo[axis] = min(lo[axis], other.lo[axis])
     hi[axis] = max(hi[axis], other.hi[axis])
