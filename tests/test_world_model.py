@@ -90,3 +90,23 @@ def test_the_next_stretch_of_a_pipe_is_the_same_pipe() -> None:
     assert [c.name for c in changes] == ["gas_main"]
     assert model.objects["gas_main"].bounds.hi[0] == pytest.approx(1.524)
     assert len(model.objects) == 1
+
+
+def test_a_lone_neighbour_is_not_taken_for_the_mapped_pipe() -> None:
+    """A tile that sees only a pipe 11 in beside the mapped target reports a new object."""
+    model = _model()
+    neighbour = Cuboid((0.0, 0.62, -1.19), (0.76, 0.80, -1.12))
+    changes = model.integrate([Detection(neighbour, 0.109, "radar")])
+    assert [(c.change, c.name) for c in changes] == [("object_added", "found_1")]
+    assert model.objects["gas_main"].status == "suspected"
+
+
+def test_a_close_up_of_a_pipe_keeps_its_axis() -> None:
+    """A short exposure of a long pipe refines its cross-section and keeps its length."""
+    model = _model()
+    model.integrate([Detection(Cuboid((0.0, 0.86, -1.26), (1.524, 0.96, -1.16)), 0.03, "radar")])
+    close_up = Cuboid((0.40, 0.861, -1.259), (0.50, 0.959, -1.161))
+    model.integrate([Detection(close_up, 0.0127, "exposure")], exposed=True)
+    target = model.objects["gas_main"]
+    assert target.bounds.lo[0] == pytest.approx(0.0) and target.bounds.hi[0] == pytest.approx(1.524)
+    assert target.bounds.lo[1] == pytest.approx(0.861)
