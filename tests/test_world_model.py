@@ -93,9 +93,9 @@ def test_the_next_stretch_of_a_pipe_is_the_same_pipe() -> None:
 
 
 def test_a_lone_neighbour_is_not_taken_for_the_mapped_pipe() -> None:
-    """A tile that sees only a pipe 11 in beside the mapped target reports a new object."""
+    """A tile that sees only a pipe 9 in beside the mapped target reports a new object."""
     model = _model()
-    neighbour = Cuboid((0.0, 0.62, -1.19), (0.76, 0.80, -1.12))
+    neighbour = Cuboid((0.0, 0.55, -1.19), (0.76, 0.73, -1.12))
     changes = model.integrate([Detection(neighbour, 0.109, "radar")])
     assert [(c.change, c.name) for c in changes] == [("object_added", "found_1")]
     assert model.objects["gas_main"].status == "suspected"
