@@ -64,14 +64,8 @@ class StopActivity(RexBehaviour):
         ctx = self.ctx
         motion = ctx.machine.stow()
         if motion is not None:
-            ctx.bus.emit(
-                "motion",
-                tool=motion.tool,
-                t0_s=round(ctx.clock_s, 3),
-                duration_s=round(motion.duration_s, 3),
-                times_s=list(motion.times_s),
-                q=[list(q) for q in motion.q],
-            )
+            ctx.publish_motion(motion)
+            ctx.link.advance(motion.duration_s)  # the ground's clock runs with the supervisor's
             ctx.advance_clock(motion.duration_s)
         ctx.decision = None
         ctx.add_step("stop", "site", ctx.reason, "stop::" + (ctx.outcome or "stop"))

@@ -12,7 +12,7 @@ from rex_bt.events import EventBus
 from rex_bt.interface import CountingLink
 from rex_bt.knowledge.decisions import Decision
 from rex_bt.knowledge.evaluation import Knowledge
-from rex_bt.machine import Machine
+from rex_bt.machine import Machine, TimedMotion
 from rex_bt.results import Step
 from rex_bt.scenario_types import Scenario
 from rex_bt.strategies import Piece, Strategy
@@ -86,6 +86,15 @@ class RunContext:
             heading=self.decision.heading if self.decision is not None else None,
         )
         return step
+
+    def publish_motion(self, motion: TimedMotion, t0_s: float | None = None,
+                       **extra: Any) -> None:
+        """A timed arm motion as a `motion` event (starting now unless `t0_s` is given)."""
+        self.bus.emit(
+            "motion", tool=motion.tool, t0_s=round(self.clock_s if t0_s is None else t0_s, 3),
+            duration_s=round(motion.duration_s, 3), times_s=list(motion.times_s),
+            q=[list(q) for q in motion.q], **extra,
+        )
 
     def publish_changes(self, changes: list[ModelChange]) -> None:
         """World-model changes as events."""

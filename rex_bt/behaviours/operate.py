@@ -84,9 +84,7 @@ class Operate(RexBehaviour):
         before = ctx.machine.tool
         change_s, stowing = ctx.machine.mount(self.tool)
         if stowing is not None:
-            ctx.bus.emit("motion", tool=stowing.tool, t0_s=round(ctx.clock_s, 3),
-                         duration_s=round(stowing.duration_s, 3), times_s=list(stowing.times_s),
-                         q=[list(q) for q in stowing.q])
+            ctx.publish_motion(stowing)
         if change_s > 0:
             ctx.bus.emit("tool_change", from_tool=before, to_tool=self.tool,
                          duration_s=round(change_s, 3))
@@ -221,9 +219,7 @@ class Operate(RexBehaviour):
         self._resend = None
         command, back = resume_command(ctx.machine, resend)
         if back is not None:
-            ctx.bus.emit("motion", tool=back.tool, t0_s=round(ctx.clock_s, 3),
-                         duration_s=round(back.duration_s, 3), times_s=list(back.times_s),
-                         q=[list(q) for q in back.q])
+            ctx.publish_motion(back)
         ctx.link.send(command)
         self._sent += 1
         duration = (command.duration_s if isinstance(command, ScanCommand)
@@ -243,9 +239,7 @@ class Operate(RexBehaviour):
                      passes=len(prepared.passes), duration_s=round(prepared.duration_s, 3))
         t0 = ctx.clock_s
         for motion, work_pass in zip(prepared.motions, prepared.passes, strict=True):
-            ctx.bus.emit("motion", tool=motion.tool, t0_s=round(t0, 3),
-                         duration_s=round(motion.duration_s, 3), times_s=list(motion.times_s),
-                         q=[list(q) for q in motion.q], swept=work_pass.swept.as_dict())
+            ctx.publish_motion(motion, t0, swept=work_pass.swept.as_dict())
             t0 += work_pass.duration_s
 
     def _receive(self, report: Report) -> None:

@@ -19,9 +19,7 @@ def safe_state(ctx: RunContext) -> None:
         return
     motion = ctx.machine.stow()
     if motion is not None:
-        ctx.bus.emit("motion", tool=motion.tool, t0_s=round(ctx.clock_s, 3),
-                     duration_s=round(motion.duration_s, 3), times_s=list(motion.times_s),
-                     q=[list(q) for q in motion.q])
+        ctx.publish_motion(motion)
         ctx.link.advance(motion.duration_s)
         ctx.advance_clock(motion.duration_s)
 
