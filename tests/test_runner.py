@@ -52,16 +52,16 @@ def test_the_two_models_agree_at_the_end() -> None:
 
 def test_the_obstruction_is_found_by_the_first_scan() -> None:
     """The unmapped water line enters the world model at the first scan, not before."""
-    seen: list[tuple[int, str]] = []
+    seen: list[str] = []  # "step" for each listing step, else the name of an added object
 
     def listen(event):  # type: ignore[no-untyped-def]
         if event.kind == "step":
-            seen.append((event.data["n"], "step"))
+            seen.append("step")
         if event.kind == "world_model" and event.data["change"] == "object_added":
-            seen.append((event.data.get("n", 0), event.data["name"]))
+            seen.append(event.data["name"])
 
     run_world(WORLDS / "paper_example.yaml", strategy="volume", listeners=[listen])
-    names = [name for _, name in seen]
+    names = seen
     first_found = names.index("found_1")
     assert names[:first_found].count("step") == 3  # start, preplan, scan
 

@@ -6,20 +6,18 @@ from py_trees.common import Status
 
 from rex_bt.behaviours.base import RexBehaviour
 from rex_bt.knowledge.decisions import Decision
+from rex_bt.scenario_types import Tools
 from rex_bt.world_model import Domain
 
 TOOL_OF = {"scan": "scanner", "primary": "primary", "secondary": "secondary"}
 
 
-def element_of(ctx_tools: object, activity: str) -> tuple[float, float, float]:
+def element_of(tools: Tools, activity: str) -> tuple[float, float, float]:
     """The gross element a tool works without moving the arm [m] (paper 2.4.1)."""
-    from rex_bt.scenario_types import Tools
-
-    assert isinstance(ctx_tools, Tools)
     if activity == "scan":
-        s = ctx_tools.scanner
+        s = tools.scanner
         return (s.head_x_m, s.head_y_m, 100.0)  # a scan element is a footprint, any depth
-    spec = ctx_tools.primary if activity == "primary" else ctx_tools.secondary
+    spec = tools.primary if activity == "primary" else tools.secondary
     return (spec.reach_x_m, spec.reach_y_m, spec.reach_z_m)
 
 
