@@ -19,10 +19,10 @@ from pathlib import Path
 from typing import Any
 
 import rex_bt.machine as machine_module
-from rex_bt.events import Event
 from rex_bt.knowledge.rulebook import SHIPPED
-from rex_bt.runner import run_scenario
-from rex_bt.scenario import load_scenario
+from rex_bt.run.events import Event
+from rex_bt.run.runner import run_scenario
+from rex_bt.world.scenario import load_scenario
 from robot.motion import MotionPlan
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -34,7 +34,7 @@ def _campaign(out: Path, worlds: int, strategies: str, *extra: str) -> float:
 
 def _profile(worlds_dir: Path, runs: int, top: int) -> None:
     from rex_bt.campaign.plan import STRATEGIES
-    from rex_bt.runner import run_world
+    from rex_bt.run.runner import run_world
 
     worlds = sorted(worlds_dir.glob("*.yaml"))[:runs]
     profiler = cProfile.Profile()

@@ -25,7 +25,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 TARGETS_S = {"element": 5.0, "sequence": 5.0, "volume": 2.0}
-STARTUP = "import rex_bt.cli, rex_bt.runner, pinocchio, coal, ruckig, py_trees"
+STARTUP = "import rex_bt.cli, rex_bt.run.runner, pinocchio, coal, ruckig, py_trees"
 
 
 def timed(argv: list[str]) -> tuple[float, float, bytes]:

@@ -11,9 +11,9 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from rex_bt.runner import run_scenario
-from rex_bt.scenario import DEFAULT_SENSORS, load_scenario_text
+from rex_bt.run.runner import run_scenario
 from rex_bt.sim.realistic import detection_probability
+from rex_bt.world.scenario import DEFAULT_SENSORS, load_scenario_text
 
 OFFSETS_FT = (0.0, 0.5, 1.0, 2.0)
 ATTENUATIONS_DB_M = (2.0, 16.0, 24.0)

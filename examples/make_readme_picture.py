@@ -12,10 +12,10 @@ import argparse
 import tempfile
 from pathlib import Path
 
-from rex_bt.runner import PAPER_EXAMPLE, run_scenario
-from rex_bt.scenario import load_scenario
+from rex_bt.run.runner import PAPER_EXAMPLE, run_scenario
 from rex_bt.viz.chromium import screenshot
 from rex_bt.viz.recorder import Recorder
+from rex_bt.world.scenario import load_scenario
 
 REPO = Path(__file__).resolve().parent.parent
 MID_EXCAVATION = 0.4  # share of the animation at which the picture is taken

@@ -9,7 +9,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Literal, Protocol
 
-from rex_bt.geometry import Cuboid
+from rex_bt.world.geometry import Cuboid
 
 ToolName = Literal["scanner", "primary", "secondary"]
 Heading = Literal["down", "+x", "-x", "+y", "-y"]

@@ -12,9 +12,9 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from rex_bt.geometry import Cuboid
 from rex_bt.interface import WorkPass
-from rex_bt.scenario_types import SiteSpec
+from rex_bt.world.geometry import Cuboid
+from rex_bt.world.scenario_types import SiteSpec
 from robot.clearance import Box
 from robot.model import RexArm, TruckPlacement
 from robot.motion import MotionFailure, MotionPlan, ToolTarget, limits_of, plan_motion

@@ -11,8 +11,8 @@ import math
 from abc import ABC, abstractmethod
 from dataclasses import dataclass
 
-from rex_bt.geometry import Cuboid, ends_on_site_faces, extend_out_of_site, principal_axis
-from rex_bt.tally import Tally
+from rex_bt.run.tally import Tally
+from rex_bt.world.geometry import Cuboid, ends_on_site_faces, extend_out_of_site, principal_axis
 from rex_bt.world_model import WorldModel
 
 HEADING_AXIS = {"down": 2, "+x": 0, "-x": 0, "+y": 1, "-y": 1}

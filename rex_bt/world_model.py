@@ -10,9 +10,9 @@ from collections.abc import Iterable
 from dataclasses import dataclass, replace
 from typing import Literal
 
-from rex_bt.geometry import Cuboid
 from rex_bt.interface import Detection
-from rex_bt.scenario_types import FERROUS_MATERIALS, SiteSpec
+from rex_bt.world.geometry import Cuboid
+from rex_bt.world.scenario_types import FERROUS_MATERIALS, SiteSpec
 
 ObjectStatus = Literal["suspected", "detected", "exposed"]
 DomainStatus = Literal["inactive", "active", "completed"]

@@ -185,8 +185,8 @@ def base_log() -> str:
     from test_log import emit_paper_run
     from test_report import paper_result
 
-    from rex_bt.events import EventBus
-    from rex_bt.log import LogWriter, make_header
+    from rex_bt.run.events import EventBus
+    from rex_bt.run.log import LogWriter, make_header
 
     with tempfile.TemporaryDirectory() as folder:
         path = Path(folder) / "base.jsonl"
@@ -298,7 +298,7 @@ def stubbed_work() -> Iterator[None]:
     import rex_bt.cli as cli
     import rex_bt.commands.reach as reach
     import rex_bt.console.app as console_app
-    import rex_bt.runner as runner
+    import rex_bt.run.runner as runner
     import rex_bt.viz.live as live
 
     def accept(*_args: Any, **_kwargs: Any) -> Any:

@@ -10,10 +10,10 @@ from rex_bt.knowledge.decisions import Decision
 from rex_bt.knowledge.evaluation import Knowledge, Transition
 from rex_bt.knowledge.planning import Planner, ToolSizes
 from rex_bt.knowledge.rulebook import Rulebook, load_rulebook
-from rex_bt.scenario import load_scenario
-from rex_bt.scenario_types import Scenario
+from rex_bt.run.tally import Tally
 from rex_bt.sim.site import SimulatedSite
-from rex_bt.tally import Tally
+from rex_bt.world.scenario import load_scenario
+from rex_bt.world.scenario_types import Scenario
 from rex_bt.world_model import Domain, WorldModel
 
 WORLDS = Path(__file__).resolve().parent.parent / "worlds"

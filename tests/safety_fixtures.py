@@ -9,12 +9,12 @@ from typing import Any
 
 import numpy as np
 
-from rex_bt.events import Event
-from rex_bt.results import RunResult
-from rex_bt.runner import run_scenario
+from rex_bt.run.events import Event
+from rex_bt.run.results import RunResult
+from rex_bt.run.runner import run_scenario
 from rex_bt.safety.faults import with_faults
-from rex_bt.scenario import load_scenario
-from rex_bt.scenario_types import Scenario
+from rex_bt.world.scenario import load_scenario
+from rex_bt.world.scenario_types import Scenario
 
 WORLD = Path(__file__).resolve().parent.parent / "worlds" / "paper_example.yaml"
 TIMELESS = ("sim_time_s", "ticks", "halt_overhead_s")

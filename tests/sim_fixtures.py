@@ -8,8 +8,8 @@ from __future__ import annotations
 
 from dataclasses import replace
 
-from rex_bt.geometry import Cuboid
-from rex_bt.scenario_types import (
+from rex_bt.world.geometry import Cuboid
+from rex_bt.world.scenario_types import (
     BuriedObject,
     ExcavatorSpec,
     Fault,
@@ -71,7 +71,7 @@ def pipe_along_y(
 
 
 def sensors() -> tuple[SensorSpec, ...]:
-    """Return the loader's default sensors (rex_bt/scenario.py), copied to stand alone."""
+    """Return the loader's default sensors (rex_bt/world/scenario.py), copied to stand alone."""
     return (
         SensorSpec("magnetometer", max_range_m=2.5, accuracy_m=0.05, min_size_at_1m_m=0.02),
         SensorSpec("radar", max_range_m=2.5, accuracy_m=0.03, min_size_at_1m_m=0.03),

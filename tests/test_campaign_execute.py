@@ -13,9 +13,9 @@ from rex_bt.campaign.execute import ROW_FIELDS
 from rex_bt.campaign.plan import world_file_name
 from rex_bt.campaign.run import CampaignConfig, run_campaign
 from rex_bt.campaign.store import read_jsonl, row_key
-from rex_bt.runner import run_world
-from rex_bt.scenario import load_scenario
-from rex_bt.worldgen import generate_world_text
+from rex_bt.run.runner import run_world
+from rex_bt.world.scenario import load_scenario
+from rex_bt.world.worldgen import generate_world_text
 
 # Generator seeds of a dozen varied worlds (outcomes exposed and unreachable) whose volume runs are
 # short with today's runner, so that three executions of the set fit in about 30 s on 2 cores.

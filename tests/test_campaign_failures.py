@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 from rex_bt.campaign.store import read_jsonl
-from rex_bt.worldgen import generate_world_text
+from rex_bt.world.worldgen import generate_world_text
 
 REPO = Path(__file__).resolve().parent.parent
 

@@ -13,7 +13,7 @@ import pytest
 
 from rex_bt.campaign.plan import world_file_name
 from rex_bt.campaign.store import read_jsonl, row_key
-from rex_bt.worldgen import generate_world_text
+from rex_bt.world.worldgen import generate_world_text
 
 SEEDS = (4, 5, 7, 11, 14, 15)  # worlds whose volume runs take about a second or less
 

@@ -1,6 +1,6 @@
 """`rex run`, `rex report`, `rex tree`, `rex compare`, in-process through `rex_bt.cli.main`.
 
-The first group stands a scripted runner in for `rex_bt.runner` to check the wiring (exit codes,
+The first group stands a scripted runner in for `rex_bt.run.runner` to check the wiring (exit codes,
 JSON, logs) quickly; the second runs the real runner on the paper's example.
 """
 
@@ -21,13 +21,13 @@ from test_report import paper_result
 
 from rex_bt.cli import main
 from rex_bt.errors import RulebookError
-from rex_bt.events import EventBus, Listener
-from rex_bt.results import RunResult
+from rex_bt.run.events import EventBus, Listener
+from rex_bt.run.results import RunResult
 
 REPO = Path(__file__).resolve().parents[1]
 PAPER_WORLD = REPO / "worlds" / "paper_example.yaml"
-HAVE_RUNNER = importlib.util.find_spec("rex_bt.runner") is not None
-HAVE_TREES = importlib.util.find_spec("rex_bt.trees") is not None
+HAVE_RUNNER = importlib.util.find_spec("rex_bt.run.runner") is not None
+HAVE_TREES = importlib.util.find_spec("rex_bt.run.trees") is not None
 Run = Callable[..., tuple[int, str, str]]
 
 
@@ -67,12 +67,12 @@ def scripted_run(scenario: Any, *, strategy: str = "volume", rules: Any = None, 
 
 @pytest.fixture
 def scripted_runner(monkeypatch: pytest.MonkeyPatch) -> Iterator[None]:
-    """Install the scripted runner as `rex_bt.runner`."""
-    module = types.ModuleType("rex_bt.runner")
+    """Install the scripted runner as `rex_bt.run.runner`."""
+    module = types.ModuleType("rex_bt.run.runner")
     module.PAPER_EXAMPLE = PAPER_WORLD  # type: ignore[attr-defined]
     module.STRATEGIES = ("element", "sequence", "volume")  # type: ignore[attr-defined]
     module.run_scenario = scripted_run  # type: ignore[attr-defined]
-    monkeypatch.setitem(sys.modules, "rex_bt.runner", module)
+    monkeypatch.setitem(sys.modules, "rex_bt.run.runner", module)
     yield
 
 
@@ -195,8 +195,8 @@ def test_report_of_a_non_log_exits_2(rex: Run, tmp_path: Path) -> None:
 
 # --- the real runner on the paper's example -------------------------------------------------
 
-real = pytest.mark.skipif(not HAVE_RUNNER, reason="rex_bt.runner has not landed")
-trees = pytest.mark.skipif(not HAVE_TREES, reason="rex_bt.trees has not landed")
+real = pytest.mark.skipif(not HAVE_RUNNER, reason="rex_bt.run.runner has not landed")
+trees = pytest.mark.skipif(not HAVE_TREES, reason="rex_bt.run.trees has not landed")
 
 
 @real

@@ -9,8 +9,6 @@ import pytest
 from py_trees.blackboard import Blackboard
 from tree_fixtures import WORLDS, tick_statuses
 
-from rex_bt.events import EventBus
-from rex_bt.geometry import Cuboid
 from rex_bt.knowledge.decisions import Decision
 from rex_bt.knowledge.fallbacks import (
     SCAN_CLOSE_STANDOFF_M,
@@ -26,9 +24,11 @@ from rex_bt.knowledge.fallbacks import (
     secondary_lance,
     secondary_trench,
 )
-from rex_bt.runner import build_context, run_scenario
-from rex_bt.scenario import load_scenario, load_scenario_text
-from rex_bt.state import STATE_VERSION, SavedRun, load_state, save_state
+from rex_bt.run.events import EventBus
+from rex_bt.run.runner import build_context, run_scenario
+from rex_bt.run.state import STATE_VERSION, SavedRun, load_state, save_state
+from rex_bt.world.geometry import Cuboid
+from rex_bt.world.scenario import load_scenario, load_scenario_text
 from rex_bt.world_model import WorldModel
 from robot.model import RexArm, TruckPlacement
 from robot.reach import parking_advice

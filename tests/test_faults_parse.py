@@ -10,9 +10,9 @@ from safety_fixtures import paper, run_with, unbroken
 from rex_bt.errors import RexError, WorldFileError
 from rex_bt.report import format_listing
 from rex_bt.safety.faults import describe, parse_fault
-from rex_bt.scenario import load_scenario_text
 from rex_bt.sim.metrics import GAS_PEAK_PPM, GasModel
 from rex_bt.sim.site import SimulatedSite
+from rex_bt.world.scenario import load_scenario_text
 
 
 @pytest.mark.parametrize(("text", "message"), [

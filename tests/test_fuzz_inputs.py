@@ -18,8 +18,8 @@ from hypothesis import strategies as st
 
 from rex_bt.errors import RexError
 from rex_bt.safety.faults import parse_fault
-from rex_bt.scenario import load_scenario
-from rex_bt.units import UnitError, parse_quantity
+from rex_bt.world.scenario import load_scenario
+from rex_bt.world.units import UnitError, parse_quantity
 
 REPO = Path(__file__).resolve().parents[1]
 PAPER = load_scenario(REPO / "worlds" / "paper_example.yaml")

@@ -1,4 +1,4 @@
-"""Tests of rex_bt.geometry: two-point <-> face, clipping, union volume, extension."""
+"""Tests of rex_bt.world.geometry: two-point <-> face, clipping, union volume, extension."""
 
 import itertools
 
@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from rex_bt.errors import GeometryError
-from rex_bt.geometry import (
+from rex_bt.world.geometry import (
     Cuboid,
     TwoPoint,
     clip,

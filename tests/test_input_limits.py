@@ -11,11 +11,11 @@ import pytest
 
 from rex_bt.cli import main
 from rex_bt.errors import RulebookError, WorldFileError
-from rex_bt.input_files import MAX_WORLD_BYTES, MAX_YAML_NODES
-from rex_bt.input_limits import MAX_ELEMENTS, MAX_SOIL_CELLS, element_count, soil_cells
 from rex_bt.knowledge.rulebook import load_rulebook, parse_rulebook, shipped_names
-from rex_bt.scenario import load_scenario, load_scenario_text
-from rex_bt.worldgen import generate_world_text
+from rex_bt.world.input_files import MAX_WORLD_BYTES, MAX_YAML_NODES
+from rex_bt.world.input_limits import MAX_ELEMENTS, MAX_SOIL_CELLS, element_count, soil_cells
+from rex_bt.world.scenario import load_scenario, load_scenario_text
+from rex_bt.world.worldgen import generate_world_text
 
 REPO = Path(__file__).resolve().parents[1]
 WORLDS = REPO / "worlds"

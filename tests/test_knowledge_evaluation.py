@@ -7,14 +7,14 @@ from pathlib import Path
 
 from knowledge_fixtures import dry_run
 
-from rex_bt.geometry import Cuboid
 from rex_bt.knowledge.evaluation import Transition
 from rex_bt.knowledge.planning import Planner, ToolSizes
 from rex_bt.knowledge.rulebook import load_rulebook
-from rex_bt.tally import Tally
-from rex_bt.units import IN_M
+from rex_bt.run.tally import Tally
+from rex_bt.world.geometry import Cuboid
+from rex_bt.world.units import IN_M
+from rex_bt.world.worldgen import generate_world_text
 from rex_bt.world_model import Domain, WorldModel
-from rex_bt.worldgen import generate_world_text
 
 
 def _transitions(world: str) -> list[Transition]:

@@ -7,12 +7,12 @@ from pathlib import Path
 
 import pytest
 
-from rex_bt.geometry import Cuboid
 from rex_bt.knowledge.rulebook import load_rulebook
-from rex_bt.results import RunResult
-from rex_bt.runner import run_scenario, run_world
-from rex_bt.scenario import load_scenario_text
-from rex_bt.worldgen import generate_world_text
+from rex_bt.run.results import RunResult
+from rex_bt.run.runner import run_scenario, run_world
+from rex_bt.world.geometry import Cuboid
+from rex_bt.world.scenario import load_scenario_text
+from rex_bt.world.worldgen import generate_world_text
 
 REPO = Path(__file__).resolve().parents[1]
 

@@ -5,12 +5,12 @@ from __future__ import annotations
 import pytest
 from knowledge_fixtures import dry_run
 
-from rex_bt.geometry import Cuboid
 from rex_bt.knowledge.decisions import Decision
 from rex_bt.knowledge.planning import Planner, ToolSizes
 from rex_bt.knowledge.rulebook import load_rulebook
-from rex_bt.tally import Tally
-from rex_bt.units import IN_M
+from rex_bt.run.tally import Tally
+from rex_bt.world.geometry import Cuboid
+from rex_bt.world.units import IN_M
 from rex_bt.world_model import KnownObject, WorldModel
 
 SITE = Cuboid((0.0, 0.0, -60 * IN_M), (60 * IN_M, 60 * IN_M, 0.0))

@@ -40,7 +40,7 @@ def test_the_obstruction_is_unknown_until_the_first_scan() -> None:
     """The world model starts from the map only: the unmapped water line is not in it."""
     from knowledge_fixtures import WORLDS
 
-    from rex_bt.scenario import load_scenario
+    from rex_bt.world.scenario import load_scenario
     from rex_bt.world_model import WorldModel
 
     model = WorldModel.from_preplan(load_scenario(WORLDS / "paper_example.yaml").spec)
@@ -63,7 +63,7 @@ def test_improved_rules_trench_where_the_1985_rules_give_up() -> None:
     import tempfile
     from pathlib import Path
 
-    from rex_bt.worldgen import generate_world_text
+    from rex_bt.world.worldgen import generate_world_text
 
     with tempfile.TemporaryDirectory() as tmp:
         world = Path(tmp) / "random_11.yaml"

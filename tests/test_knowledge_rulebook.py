@@ -12,7 +12,7 @@ import yaml
 
 from rex_bt.errors import RulebookError
 from rex_bt.knowledge.rulebook import SHIPPED, Rulebook, load_rulebook, parse_rulebook
-from rex_bt.units import IN_M
+from rex_bt.world.units import IN_M
 
 
 def _paper_doc() -> dict[str, Any]:

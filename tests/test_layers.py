@@ -18,15 +18,15 @@ ROOT = Path(__file__).resolve().parent.parent
 # The wiring: the only modules that may build or hold the simulated ground (truth) besides sim/.
 SIM_IMPORTERS = (
     "rex_bt/sim/",
-    "rex_bt/runner.py",  # builds the ground, reads its truth metrics for the result
-    "rex_bt/state.py",  # saves and restores the ground with a halted run
+    "rex_bt/run/runner.py",  # builds the ground, reads its truth metrics for the result
+    "rex_bt/run/state.py",  # saves and restores the ground with a halted run
     "rex_bt/commands/",  # the CLI's commands wire worlds to runs
     "rex_bt/campaign/",  # many runs, their truth columns
     "rex_bt/report/",  # the report's truth metrics
 )
 # The supervisor's decision making: neither the truth nor the view.
 SUPERVISOR = (
-    "rex_bt/trees.py",
+    "rex_bt/run/trees.py",
     "rex_bt/behaviours/",
     "rex_bt/knowledge/",
     "rex_bt/strategies.py",
@@ -84,8 +84,8 @@ def test_the_tree_keeps_the_import_contract() -> None:
     ("rex_bt/knowledge/planning.py", "from ..sim import truth\n"),
     ("rex_bt/world_model.py", "import rex_bt.viz.scene\n"),
     ("rex_bt/safety/sensed_site.py", "from rex_bt import sim\n"),
-    ("robot/motion.py", "from rex_bt.geometry import Cuboid\n"),
-    ("rex_bt/trees.py", "def f():\n    from rex_bt.sim.soil import SoilGrid\n"),
+    ("robot/motion.py", "from rex_bt.world.geometry import Cuboid\n"),
+    ("rex_bt/run/trees.py", "def f():\n    from rex_bt.sim.soil import SoilGrid\n"),
 ])
 def test_a_forbidden_import_is_caught(path: str, line: str) -> None:
     """Adding one forbidden import (absolute, relative, or inside a function) is a violation."""
@@ -97,7 +97,7 @@ def test_a_forbidden_import_is_caught(path: str, line: str) -> None:
 def test_the_run_context_holds_no_truth() -> None:
     """The leaves' shared context is typed with the supervisor's spec, never the whole world."""
     from rex_bt.behaviours.context import RunContext
-    from rex_bt.scenario_types import SiteSpec
+    from rex_bt.world.scenario_types import SiteSpec
 
     hints = typing.get_type_hints(RunContext)
     assert hints["scenario"] is SiteSpec

@@ -9,10 +9,10 @@ import numpy as np
 import pytest
 from test_report import paper_result
 
-from rex_bt.events import Event, EventBus
-from rex_bt.log import LogError, LogWriter, make_header, read_log
 from rex_bt.report import format_report, result_from_events, result_from_log, site_of_log
-from rex_bt.results import RunResult
+from rex_bt.run.events import Event, EventBus
+from rex_bt.run.log import LogError, LogWriter, make_header, read_log
+from rex_bt.run.results import RunResult
 
 SITE = {"length_x_m": 1.524, "width_y_m": 1.524, "depth_m": 1.524}
 

@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 from rex_bt.cli import main
-from rex_bt.output_paths import OutputPathError, check_output_dir, check_outputs
+from rex_bt.run.output_paths import OutputPathError, check_output_dir, check_outputs
 from tests.safety_fixtures import WORLD
 
 QUICK_S = 20.0  # refused before any digging (a run of the paper's example to 1000 s is longer)

@@ -8,11 +8,11 @@ from typing import Any
 import numpy as np
 import pytest
 
-from rex_bt.events import Event
-from rex_bt.geometry import Cuboid
-from rex_bt.runner import run_scenario
-from rex_bt.scenario import load_scenario_text
-from rex_bt.worldgen import generate_world_text
+from rex_bt.run.events import Event
+from rex_bt.run.runner import run_scenario
+from rex_bt.world.geometry import Cuboid
+from rex_bt.world.scenario import load_scenario_text
+from rex_bt.world.worldgen import generate_world_text
 from robot.model import ARM_LINKS
 
 SEEDS = (3, 11, 17, 29)

@@ -19,9 +19,9 @@ from rex_bt.report import (
     format_stats,
     result_from_json,
 )
-from rex_bt.results import RunResult, RunStats, Step
-from rex_bt.scenario_types import Site
-from rex_bt.units import FT_M
+from rex_bt.run.results import RunResult, RunStats, Step
+from rex_bt.world.scenario_types import Site
+from rex_bt.world.units import FT_M
 
 # The paper's section 3.3 listing, as the runner would report it.
 PAPER_STEPS = (

@@ -11,8 +11,8 @@ import sys
 import time
 from pathlib import Path
 
-from rex_bt.runner import run_scenario
-from rex_bt.state import load_state
+from rex_bt.run.runner import run_scenario
+from rex_bt.run.state import load_state
 from tests.safety_fixtures import WORLD, run_with, stats_without_time, unbroken
 
 

@@ -8,11 +8,11 @@ from pathlib import Path
 
 import pytest
 
-from rex_bt.results import RunResult
-from rex_bt.runner import run_scenario
+from rex_bt.run.results import RunResult
+from rex_bt.run.runner import run_scenario
+from rex_bt.run.state import load_state
 from rex_bt.safety.faults import with_faults
 from rex_bt.safety.operator import Operator
-from rex_bt.state import load_state
 from tests.safety_fixtures import paper, stats_without_time
 
 STRATEGIES = ("element", "sequence", "volume")

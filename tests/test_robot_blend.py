@@ -11,8 +11,8 @@ from robot_fixtures import DOWN, SITE, arm
 
 from rex_bt.errors import RulebookError
 from rex_bt.knowledge.rulebook import load_rulebook, parse_rulebook, shipped_names
-from rex_bt.runner import PAPER_EXAMPLE, run_scenario
-from rex_bt.scenario import load_scenario
+from rex_bt.run.runner import PAPER_EXAMPLE, run_scenario
+from rex_bt.world.scenario import load_scenario
 from robot.blend import plan_blended, plan_checked_blend, via_velocities
 from robot.clearance import Box, ClearanceChecker
 from robot.model import RexArm

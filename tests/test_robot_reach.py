@@ -39,7 +39,7 @@ def test_far_away_site_is_reported_as_missed(arm: RexArm) -> None:
 
 def test_reach_command_prints_json(capsys: pytest.CaptureFixture[str]) -> None:
     """`rex reach WORLD --json` prints one entry per tool and heading."""
-    pytest.importorskip("rex_bt.scenario")
+    pytest.importorskip("rex_bt.world.scenario")
     from rex_bt.cli import main
 
     assert main(["reach", str(WORLD), "--json", "--resolution", "0.5"]) == 0

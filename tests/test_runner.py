@@ -9,8 +9,8 @@ import pytest
 from knowledge_fixtures import PAPER_STEPS
 
 from rex_bt.knowledge.rulebook import load_rulebook
-from rex_bt.results import RunResult
-from rex_bt.runner import STRATEGY_NAMES, run_world
+from rex_bt.run.results import RunResult
+from rex_bt.run.runner import STRATEGY_NAMES, run_world
 
 WORLDS = Path(__file__).resolve().parent.parent / "worlds"
 PAPER_ORDER = [("start", "site"), ("preplan", "site"), *PAPER_STEPS, ("stop", "site")]

@@ -6,9 +6,9 @@ from pathlib import Path
 
 import pytest
 
-from rex_bt.log import LogWriter, make_header, read_log
 from rex_bt.machine import Machine
-from rex_bt.runner import run_world
+from rex_bt.run.log import LogWriter, make_header, read_log
+from rex_bt.run.runner import run_world
 from robot.errors import RobotError
 
 WORLDS = Path(__file__).resolve().parent.parent / "worlds"
@@ -68,7 +68,7 @@ def test_a_campaign_run_that_hits_a_bug_is_an_error_row_unless_strict(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
     """`rex campaign`: a bug is an error row, and with --strict (REX_STRICT) it propagates."""
-    import rex_bt.runner
+    import rex_bt.run.runner
     from rex_bt.campaign.execute import run_task
     from rex_bt.campaign.plan import Task
     from rex_bt.errors import STRICT_ENV
@@ -76,7 +76,7 @@ def test_a_campaign_run_that_hits_a_bug_is_an_error_row_unless_strict(
     def buggy(*args: object, **kwargs: object) -> None:
         raise ZeroDivisionError("a bug")
 
-    monkeypatch.setattr(rex_bt.runner, "run_scenario", buggy)
+    monkeypatch.setattr(rex_bt.run.runner, "run_scenario", buggy)
     task = Task(str(WORLDS / "paper_example.yaml"), "volume", "paper1985", None, 0)
     with pytest.raises(ZeroDivisionError):
         run_task(task)

@@ -8,10 +8,10 @@ import numpy as np
 import py_trees
 from py_trees.common import Status
 
-from rex_bt.events import EventBus
 from rex_bt.interface import SiteSensors
 from rex_bt.machine import Machine
-from rex_bt.runner import build_context
+from rex_bt.run.events import EventBus
+from rex_bt.run.runner import build_context
 from rex_bt.safety.guards import ToolHealth
 from rex_bt.safety.operator import Operator
 from tests.safety_fixtures import commanded_q, paper, run_with, stats_without_time, unbroken
@@ -151,8 +151,8 @@ def test_a_fault_of_an_idle_tool_does_not_stop_the_activity() -> None:
 
 def test_guards_sit_in_the_reactive_safety_node() -> None:
     """The runner's tree has the five guards, in order, in the reactive `Safety guards` sequence."""
+    from rex_bt.run.trees import create_rex_tree
     from rex_bt.safety.guards import create_guards
-    from rex_bt.trees import create_rex_tree
 
     root = create_rex_tree(create_guards())
     node = root.children[0]

@@ -7,13 +7,13 @@ from typing import Any
 import pytest
 
 import rex_bt.strategies
-from rex_bt.events import Event
-from rex_bt.geometry import Cuboid
 from rex_bt.knowledge.rulebook import load_rulebook
-from rex_bt.runner import run_scenario
+from rex_bt.run.events import Event
+from rex_bt.run.runner import run_scenario
 from rex_bt.safety.interrupted import zone_violation
-from rex_bt.scenario import load_scenario_text
-from rex_bt.worldgen import generate_world_text
+from rex_bt.world.geometry import Cuboid
+from rex_bt.world.scenario import load_scenario_text
+from rex_bt.world.worldgen import generate_world_text
 from tests.safety_fixtures import paper
 
 

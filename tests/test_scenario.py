@@ -1,17 +1,17 @@
-"""Tests of rex_bt.scenario: shipped worlds load into the schema dataclasses with SI values."""
+"""Tests of rex_bt.world.scenario: shipped worlds load into the schema dataclasses in SI."""
 
 from pathlib import Path
 
 import pytest
 
 from rex_bt.errors import WorldFileError
-from rex_bt.scenario import (
+from rex_bt.world.scenario import (
     DEFAULT_SENSORS,
     load_scenario,
     load_scenario_text,
 )
-from rex_bt.scenario_types import BuriedObject, Scenario, SensorSpec
-from rex_bt.units import FT_M, IN_M
+from rex_bt.world.scenario_types import BuriedObject, Scenario, SensorSpec
+from rex_bt.world.units import FT_M, IN_M
 
 WORLDS = Path(__file__).resolve().parent.parent / "worlds"
 MINIMAL = """

@@ -7,9 +7,9 @@ from pathlib import Path
 import pytest
 from sim_fixtures import IN, paper_example
 
-from rex_bt.geometry import Cuboid
 from rex_bt.interface import Command, Report, ScanCommand, WorkCommand, WorkPass
 from rex_bt.sim import SimulatedSite
+from rex_bt.world.geometry import Cuboid
 
 ALL = ("magnetometer", "radar", "sonar")
 WORLD = Path(__file__).resolve().parents[1] / "worlds" / "paper_example.yaml"
@@ -53,7 +53,7 @@ def test_different_seed_changes_only_the_noise() -> None:
 
 def test_fixture_matches_the_world_file() -> None:
     """The test fixture's objects are where worlds/paper_example.yaml puts them."""
-    scenario_mod = pytest.importorskip("rex_bt.scenario")
+    scenario_mod = pytest.importorskip("rex_bt.world.scenario")
     if not WORLD.exists():
         pytest.skip("worlds/paper_example.yaml not present")
     world = scenario_mod.load_scenario(WORLD)

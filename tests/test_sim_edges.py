@@ -5,10 +5,10 @@ from __future__ import annotations
 import pytest
 from sim_fixtures import FT, IN, paper_example, pipe_along_x, pipe_along_y
 
-from rex_bt.geometry import Cuboid
 from rex_bt.interface import ScanCommand, ScanReport, WorkCommand, WorkPass
-from rex_bt.scenario_types import BuriedObject
 from rex_bt.sim import SimulatedSite
+from rex_bt.world.geometry import Cuboid
+from rex_bt.world.scenario_types import BuriedObject
 
 # The paper's site is 60 in cubed in 1 in cells; its target is a 4 in square pipe 60 in long, so
 # a full shell has, per inch of length, 4 top cells and 4 cells on each long side: 12 x 60 = 720.

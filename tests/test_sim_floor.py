@@ -6,8 +6,8 @@ from pathlib import Path
 
 import pytest
 
-from rex_bt.scenario import load_scenario, load_scenario_text
 from rex_bt.sim import SimulatedSite
+from rex_bt.world.scenario import load_scenario, load_scenario_text
 
 REPO = Path(__file__).resolve().parents[1]
 IN3_M3 = 0.0254**3
@@ -80,7 +80,7 @@ def test_floor_slides_inside_the_site_at_a_wall() -> None:
 def test_floor_is_in_the_run_statistics() -> None:
     """`rex run --json` carries floor_pct and time_floor_s; the listing says them in new lines."""
     from rex_bt.report import format_stats
-    from rex_bt.runner import run_world
+    from rex_bt.run.runner import run_world
 
     result = run_world(REPO / "worlds/rex_field.yaml", rules="keyhole")
     stats = result.as_json()["stats"]

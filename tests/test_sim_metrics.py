@@ -7,12 +7,12 @@ from dataclasses import replace
 import pytest
 from sim_fixtures import FT, IN, paper_example, pipe_along_x
 
-from rex_bt.geometry import Cuboid
 from rex_bt.interface import WorkCommand, WorkPass, WorkReport
-from rex_bt.scenario_types import BuriedObject, Fault
 from rex_bt.sim import SimulatedSite
 from rex_bt.sim.metrics import ExposureShell
 from rex_bt.sim.truth import TrueObjects
+from rex_bt.world.geometry import Cuboid
+from rex_bt.world.scenario_types import BuriedObject, Fault
 
 
 def test_shares_add_up_to_100() -> None:

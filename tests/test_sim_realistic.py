@@ -9,8 +9,6 @@ import numpy as np
 from sim_fixtures import FT, IN, paper_example, pipe_along_x
 
 from rex_bt.interface import ScanCommand, ScanReport
-from rex_bt.scenario import DEFAULT_SENSORS
-from rex_bt.scenario_types import GroundPhysics, Scenario
 from rex_bt.sim import SimulatedSite
 from rex_bt.sim.realistic import (
     CLUTTER_RESPONSE,
@@ -19,6 +17,8 @@ from rex_bt.sim.realistic import (
     face_errors,
 )
 from rex_bt.sim.sensors import cross_section_m, detect_named, footprint_part, range_m
+from rex_bt.world.scenario import DEFAULT_SENSORS
+from rex_bt.world.scenario_types import GroundPhysics, Scenario
 
 REAL = GroundPhysics(sensing="realistic")
 RADAR = DEFAULT_SENSORS["radar"]

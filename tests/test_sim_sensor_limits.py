@@ -4,11 +4,11 @@ from __future__ import annotations
 
 from sim_fixtures import FT, IN, paper_example, pipe_along_x
 
-from rex_bt.geometry import Cuboid
 from rex_bt.interface import ScanCommand, ScanReport
-from rex_bt.scenario_types import BuriedObject, SensorSpec
 from rex_bt.sim import SimulatedSite
 from rex_bt.sim.sensors import can_see, footprint_part
+from rex_bt.world.geometry import Cuboid
+from rex_bt.world.scenario_types import BuriedObject, SensorSpec
 
 RADAR = SensorSpec("radar", max_range_m=2.5, accuracy_m=0.03, min_size_at_1m_m=0.03)
 

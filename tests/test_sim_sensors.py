@@ -5,10 +5,10 @@ from __future__ import annotations
 import pytest
 from sim_fixtures import FT, IN, paper_example, pipe_along_x, pipe_along_y
 
-from rex_bt.geometry import Cuboid
 from rex_bt.interface import Detection, ScanCommand, ScanReport
-from rex_bt.scenario_types import BuriedObject, Fault, Scenario
 from rex_bt.sim import SimulatedSite
+from rex_bt.world.geometry import Cuboid
+from rex_bt.world.scenario_types import BuriedObject, Fault, Scenario
 
 ALL = ("magnetometer", "radar", "sonar")
 SURFACE_Z_M = 0.1  # the scanner's stand-off above the soil

@@ -5,9 +5,9 @@ from __future__ import annotations
 import pytest
 from sim_fixtures import FT, IN, paper_example
 
-from rex_bt.geometry import Cuboid
 from rex_bt.interface import ScanCommand, ScanReport, WorkCommand, WorkPass, WorkReport
 from rex_bt.sim import SimulatedSite, SimulationError
+from rex_bt.world.geometry import Cuboid
 
 SENSORS = ("magnetometer", "radar", "sonar")
 

@@ -6,10 +6,10 @@ import numpy as np
 import pytest
 from sim_fixtures import FT, IN, paper_example
 
-from rex_bt.geometry import Cuboid
 from rex_bt.sim.errors import SimulationError
 from rex_bt.sim.soil import SoilGrid
 from rex_bt.sim.truth import TrueObjects
+from rex_bt.world.geometry import Cuboid
 
 
 def grid() -> SoilGrid:

@@ -5,12 +5,12 @@ from __future__ import annotations
 import pytest
 from sim_fixtures import FT, paper_example
 
-from rex_bt.geometry import Cuboid
 from rex_bt.interface import ScanCommand, WorkCommand, WorkPass
-from rex_bt.runner import run_scenario
-from rex_bt.scenario import load_scenario_text
+from rex_bt.run.runner import run_scenario
 from rex_bt.sim import SimulatedSite
-from rex_bt.worldgen import generate_world_text
+from rex_bt.world.geometry import Cuboid
+from rex_bt.world.scenario import load_scenario_text
+from rex_bt.world.worldgen import generate_world_text
 
 # a primary pass straight down through the obstruction (x = 2.5 ft, 2.5 ft deep)
 THROUGH_OBSTRUCTION = Cuboid((2.3 * FT, 1.0 * FT, -3.0 * FT), (2.7 * FT, 1.4 * FT, 0.0))

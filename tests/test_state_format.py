@@ -14,7 +14,7 @@ from typing import Any
 
 import pytest
 
-from rex_bt.state import STATE_FORMAT, STATE_VERSION, StateError, load_state
+from rex_bt.run.state import STATE_FORMAT, STATE_VERSION, StateError, load_state
 from tests.safety_fixtures import run_with
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -90,12 +90,12 @@ def _tamper(saved: dict[str, Any], old: str, new: str) -> dict[str, Any]:
 @pytest.mark.parametrize(("old", "new", "says"), [
     ('"format":"rex-state"', '"format":"other"', "not a REX state file"),
     ('"version":1', '"version":99', "version 99"),
-    ('"$obj":"rex_bt.tally.Tally"', '"$obj":"os.system"', "a REX state class"),
-    ('"$obj":"rex_bt.tally.Tally"', '"$obj":"subprocess.Popen"', "a REX state class"),
+    ('"$obj":"rex_bt.run.tally.Tally"', '"$obj":"os.system"', "a REX state class"),
+    ('"$obj":"rex_bt.run.tally.Tally"', '"$obj":"subprocess.Popen"', "a REX state class"),
     ('"$nd":"<f8"', '"$nd":"|O"', "numpy dtype"),
     ('"$nd":"<f8","shape":[', '"$nd":"<f8","shape":[7777,', "bytes of"),
     ('"$ref":', '"$ref":-5,"x":', "reference"),
-    ('"strategy":{', '"strategy":{"$obj":"rex_bt.geometry.Cuboid","id":-9,"attrs":{}},"z":{',
+    ('"strategy":{', '"strategy":{"$obj":"rex_bt.world.geometry.Cuboid","id":-9,"attrs":{}},"z":{',
      "field"),
 ])
 def test_a_tampered_file_is_refused_in_one_line(saved: dict[str, Any], tmp_path: Path, old: str,

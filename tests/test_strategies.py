@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import pytest
 
-from rex_bt.geometry import Cuboid, union_volume
+from rex_bt.run.tally import Tally
 from rex_bt.strategies import STRATEGIES, make_strategy
-from rex_bt.tally import Tally
+from rex_bt.world.geometry import Cuboid, union_volume
 from rex_bt.world_model import KnownObject, WorldModel
 
 SITE = Cuboid((0.0, 0.0, -1.524), (1.524, 1.524, 0.0))

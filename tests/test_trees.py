@@ -5,7 +5,7 @@ from __future__ import annotations
 import py_trees
 from tree_fixtures import WORLDS, tick_statuses, tick_world
 
-from rex_bt.trees import create_rex_tree
+from rex_bt.run.trees import create_rex_tree
 
 FAR_TRUCK = "truck: {x: -3.7 m, y: 2.5, yaw: 0 deg}"  # the top slice: beyond the plumb auger
 

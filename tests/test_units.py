@@ -1,10 +1,10 @@
-"""Tests of rex_bt.units: quantities with units to SI and back."""
+"""Tests of rex_bt.world.units: quantities with units to SI and back."""
 
 import math
 
 import pytest
 
-from rex_bt.units import (
+from rex_bt.world.units import (
     UnitError,
     format_ft_in,
     parse_angle,

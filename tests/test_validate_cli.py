@@ -10,7 +10,7 @@ import yaml
 
 from rex_bt.cli import main
 from rex_bt.errors import WorldFileError
-from rex_bt.scenario import load_scenario_text
+from rex_bt.world.scenario import load_scenario_text
 
 WORLDS = Path(__file__).resolve().parent.parent / "worlds"
 PAPER = (WORLDS / "paper_example.yaml").read_text()

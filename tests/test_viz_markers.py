@@ -7,8 +7,8 @@ from typing import Any
 import numpy as np
 import pytest
 
-from rex_bt.geometry import Cuboid
 from rex_bt.viz.markers import CLOSEST_PATH, TRAIL_MOTIONS, TRAIL_PATH, Markers, nearest_points
+from rex_bt.world.geometry import Cuboid
 
 
 class _Sink:

@@ -9,9 +9,9 @@ from types import SimpleNamespace
 
 import pytest
 
-from rex_bt.events import Event
-from rex_bt.geometry import Cuboid
+from rex_bt.run.events import Event
 from rex_bt.viz.plot import PlotListener, write_plot
+from rex_bt.world.geometry import Cuboid
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -9,8 +9,8 @@ from typing import Any
 import numpy as np
 import pytest
 
+from rex_bt.run.trees import create_rex_tree
 from rex_bt.safety.guards import create_guards
-from rex_bt.trees import create_rex_tree
 from rex_bt.viz.chromium import chromium_path
 from rex_bt.viz.tree_data import tree_shape
 from tests.test_viz_browser import EVENTS, recording  # noqa: F401  (the shared fixture)
@@ -101,8 +101,8 @@ def test_the_stop_step_gets_marked_at_the_end(page: Any) -> None:
 
 def test_camera_preset_frames_the_whole_site(page: Any, recording: tuple[Path, float]) -> None:  # noqa: F811
     """The overview puts all eight corners of the site inside the 3-D view."""
-    from rex_bt.runner import PAPER_EXAMPLE
-    from rex_bt.scenario import load_scenario
+    from rex_bt.run.runner import PAPER_EXAMPLE
+    from rex_bt.world.scenario import load_scenario
 
     site = load_scenario(PAPER_EXAMPLE).site.bounds
     corners = [[(site.hi if (c >> a) & 1 else site.lo)[a] for a in range(3)] for c in range(8)]
@@ -116,8 +116,8 @@ def test_pit_walls_are_opaque(page: Any, tmp_path: Path) -> None:
     """On a red sky, seen from the top at the end, no red pixel shows inside the site."""
     from PIL import Image
 
-    from rex_bt.runner import PAPER_EXAMPLE
-    from rex_bt.scenario import load_scenario
+    from rex_bt.run.runner import PAPER_EXAMPLE
+    from rex_bt.world.scenario import load_scenario
 
     page.keyboard.press("End")
     page.evaluate("['top_color', 'bottom_color'].forEach(p => "

@@ -5,15 +5,15 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from rex_bt.events import Event
-from rex_bt.geometry import Cuboid
 from rex_bt.machine import Machine
-from rex_bt.runner import PAPER_EXAMPLE, run_scenario
-from rex_bt.scenario import load_scenario
+from rex_bt.run.events import Event
+from rex_bt.run.runner import PAPER_EXAMPLE, run_scenario
 from rex_bt.sim.site import SimulatedSite
 from rex_bt.viz.recorder import Recorder
 from rex_bt.viz.soil_mesh import exposed_faces, faces_mesh
 from rex_bt.viz.timeline import TimeMap
+from rex_bt.world.geometry import Cuboid
+from rex_bt.world.scenario import load_scenario
 
 
 @pytest.fixture(scope="module")

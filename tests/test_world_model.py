@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import pytest
 
-from rex_bt.geometry import Cuboid
 from rex_bt.interface import Detection
+from rex_bt.world.geometry import Cuboid
 from rex_bt.world_model import Domain, KnownObject, WorldModel
 
 SITE = Cuboid((0.0, 0.0, -1.524), (1.524, 1.524, 0.0))

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from rex_bt.geometry import Cuboid
 from rex_bt.interface import Detection
-from rex_bt.scenario import load_scenario
+from rex_bt.world.geometry import Cuboid
+from rex_bt.world.scenario import load_scenario
 from rex_bt.world_model import AS_MAPPED, WorldModel, displaced_from_map
 
 WORLDS = Path(__file__).resolve().parent.parent / "worlds"

@@ -1,13 +1,13 @@
-"""Tests of rex_bt.worldgen and `rex new-world`: random worlds valid, spaced, reproducible."""
+"""Tests of rex_bt.world.worldgen and `rex new-world`: random worlds valid, spaced, reproducible."""
 
 from pathlib import Path
 
 import pytest
 
 from rex_bt.cli import main
-from rex_bt.scenario import load_scenario, load_scenario_text
-from rex_bt.units import IN_M
-from rex_bt.worldgen import MIN_GAP_IN, WorldgenError, generate_world_text
+from rex_bt.world.scenario import load_scenario, load_scenario_text
+from rex_bt.world.units import IN_M
+from rex_bt.world.worldgen import MIN_GAP_IN, WorldgenError, generate_world_text
 
 
 @pytest.mark.parametrize("seed", range(50))

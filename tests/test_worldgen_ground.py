@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-from rex_bt.scenario import load_scenario_text
-from rex_bt.worldgen import generate_world_text
+from rex_bt.world.scenario import load_scenario_text
+from rex_bt.world.worldgen import generate_world_text
 
 
 def test_a_realistic_world_is_the_ideal_one_plus_its_ground() -> None:

@@ -8,10 +8,10 @@ from pathlib import Path
 import py_trees
 
 from rex_bt.behaviours.context import RunContext
-from rex_bt.events import EventBus
-from rex_bt.runner import build_context
-from rex_bt.scenario import load_scenario_text
-from rex_bt.trees import create_rex_tree
+from rex_bt.run.events import EventBus
+from rex_bt.run.runner import build_context
+from rex_bt.run.trees import create_rex_tree
+from rex_bt.world.scenario import load_scenario_text
 
 WORLDS = Path(__file__).resolve().parent.parent / "worlds"
 

@@ -8,16 +8,16 @@ from typing import Any
 
 from py_trees.blackboard import Blackboard
 
-from rex_bt.events import EventBus
 from rex_bt.interface import CountingLink
 from rex_bt.knowledge.decisions import Decision
 from rex_bt.knowledge.evaluation import Knowledge
 from rex_bt.knowledge.fallbacks import Attempt
 from rex_bt.machine import Machine, TimedMotion
-from rex_bt.results import Step
-from rex_bt.scenario_types import SiteSpec
+from rex_bt.run.events import EventBus
+from rex_bt.run.results import Step
+from rex_bt.run.tally import Tally
 from rex_bt.strategies import Piece, Strategy
-from rex_bt.tally import Tally
+from rex_bt.world.scenario_types import SiteSpec
 from rex_bt.world_model import ModelChange, WorldModel
 
 MAX_TICK_S = 5.0  # a tick never advances the simulated clock by more than this [s]

@@ -13,7 +13,6 @@ from py_trees.common import Access, Status
 
 from rex_bt.behaviours.base import RexBehaviour
 from rex_bt.behaviours.plan import TOOL_OF, element_for
-from rex_bt.geometry import Cuboid
 from rex_bt.interface import Command, Report, ScanCommand, ScanReport, WorkCommand, WorkReport
 from rex_bt.knowledge.fallbacks import Attempt, lean_axis, standoff_of
 from rex_bt.machine import Prepared, Unworkable
@@ -27,6 +26,7 @@ from rex_bt.safety.interrupted import (
     zone_violation,
 )
 from rex_bt.strategies import Piece
+from rex_bt.world.geometry import Cuboid
 
 EPS_S = 1e-9
 SCAN_WALL_MARGIN_M = 0.10  # the scanner housing's clearance from excavation walls [m]

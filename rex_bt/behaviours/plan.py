@@ -9,7 +9,7 @@ from py_trees.common import Access, Status
 from rex_bt.behaviours.base import RexBehaviour
 from rex_bt.knowledge.decisions import Decision
 from rex_bt.knowledge.fallbacks import Attempt, element_depth_factor
-from rex_bt.scenario_types import Tools
+from rex_bt.world.scenario_types import Tools
 from rex_bt.world_model import Domain
 
 TOOL_OF = {"scan": "scanner", "primary": "primary", "secondary": "secondary"}

@@ -18,8 +18,8 @@ from typing import Any
 
 from rex_bt.campaign.plan import Task
 from rex_bt.errors import RexError, project_errors, strict_mode
-from rex_bt.lifetime import PARENT_ENV
-from rex_bt.results import RunStats
+from rex_bt.run.lifetime import PARENT_ENV
+from rex_bt.run.results import RunStats
 
 Row = dict[str, Any]
 # a campaign's runs are never resumed, so halt_overhead_s is no column of theirs
@@ -52,8 +52,8 @@ def run_task(task: Task) -> Row:
     """Run one task headless and return its row; never raises for a failing run."""
     start = time.perf_counter()
     try:
-        from rex_bt.runner import run_scenario
-        from rex_bt.scenario import load_scenario, load_scenario_text
+        from rex_bt.run.runner import run_scenario
+        from rex_bt.world.scenario import load_scenario, load_scenario_text
 
         scenario = (load_scenario(task.world_path) if task.world_text is None
                     else load_scenario_text(task.world_text, task.world_path))

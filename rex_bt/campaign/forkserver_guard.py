@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import os
 
-from rex_bt.lifetime import PARENT_ENV, die_with_parent
+from rex_bt.run.lifetime import PARENT_ENV, die_with_parent
 
 
 def _worker_dies_with_server(server_pid: int) -> None:

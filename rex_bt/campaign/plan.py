@@ -7,7 +7,7 @@ from pathlib import Path
 
 from rex_bt.errors import RexError
 
-STRATEGIES = ("element", "sequence", "volume")  # mirrors rex_bt.runner.STRATEGIES
+STRATEGIES = ("element", "sequence", "volume")  # mirrors rex_bt.run.runner.STRATEGIES
 BUILTIN_RULEBOOK = "paper1985"
 _KNOWLEDGE_DIR = Path(__file__).resolve().parent.parent / "knowledge"
 
@@ -111,7 +111,7 @@ def generate_worlds(folder: Path, count: int, seed: int, obstructions: int,
 
     An existing file must hold the same text (a resumed campaign regenerates its worlds).
     """
-    from rex_bt.worldgen import generate_world_text  # heavy import, only when needed
+    from rex_bt.world.worldgen import generate_world_text  # heavy import, only when needed
 
     if count < 1:
         raise RexError(f"--random: expected a number of worlds >= 1, found {count}")

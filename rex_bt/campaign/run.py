@@ -98,7 +98,7 @@ def _manifest(config: CampaignConfig) -> dict[str, Any]:
 def run_campaign(config: CampaignConfig,
                  on_row: Callable[[Row], None] | None = None) -> CampaignResult:
     """Run every task of the campaign not already in OUT; write rows, summary and plots."""
-    from rex_bt.output_paths import check_output_dir
+    from rex_bt.run.output_paths import check_output_dir
 
     start = time.monotonic()
     check_config(config)

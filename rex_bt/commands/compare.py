@@ -20,8 +20,8 @@ def register(subparsers: Any) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run every strategy; 0 when all expose the target and the paper's claims hold, else 1."""
-    from rex_bt.runner import STRATEGIES, run_scenario
-    from rex_bt.scenario import load_scenario
+    from rex_bt.run.runner import STRATEGIES, run_scenario
+    from rex_bt.world.scenario import load_scenario
 
     world = resolve_world(args.world)
     scenario = load_scenario(world.path)

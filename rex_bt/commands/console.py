@@ -40,7 +40,7 @@ def console(args: argparse.Namespace) -> int:
     from rex_bt.console.app import ConsoleRun
     from rex_bt.knowledge.rulebook import load_rulebook
     from rex_bt.safety.cli_options import apply_safety_arguments
-    from rex_bt.scenario import load_scenario
+    from rex_bt.world.scenario import load_scenario
 
     strategy = check_strategy(args.strategy or "volume")
     if args.resume is None:

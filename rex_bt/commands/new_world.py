@@ -8,7 +8,7 @@ from typing import Any
 
 from rex_bt.commands.arg_types import SEED, positive, whole
 from rex_bt.errors import WorldFileError
-from rex_bt.worldgen import generate_world_text
+from rex_bt.world.worldgen import generate_world_text
 
 
 def register(subparsers: Any) -> None:

@@ -11,7 +11,7 @@ from typing import Any
 
 from rex_bt.commands.arg_types import positive
 from rex_bt.errors import RexError
-from rex_bt.units import format_count, format_length
+from rex_bt.world.units import format_count, format_length
 from robot.clearance import Box
 from robot.errors import RobotError
 from robot.model import HEADINGS, RexArm, TruckPlacement
@@ -122,7 +122,7 @@ def _table(arm: RexArm, box: Box, resolution_m: float) -> list[ReachShare]:
 
 def run(args: argparse.Namespace) -> int:
     """Load the world, place the truck, print the reach table; 0 on success, 2 on our errors."""
-    from rex_bt.scenario import load_scenario
+    from rex_bt.world.scenario import load_scenario
 
     scenario = load_scenario(args.world)
     site = scenario.site

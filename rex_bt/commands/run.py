@@ -15,9 +15,9 @@ from typing import Any, TextIO
 from rex_bt.commands import replay
 from rex_bt.commands.arg_types import SEED, rules_help
 from rex_bt.errors import RexError, WorldFileError
-from rex_bt.log import LogWriter, make_header
 from rex_bt.report import format_report, result_from_json
-from rex_bt.results import RunResult
+from rex_bt.run.log import LogWriter, make_header
+from rex_bt.run.results import RunResult
 from rex_bt.safety.cli_options import add_safety_arguments, apply_safety_arguments
 from rex_bt.viz.cli_options import ResultHolder, add_viz_arguments, viz_session
 
@@ -36,7 +36,7 @@ class WorldChoice:
 
 def resolve_world(arg: str | None) -> WorldChoice:
     """Return the user's world file, or the repository's paper example when none is given."""
-    from rex_bt.runner import PAPER_EXAMPLE
+    from rex_bt.run.runner import PAPER_EXAMPLE
 
     if arg is None:  # shown as the path it is from here: relative inside the checkout, else whole
         path = Path(PAPER_EXAMPLE)
@@ -53,7 +53,7 @@ def resolve_world(arg: str | None) -> WorldChoice:
 
 def check_strategy(name: str) -> str:
     """Return the strategy name, or raise a one-line error naming the valid ones."""
-    from rex_bt.runner import STRATEGIES
+    from rex_bt.run.runner import STRATEGIES
 
     if name not in STRATEGIES:
         raise RexError(f"unknown strategy {name!r}: expected one of {', '.join(STRATEGIES)}")
@@ -118,7 +118,7 @@ def exit_status(result: RunResult) -> int:
 
 def check_run_outputs(args: argparse.Namespace, world: WorldChoice | None) -> None:
     """Every output (--log, --html, --state) writable and none an input, before the run starts."""
-    from rex_bt.output_paths import check_outputs
+    from rex_bt.run.output_paths import check_outputs
 
     rules = args.rules if args.rules is not None and Path(args.rules).is_file() else None
     check_outputs(
@@ -131,8 +131,8 @@ def check_run_outputs(args: argparse.Namespace, world: WorldChoice | None) -> No
 
 def run(args: argparse.Namespace) -> int:
     """Run one world with one strategy and print (or log) what happened."""
-    from rex_bt.runner import run_scenario
-    from rex_bt.scenario import load_scenario
+    from rex_bt.run.runner import run_scenario
+    from rex_bt.world.scenario import load_scenario
 
     if args.strategy is not None:
         check_strategy(args.strategy)

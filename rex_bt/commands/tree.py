@@ -37,8 +37,8 @@ def register(subparsers: Any) -> None:
 
 def ticked_tree(guards: bool = True) -> py_trees.behaviour.Behaviour:
     """The tree exactly as `run_scenario` builds it."""
+    from rex_bt.run.trees import create_rex_tree
     from rex_bt.safety.guards import create_guards
-    from rex_bt.trees import create_rex_tree
 
     return create_rex_tree(create_guards() if guards else ())
 

@@ -6,10 +6,10 @@ import argparse
 import math
 from typing import Any
 
-from rex_bt.geometry import AXES, principal_axis
-from rex_bt.scenario import load_scenario
-from rex_bt.scenario_types import BuriedObject, ExcavatorSpec, GroundPhysics, Scenario
-from rex_bt.units import FT_M, format_ft_in
+from rex_bt.world.geometry import AXES, principal_axis
+from rex_bt.world.scenario import load_scenario
+from rex_bt.world.scenario_types import BuriedObject, ExcavatorSpec, GroundPhysics, Scenario
+from rex_bt.world.units import FT_M, format_ft_in
 
 
 def register(subparsers: Any) -> None:

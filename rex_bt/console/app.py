@@ -17,11 +17,11 @@ from rex_bt.behaviours.context import RunContext
 from rex_bt.console.pacing import Pacer
 from rex_bt.console.record import RunRecord
 from rex_bt.console.state import ConsoleState
-from rex_bt.events import Event, Listener
 from rex_bt.knowledge.rulebook import SHIPPED
-from rex_bt.results import RunResult
+from rex_bt.run.events import Event, Listener
+from rex_bt.run.results import RunResult
 from rex_bt.safety.operator import Operator
-from rex_bt.scenario_types import Scenario
+from rex_bt.world.scenario_types import Scenario
 
 HOST = "127.0.0.1"  # never other interfaces
 
@@ -196,7 +196,7 @@ class ConsoleRun:
         self.pacer.after_tick(ctx.clock_s)
 
     def _run(self) -> None:
-        from rex_bt.runner import run_scenario
+        from rex_bt.run.runner import run_scenario
 
         state, record = self.state, self.record
         try:

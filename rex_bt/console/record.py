@@ -12,10 +12,10 @@ from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
-from rex_bt.events import Event
-from rex_bt.log import LogWriter, make_header
-from rex_bt.results import RunResult
-from rex_bt.scenario_types import Scenario
+from rex_bt.run.events import Event
+from rex_bt.run.log import LogWriter, make_header
+from rex_bt.run.results import RunResult
+from rex_bt.world.scenario_types import Scenario
 
 
 class RunRecord:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import threading
 from typing import Any
 
-from rex_bt.events import Event
+from rex_bt.run.events import Event
 
 
 class ConsoleState:

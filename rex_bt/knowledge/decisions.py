@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from rex_bt.geometry import Cuboid
+from rex_bt.world.geometry import Cuboid
 
 
 @dataclass(frozen=True)

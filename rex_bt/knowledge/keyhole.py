@@ -14,16 +14,16 @@ Then rule 8 stops as soon as the trench runs the target's length.
 
 from __future__ import annotations
 
-from rex_bt.geometry import Cuboid
 from rex_bt.knowledge.decisions import Decision
 from rex_bt.knowledge.planning import Planner, ToolSizes
 from rex_bt.knowledge.rulebook import Rulebook
 from rex_bt.knowledge.selp import _merge_and_number
 from rex_bt.knowledge.site_frame import TargetFrame
 from rex_bt.knowledge.trench import AugerBlock, Span, Station, Zone, auger_blocks
+from rex_bt.run.tally import Tally
 from rex_bt.strategies import _subtract
-from rex_bt.tally import Tally
-from rex_bt.units import m_to_in
+from rex_bt.world.geometry import Cuboid
+from rex_bt.world.units import m_to_in
 from rex_bt.world_model import WorldModel
 
 MIN_PIECE_M = 0.01  # air-knife pieces thinner than this are left (they hold no shell cell) [m]

@@ -4,13 +4,13 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from rex_bt.geometry import Cuboid
 from rex_bt.knowledge.decisions import Decision
 from rex_bt.knowledge.rulebook import Rulebook
 from rex_bt.knowledge.selp import plan_secondary
 from rex_bt.knowledge.site_frame import TargetFrame, uncovered_spans
-from rex_bt.tally import Tally
-from rex_bt.units import m_to_in
+from rex_bt.run.tally import Tally
+from rex_bt.world.geometry import Cuboid
+from rex_bt.world.units import m_to_in
 from rex_bt.world_model import WorldModel
 
 

@@ -10,9 +10,9 @@ from pathlib import Path
 from typing import Any, TypeVar
 
 from rex_bt.errors import RulebookError, WorldFileError
-from rex_bt.input_files import MAX_RULEBOOK_BYTES, InputFileError, read_input_bytes
-from rex_bt.schema_check import Doc, Section, describe_value
-from rex_bt.units import LENGTH_UNITS_M, UnitError, parse_length
+from rex_bt.world.input_files import MAX_RULEBOOK_BYTES, InputFileError, read_input_bytes
+from rex_bt.world.schema_check import Doc, Section, describe_value
+from rex_bt.world.units import LENGTH_UNITS_M, UnitError, parse_length
 
 T = TypeVar("T")
 

@@ -8,9 +8,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from rex_bt.geometry import Cuboid
 from rex_bt.knowledge.site_frame import TargetFrame
-from rex_bt.tally import Tally
+from rex_bt.run.tally import Tally
+from rex_bt.world.geometry import Cuboid
 
 
 @dataclass(frozen=True)

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from rex_bt.geometry import Cuboid
+from rex_bt.world.geometry import Cuboid
 
 AXIS_NAMES = ("x", "y", "z")
 

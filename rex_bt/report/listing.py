@@ -5,9 +5,9 @@ from __future__ import annotations
 import textwrap
 
 from rex_bt.report.text import format_duration, format_length, format_pct
-from rex_bt.results import RunResult, Step
-from rex_bt.scenario_types import Site
-from rex_bt.units import FT_M
+from rex_bt.run.results import RunResult, Step
+from rex_bt.world.scenario_types import Site
+from rex_bt.world.units import FT_M
 
 ACTIVITY_TITLES = {
     "start": "Start",

@@ -8,10 +8,10 @@ from pathlib import Path
 from typing import Any, cast, get_args
 
 from rex_bt.errors import RexError
-from rex_bt.events import Event
-from rex_bt.log import LogError, RunLog, read_log
-from rex_bt.results import STRIKE_CAUSE_KEYS, Outcome, RunResult, RunStats, Step
-from rex_bt.scenario_types import Site
+from rex_bt.run.events import Event
+from rex_bt.run.log import LogError, RunLog, read_log
+from rex_bt.run.results import STRIKE_CAUSE_KEYS, Outcome, RunResult, RunStats, Step
+from rex_bt.world.scenario_types import Site
 
 _OUTCOMES = get_args(Outcome)
 

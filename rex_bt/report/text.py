@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 
-from rex_bt.units import IN_M
+from rex_bt.world.units import IN_M
 
 
 def format_duration(seconds: float) -> str:

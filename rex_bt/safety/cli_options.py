@@ -7,7 +7,7 @@ from dataclasses import replace
 from typing import Any
 
 from rex_bt.safety.faults import with_faults
-from rex_bt.scenario_types import Scenario
+from rex_bt.world.scenario_types import Scenario
 
 
 def add_safety_arguments(parser: argparse.ArgumentParser) -> None:
@@ -31,7 +31,7 @@ def apply_safety_arguments(
     --seed and --rules must agree with the saved run, since the saved run is what carries on.
     """
     from rex_bt.errors import RexError
-    from rex_bt.state import load_state
+    from rex_bt.run.state import load_state
 
     kwargs: dict[str, Any] = {"state_path": args.state} if args.state else {}
     if args.resume:

@@ -10,7 +10,7 @@ from __future__ import annotations
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field, replace
 
-from rex_bt.scenario_types import Fault, Scenario
+from rex_bt.world.scenario_types import Fault, Scenario
 
 TOOL_FAULT_KINDS = {"primary_fault": "primary", "secondary_fault": "secondary",
                     "scanner_fault": "scanner"}
@@ -19,8 +19,8 @@ TOOL_FAULT_KINDS = {"primary_fault": "primary", "secondary_fault": "secondary",
 def parse_fault(text: str, scenario: Scenario) -> Fault:
     """One fault written as in a world file's `faults:` list, with the world file's own parser."""
     from rex_bt.errors import RexError, WorldFileError
-    from rex_bt.scenario import _fault
-    from rex_bt.schema_check import Doc
+    from rex_bt.world.scenario import _fault
+    from rex_bt.world.schema_check import Doc
 
     try:
         return _fault(Doc("{}", "--fault"), "--fault", text, scenario.tools)

@@ -8,10 +8,10 @@ import numpy as np
 
 from rex_bt.behaviours.context import RunContext
 from rex_bt.machine import TimedMotion
+from rex_bt.run.state import SavedRun, save_state
 from rex_bt.safety.interrupted import joint_move
 from rex_bt.safety.monitor import SafetyMonitor
 from rex_bt.safety.operator import Operator
-from rex_bt.state import SavedRun, save_state
 
 
 def safe_state(ctx: RunContext) -> None:

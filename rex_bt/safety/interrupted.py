@@ -12,9 +12,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from rex_bt.geometry import Cuboid
 from rex_bt.interface import Command, ScanCommand, WorkCommand, WorkPass, WorkReport
 from rex_bt.machine import Machine, Prepared, TimedMotion
+from rex_bt.world.geometry import Cuboid
 from rex_bt.world_model import WorldModel
 
 

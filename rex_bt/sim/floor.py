@@ -16,8 +16,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from rex_bt.scenario_types import BuriedObject, Tools
 from rex_bt.sim.soil import SoilGrid
+from rex_bt.world.scenario_types import BuriedObject, Tools
 
 
 @dataclass(frozen=True)

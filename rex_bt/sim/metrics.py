@@ -8,9 +8,9 @@ from dataclasses import dataclass, field
 import numpy as np
 import numpy.typing as npt
 
-from rex_bt.scenario_types import BuriedObject
 from rex_bt.sim.floor import Floor
 from rex_bt.sim.soil import SoilGrid
+from rex_bt.world.scenario_types import BuriedObject
 
 GAS_PEAK_PPM = 5000.0  # a struck gas line floods the trench well above the 1000 ppm alarm
 GAS_DECAY_S = 1800.0  # e-folding time of the reading once the line is shut off [s]

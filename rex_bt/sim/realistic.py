@@ -26,8 +26,8 @@ import zlib
 
 import numpy as np
 
-from rex_bt.geometry import Cuboid
-from rex_bt.scenario_types import BuriedObject, GroundPhysics, SensorSpec
+from rex_bt.world.geometry import Cuboid
+from rex_bt.world.scenario_types import BuriedObject, GroundPhysics, SensorSpec
 
 # How strongly each sensor kind answers to each material at short range in low-loss soil (the
 # probability of a detection there). Radar: strong for metal, medium-strong for plastic and

@@ -23,10 +23,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from rex_bt.geometry import Cuboid
 from rex_bt.interface import Detection, ScanCommand
-from rex_bt.scenario_types import FERROUS_MATERIALS, BuriedObject, GroundPhysics, SensorSpec
 from rex_bt.sim import realistic
+from rex_bt.world.geometry import Cuboid
+from rex_bt.world.scenario_types import FERROUS_MATERIALS, BuriedObject, GroundPhysics, SensorSpec
 
 SEES_MATERIALS: dict[str, frozenset[str]] = {
     "magnetometer": FERROUS_MATERIALS,

@@ -7,7 +7,6 @@ from typing import Any
 
 import numpy as np
 
-from rex_bt.geometry import Cuboid
 from rex_bt.interface import (
     Command,
     Contact,
@@ -17,7 +16,6 @@ from rex_bt.interface import (
     WorkCommand,
     WorkReport,
 )
-from rex_bt.scenario_types import BuriedObject, Scenario
 from rex_bt.sim.errors import SimulationError
 from rex_bt.sim.floor import exposure_floor
 from rex_bt.sim.metrics import GAS_PEAK_PPM, ExposureShell, GasModel, GroundMetrics
@@ -26,6 +24,8 @@ from rex_bt.sim.sensors import detect_named
 from rex_bt.sim.soil import SoilGrid
 from rex_bt.sim.truth import TrueObjects
 from rex_bt.sim.work import DESTRUCTIVE_TOOLS, ExposureLog, execute_pass
+from rex_bt.world.geometry import Cuboid
+from rex_bt.world.scenario_types import BuriedObject, Scenario
 
 SCANNER_FAULT = "scanner_fault"  # detail names the sensor; no detail fails the whole scanner
 TOOL_FAULTS = {"primary": "primary_fault", "secondary": "secondary_fault"}

@@ -13,9 +13,9 @@ import math
 import numpy as np
 import numpy.typing as npt
 
-from rex_bt.geometry import Cuboid
-from rex_bt.scenario_types import BuriedObject
 from rex_bt.sim.errors import SimulationError
+from rex_bt.world.geometry import Cuboid
+from rex_bt.world.scenario_types import BuriedObject
 
 TOOL_CODES: dict[str, int] = {"primary": 1, "secondary": 2}
 IndexBox = tuple[slice, slice, slice]

@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-from rex_bt.geometry import Cuboid
-from rex_bt.scenario_types import BuriedObject
+from rex_bt.world.geometry import Cuboid
+from rex_bt.world.scenario_types import BuriedObject
 
 
 class TrueObjects:

@@ -6,10 +6,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from rex_bt.geometry import Cuboid
 from rex_bt.interface import DESTRUCTIVE_TOOLS, Contact, Detection, ToolName
 from rex_bt.sim.soil import SoilGrid
 from rex_bt.sim.truth import TrueObjects
+from rex_bt.world.geometry import Cuboid
 
 __all__ = ["DESTRUCTIVE_TOOLS", "ExposureLog", "PassResult", "execute_pass"]
 

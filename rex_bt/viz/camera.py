@@ -12,8 +12,8 @@ from typing import Any
 import meshcat
 import meshcat.transformations as tf
 
-from rex_bt.geometry import Cuboid
 from rex_bt.viz import palette
+from rex_bt.world.geometry import Cuboid
 from robot.model import TOOL_LINKS
 
 

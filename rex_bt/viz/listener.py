@@ -12,13 +12,13 @@ from typing import Any
 
 import numpy as np
 
-from rex_bt.events import Event
-from rex_bt.geometry import Cuboid
 from rex_bt.interface import DESTRUCTIVE_TOOLS
+from rex_bt.run.events import Event
 from rex_bt.viz.camera import camera_presets, set_camera
 from rex_bt.viz.markers import Markers
 from rex_bt.viz.robot_view import RobotView
 from rex_bt.viz.scene import Scene, Sink, cuboid_of
+from rex_bt.world.geometry import Cuboid
 from robot.model import TOOL_LINKS
 
 _OBJECT_CHANGES = {"object_added", "object_updated", "object_extended", "target_identified"}

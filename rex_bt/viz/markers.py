@@ -15,9 +15,9 @@ import meshcat.geometry as g
 import numpy as np
 import numpy.typing as npt
 
-from rex_bt.geometry import Cuboid
 from rex_bt.viz import palette
 from rex_bt.viz.scene import Sink, box_matrix
+from rex_bt.world.geometry import Cuboid
 
 TRAIL_MOTIONS = 4  # the trail shows the tip's path over this many latest motions
 TRAIL_PATH, CLOSEST_PATH = "markers/trail", "markers/closest"

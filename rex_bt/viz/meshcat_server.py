@@ -36,7 +36,7 @@ def _local_bridge() -> Any:
 
 def main() -> None:
     """Serve until killed; print the two URLs first, as meshcat's own server does."""
-    from rex_bt.lifetime import die_with_parent
+    from rex_bt.run.lifetime import die_with_parent
 
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--parent", type=int, default=None, help="exit when this process does")

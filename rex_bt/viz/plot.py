@@ -13,10 +13,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from rex_bt.events import Event
-from rex_bt.geometry import Cuboid
 from rex_bt.interface import DESTRUCTIVE_TOOLS
 from rex_bt.report.text import format_duration
+from rex_bt.run.events import Event
+from rex_bt.world.geometry import Cuboid
 
 TOOL_ROWS = ("scanner", "primary", "secondary")
 TOOL_COLOURS = {"scanner": "#3070d0", "primary": "#d04020", "secondary": "#20a060"}

@@ -5,8 +5,8 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from rex_bt.events import Event
-from rex_bt.results import RunResult
+from rex_bt.run.events import Event
+from rex_bt.run.results import RunResult
 from rex_bt.viz.listener import MotionSamples, SceneListener
 from rex_bt.viz.page import Panel, render_page
 from rex_bt.viz.record_sink import RecordSink

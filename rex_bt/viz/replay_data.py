@@ -10,7 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-from rex_bt.events import Event
+from rex_bt.run.events import Event
 from rex_bt.viz.timeline import TimeMap
 
 _EPS_DIGITS = 6  # simulated instants closer than a microsecond are one instant

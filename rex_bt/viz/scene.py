@@ -16,11 +16,11 @@ import meshcat.geometry as g
 import numpy as np
 import numpy.typing as npt
 
-from rex_bt.geometry import Cuboid
 from rex_bt.viz import palette
 from rex_bt.viz.camera import camera_presets, set_camera
 from rex_bt.viz.robot_view import RobotView
 from rex_bt.viz.soil_mesh import Mesh, Region, exposed_faces, faces_mesh
+from rex_bt.world.geometry import Cuboid
 
 Matrix = npt.NDArray[np.float64]
 CHUNK_CELLS = 12  # soil is meshed in columns of 12 x 12 cells, so a cut re-sends only its columns

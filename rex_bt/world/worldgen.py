@@ -6,7 +6,7 @@ Lengths are whole inches (`units: in`), so the text is exact.
 
 `ground="realistic"` (issue 13) adds, from a second random stream so that the ideal world's text
 stays what it was: a `ground:` section (soil, clutter, sensor errors), map offsets on the mapped
-objects and now and then a phantom `map_only:` record (`rex_bt.worldgen_ground`).
+objects and now and then a phantom `map_only:` record (`rex_bt.world.worldgen_ground`).
 """
 
 from __future__ import annotations
@@ -14,9 +14,9 @@ from __future__ import annotations
 import numpy as np
 
 from rex_bt.errors import RexError
-from rex_bt.geometry import Cuboid
-from rex_bt.scenario import load_scenario_text
-from rex_bt.worldgen_ground import GROUNDS, MappedLine, realistic_lines
+from rex_bt.world.geometry import Cuboid
+from rex_bt.world.scenario import load_scenario_text
+from rex_bt.world.worldgen_ground import GROUNDS, MappedLine, realistic_lines
 
 MIN_GAP_IN = 8  # clearance kept between any two objects [in]
 PIPE_SECTIONS_IN = (2, 4, 6, 8)

@@ -3,8 +3,8 @@
 Schema (see worlds/paper_example.yaml): `units` (file-wide unit for bare lengths), `name`, `site`,
 `soil_resolution`, `tools` (scanner sensors, primary, secondary, tool_change), `truck`, `objects`
 (two-point or face geometry, depth positive down), `faults`, and the map and ground physics of
-`rex_bt.scenario_map` (`map:` offsets, `map_only:` records, `ground:`). Everything but `site` and
-`objects` has a documented default below. Any malformed file raises one `WorldFileError`.
+`rex_bt.world.scenario_map` (`map:` offsets, `map_only:` records, `ground:`). Everything but `site`
+and `objects` has a documented default below. Any malformed file raises one `WorldFileError`.
 """
 
 from __future__ import annotations
@@ -15,10 +15,10 @@ from pathlib import Path
 from typing import Any, get_args
 
 from rex_bt.errors import GeometryError
-from rex_bt.geometry import AXES, Cuboid, TwoPoint, two_point_to_cuboid
-from rex_bt.input_limits import check_elements, check_soil_grid, check_truck
-from rex_bt.scenario_map import check_map_only, ground_physics, map_only_record, object_map
-from rex_bt.scenario_types import (
+from rex_bt.world.geometry import AXES, Cuboid, TwoPoint, two_point_to_cuboid
+from rex_bt.world.input_limits import check_elements, check_soil_grid, check_truck
+from rex_bt.world.scenario_map import check_map_only, ground_physics, map_only_record, object_map
+from rex_bt.world.scenario_types import (
     BuriedObject,
     ExcavatorSpec,
     Fault,
@@ -32,8 +32,15 @@ from rex_bt.scenario_types import (
     Tools,
     Truck,
 )
-from rex_bt.schema_check import Doc, Section, check_positive, convert_value, read_world_text, vector
-from rex_bt.units import (
+from rex_bt.world.schema_check import (
+    Doc,
+    Section,
+    check_positive,
+    convert_value,
+    read_world_text,
+    vector,
+)
+from rex_bt.world.units import (
     IN_M,
     LENGTH_UNITS_M,
     format_length,

@@ -11,8 +11,8 @@ Left out and rebuilt on load: the pinocchio arm (reloaded from the scenario's tr
 event listeners (the resumed run's own).
 
 The file is data, never code: JSON (`"format": "rex-state"`, `"version"`) whose object graph
-names only REX's own data classes (`rex_bt.state_codec`), checked whole before anything is built.
-It is written to a temporary name in the same folder and then `os.replace`d, so a crash never
+names only REX's own data classes (`rex_bt.run.state_codec`), checked whole before anything is
+built. It is written to a temporary name in the same folder and then `os.replace`d, so a crash never
 leaves a half-written state.
 """
 
@@ -27,9 +27,9 @@ from pathlib import Path
 from typing import Any
 
 from rex_bt.behaviours.context import RunContext
-from rex_bt.events import EventBus
+from rex_bt.run.events import EventBus
+from rex_bt.run.state_codec import StateError, build_graph, check_graph, encode_graph
 from rex_bt.sim.site import SimulatedSite
-from rex_bt.state_codec import StateError, build_graph, check_graph, encode_graph
 
 STATE_FORMAT = "rex-state"
 STATE_VERSION = 1
@@ -115,8 +115,8 @@ def load_state(path: str | Path) -> SavedRun:
     body = doc.get("run")
     try:
         check_graph(body)
-        if not (isinstance(body, dict) and body.get("$obj") == "rex_bt.state.SavedRun"):
-            raise StateError("run: expected a saved run (rex_bt.state.SavedRun)")
+        if not (isinstance(body, dict) and body.get("$obj") == "rex_bt.run.state.SavedRun"):
+            raise StateError("run: expected a saved run (rex_bt.run.state.SavedRun)")
         saved = build_graph(body)
     except StateError as err:
         raise StateError(f"{path}: not a valid REX state: {err}") from err

@@ -14,13 +14,13 @@ import xml.etree.ElementTree as ET
 from functools import cache
 from pathlib import Path
 
-from rex_bt.scenario_types import ExcavatorSpec, Site, Tools, Truck
-from rex_bt.schema_check import Doc
-from rex_bt.units import format_count, format_length
+from rex_bt.world.scenario_types import ExcavatorSpec, Site, Tools, Truck
+from rex_bt.world.schema_check import Doc
+from rex_bt.world.units import format_count, format_length
 
 MAX_SOIL_CELLS = 20_000_000  # 2.0e7 cells: a 5 ft site at 1 in has 2.2e5; 20 ft at 1 in, 1.4e7
 MAX_ELEMENTS = 200_000  # per tool: site volume / element volume (a plan's most commands)
-_URDF = Path(__file__).resolve().parent.parent / "urdf" / "rex_arm.urdf"
+_URDF = Path(__file__).resolve().parents[2] / "urdf" / "rex_arm.urdf"
 TRUCK_LINKS = ("base_link", "tool_rack")  # the links fixed to the truck (robot.model)
 
 

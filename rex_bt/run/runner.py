@@ -13,31 +13,31 @@ from py_trees.common import Status
 
 from rex_bt.behaviours.context import RunContext
 from rex_bt.errors import project_errors, strict_mode
-from rex_bt.events import EventBus, Listener
-from rex_bt.geometry import Cuboid
 from rex_bt.interface import CountingLink
 from rex_bt.knowledge.choose import make_knowledge
 from rex_bt.knowledge.planning import ToolSizes
 from rex_bt.knowledge.rulebook import load_rulebook
 from rex_bt.machine import Machine
-from rex_bt.results import RunResult, RunStats
+from rex_bt.run.events import EventBus, Listener
+from rex_bt.run.results import RunResult, RunStats
+from rex_bt.run.state import STATE_VERSION, SavedRun, resume_context, save_state
+from rex_bt.run.tally import Tally
+from rex_bt.run.trees import create_rex_tree
 from rex_bt.safety.faults import FaultSchedule
 from rex_bt.safety.guards import create_guards
 from rex_bt.safety.halting import halt_reason, handle_halt, safe_state
 from rex_bt.safety.monitor import SafetyMonitor
 from rex_bt.safety.operator import Operator
 from rex_bt.safety.sensed_site import SensedSite
-from rex_bt.scenario import load_scenario
-from rex_bt.scenario_types import Scenario
 from rex_bt.sim.site import SimulatedSite
-from rex_bt.state import STATE_VERSION, SavedRun, resume_context, save_state
 from rex_bt.strategies import STRATEGIES, make_strategy
-from rex_bt.tally import Tally
-from rex_bt.trees import create_rex_tree
 from rex_bt.viz.tree_data import tree_shape, tree_snapshot
+from rex_bt.world.geometry import Cuboid
+from rex_bt.world.scenario import load_scenario
+from rex_bt.world.scenario_types import Scenario
 from rex_bt.world_model import WorldModel
 
-_HERE = Path(__file__).resolve().parent
+_HERE = Path(__file__).resolve().parent.parent  # the rex_bt package
 # the repository's worlds/ (a checkout or an editable install), else the copy a wheel carries
 PAPER_EXAMPLE = next(
     (p for p in (_HERE.parent / "worlds" / "paper_example.yaml",

@@ -22,9 +22,9 @@ from typing import IO, Any
 
 from rex_bt import __version__
 from rex_bt.errors import RexError
-from rex_bt.events import Event
-from rex_bt.input_files import MAX_LOG_BYTES, InputFileError, read_input_bytes
-from rex_bt.results import RunResult
+from rex_bt.run.events import Event
+from rex_bt.run.results import RunResult
+from rex_bt.world.input_files import MAX_LOG_BYTES, InputFileError, read_input_bytes
 
 LOG_FORMAT = "rex-log"
 LOG_VERSION = 1

@@ -14,9 +14,9 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 
-from rex_bt.geometry import Cuboid
-from rex_bt.scenario_types import GroundPhysics, MapRecord, Site
-from rex_bt.schema_check import Doc, Section, vector
+from rex_bt.world.geometry import Cuboid
+from rex_bt.world.scenario_types import GroundPhysics, MapRecord, Site
+from rex_bt.world.schema_check import Doc, Section, vector
 
 MAP_KEYS = ("uncertainty", "offset")
 MAP_ONLY_KEYS = ("name", "material", "uncertainty")

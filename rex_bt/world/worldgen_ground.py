@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from rex_bt.geometry import Cuboid
+from rex_bt.world.geometry import Cuboid
 
 GROUNDS = ("ideal", "realistic")
 SOILS = (("dry_sand", 0.2, (0.5, 3.0)), ("moist_loam", 0.6, (3.0, 12.0)),

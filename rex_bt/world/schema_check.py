@@ -17,7 +17,7 @@ from typing import Any, TypeVar
 import yaml
 
 from rex_bt.errors import WorldFileError
-from rex_bt.input_files import (
+from rex_bt.world.input_files import (
     MAX_WORLD_BYTES,
     MAX_YAML_DEPTH,
     MAX_YAML_NODES,
@@ -26,7 +26,7 @@ from rex_bt.input_files import (
     compose_limited,
     read_input_bytes,
 )
-from rex_bt.units import UnitError, format_length, parse_length
+from rex_bt.world.units import UnitError, format_length, parse_length
 
 T = TypeVar("T")
 _CONTROL = re.compile(r"[\x00-\x08\x0b\x0c\x0e-\x1f]")  # control characters but tab, LF, CR

@@ -1,6 +1,6 @@
 """The world file's schema as frozen dataclasses (SI units, site frame z-up).
 
-`rex_bt.scenario` loads and validates YAML into these; every other module reads only these.
+`rex_bt.world.scenario` loads and validates YAML into these; every other module reads only these.
 A `Scenario` is the whole file, truth included; it splits into the `SiteSpec` (what the
 supervisor may know: site, tools, truck, faults and the `UtilityMap`) and the `GroundTruth` (the
 true objects, held only by the simulated ground and the report's truth metrics).
@@ -11,7 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Literal
 
-from rex_bt.geometry import Cuboid
+from rex_bt.world.geometry import Cuboid
 
 Role = Literal["target", "obstruction"]
 Material = Literal[
