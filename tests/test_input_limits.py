@@ -13,7 +13,13 @@ from rex_bt.cli import main
 from rex_bt.errors import RulebookError, WorldFileError
 from rex_bt.knowledge.rulebook import load_rulebook, parse_rulebook, shipped_names
 from rex_bt.world.input_files import MAX_WORLD_BYTES, MAX_YAML_NODES
-from rex_bt.world.input_limits import MAX_ELEMENTS, MAX_SOIL_CELLS, element_count, soil_cells
+from rex_bt.world.input_limits import (
+    MAX_ELEMENTS,
+    MAX_SOIL_CELLS,
+    element_count,
+    soil_cells,
+    truck_boxes,
+)
 from rex_bt.world.scenario import load_scenario, load_scenario_text
 from rex_bt.world.worldgen import generate_world_text
 
@@ -161,6 +167,11 @@ def test_truck_far_enough_is_accepted() -> None:
     load_scenario_text(SMALL + "truck: {x: -0.9 m}\n", "ok.yaml")
     load_scenario_text(SMALL + "truck: {x: 2.5, y: 5 ft, yaw: -90 deg}\n".replace(
         "y: 5 ft", "y: 2.5 m"), "ok.yaml")
+
+
+def test_truck_clearance_reads_the_arm_urdf() -> None:
+    """The truck check finds the URDF's truck boxes; a missing URDF would skip it silently."""
+    assert len(truck_boxes()) >= 2
 
 
 def _rules(old: str, new: str) -> str:

@@ -20,7 +20,12 @@ from rex_bt.world.units import format_count, format_length
 
 MAX_SOIL_CELLS = 20_000_000  # 2.0e7 cells: a 5 ft site at 1 in has 2.2e5; 20 ft at 1 in, 1.4e7
 MAX_ELEMENTS = 200_000  # per tool: site volume / element volume (a plan's most commands)
-_URDF = Path(__file__).resolve().parents[2] / "urdf" / "rex_arm.urdf"
+_ROOT = Path(__file__).resolve().parents[2]
+# the repository's urdf/ (a checkout or an editable install), else the copy a wheel carries in
+# robot/urdf (as robot.model finds it; importing robot.model here would load Pinocchio to validate)
+_URDF = next((p for p in (_ROOT / "urdf" / "rex_arm.urdf",
+                          _ROOT / "robot" / "urdf" / "rex_arm.urdf") if p.is_file()),
+             _ROOT / "urdf" / "rex_arm.urdf")
 TRUCK_LINKS = ("base_link", "tool_rack")  # the links fixed to the truck (robot.model)
 
 
