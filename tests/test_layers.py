@@ -3,7 +3,9 @@
 - `robot/` imports nothing from `rex_bt`;
 - nothing outside `rex_bt/sim/` and the wiring modules listed here imports `rex_bt.sim`;
 - the tree, the leaves, the knowledge, the strategies and the world model import neither
-  `rex_bt.sim` nor `rex_bt.viz`.
+  `rex_bt.sim` nor `rex_bt.viz`;
+- `rex_bt/safety/` imports nothing from `rex_bt.behaviours` (the leaves use the safety layer's
+  work, never the other way round, so the two packages form no cycle).
 """
 
 from __future__ import annotations
@@ -71,6 +73,8 @@ def violations(sources: dict[str, str] | None = None) -> list[str]:
                 out.append(f"{rel}: imports {module} (only sim/ and the wiring import rex_bt.sim)")
             if rel.startswith(SUPERVISOR) and _under(module, "rex_bt.viz"):
                 out.append(f"{rel}: imports {module} (the supervisor never imports rex_bt.viz)")
+            if rel.startswith("rex_bt/safety/") and _under(module, "rex_bt.behaviours"):
+                out.append(f"{rel}: imports {module} (safety imports nothing from behaviours)")
     return sorted(set(out))
 
 
@@ -86,6 +90,8 @@ def test_the_tree_keeps_the_import_contract() -> None:
     ("rex_bt/safety/sensed_site.py", "from rex_bt import sim\n"),
     ("robot/motion.py", "from rex_bt.world.geometry import Cuboid\n"),
     ("rex_bt/run/trees.py", "def f():\n    from rex_bt.sim.soil import SoilGrid\n"),
+    ("rex_bt/safety/guards.py", "from rex_bt.behaviours.base import RexBehaviour\n"),
+    ("rex_bt/safety/halting.py", "from ..behaviours import context\n"),
 ])
 def test_a_forbidden_import_is_caught(path: str, line: str) -> None:
     """Adding one forbidden import (absolute, relative, or inside a function) is a violation."""

@@ -99,10 +99,14 @@ class RunContext:
             Blackboard.set(f"{self.blackboard_ns}/{key}", value)
         self.path = path
 
-    def advance_clock(self, dt_s: float) -> None:
-        """Simulated time passes for the supervisor and its listeners."""
+    def spend(self, dt_s: float) -> None:
+        """Let `dt_s` [s] of simulated time pass on both clocks: the ground's, then ours.
+
+        The one way time passes in a run, so the supervisor's clock never parts from the site's.
+        """
+        self.link.advance(dt_s)
         self.clock_s += dt_s
-        self.bus.t_s = self.clock_s
+        self.bus.t_s = self.clock_s  # the listeners' time
 
     def add_halt_overhead(self, dt_s: float) -> None:
         """Count simulated time spent only because of a halt (stow, return, redone work)."""

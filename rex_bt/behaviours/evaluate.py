@@ -6,8 +6,10 @@ from typing import ClassVar
 
 from py_trees.common import Access, Status
 
+from rex_bt.behaviours.activities import ACTIVITIES
 from rex_bt.behaviours.base import RexBehaviour
 from rex_bt.knowledge.fallbacks import FALLBACK, Attempt
+from rex_bt.knowledge.vocabulary import ActivityName
 
 # An evaluation that gives up hands the verdict to the fallbacks of this activity first.
 GIVE_UP = {"unreachable": "secondary", "not_found": "scan"}
@@ -19,9 +21,10 @@ class Evaluate(RexBehaviour):
     BLACKBOARD: ClassVar[dict[str, Access]] = {"path": Access.WRITE, "failure": Access.WRITE,
                                                "attempts": Access.WRITE}
 
-    def __init__(self, activity: str) -> None:
+    def __init__(self, activity: ActivityName) -> None:
         super().__init__(f"Evaluate {activity}")
         self.activity = activity
+        self.work = ACTIVITIES[activity]
 
     def update(self) -> Status:
         """The operating domain becomes a working domain; the rules pick the next path.
@@ -36,13 +39,7 @@ class Evaluate(RexBehaviour):
         change = ctx.model.complete_operating()
         if change is not None:
             ctx.publish_changes([change])
-        knowledge, model = ctx.knowledge, ctx.model
-        if self.activity == "scan":
-            transition = knowledge.after_scan(model)
-        elif self.activity == "primary":
-            transition = knowledge.after_primary(model, decision.region if decision else "")
-        else:
-            transition = knowledge.after_secondary(model)
+        transition = self.work.evaluate(ctx, decision)
         fallback = GIVE_UP.get(transition.outcome or "")
         if fallback is not None:
             # after an alternative of this activity, the verdict is that alternative's failure

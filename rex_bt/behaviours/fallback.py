@@ -6,10 +6,11 @@ from typing import ClassVar
 
 from py_trees.common import Access, Status
 
+from rex_bt.behaviours.activities import ACTIVITIES
 from rex_bt.behaviours.base import RexBehaviour
-from rex_bt.behaviours.plan import TOOL_OF, element_for
 from rex_bt.knowledge.decisions import Decision
 from rex_bt.knowledge.fallbacks import KNOWLEDGE, Attempt, FallbackView, episode, give_up_reason
+from rex_bt.knowledge.vocabulary import ActivityName
 from rex_bt.world_model import Domain
 from robot.reach import parking_advice
 
@@ -26,7 +27,7 @@ class RetryWithAlternative(RexBehaviour):
     BLACKBOARD: ClassVar[dict[str, Access]] = {"attempts": Access.READ,
                                                "alternatives": Access.WRITE}
 
-    def __init__(self, activity: str, kind: str, label: str) -> None:
+    def __init__(self, activity: ActivityName, kind: str, label: str) -> None:
         super().__init__(f"Retry {activity} {label}")
         self.activity = activity
         self.kind = kind
@@ -51,14 +52,7 @@ class RetryWithAlternative(RexBehaviour):
             decision.region, self.activity, decision.domain, decision.heading, "active",
             decision.rule))])
         ctx.add_step(decision.activity, decision.region, decision.reason, decision.rule)
-        zones: dict[str, float] = {}
-        if decision.activity == "primary":  # only the destructive tool keeps out of the zones
-            zones = {o.name: ctx.knowledge.rules.tolerance_zone_m for o in model.objects.values()}
-        ctx.pieces = ctx.strategy.commands(
-            decision.domain, decision.heading,
-            element_for(ctx.scenario.tools, decision.activity, decision),
-            model, zones, ctx.tally, scope=decision.region,
-        )
+        ctx.pieces = ACTIVITIES[decision.activity].pieces(ctx, decision)  # type: ignore[index]
         self.feedback_message = f"{decision.rule}: {len(ctx.pieces)} command(s)"
         return Status.SUCCESS
 
@@ -69,7 +63,7 @@ class DeclareUnreachable(RexBehaviour):
     BLACKBOARD: ClassVar[dict[str, Access]] = {"path": Access.WRITE, "failure": Access.WRITE,
                                                "attempts": Access.READ}
 
-    def __init__(self, activity: str) -> None:
+    def __init__(self, activity: ActivityName) -> None:
         super().__init__(f"{activity.capitalize()} unreachable")
         self.activity = activity
 
@@ -94,20 +88,14 @@ class DeclareUnreachable(RexBehaviour):
         if not any("(unreachable)" in a.failure for a in chain):
             return ""
         first = chain[0]
-        tool = TOOL_OF[first.activity]
-        model = self.ctx.model
-        target = model.target or model.suspected_target
-        boxes = list(first.undone)
+        work = ACTIVITIES[first.activity]  # type: ignore[index]
         what = first.decision.region if first.decision is not None else "work"
-        if first.activity == "scan" or not boxes:
-            if target is None:
-                return ""
-            box = target.bounds.intersection(model.site) or target.bounds
-            boxes, what = [box], "target"
-        z = (model.site.hi[2] + self.ctx.scenario.tools.scanner.standoff_m
-             if first.activity == "scan" else min(b.lo[2] for b in boxes))
+        reach = work.work_to_reach(self.ctx, first.undone, what)
+        if reach is None:
+            return ""
+        boxes, what, z = reach
         slew = self.ctx.machine.arm.model.jointPlacements[1].translation
         corners = [(x, y) for b in boxes for x in (b.lo[0], b.hi[0]) for y in (b.lo[1], b.hi[1])]
         far = max(corners, key=lambda p: (p[0] - slew[0]) ** 2 + (p[1] - slew[1]) ** 2)
-        advice = parking_advice(self.ctx.machine.arm, tool, (far[0], far[1], z))
+        advice = parking_advice(self.ctx.machine.arm, work.planned_tool, (far[0], far[1], z))
         return advice.sentence(what) if advice is not None else ""

@@ -11,10 +11,20 @@ from typing import ClassVar
 
 from py_trees.common import Access, Status
 
+from rex_bt.behaviours.activities import ACTIVITIES
 from rex_bt.behaviours.base import RexBehaviour
-from rex_bt.behaviours.plan import TOOL_OF, element_for
-from rex_bt.interface import Command, Report, ScanCommand, ScanReport, WorkCommand, WorkReport
-from rex_bt.knowledge.fallbacks import Attempt, lean_axis, standoff_of
+from rex_bt.interface import (
+    DESTRUCTIVE_TOOLS,
+    Command,
+    Report,
+    ScanCommand,
+    ScanReport,
+    ToolName,
+    WorkCommand,
+    WorkReport,
+)
+from rex_bt.knowledge.fallbacks import Attempt
+from rex_bt.knowledge.vocabulary import ActivityName
 from rex_bt.machine import Prepared, Unworkable
 from rex_bt.safety.interrupted import (
     Interrupted,
@@ -26,30 +36,8 @@ from rex_bt.safety.interrupted import (
     zone_violation,
 )
 from rex_bt.strategies import Piece
-from rex_bt.world.geometry import Cuboid
 
 EPS_S = 1e-9
-SCAN_WALL_MARGIN_M = 0.10  # the scanner housing's clearance from excavation walls [m]
-
-
-def sweep_box(tile: Cuboid, pit: Cuboid, head_m: tuple[float, float], margin_m: float) -> Cuboid:
-    """Where the scanner head may sweep to see `tile` from inside `pit` without touching its walls.
-
-    The array sees the whole tile; the housing (at least a head wide) keeps `margin_m` off the
-    pit's walls, so a tile smaller than the head is swept from a head-sized box shifted inwards.
-    """
-    lo, hi = list(tile.lo), list(tile.hi)
-    for axis in (0, 1):
-        a = max(tile.lo[axis], pit.lo[axis] + margin_m)
-        b = min(tile.hi[axis], pit.hi[axis] - margin_m)
-        head = head_m[axis]
-        if b - a < head:
-            first = pit.lo[axis] + margin_m + head / 2
-            last = max(pit.hi[axis] - margin_m - head / 2, first)
-            centre = min(max((a + b) / 2, first), last)
-            a, b = centre - head / 2, centre + head / 2
-        lo[axis], hi[axis] = a, b
-    return Cuboid((lo[0], lo[1], lo[2]), (hi[0], hi[1], hi[2]))
 
 
 @dataclass
@@ -66,14 +54,15 @@ class Operate(RexBehaviour):
     BLACKBOARD: ClassVar[dict[str, Access]] = {"failure": Access.WRITE,
                                                "attempts": Access.WRITE}
 
-    def __init__(self, activity: str) -> None:
+    def __init__(self, activity: ActivityName) -> None:
         super().__init__(f"Operate {activity}")
         self.activity = activity
-        self.tool = TOOL_OF[activity]
+        self.work = ACTIVITIES[activity]
+        self.tool: ToolName = self.work.planned_tool
         self._queue: list[Piece] = []
         self._job: _Job | None = None
         self._sent = 0
-        self._current: tuple[object, Command, Prepared] | None = None  # the command under way
+        self._current: tuple[Piece, Command, Prepared] | None = None  # the command under way
         self._resend: Resend | None = None  # the undone rest of a halted command
 
     def initialise(self) -> None:
@@ -82,7 +71,7 @@ class Operate(RexBehaviour):
         self._queue = list(ctx.pieces)
         self._sent = 0
         self._job = None
-        self.tool = ctx.tool_override.get(self.activity, TOOL_OF[self.activity])
+        self.tool = self.work.tool(ctx)
         self._resend = None
         change_left_s = 0.0
         if ctx.interrupted is not None and ctx.interrupted.activity == self.activity:
@@ -121,8 +110,7 @@ class Operate(RexBehaviour):
                     return Status.FAILURE
                 continue
             dt = min(budget, self._job.remaining_s)
-            ctx.link.advance(dt)
-            ctx.advance_clock(dt)
+            ctx.spend(dt)
             budget -= dt
             self._job.remaining_s -= dt
             if self._job.kind == "tool_change":
@@ -176,55 +164,17 @@ class Operate(RexBehaviour):
         """Prepare and send one command; the reason when the machine cannot do it."""
         ctx = self.ctx
         decision = ctx.decision
-        assert decision is not None
-        tools = ctx.scenario.tools
-        model = ctx.model
-        volume = piece.volume
-        domain = decision.domain
-        assert domain is not None
-        if self.tool == "primary":  # the last line: nothing destructive into a tolerance zone
-            refused = zone_violation(volume, model, ctx.knowledge.rules.tolerance_zone_m)
+        assert decision is not None and decision.domain is not None
+        if self.tool in DESTRUCTIVE_TOOLS:  # the last line: nothing destructive into a zone
+            refused = zone_violation(piece.volume, ctx.model, ctx.knowledge.rules.tolerance_zone_m)
             if refused is not None:
                 ctx.bus.emit("guard", guard="tolerance zone", state="refused", detail=refused)
                 return refused
-        standoff = standoff_of(decision, tools.scanner.standoff_m)
-        if self.activity == "scan":
-            head = (tools.scanner.head_x_m, tools.scanner.head_y_m)
-            sweep = volume
-            if volume.hi[2] < 0:  # in the pit: the housing keeps off its walls
-                sweep = sweep_box(volume, model.site, head, SCAN_WALL_MARGIN_M)
-            prepared = ctx.machine.prepare(
-                "scanner", sweep, "down",
-                (tools.scanner.head_x_m, tools.scanner.head_y_m, standoff), [],
-                model.working_regions())
-        else:
-            free = [*model.working_regions(), domain]
-            obstacles = []
-            if self.activity == "primary":
-                width = ctx.knowledge.rules.tolerance_zone_m
-                obstacles = [(o.name, o.envelope, width) for o in model.objects.values()]
-            truck = ctx.scenario.truck
-            lean = lean_axis(decision, (volume.center[0], volume.center[1]),
-                             (truck.x_m, truck.y_m))
-            prepared = ctx.machine.prepare(
-                self.tool, volume, piece.heading,
-                element_for(tools, "secondary" if self.tool == "secondary" else self.activity,
-                            decision),
-                obstacles, free, lean)
+        prepared = self.work.prepare(ctx, self.tool, piece, decision)
         if isinstance(prepared, Unworkable):
             return (f"{self.tool} cannot work the {decision.region} ({prepared.reason}): "
                     f"{prepared.message}")
-        command: Command
-        if self.activity == "scan":
-            sensors = tuple(s.kind for s in tools.scanner.sensors)
-            command = ScanCommand(volume, sensors, volume.hi[2] + standoff,
-                                  prepared.duration_s)
-        else:
-            command = WorkCommand(self.tool, piece.heading, volume,  # type: ignore[arg-type]
-                                  prepared.passes)
-            if self.activity == "primary":
-                ctx.min_planned_clearance_m = min(ctx.min_planned_clearance_m,
-                                                  prepared.min_clearance_m)
+        command = self.work.command(ctx, self.tool, piece, prepared, decision)
         ctx.link.send(command)
         self._sent += 1
         self._publish(command, prepared)

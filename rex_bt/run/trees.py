@@ -28,13 +28,14 @@ from py_trees.composites import Selector
 from py_trees.composites import Sequence as SequenceNode
 from py_trees.decorators import Inverter, Retry
 
-from rex_bt.behaviours.activities import Preplan, Start, StopActivity
 from rex_bt.behaviours.conditions import Failed, PathEnabled
 from rex_bt.behaviours.evaluate import Evaluate
 from rex_bt.behaviours.fallback import DeclareUnreachable, RetryWithAlternative
+from rex_bt.behaviours.oneshot import Preplan, Start, StopActivity
 from rex_bt.behaviours.operate import Operate
 from rex_bt.behaviours.plan import Plan
 from rex_bt.knowledge.fallbacks import ALTERNATIVES, MAX_TRIES
+from rex_bt.knowledge.vocabulary import ActivityName
 
 LABELS = {  # how each alternative reads in `rex tree`
     "primary_lean": "leaning",
@@ -45,10 +46,11 @@ LABELS = {  # how each alternative reads in `rex tree`
     "secondary_trench": "as a trench",
     "scan_closer": "from closer",
 }
-TOOL_ACTIVITY = {"primary_to_secondary": "secondary"}  # alternatives worked by another tool
+# alternatives worked by another tool
+TOOL_ACTIVITY: dict[str, ActivityName] = {"primary_to_secondary": "secondary"}
 
 
-def create_alternative(activity: str, kind: str) -> Behaviour:
+def create_alternative(activity: ActivityName, kind: str) -> Behaviour:
     """One alternative: rewrite the failed decision, work it, evaluate it (retried if it may)."""
     label = LABELS[kind]
     branch = SequenceNode(
@@ -62,7 +64,7 @@ def create_alternative(activity: str, kind: str) -> Behaviour:
     return Retry(f"{activity.capitalize()} {label}, up to {tries} times", branch, tries)
 
 
-def create_activity_tree(activity: str) -> Behaviour:
+def create_activity_tree(activity: ActivityName) -> Behaviour:
     """Plan, operate, evaluate one activity; if it cannot, the alternatives, then why not."""
     work = SequenceNode(
         f"{activity.capitalize()} activity", memory=True,

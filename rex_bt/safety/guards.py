@@ -12,24 +12,35 @@ from typing import Any
 from py_trees.behaviour import Behaviour
 from py_trees.common import Status
 
-from rex_bt.behaviours.base import RexBehaviour
-from rex_bt.behaviours.plan import TOOL_OF
+from rex_bt.knowledge.vocabulary import TOOL_OF, is_activity
 from rex_bt.safety.monitor import GuardState, SafetyMonitor
 from rex_bt.safety.operator import Operator
+from rex_bt.safety.run_view import GuardedRun
 
 
-class Guard(RexBehaviour):
+class Guard(Behaviour):
     """A guard: reads the safety monitor, publishes its state when it changes."""
 
     def __init__(self, name: str) -> None:
         super().__init__(name)
         self.operator: Operator | None = None
+        self._ctx: GuardedRun | None = None
 
     def setup(self, **kwargs: Any) -> None:
         """Bind the context and the operator (`tree.setup(context=..., operator=...)`)."""
-        super().setup(**kwargs)
+        context = kwargs.get("context")
+        if context is None or not hasattr(context, "safety"):
+            raise TypeError(f"{self.name}: setup needs context=RunContext, got {type(context)}")
+        self._ctx = context
         op = kwargs.get("operator")
         self.operator = op if isinstance(op, Operator) else None
+
+    @property
+    def ctx(self) -> GuardedRun:
+        """The run context; only valid after `setup`."""
+        if self._ctx is None:
+            raise RuntimeError(f"{self.name}: ticked before setup()")
+        return self._ctx
 
     @property
     def monitor(self) -> SafetyMonitor:
@@ -113,10 +124,10 @@ class ToolHealth(Guard):
         ctx, rules = self.ctx, self.ctx.knowledge.rules
         faults = set(self.monitor.reading.tool_faults)
         activity = ctx.path
-        if activity not in TOOL_OF or not faults:
+        if not is_activity(activity) or not faults:
             self.report("ok" if not faults else "degraded", ", ".join(sorted(faults)))
             return Status.SUCCESS
-        tool = ctx.tool_override.get(activity, TOOL_OF[activity])
+        tool = ctx.tool_override.get(activity, TOOL_OF[activity])  # type: ignore[index]
         sensors = {s.kind for s in ctx.scenario.tools.scanner.sensors}
         if tool == "scanner":
             failed = {f.split(":", 1)[1] for f in faults if f.startswith("scanner:")}
@@ -158,8 +169,7 @@ class Perimeter(Guard):
         ctx = self.ctx
         if self.monitor.reading.person_in_zone:
             if self.status == Status.RUNNING:  # already paused, the command halted last tick
-                ctx.link.advance(ctx.max_tick_s)  # the site's clock runs on while paused
-                ctx.advance_clock(ctx.max_tick_s)
+                ctx.spend(ctx.max_tick_s)  # the site's clock runs on while paused
             self.report("paused", "a person is inside the danger zone")
             return Status.RUNNING
         self.report("ok")

@@ -6,15 +6,15 @@ from pathlib import Path
 
 import numpy as np
 
-from rex_bt.behaviours.context import RunContext
 from rex_bt.machine import TimedMotion
 from rex_bt.run.state import SavedRun, save_state
 from rex_bt.safety.interrupted import joint_move
 from rex_bt.safety.monitor import SafetyMonitor
 from rex_bt.safety.operator import Operator
+from rex_bt.safety.run_view import GuardedRun
 
 
-def safe_state(ctx: RunContext) -> None:
+def safe_state(ctx: GuardedRun) -> None:
     """Motion stopped (done by the halt), tool off, then stow where stowing is safe."""
     monitor = ctx.safety
     person = isinstance(monitor, SafetyMonitor) and monitor.reading.person_in_zone
@@ -30,15 +30,14 @@ def safe_state(ctx: RunContext) -> None:
         _spend(ctx, motion)
 
 
-def _spend(ctx: RunContext, motion: TimedMotion) -> None:
+def _spend(ctx: GuardedRun, motion: TimedMotion) -> None:
     """A motion only the halt needs: published, timed on both clocks, counted as overhead."""
     ctx.publish_motion(motion)
-    ctx.link.advance(motion.duration_s)
-    ctx.advance_clock(motion.duration_s)
+    ctx.spend(motion.duration_s)
     ctx.add_halt_overhead(motion.duration_s)
 
 
-def return_to_work(ctx: RunContext) -> None:
+def return_to_work(ctx: GuardedRun) -> None:
     """On resume, move the arm back from its stow to where the halt found it.
 
     A command broken off mid-way moves back to its first undone pass itself (`resume_command`),
@@ -55,7 +54,7 @@ def return_to_work(ctx: RunContext) -> None:
         _spend(ctx, motion)
 
 
-def halt_reason(ctx: RunContext) -> str:
+def halt_reason(ctx: GuardedRun) -> str:
     """Why the tree failed: the guard's reason, else the activity's."""
     monitor = ctx.safety
     if isinstance(monitor, SafetyMonitor) and monitor.halt_kind is not None:
@@ -63,7 +62,7 @@ def halt_reason(ctx: RunContext) -> str:
     return ctx.failure or "a safety guard halted the run"
 
 
-def resumable(ctx: RunContext) -> bool:
+def resumable(ctx: GuardedRun) -> bool:
     """Only an operator stop waits for Resume; gas and failed tools end the run."""
     monitor = ctx.safety
     return isinstance(monitor, SafetyMonitor) and monitor.halt_kind == "stop"

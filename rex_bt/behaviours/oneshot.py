@@ -65,8 +65,7 @@ class StopActivity(RexBehaviour):
         motion = ctx.machine.stow()
         if motion is not None:
             ctx.publish_motion(motion)
-            ctx.link.advance(motion.duration_s)  # the ground's clock runs with the supervisor's
-            ctx.advance_clock(motion.duration_s)
+            ctx.spend(motion.duration_s)
         ctx.decision = None
         ctx.add_step("stop", "site", ctx.reason, "stop::" + (ctx.outcome or "stop"))
         ctx.bus.emit("outcome", outcome=ctx.outcome, reason=ctx.reason)
