@@ -9,10 +9,11 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
+from typing import Literal
 
 import numpy as np
 
-from rex_bt.interface import WorkPass
+from rex_bt.interface import Heading, ToolName, WorkPass
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world.scenario_types import SiteSpec
 from robot.clearance import Box
@@ -31,7 +32,7 @@ STOW_LIFT_Z_M = 0.3  # the tool rises to this height above the ground before sto
 class TimedMotion:
     """A recorded motion, for the event stream: joint samples at simulated times."""
 
-    tool: str
+    tool: ToolName | Literal[""]  # "" for a move with no tool mounted
     duration_s: float
     times_s: tuple[float, ...]
     q: tuple[tuple[float, ...], ...]
@@ -45,7 +46,7 @@ class Prepared:
     motions: tuple[TimedMotion, ...]
     duration_s: float
     min_clearance_m: float
-    worked_heading: str  # the tool's own heading (the air knife may plunge instead)
+    worked_heading: Heading  # the tool's own heading (the air knife may plunge instead)
     q_end: np.ndarray
 
 
@@ -84,12 +85,12 @@ class Machine:
                       "secondary": scenario.tools.secondary.rate_m3_s}
         self.q = np.array(self.arm.q_stow, dtype=float)
         self.blend_waypoints = blend_waypoints  # passes go through their waypoints moving
-        self.tool: str | None = None
+        self.tool: ToolName | None = None
         self.tool_changes = 0
         self.free_space: list[Box] = []  # the excavated space at the last command
         self._no_fit: set[tuple[str, str, tuple[Cuboid, ...]]] = set()  # pockets too small
 
-    def mount(self, tool: str) -> tuple[float, TimedMotion | None]:
+    def mount(self, tool: ToolName) -> tuple[float, TimedMotion | None]:
         """Change to `tool` at the rack (stowing first) if it is not mounted; time [s], motion."""
         if self.tool == tool:
             return 0.0, None
@@ -103,9 +104,9 @@ class Machine:
 
     def prepare(
         self,
-        tool: str,
+        tool: ToolName,
         volume: Cuboid,
-        heading: str,
+        heading: Heading,
         element_m: tuple[float, float, float],
         obstacles: Sequence[tuple[str, Cuboid, float]],
         free_space: Sequence[Cuboid],
@@ -144,8 +145,8 @@ class Machine:
         return result
 
     def _time_passes(
-        self, tool: str, plans: Sequence[PassPlan], boxes: list[Box], free: list[Box],
-        heading: str,
+        self, tool: ToolName, plans: Sequence[PassPlan], boxes: list[Box], free: list[Box],
+        heading: Heading,
     ) -> Prepared | Unworkable:
         passes: list[WorkPass] = []
         motions: list[TimedMotion] = []
@@ -198,7 +199,7 @@ class Machine:
             tuple(tuple(round(float(v), 5) for v in traj.sample(t)) for t in times),
         )
 
-    def _record(self, tool: str, plan: MotionPlan) -> TimedMotion:
+    def _record(self, tool: ToolName, plan: MotionPlan) -> TimedMotion:
         traj = plan.trajectory
         n = max(2, int(plan.duration_s * MOTION_SAMPLES_PER_S) + 1)
         times = np.linspace(0.0, plan.duration_s, n)
@@ -209,7 +210,7 @@ class Machine:
 
 
 
-def _slices(volume: Cuboid, heading: str, depth_m: float) -> list[Cuboid]:
+def _slices(volume: Cuboid, heading: Heading, depth_m: float) -> list[Cuboid]:
     """`volume` cut across `heading` into slices `depth_m` thick, in the order the face advances."""
     axis = {"+x": 0, "-x": 0, "+y": 1, "-y": 1}[heading]
     lo, hi = volume.lo[axis], volume.hi[axis]

@@ -11,11 +11,12 @@ import math
 from abc import ABC, abstractmethod
 from dataclasses import dataclass
 
+from rex_bt.interface import Heading
 from rex_bt.run.tally import Tally
 from rex_bt.world.geometry import Cuboid, ends_on_site_faces, extend_out_of_site, principal_axis
 from rex_bt.world_model import WorldModel
 
-HEADING_AXIS = {"down": 2, "+x": 0, "-x": 0, "+y": 1, "-y": 1}
+HEADING_AXIS: dict[Heading, int] = {"down": 2, "+x": 0, "-x": 0, "+y": 1, "-y": 1}
 EXTENSION_M = 1.0  # how far a continuous pipeline is carried past the site face [m]
 
 
@@ -24,7 +25,7 @@ class Piece:
     """One command's volume, in the order the tool should work it."""
 
     volume: Cuboid
-    heading: str
+    heading: Heading
 
 
 class Strategy(ABC):
@@ -39,7 +40,7 @@ class Strategy(ABC):
     def commands(
         self,
         domain: Cuboid,
-        heading: str,
+        heading: Heading,
         element_m: tuple[float, float, float],
         model: WorldModel,
         zones: dict[str, float],
@@ -81,7 +82,7 @@ class Strategy(ABC):
 
     @abstractmethod
     def split(
-        self, domain: Cuboid, heading: str, element_m: tuple[float, float, float]
+        self, domain: Cuboid, heading: Heading, element_m: tuple[float, float, float]
     ) -> list[Cuboid]:
         """The domain cut into this strategy's command volumes, in working order."""
 
@@ -93,7 +94,7 @@ class VolumeControl(Strategy):
     run_wide_extensions = True
 
     def split(
-        self, domain: Cuboid, heading: str, element_m: tuple[float, float, float]
+        self, domain: Cuboid, heading: Heading, element_m: tuple[float, float, float]
     ) -> list[Cuboid]:
         """One piece: the domain."""
         return [domain]
@@ -105,7 +106,7 @@ class ElementControl(Strategy):
     name = "element"
 
     def split(
-        self, domain: Cuboid, heading: str, element_m: tuple[float, float, float]
+        self, domain: Cuboid, heading: Heading, element_m: tuple[float, float, float]
     ) -> list[Cuboid]:
         """Elements of the tool's reach, layer by layer along the heading, boustrophedon."""
         return _grid(domain, heading, element_m, strips=False)
@@ -117,7 +118,7 @@ class SequenceControl(Strategy):
     name = "sequence"
 
     def split(
-        self, domain: Cuboid, heading: str, element_m: tuple[float, float, float]
+        self, domain: Cuboid, heading: Heading, element_m: tuple[float, float, float]
     ) -> list[Cuboid]:
         """Strips of the tool's width and depth, running the domain's longer horizontal side."""
         return _grid(domain, heading, element_m, strips=True)
@@ -146,7 +147,7 @@ def _cuts(lo: float, hi: float, step: float) -> list[tuple[float, float]]:
 
 
 def _grid(
-    domain: Cuboid, heading: str, element_m: tuple[float, float, float], strips: bool
+    domain: Cuboid, heading: Heading, element_m: tuple[float, float, float], strips: bool
 ) -> list[Cuboid]:
     """Layers across the heading (top-down for `down`), each rastered in rows of elements."""
     depth_axis = HEADING_AXIS[heading]

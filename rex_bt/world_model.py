@@ -10,7 +10,8 @@ from collections.abc import Iterable
 from dataclasses import dataclass, replace
 from typing import Literal
 
-from rex_bt.interface import Detection
+from rex_bt.interface import Detection, Heading
+from rex_bt.knowledge.vocabulary import ActivityName
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world.scenario_types import FERROUS_MATERIALS, SiteSpec
 
@@ -54,9 +55,9 @@ class Domain:
     """A working (excavated) or operating (being worked) volume, named as the paper names them."""
 
     name: str  # e.g. "top slice", "origin corner"
-    activity: str  # scan, primary, secondary
+    activity: ActivityName
     region: Cuboid
-    heading: str
+    heading: Heading
     status: DomainStatus
     rule: str
 

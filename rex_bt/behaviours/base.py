@@ -9,6 +9,7 @@ from py_trees.common import Access
 
 from rex_bt.behaviours.context import RunContext
 from rex_bt.knowledge.fallbacks import Attempt
+from rex_bt.knowledge.vocabulary import PathName
 
 
 class RexBehaviour(py_trees.behaviour.Behaviour):
@@ -37,7 +38,7 @@ class RexBehaviour(py_trees.behaviour.Behaviour):
             for key, access in self.BLACKBOARD.items():
                 self.blackboard.register_key(key=key, access=access)
 
-    def enable(self, activity: str) -> None:
+    def enable(self, activity: PathName) -> None:
         """Enable the path to `activity` (a registered WRITE of `path`)."""
         assert self.blackboard is not None, f"{self.name} has no blackboard access"
         self.blackboard.path = activity

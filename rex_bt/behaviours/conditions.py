@@ -7,6 +7,7 @@ from typing import ClassVar
 from py_trees.common import Access, Status
 
 from rex_bt.behaviours.base import RexBehaviour
+from rex_bt.knowledge.vocabulary import ActivityName, PathName
 
 
 class PathEnabled(RexBehaviour):
@@ -14,7 +15,7 @@ class PathEnabled(RexBehaviour):
 
     BLACKBOARD: ClassVar[dict[str, Access]] = {"path": Access.READ}
 
-    def __init__(self, activity: str) -> None:
+    def __init__(self, activity: PathName) -> None:
         super().__init__(f"{activity.capitalize()} enabled?")
         self.activity = activity
 
@@ -33,7 +34,7 @@ class Failed(RexBehaviour):
 
     BLACKBOARD: ClassVar[dict[str, Access]] = {"failure": Access.READ}
 
-    def __init__(self, activity: str) -> None:
+    def __init__(self, activity: ActivityName) -> None:
         super().__init__(f"{activity.capitalize()} failed?")
         self.activity = activity
 

@@ -4,17 +4,18 @@ from __future__ import annotations
 
 import itertools
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, cast
 
 from py_trees.blackboard import Blackboard
 
-from rex_bt.interface import CountingLink
+from rex_bt.interface import CountingLink, ToolName
 from rex_bt.knowledge.decisions import Decision
 from rex_bt.knowledge.evaluation import Knowledge
 from rex_bt.knowledge.fallbacks import Attempt
+from rex_bt.knowledge.vocabulary import ActivityName, PathName
 from rex_bt.machine import Machine, TimedMotion
 from rex_bt.run.events import EventBus
-from rex_bt.run.results import Step
+from rex_bt.run.results import Outcome, Step
 from rex_bt.run.tally import Tally
 from rex_bt.strategies import Piece, Strategy
 from rex_bt.world.scenario_types import SiteSpec
@@ -44,12 +45,12 @@ class RunContext:
     steps: list[Step] = field(default_factory=list)
     decision: Decision | None = None
     pieces: list[Piece] = field(default_factory=list)
-    outcome: str | None = None
+    outcome: Outcome | None = None
     reason: str = ""
     min_planned_clearance_m: float = float("inf")
     safety: Any = None  # rex_bt.safety.monitor.SafetyMonitor: sensor readings, faults, halts
     interrupted: Any = None  # rex_bt.safety.interrupted.Interrupted: work a halt left undone
-    tool_override: dict[str, str] = field(default_factory=dict)  # activity -> tool (health rules)
+    tool_override: dict[ActivityName, ToolName] = field(default_factory=dict)  # health rules
     halt_overhead_s: float | None = None  # simulated time halts cost (None: never halted) [s]
     halt_q: tuple[float, ...] | None = None  # the arm where a halt stowed it from
     blackboard_ns: str = field(default_factory=lambda: f"/rex/run_{next(_RUN_IDS)}")
@@ -76,12 +77,12 @@ class RunContext:
         return tuple(Blackboard.storage.get(f"{self.blackboard_ns}/attempts", ()))
 
     @property
-    def path(self) -> str:
+    def path(self) -> PathName:
         """The enabled path (paper 3.2.2): the blackboard's `<namespace>/path`."""
-        return str(Blackboard.storage.get(f"{self.blackboard_ns}/path", "start"))
+        return cast(PathName, Blackboard.storage.get(f"{self.blackboard_ns}/path", "start"))
 
     @path.setter
-    def path(self, activity: str) -> None:
+    def path(self, activity: PathName) -> None:
         Blackboard.set(f"{self.blackboard_ns}/path", activity)
 
     def __getstate__(self) -> dict[str, Any]:

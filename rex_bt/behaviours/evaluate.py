@@ -12,7 +12,7 @@ from rex_bt.knowledge.fallbacks import FALLBACK, Attempt
 from rex_bt.knowledge.vocabulary import ActivityName
 
 # An evaluation that gives up hands the verdict to the fallbacks of this activity first.
-GIVE_UP = {"unreachable": "secondary", "not_found": "scan"}
+GIVE_UP: dict[str, ActivityName] = {"unreachable": "secondary", "not_found": "scan"}
 
 
 class Evaluate(RexBehaviour):
@@ -40,7 +40,7 @@ class Evaluate(RexBehaviour):
         if change is not None:
             ctx.publish_changes([change])
         transition = self.work.evaluate(ctx, decision)
-        fallback = GIVE_UP.get(transition.outcome or "")
+        fallback = GIVE_UP.get(transition.outcome) if transition.outcome else None
         if fallback is not None:
             # after an alternative of this activity, the verdict is that alternative's failure
             rule = transition.rule

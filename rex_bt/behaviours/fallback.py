@@ -88,7 +88,7 @@ class DeclareUnreachable(RexBehaviour):
         if not any("(unreachable)" in a.failure for a in chain):
             return ""
         first = chain[0]
-        work = ACTIVITIES[first.activity]  # type: ignore[index]
+        work = ACTIVITIES[first.activity]
         what = first.decision.region if first.decision is not None else "work"
         reach = work.work_to_reach(self.ctx, first.undone, what)
         if reach is None:

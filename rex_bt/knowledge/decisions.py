@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from rex_bt.interface import Heading
+from rex_bt.knowledge.vocabulary import DecisionActivity
 from rex_bt.world.geometry import Cuboid
 
 
@@ -11,11 +13,11 @@ from rex_bt.world.geometry import Cuboid
 class Decision:
     """One planned operating domain (or a transition), explained for the listing."""
 
-    activity: str  # scan, primary, secondary, stop
+    activity: DecisionActivity
     region: str  # the domain's name, e.g. "origin corner"
     rule: str  # the rule that fired
     reason: str  # why, in a sentence
     domain: Cuboid | None = None
-    heading: str = "down"
+    heading: Heading = "down"
     working_domain: str = ""  # for the secondary: the working domain it starts from
     lean_rad: float = 0.0  # a fallback's lean of the tool off plumb, away from the truck [rad]

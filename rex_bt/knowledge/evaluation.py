@@ -11,6 +11,7 @@ from dataclasses import dataclass
 from rex_bt.knowledge.decisions import Decision
 from rex_bt.knowledge.planning import Planner
 from rex_bt.knowledge.site_frame import uncovered_spans
+from rex_bt.knowledge.vocabulary import ActivityName, PathName, TransitionOutcome
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world.units import format_ft_in
 from rex_bt.world_model import WorldModel
@@ -20,10 +21,10 @@ from rex_bt.world_model import WorldModel
 class Transition:
     """The enabled path out of an evaluate state, and why."""
 
-    path: str  # scan, primary, secondary, stop
+    path: PathName
     rule: str
     reason: str
-    outcome: str | None = None  # set when path == "stop"
+    outcome: TransitionOutcome | None = None  # set when path == "stop"
 
 
 class Knowledge:
@@ -89,7 +90,7 @@ class Knowledge:
             return Transition("secondary", rule, "primary work done: secondary around the target")
         return self._stop(model)
 
-    def plan(self, activity: str) -> Decision | None:
+    def plan(self, activity: ActivityName) -> Decision | None:
         """The decision the evaluation left for this activity's plan state."""
         decision, self.pending = self.pending, None
         if decision is not None and decision.activity == activity:

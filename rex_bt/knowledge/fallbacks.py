@@ -13,9 +13,11 @@ import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
+from rex_bt.interface import Heading
 from rex_bt.knowledge.decisions import Decision
 from rex_bt.knowledge.planning import Planner
 from rex_bt.knowledge.site_frame import uncovered_spans
+from rex_bt.knowledge.vocabulary import ActivityName, DecisionActivity, TransitionOutcome
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world.units import m_to_in
 from rex_bt.world_model import WorldModel
@@ -31,12 +33,12 @@ LEANS_RAD = (math.radians(15.0), math.radians(30.0))  # the auger's leans off pl
 class Attempt:
     """One plan that could not be worked: whose, which rule made it, why not, what it left."""
 
-    activity: str  # scan, primary, secondary
+    activity: ActivityName
     rule: str  # the rule that made the plan (a `fallback::` rule for an alternative)
     failure: str  # why it could not be worked, in a sentence
     decision: Decision | None = None  # None when no plan reached it (an evaluation's verdict)
     undone: tuple[Cuboid, ...] = ()  # the volumes it left unworked
-    outcome: str = "unreachable"  # how the run ends if no alternative helps
+    outcome: TransitionOutcome = "unreachable"  # how the run ends if no alternative helps
 
     @property
     def is_alternative(self) -> bool:
@@ -75,7 +77,7 @@ def _tried(attempts: Sequence[Attempt], rule: str) -> list[Attempt]:
     return [a for a in episode(attempts) if a.rule == rule]
 
 
-def _away_headings(region: Cuboid, truck_xy_m: tuple[float, float]) -> list[str]:
+def _away_headings(region: Cuboid, truck_xy_m: tuple[float, float]) -> list[Heading]:
     """Horizontal headings pointing away from the truck, the steeper one first.
 
     Pushing away, the arm reaches out with the tool's length ahead of the wrist, so a face it
@@ -83,13 +85,13 @@ def _away_headings(region: Cuboid, truck_xy_m: tuple[float, float]) -> list[str]
     """
     c = region.center
     dx, dy = c[0] - truck_xy_m[0], c[1] - truck_xy_m[1]
-    along_x = "+x" if dx >= 0 else "-x"
-    along_y = "+y" if dy >= 0 else "-y"
+    along_x: Heading = "+x" if dx >= 0 else "-x"
+    along_y: Heading = "+y" if dy >= 0 else "-y"
     return [along_x, along_y] if abs(dx) >= abs(dy) else [along_y, along_x]
 
 
-def _retarget(origin: Decision, rule: str, why: str, heading: str,
-              activity: str | None = None, undone: tuple[Cuboid, ...] = (),
+def _retarget(origin: Decision, rule: str, why: str, heading: Heading,
+              activity: DecisionActivity | None = None, undone: tuple[Cuboid, ...] = (),
               lean_rad: float = 0.0) -> Decision:
     region = origin.domain
     if undone and region is not None:  # only what is left, and never beyond the plan's domain
@@ -196,7 +198,7 @@ def secondary_heading(attempts: Sequence[Attempt], view: FallbackView) -> Decisi
         return None
     tried = _headings_tried(attempts)
     first = origin.decision.heading
-    candidates = ["down"] if first != "down" else []
+    candidates: list[Heading] = ["down"] if first != "down" else []
     candidates += _away_headings(origin.decision.domain, view.truck_xy_m)
     for heading in candidates:
         if heading not in tried:

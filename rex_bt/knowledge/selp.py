@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from rex_bt.interface import Heading
 from rex_bt.knowledge.site_frame import TargetFrame
 from rex_bt.run.tally import Tally
 from rex_bt.world.geometry import Cuboid
@@ -28,7 +29,7 @@ class BoundingExcavation:
 
     region: Cuboid
     kind: str  # "beneath" or "toward_target"
-    heading: str
+    heading: Heading
     obstacles: tuple[str, ...]
 
 
@@ -81,7 +82,7 @@ def plan_secondary(
     # Step 4: ascending sequence order.
     path.sort(key=lambda p: p.sequence)
     # Step 5: bounding excavations: beneath the working domain, then slab by slab toward the target.
-    candidates: list[tuple[Cuboid, str, str, tuple[str, ...]]] = []
+    candidates: list[tuple[Cuboid, str, Heading, tuple[str, ...]]] = []
     beneath = Cuboid((work_l.lo[0], a_lo, work_l.hi[2]), (work_l.hi[0], a_hi, -bottom_z_m))
     candidates.append((beneath, "beneath", "down", _names_in(path, beneath, tally)))
     u0 = work_l.hi[0]

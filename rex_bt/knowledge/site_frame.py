@@ -7,7 +7,9 @@ side of the target (the origin's side when there is room for the tool, else the 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import cast
 
+from rex_bt.interface import Heading
 from rex_bt.world.geometry import Cuboid
 
 AXIS_NAMES = ("x", "y", "z")
@@ -38,10 +40,10 @@ class TargetFrame:
         return AXIS_NAMES[self.along]
 
     @property
-    def toward_target_heading(self) -> str:
+    def toward_target_heading(self) -> Heading:
         """The heading that advances a face from the working side toward the target."""
         sign = "+" if self.side < 0 else "-"
-        return f"{sign}{AXIS_NAMES[self.across]}"
+        return cast(Heading, f"{sign}{AXIS_NAMES[self.across]}")
 
     def band(self, clearance_m: float, wall_margin_m: float = 0.0) -> tuple[float, float]:
         """The across-range of the working side, clear of the target and of the site wall.

@@ -7,7 +7,7 @@ fields are checked against these Literals when it is loaded).
 
 from __future__ import annotations
 
-from typing import Final, Literal
+from typing import Final, Literal, TypeGuard
 
 from rex_bt.interface import ToolName
 
@@ -23,6 +23,6 @@ TOOL_OF: Final[dict[ActivityName, ToolName]] = {
 WORK_ACTIVITIES: Final[tuple[ActivityName, ...]] = ("scan", "primary", "secondary")
 
 
-def is_activity(path: str) -> bool:
+def is_activity(path: str) -> TypeGuard[ActivityName]:
     """Tell whether a path leads to a working activity (one with a planned tool)."""
     return path in TOOL_OF

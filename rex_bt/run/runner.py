@@ -229,7 +229,7 @@ def _result(
         strategy=strategy,
         rulebook=ctx.knowledge.rules.name,
         seed=seed,
-        outcome=ctx.outcome or "halted",  # type: ignore[arg-type]
+        outcome=ctx.outcome or "halted",
         reason=ctx.reason,
         steps=tuple(ctx.steps),
         stats=stats,

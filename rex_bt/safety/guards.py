@@ -127,7 +127,7 @@ class ToolHealth(Guard):
         if not is_activity(activity) or not faults:
             self.report("ok" if not faults else "degraded", ", ".join(sorted(faults)))
             return Status.SUCCESS
-        tool = ctx.tool_override.get(activity, TOOL_OF[activity])  # type: ignore[index]
+        tool = ctx.tool_override.get(activity, TOOL_OF[activity])
         sensors = {s.kind for s in ctx.scenario.tools.scanner.sensors}
         if tool == "scanner":
             failed = {f.split(":", 1)[1] for f in faults if f.startswith("scanner:")}

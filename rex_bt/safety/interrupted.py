@@ -12,8 +12,18 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from rex_bt.interface import Command, ScanCommand, WorkCommand, WorkPass, WorkReport
+from rex_bt.interface import (
+    Command,
+    Report,
+    ScanCommand,
+    ToolName,
+    WorkCommand,
+    WorkPass,
+    WorkReport,
+)
+from rex_bt.knowledge.vocabulary import ActivityName
 from rex_bt.machine import Machine, Prepared, TimedMotion
+from rex_bt.strategies import Piece
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world_model import WorldModel
 
@@ -22,7 +32,7 @@ from rex_bt.world_model import WorldModel
 class Resend:
     """The undone rest of a halted command, and where the arm must be to carry it on."""
 
-    piece: object  # the strategy's Piece the command came from
+    piece: Piece  # the strategy's piece the command came from
     command: Command
     q_start: tuple[float, ...]  # the arm at the start of the first undone pass
     q_end: tuple[float, ...]  # the arm at the end of the command
@@ -32,13 +42,13 @@ class Resend:
 class Interrupted:
     """An activity halted mid-way: its undone rest of a command and its commands not yet sent."""
 
-    activity: str
-    tool: str
-    queue: list[object] = field(default_factory=list)
+    activity: ActivityName
+    tool: ToolName
+    queue: list[Piece] = field(default_factory=list)
     resend: Resend | None = None
     change_left_s: float = 0.0  # the rest of a tool change the halt broke off [s]
 
-    def take(self, tool: str) -> tuple[list[object], Resend | None]:
+    def take(self, tool: ToolName) -> tuple[list[Piece], Resend | None]:
         """The work to carry on with `tool`; another tool re-plans the whole halted piece."""
         if self.resend is not None and tool != self.tool:
             return [self.resend.piece, *self.queue], None
@@ -62,7 +72,8 @@ def _sample(motion: TimedMotion, t_s: float) -> np.ndarray:
     return np.array([np.interp(t_s, times, q[:, j]) for j in range(q.shape[1])])
 
 
-def rest_of(piece: object, command: Command, prepared: Prepared, report: object) -> Resend | None:
+def rest_of(piece: Piece, command: Command, prepared: Prepared,
+            report: Report | None) -> Resend | None:
     """What is left of `command` after its halted `report` (None when nothing is left)."""
     if not prepared.motions:
         return None
@@ -76,7 +87,7 @@ def rest_of(piece: object, command: Command, prepared: Prepared, report: object)
     return Resend(piece, rest, tuple(prepared.motions[done].q[0]), q_end)
 
 
-def redone_s(command: Command, elapsed_s: float, report: object) -> float:
+def redone_s(command: Command, elapsed_s: float, report: Report | None) -> float:
     """Time [s] of a command halted `elapsed_s` in that will be worked again (its broken pass).
 
     The ground credits a pass only when it is done (its report counts them), so everything after

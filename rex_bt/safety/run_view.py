@@ -8,8 +8,9 @@ from __future__ import annotations
 
 from typing import Any, Protocol
 
-from rex_bt.interface import CountingLink
+from rex_bt.interface import CountingLink, ToolName
 from rex_bt.knowledge.evaluation import Knowledge
+from rex_bt.knowledge.vocabulary import ActivityName, PathName
 from rex_bt.machine import Machine, TimedMotion
 from rex_bt.run.events import EventBus
 from rex_bt.run.results import Step
@@ -58,11 +59,11 @@ class GuardedRun(Protocol):
         """The most simulated time one tick may spend [s]."""
 
     @property
-    def tool_override(self) -> dict[str, str]:
+    def tool_override(self) -> dict[ActivityName, ToolName]:
         """Activity -> the tool a health rule swapped in."""
 
     @property
-    def path(self) -> str:
+    def path(self) -> PathName:
         """The enabled path."""
 
     @property

@@ -54,7 +54,7 @@ class Activity(ABC):
 
     def tool(self, ctx: RunContext) -> ToolName:
         """The tool that works this activity now (`ctx.tool_override`, else the planned one)."""
-        return ctx.tool_override.get(self.name, self.planned_tool)  # type: ignore[return-value]
+        return ctx.tool_override.get(self.name, self.planned_tool)
 
     @abstractmethod
     def decide(self, ctx: RunContext, pending: Decision | None) -> Decision | None:

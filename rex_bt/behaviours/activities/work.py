@@ -45,7 +45,7 @@ class Dig(Activity):
     def command(self, ctx: RunContext, tool: ToolName, piece: Piece,
                 prepared: Prepared, decision: Decision) -> Command:
         """A work command: the tool's timed passes through the piece."""
-        return WorkCommand(tool, piece.heading, piece.volume,  # type: ignore[arg-type]
+        return WorkCommand(tool, piece.heading, piece.volume,
                            prepared.passes)
 
 
