@@ -63,6 +63,12 @@ class RexBehaviour(py_trees.behaviour.Behaviour):
                               value=None, writer=self.name)
 
     @property
+    def board(self) -> py_trees.blackboard.Client:
+        """The blackboard client of this leaf (the keys in `BLACKBOARD`, with their access)."""
+        assert self.blackboard is not None, f"{self.name} has no blackboard access"
+        return self.blackboard
+
+    @property
     def ctx(self) -> RunContext:
         """The run context; only valid after `setup`."""
         if self._ctx is None:

@@ -30,6 +30,10 @@ class RunContext:
     """The run's state: world model, knowledge, strategy, machine, the counted link, the clock.
 
     It holds no truth: `scenario` is the `SiteSpec` (site, tools, truck, faults, utility map).
+    What the leaves hand each other lives on the blackboard, in the run's namespace, read and
+    written by the leaves with declared access: `path`, `failure`, `attempts`, `alternatives`,
+    `decision` (the plan being worked), `pieces` (its commands) and `pending` (the plan an
+    evaluation left for the next plan leaf); the properties here read them for everyone else.
     """
 
     scenario: SiteSpec
@@ -43,8 +47,6 @@ class RunContext:
     max_tick_s: float = MAX_TICK_S
     clock_s: float = 0.0
     steps: list[Step] = field(default_factory=list)
-    decision: Decision | None = None
-    pieces: list[Piece] = field(default_factory=list)
     outcome: Outcome | None = None
     reason: str = ""
     min_planned_clearance_m: float = float("inf")
@@ -60,6 +62,9 @@ class RunContext:
         Blackboard.set(f"{self.blackboard_ns}/failure", None)
         Blackboard.set(f"{self.blackboard_ns}/attempts", ())
         Blackboard.set(f"{self.blackboard_ns}/alternatives", ())
+        Blackboard.set(f"{self.blackboard_ns}/decision", None)
+        Blackboard.set(f"{self.blackboard_ns}/pieces", [])
+        Blackboard.set(f"{self.blackboard_ns}/pending", None)
 
     @property
     def failure(self) -> str | None:
@@ -70,6 +75,25 @@ class RunContext:
     @failure.setter
     def failure(self, why: str | None) -> None:
         Blackboard.set(f"{self.blackboard_ns}/failure", why)
+
+    @property
+    def decision(self) -> Decision | None:
+        """The decision being worked (`<namespace>/decision`), or None."""
+        value = Blackboard.storage.get(f"{self.blackboard_ns}/decision")
+        return value if isinstance(value, Decision) else None
+
+    @decision.setter
+    def decision(self, decision: Decision | None) -> None:
+        Blackboard.set(f"{self.blackboard_ns}/decision", decision)
+
+    @property
+    def pieces(self) -> list[Piece]:
+        """The decision's commands, in working order (`<namespace>/pieces`)."""
+        return cast(list[Piece], Blackboard.storage.get(f"{self.blackboard_ns}/pieces", []))
+
+    @pieces.setter
+    def pieces(self, pieces: list[Piece]) -> None:
+        Blackboard.set(f"{self.blackboard_ns}/pieces", pieces)
 
     @property
     def attempts(self) -> tuple[Attempt, ...]:
@@ -94,6 +118,9 @@ class RunContext:
     def __setstate__(self, state: dict[str, Any]) -> None:
         path = state.pop("_blackboard_path", "start")
         keys = state.pop("_blackboard", {})
+        for key in ("decision", "pieces"):  # attributes in files saved before the blackboard
+            if key in state:
+                keys.setdefault(key, state.pop(key))
         self.__dict__.update(state)
         self.__post_init__()
         for key, value in keys.items():

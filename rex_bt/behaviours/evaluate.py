@@ -18,8 +18,9 @@ GIVE_UP: dict[str, ActivityName] = {"unreachable": "secondary", "not_found": "sc
 class Evaluate(RexBehaviour):
     """Decide the next activity from the knowledge's evaluation rules (paper 3.2.3)."""
 
-    BLACKBOARD: ClassVar[dict[str, Access]] = {"path": Access.WRITE, "failure": Access.WRITE,
-                                               "attempts": Access.WRITE}
+    BLACKBOARD: ClassVar[dict[str, Access]] = {
+        "path": Access.WRITE, "failure": Access.WRITE, "attempts": Access.WRITE,
+        "decision": Access.READ, "pending": Access.WRITE}
 
     def __init__(self, activity: ActivityName) -> None:
         super().__init__(f"Evaluate {activity}")
@@ -35,11 +36,13 @@ class Evaluate(RexBehaviour):
         """
         ctx = self.ctx
         self.recover()
-        decision = ctx.decision
+        decision = self.board.decision
         change = ctx.model.complete_operating()
         if change is not None:
             ctx.publish_changes([change])
         transition = self.work.evaluate(ctx, decision)
+        if ctx.knowledge.pending is not None:  # the rules planned ahead: hand it to the plan leaf
+            self.board.pending, ctx.knowledge.pending = ctx.knowledge.pending, None
         fallback = GIVE_UP.get(transition.outcome) if transition.outcome else None
         if fallback is not None:
             # after an alternative of this activity, the verdict is that alternative's failure

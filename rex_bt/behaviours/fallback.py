@@ -24,8 +24,9 @@ class RetryWithAlternative(RexBehaviour):
     blackboard (`alternatives`), so no alternative is offered twice for the same volume.
     """
 
-    BLACKBOARD: ClassVar[dict[str, Access]] = {"attempts": Access.READ,
-                                               "alternatives": Access.WRITE}
+    BLACKBOARD: ClassVar[dict[str, Access]] = {
+        "attempts": Access.READ, "alternatives": Access.WRITE, "decision": Access.WRITE,
+        "pieces": Access.WRITE}
 
     def __init__(self, activity: ActivityName, kind: str, label: str) -> None:
         super().__init__(f"Retry {activity} {label}")
@@ -46,14 +47,15 @@ class RetryWithAlternative(RexBehaviour):
             self.feedback_message = f"no alternative: {self.kind}"
             return Status.FAILURE
         self.blackboard.alternatives = (*offered, decision)
-        ctx.decision = decision
+        self.board.decision = decision
         model = ctx.model
         ctx.publish_changes([model.activate(Domain(
             decision.region, self.activity, decision.domain, decision.heading, "active",
             decision.rule))])
         ctx.add_step(decision.activity, decision.region, decision.reason, decision.rule)
-        ctx.pieces = ACTIVITIES[decision.activity].pieces(ctx, decision)  # type: ignore[index]
-        self.feedback_message = f"{decision.rule}: {len(ctx.pieces)} command(s)"
+        work = ACTIVITIES[decision.activity]  # type: ignore[index]
+        self.board.pieces = pieces = work.pieces(ctx, decision)
+        self.feedback_message = f"{decision.rule}: {len(pieces)} command(s)"
         return Status.SUCCESS
 
 

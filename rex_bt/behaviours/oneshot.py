@@ -56,6 +56,8 @@ class Preplan(RexBehaviour):
 class StopActivity(RexBehaviour):
     """The last step: stow the arm and end the run with the outcome the evaluation chose."""
 
+    BLACKBOARD: ClassVar[dict[str, Access]] = {"decision": Access.WRITE}
+
     def __init__(self) -> None:
         super().__init__("Stop")
 
@@ -66,7 +68,7 @@ class StopActivity(RexBehaviour):
         if motion is not None:
             ctx.publish_motion(motion)
             ctx.spend(motion.duration_s)
-        ctx.decision = None
+        self.board.decision = None
         ctx.add_step("stop", "site", ctx.reason, "stop::" + (ctx.outcome or "stop"))
         ctx.bus.emit("outcome", outcome=ctx.outcome, reason=ctx.reason)
         return Status.SUCCESS

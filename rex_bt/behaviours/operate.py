@@ -51,8 +51,9 @@ class _Job:
 class Operate(RexBehaviour):
     """Send each command in turn, let simulated time pass, read the reports."""
 
-    BLACKBOARD: ClassVar[dict[str, Access]] = {"failure": Access.WRITE,
-                                               "attempts": Access.WRITE}
+    BLACKBOARD: ClassVar[dict[str, Access]] = {
+        "failure": Access.WRITE, "attempts": Access.WRITE, "decision": Access.READ,
+        "pieces": Access.READ}
 
     def __init__(self, activity: ActivityName) -> None:
         super().__init__(f"Operate {activity}")
@@ -68,7 +69,7 @@ class Operate(RexBehaviour):
     def initialise(self) -> None:
         """Take the planned commands; mount the tool (a change at the rack takes time)."""
         ctx = self.ctx
-        self._queue = list(ctx.pieces)
+        self._queue = list(self.board.pieces)
         self._sent = 0
         self._job = None
         self.tool = self.work.tool(ctx)
@@ -103,7 +104,7 @@ class Operate(RexBehaviour):
                 piece = self._queue.pop(0)
                 failure = self._start(piece)
                 if failure is not None:
-                    decision = ctx.decision
+                    decision = self.board.decision
                     assert decision is not None
                     undone = (piece.volume, *(p.volume for p in self._queue))
                     self.fail(Attempt(self.activity, decision.rule, failure, decision, undone))
@@ -163,7 +164,7 @@ class Operate(RexBehaviour):
     def _start(self, piece: Piece) -> str | None:
         """Prepare and send one command; the reason when the machine cannot do it."""
         ctx = self.ctx
-        decision = ctx.decision
+        decision = self.board.decision
         assert decision is not None and decision.domain is not None
         if self.tool in DESTRUCTIVE_TOOLS:  # the last line: nothing destructive into a zone
             refused = zone_violation(piece.volume, ctx.model, ctx.knowledge.rules.tolerance_zone_m)

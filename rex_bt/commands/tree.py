@@ -76,6 +76,11 @@ def run(args: argparse.Namespace) -> int:
     root = ticked_tree(guards=not args.no_guards)
     render = py_trees.display.ascii_tree if args.ascii else py_trees.display.unicode_tree
     print(render(root))
+    from rex_bt.run.trees import blackboard_access
+
+    print("Blackboard (each run's own namespace): key - written by; read by")
+    for key, (writers, readers) in blackboard_access(root).items():
+        print(f"  {key:<13}{', '.join(writers) or '-'}; {', '.join(readers) or '-'}")
     if args.dot:
         write_dot(root, Path(args.dot))
         print(f"wrote {args.dot}")

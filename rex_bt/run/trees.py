@@ -24,6 +24,7 @@ from collections.abc import Sequence
 
 import py_trees
 from py_trees.behaviour import Behaviour
+from py_trees.common import Access
 from py_trees.composites import Selector
 from py_trees.composites import Sequence as SequenceNode
 from py_trees.decorators import Inverter, Retry
@@ -97,6 +98,25 @@ def create_mission_tree() -> Behaviour:
             SequenceNode("Start", memory=True, children=[PathEnabled("start"), Start()]),
         ],
     )
+
+
+def blackboard_access(root: Behaviour) -> dict[str, tuple[tuple[str, ...], tuple[str, ...]]]:
+    """Each blackboard key the leaves declare -> (the leaf kinds writing it, those only reading).
+
+    Read from the leaves' `BLACKBOARD` declarations, so it needs no run; in a run every leaf
+    registers exactly these keys, with this access, in the run's namespace.
+    """
+    writers: dict[str, list[str]] = {}
+    readers: dict[str, list[str]] = {}
+    for node in root.iterate():
+        for key, access in getattr(type(node), "BLACKBOARD", {}).items():
+            table = writers if access == Access.WRITE else readers
+            kinds = table.setdefault(key, [])
+            if type(node).__name__ not in kinds:
+                kinds.append(type(node).__name__)
+    return {key: (tuple(writers.get(key, ())),
+                  tuple(k for k in readers.get(key, ()) if k not in writers.get(key, ())))
+            for key in sorted({*writers, *readers})}
 
 
 def create_rex_tree(guards: Sequence[Behaviour] = ()) -> Behaviour:

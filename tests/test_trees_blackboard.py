@@ -1,0 +1,50 @@
+"""What the leaves hand each other goes through the blackboard, each key with declared access."""
+
+from __future__ import annotations
+
+import py_trees
+from py_trees.blackboard import Blackboard
+
+from rex_bt.run.events import EventBus
+from rex_bt.run.runner import build_context
+from rex_bt.run.trees import blackboard_access, create_rex_tree
+from tests.safety_fixtures import paper
+
+HANDED = ("decision", "pieces", "pending", "failure", "attempts", "path")
+
+
+def test_the_tree_declares_who_writes_and_reads_each_key() -> None:
+    """Plans write the decision and its pieces, Operate only reads them, evaluations hand on.
+
+    The evaluations leave the pending plan for the plan leaves, which take it.
+    """
+    access = blackboard_access(create_rex_tree())
+    assert set(HANDED) <= set(access)
+    writers, readers = access["decision"]
+    assert {"Plan", "RetryWithAlternative", "StopActivity"} == set(writers)
+    assert {"Operate", "Evaluate"} == set(readers)
+    assert access["pieces"] == (("Plan", "RetryWithAlternative"), ("Operate",))
+    assert set(access["pending"][0]) == {"Plan", "Evaluate"}
+
+
+def test_a_run_registers_the_keys_and_the_context_reads_them_there() -> None:
+    """In a run the handed data sit in the run's namespace, registered with their access.
+
+    The context's `decision` and `pieces` are those very values (no second copy).
+    """
+    ctx, _ = build_context(paper(), "volume", None, 0, EventBus())
+    root = create_rex_tree()
+    tree = py_trees.trees.BehaviourTree(root)
+    tree.setup(context=ctx)
+    names = dict(Blackboard.clients)  # client id -> its leaf's name
+    for _ in range(6):  # start, preplan, then the first scan's plan and its operate
+        tree.tick()
+    ns = ctx.blackboard_ns
+    for key in HANDED:
+        assert f"{ns}/{key}" in Blackboard.storage
+    meta = Blackboard.metadata[f"{ns}/decision"]
+    assert {"Plan scan", "Plan primary"} <= {names[u] for u in meta.write}
+    assert {"Operate scan", "Evaluate scan"} <= {names[u] for u in meta.read}
+    assert ctx.decision is Blackboard.storage[f"{ns}/decision"] and ctx.decision is not None
+    assert ctx.decision.activity == "scan"
+    assert ctx.pieces is Blackboard.storage[f"{ns}/pieces"] and ctx.pieces
