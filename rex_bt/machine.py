@@ -2,7 +2,9 @@
 
 It turns a command volume into the tool's passes (the tool's local planner in `robot.tools`), each
 pass into a checked, timed trajectory (`robot.motion`), and adds the tool's working time. It keeps
-the arm's configuration between commands so that every motion starts where the last one ended.
+the arm's configuration between commands so that every motion starts where the last one ended:
+`prepare` only plans; `execute` (the command ran to its end) or `halt_at` (it was stopped part-way)
+say what happened, so `q` is always where the arm really is.
 """
 
 from __future__ import annotations
@@ -21,7 +23,7 @@ from robot.model import RexArm, TruckPlacement
 from robot.motion import MotionFailure, MotionPlan, ToolTarget, limits_of, plan_motion
 from robot.tools import primary, scanner, secondary
 from robot.tools.passes import PassPlan
-from robot.trajectory import plan_segments
+from robot.trajectory import JointTrajectory, plan_segments
 
 _PLANNERS = {"scanner": scanner, "primary": primary, "secondary": secondary}
 MOTION_SAMPLES_PER_S = 2.0  # how densely motions are recorded for a viewer [1/s]
@@ -38,6 +40,33 @@ class TimedMotion:
     q: tuple[tuple[float, ...], ...]
 
 
+def timed_motion(tool: ToolName | Literal[""], trajectory: JointTrajectory) -> TimedMotion:
+    """A trajectory sampled for the event stream: the one way a motion is recorded.
+
+    `MOTION_SAMPLES_PER_S` samples a second; times rounded to 0.1 ms, joints to 1e-5.
+    """
+    n = max(2, int(trajectory.duration_s * MOTION_SAMPLES_PER_S) + 1)
+    times = np.linspace(0.0, trajectory.duration_s, n)
+    return TimedMotion(
+        tool, trajectory.duration_s, tuple(round(float(t), 4) for t in times),
+        tuple(tuple(round(float(v), 5) for v in trajectory.sample(t)) for t in times),
+    )
+
+
+def _sample(motion: TimedMotion, t_s: float) -> np.ndarray:
+    """Linear interpolation of a recorded motion (the arm rests at its end while cutting)."""
+    times = np.asarray(motion.times_s)
+    q = np.asarray(motion.q)
+    return np.array([np.interp(t_s, times, q[:, j]) for j in range(q.shape[1])])
+
+
+def _then(first: TimedMotion, second: TimedMotion) -> TimedMotion:
+    """One motion after the other, as one recorded motion."""
+    times = (*first.times_s, *(first.duration_s + t for t in second.times_s))
+    return TimedMotion(second.tool, first.duration_s + second.duration_s, times,
+                       (*first.q, *second.q))
+
+
 @dataclass(frozen=True)
 class Prepared:
     """A command made executable: its timed passes and the motions that carry them out."""
@@ -48,6 +77,15 @@ class Prepared:
     min_clearance_m: float
     worked_heading: Heading  # the tool's own heading (the air knife may plunge instead)
     q_end: np.ndarray
+
+    def pose_at(self, elapsed_s: float) -> np.ndarray:
+        """The arm's commanded configuration `elapsed_s` [s] into this command."""
+        start = 0.0
+        for motion, work_pass in zip(self.motions, self.passes, strict=True):
+            if elapsed_s < start + work_pass.duration_s:
+                return _sample(motion, elapsed_s - start)
+            start += work_pass.duration_s
+        return np.array(self.motions[-1].q[-1]) if self.motions else np.array(self.q_end)
 
 
 @dataclass(frozen=True)
@@ -140,9 +178,44 @@ class Machine:
                 for p in planner.plan_passes(to_box(piece), "down", element_m)
             ]
             result = self._time_passes(tool, plunged, boxes, free, "down")
-        if isinstance(result, Prepared):
-            self.q = result.q_end
         return result
+
+    def execute(self, prepared: Prepared) -> None:
+        """The prepared command ran to its end: the arm is where it ends."""
+        self.q = np.array(prepared.q_end, dtype=float)
+
+    def halt_at(self, prepared: Prepared, elapsed_s: float) -> np.ndarray:
+        """The prepared command was stopped `elapsed_s` [s] in: the arm stays where it was then.
+
+        Returns the arm's configuration.
+        """
+        self.q = prepared.pose_at(elapsed_s)
+        return self.q
+
+    def joint_move(self, q_to: np.ndarray) -> TimedMotion | None:
+        """A straight joint move from the arm's configuration to `q_to`, timed like a stow.
+
+        None when the arm is there already. Only plans: the caller says when it ran (`self.q`).
+        """
+        if np.allclose(self.q, q_to):
+            return None
+        traj = plan_segments(np.vstack([self.q, q_to]), limits_of(self.arm))
+        return timed_motion(self.tool or "", traj)
+
+    def resumed(self, back: TimedMotion | None, passes: Sequence[WorkPass],
+                rest: Sequence[TimedMotion], q_start: np.ndarray, q_end: np.ndarray) -> Prepared:
+        """The timeline of a command sent again: the move `back`, then its undone passes.
+
+        `rest` are the undone passes' recorded motions; when they are not known (a run resumed
+        from a state file), the arm is taken to hold at `q_start` until the command ends.
+        """
+        tool = self.tool or ""
+        hold = TimedMotion(tool, 0.0, (0.0,), (tuple(float(v) for v in q_start),))
+        motions = list(rest) if len(rest) == len(passes) else [hold] * len(passes)
+        if back is not None and motions:
+            motions[0] = _then(back, motions[0])
+        return Prepared(tuple(passes), tuple(motions), sum(p.duration_s for p in passes),
+                        float("inf"), "down", np.array(q_end, dtype=float))
 
     def _time_passes(
         self, tool: ToolName, plans: Sequence[PassPlan], boxes: list[Box], free: list[Box],
@@ -167,7 +240,7 @@ class Machine:
             else:  # the arm places the tool, then the tool cuts at its rate
                 duration = result.duration_s + (swept.volume / rate if rate else 0.0)
             passes.append(WorkPass(swept, duration))
-            motions.append(self._record(tool, result))
+            motions.append(timed_motion(tool, result.trajectory))
             min_clear = min(min_clear, result.min_clearance_m)
             total += duration
             q = result.q_end
@@ -191,23 +264,8 @@ class Machine:
             waypoints.append(lifted.q_end)  # else: already clear of the soil, go straight
         waypoints.append(np.array(self.arm.q_stow, dtype=float))
         traj = plan_segments(np.vstack(waypoints), limits_of(self.arm))
-        self.q = np.array(self.arm.q_stow, dtype=float)
-        n = max(2, int(traj.duration_s * MOTION_SAMPLES_PER_S) + 1)
-        times = np.linspace(0.0, traj.duration_s, n)
-        return TimedMotion(
-            tool, traj.duration_s, tuple(round(float(t), 4) for t in times),
-            tuple(tuple(round(float(v), 5) for v in traj.sample(t)) for t in times),
-        )
-
-    def _record(self, tool: ToolName, plan: MotionPlan) -> TimedMotion:
-        traj = plan.trajectory
-        n = max(2, int(plan.duration_s * MOTION_SAMPLES_PER_S) + 1)
-        times = np.linspace(0.0, plan.duration_s, n)
-        return TimedMotion(
-            tool, plan.duration_s, tuple(round(float(t), 4) for t in times),
-            tuple(tuple(round(float(v), 5) for v in traj.sample(t)) for t in times),
-        )
-
+        self.q = np.array(self.arm.q_stow, dtype=float)  # the stow is always run at once
+        return timed_motion(tool, traj)
 
 
 def _slices(volume: Cuboid, heading: Heading, depth_m: float) -> list[Cuboid]:

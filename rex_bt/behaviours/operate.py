@@ -9,6 +9,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import ClassVar
 
+import numpy as np
 from py_trees.common import Access, Status
 
 from rex_bt.behaviours.activities import ACTIVITIES
@@ -21,15 +22,15 @@ from rex_bt.interface import (
     ScanReport,
     ToolName,
     WorkCommand,
+    WorkPass,
     WorkReport,
 )
 from rex_bt.knowledge.fallbacks import Attempt
 from rex_bt.knowledge.vocabulary import ActivityName
-from rex_bt.machine import Prepared, Unworkable
+from rex_bt.machine import Prepared, TimedMotion, Unworkable
 from rex_bt.safety.interrupted import (
     Interrupted,
     Resend,
-    pose_at,
     redone_s,
     rest_of,
     resume_command,
@@ -46,6 +47,11 @@ class _Job:
 
     kind: str  # "command" or "tool_change"
     remaining_s: float
+    timeline: Prepared | None = None  # a command's: what the arm does meanwhile
+
+    def elapsed_s(self) -> float:
+        """How far into its command the machine is [s]."""
+        return (self.timeline.duration_s if self.timeline else 0.0) - self.remaining_s
 
 
 class Operate(RexBehaviour):
@@ -65,6 +71,7 @@ class Operate(RexBehaviour):
         self._sent = 0
         self._current: tuple[Piece, Command, Prepared] | None = None  # the command under way
         self._resend: Resend | None = None  # the undone rest of a halted command
+        self._rest: tuple[tuple[WorkPass, ...], tuple[TimedMotion, ...]] = ((), ())  # its passes
 
     def initialise(self) -> None:
         """Take the planned commands; mount the tool (a change at the rack takes time)."""
@@ -73,7 +80,7 @@ class Operate(RexBehaviour):
         self._sent = 0
         self._job = None
         self.tool = self.work.tool(ctx)
-        self._resend = None
+        self._resend, self._rest = None, ((), ())
         change_left_s = 0.0
         if ctx.interrupted is not None and ctx.interrupted.activity == self.activity:
             self._queue, self._resend = ctx.interrupted.take(self.tool)  # re-entry after a halt
@@ -123,9 +130,11 @@ class Operate(RexBehaviour):
                 ctx.link.advance(1e-6)  # float sums of pass times may trail ours by an ulp
                 report = ctx.link.poll()
             if report is not None:
+                halted = isinstance(report, WorkReport) and report.halted  # the tool failed
+                self._stop_machine(self._job, halted)
                 self._receive(report)
                 self._job = None
-                if isinstance(report, WorkReport) and report.halted:  # the tool failed: hold
+                if halted:  # hold
                     self._hold(report)
                     self.feedback_message = f"holding: {', '.join(report.faults)}"
                     return Status.RUNNING
@@ -137,10 +146,8 @@ class Operate(RexBehaviour):
         change_left_s = 0.0
         if new_status == Status.INVALID and self._job is not None and self._job.kind == "command":
             ctx = self.ctx
-            current, elapsed_s = self._current, 0.0
-            if current is not None:  # the arm stops where its commanded motion is now
-                elapsed_s = current[2].duration_s - self._job.remaining_s
-                ctx.machine.q = pose_at(current[2], elapsed_s)
+            current, elapsed_s = self._current, self._job.elapsed_s()
+            self._stop_machine(self._job, halted=True)  # the arm stops where its motion is now
             ctx.link.halt()
             report = ctx.link.poll()
             if current is not None:
@@ -179,20 +186,34 @@ class Operate(RexBehaviour):
         ctx.link.send(command)
         self._sent += 1
         self._publish(command, prepared)
-        self._job = _Job("command", prepared.duration_s)
+        self._job = _Job("command", prepared.duration_s, prepared)
         self._current = (piece, command, prepared)
         return None
+
+    def _stop_machine(self, job: _Job, halted: bool) -> None:
+        """The machine's state after its command: at its end, or where it was halted."""
+        if job.timeline is None:
+            return
+        if halted:
+            self.ctx.machine.halt_at(job.timeline, job.elapsed_s())
+        else:
+            self.ctx.machine.execute(job.timeline)
 
     def _hold(self, report: Report) -> None:
         """Keep what the halted command left undone, to send again."""
         if self._current is not None:
             self._resend = rest_of(*self._current, report)
+            prepared = self._current[2]
+            done = len(prepared.passes) - len(getattr(self._resend.command, "passes", ())) if (
+                self._resend is not None and isinstance(self._resend.command, WorkCommand)) else 0
+            self._rest = (prepared.passes[done:], prepared.motions[done:])
         self._current = None
 
     def _send_rest(self, resend: Resend) -> None:
         """Send the undone rest of a halted command again, the arm moving back first."""
         ctx = self.ctx
         self._resend = None
+        (passes, motions), self._rest = self._rest, ((), ())
         command, back = resume_command(ctx.machine, resend)
         if back is not None:
             ctx.publish_motion(back)
@@ -206,7 +227,16 @@ class Operate(RexBehaviour):
                              else command.volume).as_dict(),
                      passes=len(getattr(command, "passes", ())), duration_s=round(duration, 3),
                      resent=True)
-        self._job = _Job("command", duration)
+        if isinstance(command, WorkCommand):
+            passes = command.passes
+        elif passes:  # a scan swept again: its lanes, the first after the way back
+            extra = back.duration_s if back is not None else 0.0
+            passes = (WorkPass(passes[0].swept, passes[0].duration_s + extra), *passes[1:])
+        else:
+            passes = (WorkPass(command.domain, command.duration_s),)
+        timeline = ctx.machine.resumed(back, passes, motions, np.array(resend.q_start),
+                                       np.array(resend.q_end))
+        self._job = _Job("command", duration, timeline)
 
     def _publish(self, command: Command, prepared: Prepared) -> None:
         ctx = self.ctx

@@ -8,7 +8,6 @@ import numpy as np
 
 from rex_bt.machine import TimedMotion
 from rex_bt.run.state import SavedRun, save_state
-from rex_bt.safety.interrupted import joint_move
 from rex_bt.safety.monitor import SafetyMonitor
 from rex_bt.safety.operator import Operator
 from rex_bt.safety.run_view import GuardedRun
@@ -48,7 +47,7 @@ def return_to_work(ctx: GuardedRun) -> None:
     held = ctx.interrupted
     if q_to is None or (held is not None and held.resend is not None):
         return
-    motion = joint_move(ctx.machine, np.array(q_to, dtype=float))
+    motion = ctx.machine.joint_move(np.array(q_to, dtype=float))
     if motion is not None:
         ctx.machine.q = np.array(q_to, dtype=float)
         _spend(ctx, motion)

@@ -55,23 +55,6 @@ class Interrupted:
         return list(self.queue), self.resend
 
 
-def pose_at(prepared: Prepared, elapsed_s: float) -> np.ndarray:
-    """The arm's commanded configuration `elapsed_s` [s] into a prepared command."""
-    start = 0.0
-    for motion, work_pass in zip(prepared.motions, prepared.passes, strict=True):
-        if elapsed_s < start + work_pass.duration_s:
-            return _sample(motion, elapsed_s - start)
-        start += work_pass.duration_s
-    return np.array(prepared.motions[-1].q[-1]) if prepared.motions else np.zeros(0)
-
-
-def _sample(motion: TimedMotion, t_s: float) -> np.ndarray:
-    """Linear interpolation of a recorded motion (the arm rests at its end while cutting)."""
-    times = np.asarray(motion.times_s)
-    q = np.asarray(motion.q)
-    return np.array([np.interp(t_s, times, q[:, j]) for j in range(q.shape[1])])
-
-
 def rest_of(piece: Piece, command: Command, prepared: Prepared,
             report: Report | None) -> Resend | None:
     """What is left of `command` after its halted `report` (None when nothing is left)."""
@@ -101,10 +84,12 @@ def redone_s(command: Command, elapsed_s: float, report: Report | None) -> float
 
 
 def resume_command(machine: Machine, resend: Resend) -> tuple[Command, TimedMotion | None]:
-    """The command to send again: its first pass starts with the move back from where the arm is."""
-    back = joint_move(machine, np.array(resend.q_start))
+    """The command to send again: its first pass starts with the move back from where the arm is.
+
+    Only plans: the machine's state changes as the command runs (`Machine.execute`/`halt_at`).
+    """
+    back = machine.joint_move(np.array(resend.q_start))
     extra = back.duration_s if back is not None else 0.0
-    machine.q = np.array(resend.q_end, dtype=float)
     command = resend.command
     if isinstance(command, ScanCommand):
         return ScanCommand(command.domain, command.sensors, command.sensor_z_m,
@@ -112,23 +97,6 @@ def resume_command(machine: Machine, resend: Resend) -> tuple[Command, TimedMoti
     first = WorkPass(command.passes[0].swept, command.passes[0].duration_s + extra)
     return WorkCommand(command.tool, command.heading, command.volume,
                        (first, *command.passes[1:])), back
-
-
-def joint_move(machine: Machine, q_to: np.ndarray) -> TimedMotion | None:
-    """A straight joint move from the arm's configuration to `q_to`, timed like a stow.
-
-    None when the arm is there already.
-    """
-    from robot.motion import limits_of
-    from robot.trajectory import plan_segments
-
-    if np.allclose(machine.q, q_to):
-        return None
-    traj = plan_segments(np.vstack([machine.q, q_to]), limits_of(machine.arm))
-    n = max(2, int(traj.duration_s * 2.0) + 1)
-    times = np.linspace(0.0, traj.duration_s, n)
-    return TimedMotion(machine.tool or "", traj.duration_s, tuple(float(t) for t in times),
-                       tuple(tuple(float(v) for v in traj.sample(t)) for t in times))
 
 
 def zone_violation(volume: Cuboid, model: WorldModel, width_m: float) -> str | None:
