@@ -13,6 +13,11 @@ from rex_bt.world.geometry import Cuboid
 
 ToolName = Literal["scanner", "primary", "secondary"]
 Heading = Literal["down", "+x", "-x", "+y", "-y"]
+# the axis each heading advances along (0 x, 1 y, 2 z)
+HEADING_AXIS: dict[Heading, int] = {"down": 2, "+x": 0, "-x": 0, "+y": 1, "-y": 1}
+FAULT_OF_TOOL: dict[ToolName, str] = {  # the fault kind (world file, `--fault`) failing each tool
+    "scanner": "scanner_fault",  # a detail names one sensor; none fails the whole scanner
+    "primary": "primary_fault", "secondary": "secondary_fault"}
 DESTRUCTIVE_TOOLS: frozenset[str] = frozenset({"primary"})  # tools that damage what they touch
 
 

@@ -15,7 +15,7 @@ from typing import Literal
 
 import numpy as np
 
-from rex_bt.interface import Heading, ToolName, WorkPass
+from rex_bt.interface import HEADING_AXIS, Heading, ToolName, WorkPass
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world.scenario_types import SiteSpec
 from robot.clearance import Box
@@ -270,7 +270,7 @@ class Machine:
 
 def _slices(volume: Cuboid, heading: Heading, depth_m: float) -> list[Cuboid]:
     """`volume` cut across `heading` into slices `depth_m` thick, in the order the face advances."""
-    axis = {"+x": 0, "-x": 0, "+y": 1, "-y": 1}[heading]
+    axis = HEADING_AXIS[heading]  # a horizontal heading: a plunge slices across x or y
     lo, hi = volume.lo[axis], volume.hi[axis]
     n = max(1, int(np.ceil((hi - lo) / depth_m - 1e-9)))
     edges = np.linspace(lo, hi, n + 1)

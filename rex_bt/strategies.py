@@ -10,13 +10,14 @@ from __future__ import annotations
 import math
 from abc import ABC, abstractmethod
 from dataclasses import dataclass
+from typing import ClassVar
 
-from rex_bt.interface import Heading
+from rex_bt.interface import HEADING_AXIS, Heading
 from rex_bt.run.tally import Tally
 from rex_bt.world.geometry import Cuboid, ends_on_site_faces, extend_out_of_site, principal_axis
 from rex_bt.world_model import WorldModel
+from robot.box_slabs import slabs_around
 
-HEADING_AXIS: dict[Heading, int] = {"down": 2, "+x": 0, "-x": 0, "+y": 1, "-y": 1}
 EXTENSION_M = 1.0  # how far a continuous pipeline is carried past the site face [m]
 
 
@@ -100,28 +101,29 @@ class VolumeControl(Strategy):
         return [domain]
 
 
-class ElementControl(Strategy):
+class GridControl(Strategy):
+    """The supervisor cuts the domain into a grid of pieces itself (`_grid`)."""
+
+    strips: ClassVar[bool] = False  # a row is one piece (sequence) or a row of elements
+
+    def split(
+        self, domain: Cuboid, heading: Heading, element_m: tuple[float, float, float]
+    ) -> list[Cuboid]:
+        """Layer by layer along the heading, boustrophedon: elements, or rows as strips."""
+        return _grid(domain, heading, element_m, strips=self.strips)
+
+
+class ElementControl(GridControl):
     """The supervisor cuts the domain into tool-reach elements and commands each (paper 2.4.1)."""
 
     name = "element"
 
-    def split(
-        self, domain: Cuboid, heading: Heading, element_m: tuple[float, float, float]
-    ) -> list[Cuboid]:
-        """Elements of the tool's reach, layer by layer along the heading, boustrophedon."""
-        return _grid(domain, heading, element_m, strips=False)
 
-
-class SequenceControl(Strategy):
+class SequenceControl(GridControl):
     """Strips: the element with one constraint removed (its length along the domain)."""
 
     name = "sequence"
-
-    def split(
-        self, domain: Cuboid, heading: Heading, element_m: tuple[float, float, float]
-    ) -> list[Cuboid]:
-        """Strips of the tool's width and depth, running the domain's longer horizontal side."""
-        return _grid(domain, heading, element_m, strips=True)
+    strips = True
 
 
 STRATEGIES: dict[str, type[Strategy]] = {
@@ -184,13 +186,4 @@ def _subtract(box: Cuboid, cut: Cuboid, tally: Tally) -> list[Cuboid]:
     common = tally.clip(box, cut)
     if common is None:
         return [box]
-    out: list[Cuboid] = []
-    rest = box
-    for axis in (0, 1, 2):
-        if rest.lo[axis] < common.lo[axis]:
-            out.append(rest.with_face(axis, 1, common.lo[axis]))
-            rest = rest.with_face(axis, 0, common.lo[axis])
-        if rest.hi[axis] > common.hi[axis]:
-            out.append(rest.with_face(axis, 0, common.hi[axis]))
-            rest = rest.with_face(axis, 1, common.hi[axis])
-    return out
+    return [Cuboid(lo, hi) for lo, hi in slabs_around(box.lo, box.hi, common.lo, common.hi)]

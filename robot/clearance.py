@@ -19,6 +19,7 @@ from typing import Any, Literal
 import coal
 import numpy as np
 
+from robot.box_slabs import slabs_around
 from robot.model import ARM_LINKS, TOOL_LINKS, TRUCK_LINKS, RexArm
 
 Vec3 = tuple[float, float, float]
@@ -64,19 +65,7 @@ def subtract(a: Box, b: Box) -> list[Box]:
     bhi = [min(ahi[i], b.hi[i]) for i in range(3)]
     if any(blo[i] >= bhi[i] for i in range(3)):
         return [a]
-    out: list[Box] = []
-    lo, hi = alo[:], ahi[:]
-    for axis in range(3):
-        if lo[axis] < blo[axis]:
-            piece_hi = hi[:]
-            piece_hi[axis] = blo[axis]
-            out.append(Box((lo[0], lo[1], lo[2]), (piece_hi[0], piece_hi[1], piece_hi[2]), a.name))
-        if bhi[axis] < hi[axis]:
-            piece_lo = lo[:]
-            piece_lo[axis] = bhi[axis]
-            out.append(Box((piece_lo[0], piece_lo[1], piece_lo[2]), (hi[0], hi[1], hi[2]), a.name))
-        lo[axis], hi[axis] = blo[axis], bhi[axis]
-    return out
+    return [Box(lo, hi, a.name) for lo, hi in slabs_around(alo, ahi, blo, bhi)]
 
 
 _SOIL_CACHE: OrderedDict[tuple[Box, tuple[Box, ...]], tuple[Box, ...]] = OrderedDict()

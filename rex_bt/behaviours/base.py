@@ -7,9 +7,10 @@ from typing import Any, ClassVar
 import py_trees
 from py_trees.common import Access
 
+from rex_bt.behaviours.activities import ACTIVITIES
 from rex_bt.behaviours.context import RunContext
 from rex_bt.knowledge.fallbacks import Attempt
-from rex_bt.knowledge.vocabulary import PathName
+from rex_bt.knowledge.vocabulary import ActivityName, PathName
 
 
 class RexBehaviour(py_trees.behaviour.Behaviour):
@@ -74,3 +75,12 @@ class RexBehaviour(py_trees.behaviour.Behaviour):
         if self._ctx is None:
             raise RuntimeError(f"{self.name}: ticked before setup()")
         return self._ctx
+
+
+class ActivityLeaf(RexBehaviour):
+    """A leaf of one working activity (`Plan scan`, `Operate primary`...): its object in `work`."""
+
+    def __init__(self, verb: str, activity: ActivityName) -> None:
+        super().__init__(f"{verb} {activity}")
+        self.activity = activity
+        self.work = ACTIVITIES[activity]

@@ -6,8 +6,7 @@ from typing import ClassVar
 
 from py_trees.common import Access, Status
 
-from rex_bt.behaviours.activities import ACTIVITIES
-from rex_bt.behaviours.base import RexBehaviour
+from rex_bt.behaviours.base import ActivityLeaf
 from rex_bt.knowledge.fallbacks import FALLBACK, Attempt
 from rex_bt.knowledge.vocabulary import ActivityName
 
@@ -15,7 +14,7 @@ from rex_bt.knowledge.vocabulary import ActivityName
 GIVE_UP: dict[str, ActivityName] = {"unreachable": "secondary", "not_found": "scan"}
 
 
-class Evaluate(RexBehaviour):
+class Evaluate(ActivityLeaf):
     """Decide the next activity from the knowledge's evaluation rules (paper 3.2.3)."""
 
     BLACKBOARD: ClassVar[dict[str, Access]] = {
@@ -23,9 +22,7 @@ class Evaluate(RexBehaviour):
         "decision": Access.READ, "pending": Access.WRITE}
 
     def __init__(self, activity: ActivityName) -> None:
-        super().__init__(f"Evaluate {activity}")
-        self.activity = activity
-        self.work = ACTIVITIES[activity]
+        super().__init__("Evaluate", activity)
 
     def update(self) -> Status:
         """The operating domain becomes a working domain; the rules pick the next path.

@@ -12,8 +12,7 @@ from typing import ClassVar
 import numpy as np
 from py_trees.common import Access, Status
 
-from rex_bt.behaviours.activities import ACTIVITIES
-from rex_bt.behaviours.base import RexBehaviour
+from rex_bt.behaviours.base import ActivityLeaf
 from rex_bt.interface import (
     DESTRUCTIVE_TOOLS,
     Command,
@@ -54,7 +53,7 @@ class _Job:
         return (self.timeline.duration_s if self.timeline else 0.0) - self.remaining_s
 
 
-class Operate(RexBehaviour):
+class Operate(ActivityLeaf):
     """Send each command in turn, let simulated time pass, read the reports."""
 
     BLACKBOARD: ClassVar[dict[str, Access]] = {
@@ -62,9 +61,7 @@ class Operate(RexBehaviour):
         "pieces": Access.READ}
 
     def __init__(self, activity: ActivityName) -> None:
-        super().__init__(f"Operate {activity}")
-        self.activity = activity
-        self.work = ACTIVITIES[activity]
+        super().__init__("Operate", activity)
         self.tool: ToolName = self.work.planned_tool
         self._queue: list[Piece] = []
         self._job: _Job | None = None

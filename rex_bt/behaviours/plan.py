@@ -6,15 +6,14 @@ from typing import ClassVar
 
 from py_trees.common import Access, Status
 
-from rex_bt.behaviours.activities import ACTIVITIES
-from rex_bt.behaviours.base import RexBehaviour
+from rex_bt.behaviours.base import ActivityLeaf
 from rex_bt.knowledge.decisions import Decision
 from rex_bt.knowledge.fallbacks import Attempt
 from rex_bt.knowledge.vocabulary import ActivityName
 from rex_bt.world_model import Domain
 
 
-class Plan(RexBehaviour):
+class Plan(ActivityLeaf):
     """Select the operating domain, decide the tool heading, tell the user; cut it into commands."""
 
     BLACKBOARD: ClassVar[dict[str, Access]] = {
@@ -22,9 +21,7 @@ class Plan(RexBehaviour):
         "decision": Access.WRITE, "pieces": Access.WRITE}
 
     def __init__(self, activity: ActivityName) -> None:
-        super().__init__(f"Plan {activity}")
-        self.activity = activity
-        self.work = ACTIVITIES[activity]
+        super().__init__("Plan", activity)
 
     def _region_with_tool(self, region: str) -> str:
         """The step's region, naming the tool really used when a health rule swapped it in."""

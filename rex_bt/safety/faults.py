@@ -10,10 +10,10 @@ from __future__ import annotations
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field, replace
 
+from rex_bt.interface import FAULT_OF_TOOL
 from rex_bt.world.scenario_types import Fault, Scenario
 
-TOOL_FAULT_KINDS = {"primary_fault": "primary", "secondary_fault": "secondary",
-                    "scanner_fault": "scanner"}
+TOOL_FAULT_KINDS = {kind: tool for tool, kind in FAULT_OF_TOOL.items()}  # fault kind -> tool
 
 
 def parse_fault(text: str, scenario: Scenario) -> Fault:

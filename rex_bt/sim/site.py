@@ -8,6 +8,7 @@ from typing import Any
 import numpy as np
 
 from rex_bt.interface import (
+    FAULT_OF_TOOL,
     Command,
     Contact,
     Report,
@@ -27,8 +28,7 @@ from rex_bt.sim.work import DESTRUCTIVE_TOOLS, ExposureLog, execute_pass
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world.scenario_types import BuriedObject, Scenario
 
-SCANNER_FAULT = "scanner_fault"  # detail names the sensor; no detail fails the whole scanner
-TOOL_FAULTS = {"primary": "primary_fault", "secondary": "secondary_fault"}
+SCANNER_FAULT = FAULT_OF_TOOL["scanner"]  # detail names the sensor; none fails the whole scanner
 _TIME_EPS_S = 1e-9
 STRIKE_CAUSES = ("planner", "misplaced", "undetected")  # worst first, when a pass hits several
 BeliefZones = Callable[[], tuple[Cuboid, ...]]
@@ -145,7 +145,7 @@ class SimulatedSite:
     def _advance_work(self, job: _WorkJob, dt_s: float) -> None:
         start_s = self._now_s - job.elapsed_s  # when the command started
         job.elapsed_s += dt_s
-        fault = TOOL_FAULTS[job.command.tool]
+        fault = FAULT_OF_TOOL[job.command.tool]
         while job.done < len(job.ends_s):
             pass_start_s = start_s + (job.ends_s[job.done - 1] if job.done else 0.0)
             pass_end_s = start_s + job.ends_s[job.done]
