@@ -152,12 +152,28 @@ class Machine:
     ) -> Prepared | Unworkable:
         """Passes from the tool's local planner, each timed by a checked trajectory plus cutting.
 
-        `lean_axis` (a fallback's) holds the tool at that axis instead of the heading's at every
-        target, its cutting points unchanged.
-
+        Only plans: the arm stays where it is until `execute` or `halt_at` says what happened.
         The air knife's own local knowledge: when a horizontal lance does not fit the pocket it
         advances from (the straight lance needs its length behind the nozzle), it works the same
         face slice by slice along the heading with the lance plunged down instead.
+
+        Args:
+            tool: the mounted tool that works the command.
+            volume: the command's volume in the site frame [m].
+            heading: the tool's heading through it.
+            element_m: the tool's gross element (x, y, depth) [m]; the scanner's is its head and
+                its stand-off.
+            obstacles: (name, envelope, clearance [m]) of the known objects the arm must keep
+                that clearance from.
+            free_space: what is excavated so far (plus the operating domain): the tool may move
+                there below the ground.
+            lean_axis: a fallback's tool axis, held at every target instead of the heading's,
+                its cutting points unchanged (None: the heading's).
+
+        Returns:
+            `Prepared` (the timed passes, their recorded motions, the smallest planned clearance,
+            the heading really worked and the arm's configuration at the end), or `Unworkable`
+            with why not (unreachable, clearance, joint limit).
         """
         planner = _PLANNERS[tool]
         boxes = [to_box(c, n, tol) for n, c, tol in obstacles]

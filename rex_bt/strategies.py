@@ -50,8 +50,21 @@ class Strategy(ABC):
     ) -> list[Piece]:
         """The pieces to command, each clipped to the site and kept out of every tolerance zone.
 
-        `zones` maps a known object's name to the zone width [m] this tool must keep from it;
-        objects not in `zones` may be touched (the air knife).
+        Args:
+            domain: the operating domain to cover, in the site frame [m].
+            heading: the tool's heading; pieces are ordered along it (layers across it).
+            element_m: the tool's gross element (x, y, depth) [m], the size of one piece for
+                element control (sequence control keeps only its width and depth).
+            model: the world model: the site to clip to and the known objects.
+            zones: a known object's name -> the zone width [m] this tool must keep from it;
+                objects not in `zones` may be touched (the air knife).
+            tally: counts every clip and every pipeline extension (the paper's Figure 3-1).
+            scope: the decision's region; a zone's extension past the site is computed once per
+                scope (once per run under volume control).
+
+        Returns:
+            The pieces in working order, none degenerate (thinner than 1 mm) and none inside a
+            zone; empty when the whole domain lies outside the site or in zones.
         """
         pieces: list[Piece] = []
         for volume in self.split(domain, heading, element_m):
