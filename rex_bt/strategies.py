@@ -10,12 +10,14 @@ from __future__ import annotations
 import math
 from abc import ABC, abstractmethod
 from dataclasses import dataclass
+from typing import ClassVar
 
+from rex_bt.interface import HEADING_AXIS, Heading
 from rex_bt.run.tally import Tally
 from rex_bt.world.geometry import Cuboid, ends_on_site_faces, extend_out_of_site, principal_axis
 from rex_bt.world_model import WorldModel
+from robot.box_slabs import slabs_around
 
-HEADING_AXIS = {"down": 2, "+x": 0, "-x": 0, "+y": 1, "-y": 1}
 EXTENSION_M = 1.0  # how far a continuous pipeline is carried past the site face [m]
 
 
@@ -24,7 +26,7 @@ class Piece:
     """One command's volume, in the order the tool should work it."""
 
     volume: Cuboid
-    heading: str
+    heading: Heading
 
 
 class Strategy(ABC):
@@ -39,7 +41,7 @@ class Strategy(ABC):
     def commands(
         self,
         domain: Cuboid,
-        heading: str,
+        heading: Heading,
         element_m: tuple[float, float, float],
         model: WorldModel,
         zones: dict[str, float],
@@ -48,8 +50,21 @@ class Strategy(ABC):
     ) -> list[Piece]:
         """The pieces to command, each clipped to the site and kept out of every tolerance zone.
 
-        `zones` maps a known object's name to the zone width [m] this tool must keep from it;
-        objects not in `zones` may be touched (the air knife).
+        Args:
+            domain: the operating domain to cover, in the site frame [m].
+            heading: the tool's heading; pieces are ordered along it (layers across it).
+            element_m: the tool's gross element (x, y, depth) [m], the size of one piece for
+                element control (sequence control keeps only its width and depth).
+            model: the world model: the site to clip to and the known objects.
+            zones: a known object's name -> the zone width [m] this tool must keep from it;
+                objects not in `zones` may be touched (the air knife).
+            tally: counts every clip and every pipeline extension (the paper's Figure 3-1).
+            scope: the decision's region; a zone's extension past the site is computed once per
+                scope (once per run under volume control).
+
+        Returns:
+            The pieces in working order, none degenerate (thinner than 1 mm) and none inside a
+            zone; empty when the whole domain lies outside the site or in zones.
         """
         pieces: list[Piece] = []
         for volume in self.split(domain, heading, element_m):
@@ -81,7 +96,7 @@ class Strategy(ABC):
 
     @abstractmethod
     def split(
-        self, domain: Cuboid, heading: str, element_m: tuple[float, float, float]
+        self, domain: Cuboid, heading: Heading, element_m: tuple[float, float, float]
     ) -> list[Cuboid]:
         """The domain cut into this strategy's command volumes, in working order."""
 
@@ -93,34 +108,35 @@ class VolumeControl(Strategy):
     run_wide_extensions = True
 
     def split(
-        self, domain: Cuboid, heading: str, element_m: tuple[float, float, float]
+        self, domain: Cuboid, heading: Heading, element_m: tuple[float, float, float]
     ) -> list[Cuboid]:
         """One piece: the domain."""
         return [domain]
 
 
-class ElementControl(Strategy):
+class GridControl(Strategy):
+    """The supervisor cuts the domain into a grid of pieces itself (`_grid`)."""
+
+    strips: ClassVar[bool] = False  # a row is one piece (sequence) or a row of elements
+
+    def split(
+        self, domain: Cuboid, heading: Heading, element_m: tuple[float, float, float]
+    ) -> list[Cuboid]:
+        """Layer by layer along the heading, boustrophedon: elements, or rows as strips."""
+        return _grid(domain, heading, element_m, strips=self.strips)
+
+
+class ElementControl(GridControl):
     """The supervisor cuts the domain into tool-reach elements and commands each (paper 2.4.1)."""
 
     name = "element"
 
-    def split(
-        self, domain: Cuboid, heading: str, element_m: tuple[float, float, float]
-    ) -> list[Cuboid]:
-        """Elements of the tool's reach, layer by layer along the heading, boustrophedon."""
-        return _grid(domain, heading, element_m, strips=False)
 
-
-class SequenceControl(Strategy):
+class SequenceControl(GridControl):
     """Strips: the element with one constraint removed (its length along the domain)."""
 
     name = "sequence"
-
-    def split(
-        self, domain: Cuboid, heading: str, element_m: tuple[float, float, float]
-    ) -> list[Cuboid]:
-        """Strips of the tool's width and depth, running the domain's longer horizontal side."""
-        return _grid(domain, heading, element_m, strips=True)
+    strips = True
 
 
 STRATEGIES: dict[str, type[Strategy]] = {
@@ -146,7 +162,7 @@ def _cuts(lo: float, hi: float, step: float) -> list[tuple[float, float]]:
 
 
 def _grid(
-    domain: Cuboid, heading: str, element_m: tuple[float, float, float], strips: bool
+    domain: Cuboid, heading: Heading, element_m: tuple[float, float, float], strips: bool
 ) -> list[Cuboid]:
     """Layers across the heading (top-down for `down`), each rastered in rows of elements."""
     depth_axis = HEADING_AXIS[heading]
@@ -183,13 +199,4 @@ def _subtract(box: Cuboid, cut: Cuboid, tally: Tally) -> list[Cuboid]:
     common = tally.clip(box, cut)
     if common is None:
         return [box]
-    out: list[Cuboid] = []
-    rest = box
-    for axis in (0, 1, 2):
-        if rest.lo[axis] < common.lo[axis]:
-            out.append(rest.with_face(axis, 1, common.lo[axis]))
-            rest = rest.with_face(axis, 0, common.lo[axis])
-        if rest.hi[axis] > common.hi[axis]:
-            out.append(rest.with_face(axis, 0, common.hi[axis]))
-            rest = rest.with_face(axis, 1, common.hi[axis])
-    return out
+    return [Cuboid(lo, hi) for lo, hi in slabs_around(box.lo, box.hi, common.lo, common.hi)]

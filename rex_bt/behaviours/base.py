@@ -7,8 +7,10 @@ from typing import Any, ClassVar
 import py_trees
 from py_trees.common import Access
 
+from rex_bt.behaviours.activities import ACTIVITIES
 from rex_bt.behaviours.context import RunContext
 from rex_bt.knowledge.fallbacks import Attempt
+from rex_bt.knowledge.vocabulary import ActivityName, PathName
 
 
 class RexBehaviour(py_trees.behaviour.Behaviour):
@@ -37,7 +39,7 @@ class RexBehaviour(py_trees.behaviour.Behaviour):
             for key, access in self.BLACKBOARD.items():
                 self.blackboard.register_key(key=key, access=access)
 
-    def enable(self, activity: str) -> None:
+    def enable(self, activity: PathName) -> None:
         """Enable the path to `activity` (a registered WRITE of `path`)."""
         assert self.blackboard is not None, f"{self.name} has no blackboard access"
         self.blackboard.path = activity
@@ -62,8 +64,23 @@ class RexBehaviour(py_trees.behaviour.Behaviour):
                               value=None, writer=self.name)
 
     @property
+    def board(self) -> py_trees.blackboard.Client:
+        """The blackboard client of this leaf (the keys in `BLACKBOARD`, with their access)."""
+        assert self.blackboard is not None, f"{self.name} has no blackboard access"
+        return self.blackboard
+
+    @property
     def ctx(self) -> RunContext:
         """The run context; only valid after `setup`."""
         if self._ctx is None:
             raise RuntimeError(f"{self.name}: ticked before setup()")
         return self._ctx
+
+
+class ActivityLeaf(RexBehaviour):
+    """A leaf of one working activity (`Plan scan`, `Operate primary`...): its object in `work`."""
+
+    def __init__(self, verb: str, activity: ActivityName) -> None:
+        super().__init__(f"{verb} {activity}")
+        self.activity = activity
+        self.work = ACTIVITIES[activity]

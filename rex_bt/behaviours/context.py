@@ -4,17 +4,18 @@ from __future__ import annotations
 
 import itertools
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, cast
 
 from py_trees.blackboard import Blackboard
 
-from rex_bt.interface import CountingLink
+from rex_bt.interface import CountingLink, ToolName
 from rex_bt.knowledge.decisions import Decision
 from rex_bt.knowledge.evaluation import Knowledge
 from rex_bt.knowledge.fallbacks import Attempt
+from rex_bt.knowledge.vocabulary import ActivityName, PathName
 from rex_bt.machine import Machine, TimedMotion
 from rex_bt.run.events import EventBus
-from rex_bt.run.results import Step
+from rex_bt.run.results import Outcome, Step
 from rex_bt.run.tally import Tally
 from rex_bt.strategies import Piece, Strategy
 from rex_bt.world.scenario_types import SiteSpec
@@ -29,6 +30,10 @@ class RunContext:
     """The run's state: world model, knowledge, strategy, machine, the counted link, the clock.
 
     It holds no truth: `scenario` is the `SiteSpec` (site, tools, truck, faults, utility map).
+    What the leaves hand each other lives on the blackboard, in the run's namespace, read and
+    written by the leaves with declared access: `path`, `failure`, `attempts`, `alternatives`,
+    `decision` (the plan being worked), `pieces` (its commands) and `pending` (the plan an
+    evaluation left for the next plan leaf); the properties here read them for everyone else.
     """
 
     scenario: SiteSpec
@@ -42,14 +47,12 @@ class RunContext:
     max_tick_s: float = MAX_TICK_S
     clock_s: float = 0.0
     steps: list[Step] = field(default_factory=list)
-    decision: Decision | None = None
-    pieces: list[Piece] = field(default_factory=list)
-    outcome: str | None = None
+    outcome: Outcome | None = None
     reason: str = ""
     min_planned_clearance_m: float = float("inf")
     safety: Any = None  # rex_bt.safety.monitor.SafetyMonitor: sensor readings, faults, halts
     interrupted: Any = None  # rex_bt.safety.interrupted.Interrupted: work a halt left undone
-    tool_override: dict[str, str] = field(default_factory=dict)  # activity -> tool (health rules)
+    tool_override: dict[ActivityName, ToolName] = field(default_factory=dict)  # health rules
     halt_overhead_s: float | None = None  # simulated time halts cost (None: never halted) [s]
     halt_q: tuple[float, ...] | None = None  # the arm where a halt stowed it from
     blackboard_ns: str = field(default_factory=lambda: f"/rex/run_{next(_RUN_IDS)}")
@@ -59,6 +62,9 @@ class RunContext:
         Blackboard.set(f"{self.blackboard_ns}/failure", None)
         Blackboard.set(f"{self.blackboard_ns}/attempts", ())
         Blackboard.set(f"{self.blackboard_ns}/alternatives", ())
+        Blackboard.set(f"{self.blackboard_ns}/decision", None)
+        Blackboard.set(f"{self.blackboard_ns}/pieces", [])
+        Blackboard.set(f"{self.blackboard_ns}/pending", None)
 
     @property
     def failure(self) -> str | None:
@@ -71,17 +77,36 @@ class RunContext:
         Blackboard.set(f"{self.blackboard_ns}/failure", why)
 
     @property
+    def decision(self) -> Decision | None:
+        """The decision being worked (`<namespace>/decision`), or None."""
+        value = Blackboard.storage.get(f"{self.blackboard_ns}/decision")
+        return value if isinstance(value, Decision) else None
+
+    @decision.setter
+    def decision(self, decision: Decision | None) -> None:
+        Blackboard.set(f"{self.blackboard_ns}/decision", decision)
+
+    @property
+    def pieces(self) -> list[Piece]:
+        """The decision's commands, in working order (`<namespace>/pieces`)."""
+        return cast(list[Piece], Blackboard.storage.get(f"{self.blackboard_ns}/pieces", []))
+
+    @pieces.setter
+    def pieces(self, pieces: list[Piece]) -> None:
+        Blackboard.set(f"{self.blackboard_ns}/pieces", pieces)
+
+    @property
     def attempts(self) -> tuple[Attempt, ...]:
         """The run's plans that could not be worked, in order (`<namespace>/attempts`)."""
         return tuple(Blackboard.storage.get(f"{self.blackboard_ns}/attempts", ()))
 
     @property
-    def path(self) -> str:
+    def path(self) -> PathName:
         """The enabled path (paper 3.2.2): the blackboard's `<namespace>/path`."""
-        return str(Blackboard.storage.get(f"{self.blackboard_ns}/path", "start"))
+        return cast(PathName, Blackboard.storage.get(f"{self.blackboard_ns}/path", "start"))
 
     @path.setter
-    def path(self, activity: str) -> None:
+    def path(self, activity: PathName) -> None:
         Blackboard.set(f"{self.blackboard_ns}/path", activity)
 
     def __getstate__(self) -> dict[str, Any]:
@@ -93,16 +118,23 @@ class RunContext:
     def __setstate__(self, state: dict[str, Any]) -> None:
         path = state.pop("_blackboard_path", "start")
         keys = state.pop("_blackboard", {})
+        for key in ("decision", "pieces"):  # attributes in files saved before the blackboard
+            if key in state:
+                keys.setdefault(key, state.pop(key))
         self.__dict__.update(state)
         self.__post_init__()
         for key, value in keys.items():
             Blackboard.set(f"{self.blackboard_ns}/{key}", value)
         self.path = path
 
-    def advance_clock(self, dt_s: float) -> None:
-        """Simulated time passes for the supervisor and its listeners."""
+    def spend(self, dt_s: float) -> None:
+        """Let `dt_s` [s] of simulated time pass on both clocks: the ground's, then ours.
+
+        The one way time passes in a run, so the supervisor's clock never parts from the site's.
+        """
+        self.link.advance(dt_s)
         self.clock_s += dt_s
-        self.bus.t_s = self.clock_s
+        self.bus.t_s = self.clock_s  # the listeners' time
 
     def add_halt_overhead(self, dt_s: float) -> None:
         """Count simulated time spent only because of a halt (stow, return, redone work)."""

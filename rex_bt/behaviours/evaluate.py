@@ -6,22 +6,23 @@ from typing import ClassVar
 
 from py_trees.common import Access, Status
 
-from rex_bt.behaviours.base import RexBehaviour
+from rex_bt.behaviours.base import ActivityLeaf
 from rex_bt.knowledge.fallbacks import FALLBACK, Attempt
+from rex_bt.knowledge.vocabulary import ActivityName
 
 # An evaluation that gives up hands the verdict to the fallbacks of this activity first.
-GIVE_UP = {"unreachable": "secondary", "not_found": "scan"}
+GIVE_UP: dict[str, ActivityName] = {"unreachable": "secondary", "not_found": "scan"}
 
 
-class Evaluate(RexBehaviour):
+class Evaluate(ActivityLeaf):
     """Decide the next activity from the knowledge's evaluation rules (paper 3.2.3)."""
 
-    BLACKBOARD: ClassVar[dict[str, Access]] = {"path": Access.WRITE, "failure": Access.WRITE,
-                                               "attempts": Access.WRITE}
+    BLACKBOARD: ClassVar[dict[str, Access]] = {
+        "path": Access.WRITE, "failure": Access.WRITE, "attempts": Access.WRITE,
+        "decision": Access.READ, "pending": Access.WRITE}
 
-    def __init__(self, activity: str) -> None:
-        super().__init__(f"Evaluate {activity}")
-        self.activity = activity
+    def __init__(self, activity: ActivityName) -> None:
+        super().__init__("Evaluate", activity)
 
     def update(self) -> Status:
         """The operating domain becomes a working domain; the rules pick the next path.
@@ -32,18 +33,14 @@ class Evaluate(RexBehaviour):
         """
         ctx = self.ctx
         self.recover()
-        decision = ctx.decision
+        decision = self.board.decision
         change = ctx.model.complete_operating()
         if change is not None:
             ctx.publish_changes([change])
-        knowledge, model = ctx.knowledge, ctx.model
-        if self.activity == "scan":
-            transition = knowledge.after_scan(model)
-        elif self.activity == "primary":
-            transition = knowledge.after_primary(model, decision.region if decision else "")
-        else:
-            transition = knowledge.after_secondary(model)
-        fallback = GIVE_UP.get(transition.outcome or "")
+        transition = self.work.evaluate(ctx, decision)
+        if ctx.knowledge.pending is not None:  # the rules planned ahead: hand it to the plan leaf
+            self.board.pending, ctx.knowledge.pending = ctx.knowledge.pending, None
+        fallback = GIVE_UP.get(transition.outcome) if transition.outcome else None
         if fallback is not None:
             # after an alternative of this activity, the verdict is that alternative's failure
             rule = transition.rule

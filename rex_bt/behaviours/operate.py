@@ -9,47 +9,35 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import ClassVar
 
+import numpy as np
 from py_trees.common import Access, Status
 
-from rex_bt.behaviours.base import RexBehaviour
-from rex_bt.behaviours.plan import TOOL_OF, element_for
-from rex_bt.interface import Command, Report, ScanCommand, ScanReport, WorkCommand, WorkReport
-from rex_bt.knowledge.fallbacks import Attempt, lean_axis, standoff_of
-from rex_bt.machine import Prepared, Unworkable
+from rex_bt.behaviours.base import ActivityLeaf
+from rex_bt.interface import (
+    DESTRUCTIVE_TOOLS,
+    Command,
+    Report,
+    ScanCommand,
+    ScanReport,
+    ToolName,
+    WorkCommand,
+    WorkPass,
+    WorkReport,
+)
+from rex_bt.knowledge.fallbacks import Attempt
+from rex_bt.knowledge.vocabulary import ActivityName
+from rex_bt.machine import Prepared, TimedMotion, Unworkable
 from rex_bt.safety.interrupted import (
     Interrupted,
     Resend,
-    pose_at,
     redone_s,
     rest_of,
     resume_command,
     zone_violation,
 )
 from rex_bt.strategies import Piece
-from rex_bt.world.geometry import Cuboid
 
 EPS_S = 1e-9
-SCAN_WALL_MARGIN_M = 0.10  # the scanner housing's clearance from excavation walls [m]
-
-
-def sweep_box(tile: Cuboid, pit: Cuboid, head_m: tuple[float, float], margin_m: float) -> Cuboid:
-    """Where the scanner head may sweep to see `tile` from inside `pit` without touching its walls.
-
-    The array sees the whole tile; the housing (at least a head wide) keeps `margin_m` off the
-    pit's walls, so a tile smaller than the head is swept from a head-sized box shifted inwards.
-    """
-    lo, hi = list(tile.lo), list(tile.hi)
-    for axis in (0, 1):
-        a = max(tile.lo[axis], pit.lo[axis] + margin_m)
-        b = min(tile.hi[axis], pit.hi[axis] - margin_m)
-        head = head_m[axis]
-        if b - a < head:
-            first = pit.lo[axis] + margin_m + head / 2
-            last = max(pit.hi[axis] - margin_m - head / 2, first)
-            centre = min(max((a + b) / 2, first), last)
-            a, b = centre - head / 2, centre + head / 2
-        lo[axis], hi[axis] = a, b
-    return Cuboid((lo[0], lo[1], lo[2]), (hi[0], hi[1], hi[2]))
 
 
 @dataclass
@@ -58,32 +46,38 @@ class _Job:
 
     kind: str  # "command" or "tool_change"
     remaining_s: float
+    timeline: Prepared | None = None  # a command's: what the arm does meanwhile
+
+    def elapsed_s(self) -> float:
+        """How far into its command the machine is [s]."""
+        return (self.timeline.duration_s if self.timeline else 0.0) - self.remaining_s
 
 
-class Operate(RexBehaviour):
+class Operate(ActivityLeaf):
     """Send each command in turn, let simulated time pass, read the reports."""
 
-    BLACKBOARD: ClassVar[dict[str, Access]] = {"failure": Access.WRITE,
-                                               "attempts": Access.WRITE}
+    BLACKBOARD: ClassVar[dict[str, Access]] = {
+        "failure": Access.WRITE, "attempts": Access.WRITE, "decision": Access.READ,
+        "pieces": Access.READ}
 
-    def __init__(self, activity: str) -> None:
-        super().__init__(f"Operate {activity}")
-        self.activity = activity
-        self.tool = TOOL_OF[activity]
+    def __init__(self, activity: ActivityName) -> None:
+        super().__init__("Operate", activity)
+        self.tool: ToolName = self.work.planned_tool
         self._queue: list[Piece] = []
         self._job: _Job | None = None
         self._sent = 0
-        self._current: tuple[object, Command, Prepared] | None = None  # the command under way
+        self._current: tuple[Piece, Command, Prepared] | None = None  # the command under way
         self._resend: Resend | None = None  # the undone rest of a halted command
+        self._rest: tuple[tuple[WorkPass, ...], tuple[TimedMotion, ...]] = ((), ())  # its passes
 
     def initialise(self) -> None:
         """Take the planned commands; mount the tool (a change at the rack takes time)."""
         ctx = self.ctx
-        self._queue = list(ctx.pieces)
+        self._queue = list(self.board.pieces)
         self._sent = 0
         self._job = None
-        self.tool = ctx.tool_override.get(self.activity, TOOL_OF[self.activity])
-        self._resend = None
+        self.tool = self.work.tool(ctx)
+        self._resend, self._rest = None, ((), ())
         change_left_s = 0.0
         if ctx.interrupted is not None and ctx.interrupted.activity == self.activity:
             self._queue, self._resend = ctx.interrupted.take(self.tool)  # re-entry after a halt
@@ -114,15 +108,14 @@ class Operate(RexBehaviour):
                 piece = self._queue.pop(0)
                 failure = self._start(piece)
                 if failure is not None:
-                    decision = ctx.decision
+                    decision = self.board.decision
                     assert decision is not None
                     undone = (piece.volume, *(p.volume for p in self._queue))
                     self.fail(Attempt(self.activity, decision.rule, failure, decision, undone))
                     return Status.FAILURE
                 continue
             dt = min(budget, self._job.remaining_s)
-            ctx.link.advance(dt)
-            ctx.advance_clock(dt)
+            ctx.spend(dt)
             budget -= dt
             self._job.remaining_s -= dt
             if self._job.kind == "tool_change":
@@ -134,9 +127,11 @@ class Operate(RexBehaviour):
                 ctx.link.advance(1e-6)  # float sums of pass times may trail ours by an ulp
                 report = ctx.link.poll()
             if report is not None:
+                halted = isinstance(report, WorkReport) and report.halted  # the tool failed
+                self._stop_machine(self._job, halted)
                 self._receive(report)
                 self._job = None
-                if isinstance(report, WorkReport) and report.halted:  # the tool failed: hold
+                if halted:  # hold
                     self._hold(report)
                     self.feedback_message = f"holding: {', '.join(report.faults)}"
                     return Status.RUNNING
@@ -148,10 +143,8 @@ class Operate(RexBehaviour):
         change_left_s = 0.0
         if new_status == Status.INVALID and self._job is not None and self._job.kind == "command":
             ctx = self.ctx
-            current, elapsed_s = self._current, 0.0
-            if current is not None:  # the arm stops where its commanded motion is now
-                elapsed_s = current[2].duration_s - self._job.remaining_s
-                ctx.machine.q = pose_at(current[2], elapsed_s)
+            current, elapsed_s = self._current, self._job.elapsed_s()
+            self._stop_machine(self._job, halted=True)  # the arm stops where its motion is now
             ctx.link.halt()
             report = ctx.link.poll()
             if current is not None:
@@ -175,73 +168,49 @@ class Operate(RexBehaviour):
     def _start(self, piece: Piece) -> str | None:
         """Prepare and send one command; the reason when the machine cannot do it."""
         ctx = self.ctx
-        decision = ctx.decision
-        assert decision is not None
-        tools = ctx.scenario.tools
-        model = ctx.model
-        volume = piece.volume
-        domain = decision.domain
-        assert domain is not None
-        if self.tool == "primary":  # the last line: nothing destructive into a tolerance zone
-            refused = zone_violation(volume, model, ctx.knowledge.rules.tolerance_zone_m)
+        decision = self.board.decision
+        assert decision is not None and decision.domain is not None
+        if self.tool in DESTRUCTIVE_TOOLS:  # the last line: nothing destructive into a zone
+            refused = zone_violation(piece.volume, ctx.model, ctx.knowledge.rules.tolerance_zone_m)
             if refused is not None:
                 ctx.bus.emit("guard", guard="tolerance zone", state="refused", detail=refused)
                 return refused
-        standoff = standoff_of(decision, tools.scanner.standoff_m)
-        if self.activity == "scan":
-            head = (tools.scanner.head_x_m, tools.scanner.head_y_m)
-            sweep = volume
-            if volume.hi[2] < 0:  # in the pit: the housing keeps off its walls
-                sweep = sweep_box(volume, model.site, head, SCAN_WALL_MARGIN_M)
-            prepared = ctx.machine.prepare(
-                "scanner", sweep, "down",
-                (tools.scanner.head_x_m, tools.scanner.head_y_m, standoff), [],
-                model.working_regions())
-        else:
-            free = [*model.working_regions(), domain]
-            obstacles = []
-            if self.activity == "primary":
-                width = ctx.knowledge.rules.tolerance_zone_m
-                obstacles = [(o.name, o.envelope, width) for o in model.objects.values()]
-            truck = ctx.scenario.truck
-            lean = lean_axis(decision, (volume.center[0], volume.center[1]),
-                             (truck.x_m, truck.y_m))
-            prepared = ctx.machine.prepare(
-                self.tool, volume, piece.heading,
-                element_for(tools, "secondary" if self.tool == "secondary" else self.activity,
-                            decision),
-                obstacles, free, lean)
+        prepared = self.work.prepare(ctx, self.tool, piece, decision)
         if isinstance(prepared, Unworkable):
             return (f"{self.tool} cannot work the {decision.region} ({prepared.reason}): "
                     f"{prepared.message}")
-        command: Command
-        if self.activity == "scan":
-            sensors = tuple(s.kind for s in tools.scanner.sensors)
-            command = ScanCommand(volume, sensors, volume.hi[2] + standoff,
-                                  prepared.duration_s)
-        else:
-            command = WorkCommand(self.tool, piece.heading, volume,  # type: ignore[arg-type]
-                                  prepared.passes)
-            if self.activity == "primary":
-                ctx.min_planned_clearance_m = min(ctx.min_planned_clearance_m,
-                                                  prepared.min_clearance_m)
+        command = self.work.command(ctx, self.tool, piece, prepared, decision)
         ctx.link.send(command)
         self._sent += 1
         self._publish(command, prepared)
-        self._job = _Job("command", prepared.duration_s)
+        self._job = _Job("command", prepared.duration_s, prepared)
         self._current = (piece, command, prepared)
         return None
+
+    def _stop_machine(self, job: _Job, halted: bool) -> None:
+        """The machine's state after its command: at its end, or where it was halted."""
+        if job.timeline is None:
+            return
+        if halted:
+            self.ctx.machine.halt_at(job.timeline, job.elapsed_s())
+        else:
+            self.ctx.machine.execute(job.timeline)
 
     def _hold(self, report: Report) -> None:
         """Keep what the halted command left undone, to send again."""
         if self._current is not None:
             self._resend = rest_of(*self._current, report)
+            prepared = self._current[2]
+            done = len(prepared.passes) - len(getattr(self._resend.command, "passes", ())) if (
+                self._resend is not None and isinstance(self._resend.command, WorkCommand)) else 0
+            self._rest = (prepared.passes[done:], prepared.motions[done:])
         self._current = None
 
     def _send_rest(self, resend: Resend) -> None:
         """Send the undone rest of a halted command again, the arm moving back first."""
         ctx = self.ctx
         self._resend = None
+        (passes, motions), self._rest = self._rest, ((), ())
         command, back = resume_command(ctx.machine, resend)
         if back is not None:
             ctx.publish_motion(back)
@@ -255,7 +224,16 @@ class Operate(RexBehaviour):
                              else command.volume).as_dict(),
                      passes=len(getattr(command, "passes", ())), duration_s=round(duration, 3),
                      resent=True)
-        self._job = _Job("command", duration)
+        if isinstance(command, WorkCommand):
+            passes = command.passes
+        elif passes:  # a scan swept again: its lanes, the first after the way back
+            extra = back.duration_s if back is not None else 0.0
+            passes = (WorkPass(passes[0].swept, passes[0].duration_s + extra), *passes[1:])
+        else:
+            passes = (WorkPass(command.domain, command.duration_s),)
+        timeline = ctx.machine.resumed(back, passes, motions, np.array(resend.q_start),
+                                       np.array(resend.q_end))
+        self._job = _Job("command", duration, timeline)
 
     def _publish(self, command: Command, prepared: Prepared) -> None:
         ctx = self.ctx

@@ -56,6 +56,8 @@ class Preplan(RexBehaviour):
 class StopActivity(RexBehaviour):
     """The last step: stow the arm and end the run with the outcome the evaluation chose."""
 
+    BLACKBOARD: ClassVar[dict[str, Access]] = {"decision": Access.WRITE}
+
     def __init__(self) -> None:
         super().__init__("Stop")
 
@@ -65,9 +67,8 @@ class StopActivity(RexBehaviour):
         motion = ctx.machine.stow()
         if motion is not None:
             ctx.publish_motion(motion)
-            ctx.link.advance(motion.duration_s)  # the ground's clock runs with the supervisor's
-            ctx.advance_clock(motion.duration_s)
-        ctx.decision = None
+            ctx.spend(motion.duration_s)
+        self.board.decision = None
         ctx.add_step("stop", "site", ctx.reason, "stop::" + (ctx.outcome or "stop"))
         ctx.bus.emit("outcome", outcome=ctx.outcome, reason=ctx.reason)
         return Status.SUCCESS
