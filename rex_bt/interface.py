@@ -48,6 +48,16 @@ Command = ScanCommand | WorkCommand
 
 
 @dataclass(frozen=True)
+class TimedMotion:
+    """A recorded arm motion, for the event stream: joint samples at simulated times."""
+
+    tool: str
+    duration_s: float
+    times_s: tuple[float, ...]  # from the motion's start [s]
+    q: tuple[tuple[float, ...], ...]  # one joint vector per time [rad, m]
+
+
+@dataclass(frozen=True)
 class Detection:
     """A sensed object: a cuboid with a per-face uncertainty [m]; never the true identity."""
 

@@ -12,7 +12,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from rex_bt.interface import WorkPass
+from rex_bt.interface import TimedMotion, WorkPass
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world.scenario_types import SiteSpec
 from robot.clearance import Box
@@ -25,16 +25,6 @@ from robot.trajectory import plan_segments
 _PLANNERS = {"scanner": scanner, "primary": primary, "secondary": secondary}
 MOTION_SAMPLES_PER_S = 2.0  # how densely motions are recorded for a viewer [1/s]
 STOW_LIFT_Z_M = 0.3  # the tool rises to this height above the ground before stowing [m]
-
-
-@dataclass(frozen=True)
-class TimedMotion:
-    """A recorded motion, for the event stream: joint samples at simulated times."""
-
-    tool: str
-    duration_s: float
-    times_s: tuple[float, ...]
-    q: tuple[tuple[float, ...], ...]
 
 
 @dataclass(frozen=True)

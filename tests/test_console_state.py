@@ -14,12 +14,12 @@ from tests.safety_fixtures import paper
 def test_state_follows_guard_halt_resume_and_outcome() -> None:
     """Halt, resume and outcome events set the status the page shows."""
     s = ConsoleState()
-    s(Event(0, 0, "tree", {"tip": "Start", "ascii": "REX"}))
+    s(Event.of(0, 0, "tree", {"tip": "Start", "ascii": "REX"}))
     assert s.snapshot()["status"] == "running"
-    s(Event(1, 1, "halt", {"reason": "operator stop: x"}))
+    s(Event.of(1, 1, "halt", {"reason": "operator stop: x"}))
     assert s.snapshot()["status"] == "halted"
-    s(Event(2, 2, "resume", {"reason": "r"}))
-    s(Event(3, 3, "outcome", {"outcome": "exposed", "reason": "done"}))
+    s(Event.of(2, 2, "resume", {"reason": "r"}))
+    s(Event.of(3, 3, "outcome", {"outcome": "exposed", "reason": "done"}))
     assert s.snapshot()["status"] == "exposed"
 
 

@@ -10,11 +10,23 @@ import pytest
 from test_report import paper_result
 
 from rex_bt.report import format_report, result_from_events, result_from_log, site_of_log
+from rex_bt.run.event_kinds import (
+    BlackboardEvent,
+    CommandEvent,
+    OutcomeEvent,
+    ReportEvent,
+    StepEvent,
+    ToolChangeEvent,
+    TreeEvent,
+    WorldModelEvent,
+)
 from rex_bt.run.events import Event, EventBus
 from rex_bt.run.log import LogError, LogWriter, make_header, read_log
 from rex_bt.run.results import RunResult
+from rex_bt.world.geometry import Cuboid
 
 SITE = {"length_x_m": 1.524, "width_y_m": 1.524, "depth_m": 1.524}
+BOX = Cuboid((0.0, 0.0, -0.5), (0.5, 0.5, 0.0))
 
 
 def header() -> dict[str, object]:
@@ -27,22 +39,24 @@ def emit_paper_run(bus: EventBus, result: RunResult) -> None:
     for step in result.steps:
         bus.tick += 1
         bus.t_s = step.t_s
-        bus.emit("tree", tip=f"{step.activity} plan", ascii="[o] root")
-        bus.emit("step", n=step.n, activity=step.activity, region=step.region, reason=step.reason,
-                 rule=step.rule, tool=None, heading=None, domain=None)
+        bus.publish(TreeEvent(f"{step.activity} plan", "[o] root"))
+        bus.publish(StepEvent(step.n, step.activity, step.region, step.reason, step.rule,
+                              None, None))
         if step.activity in ("scan", "primary", "secondary"):
-            bus.emit("command", tool=step.activity, heading=None, volume={}, passes=1)
+            bus.publish(CommandEvent(step.activity, "down", BOX, 1, 30.0))
             bus.t_s += 30.0
-            removed = 0.0 if step.activity == "scan" else 0.1
-            bus.emit("report", kind="scan" if step.activity == "scan" else "work",
-                     detections=[], removed_m3=removed, contacts=[], halted=False)
+            if step.activity == "scan":
+                bus.publish(ReportEvent("scan", (), detections=0))
+            else:
+                bus.publish(ReportEvent("work", (), removed_m3=0.1, contacts=0, strikes=0,
+                                        halted=False))
         if step.n == 3:
-            bus.emit("world_model", change="object_extended", name="obstruction",
-                     role="obstruction", status="extended", bounds=None, uncertainty_m=0.05)
-            bus.emit("blackboard", key="q", value=np.array([0.5, 1.0]))
+            bus.publish(WorldModelEvent("object_extended", "obstruction", role="obstruction",
+                                        status="extended", bounds=BOX, uncertainty_m=0.05))
+            bus.publish(BlackboardEvent("q", np.array([0.5, 1.0]), "test"))
         if step.n == 9:
-            bus.emit("tool_change", from_tool="primary", to_tool="secondary", duration_s=60.0)
-    bus.emit("outcome", outcome=result.outcome, reason=result.reason)
+            bus.publish(ToolChangeEvent("primary", "secondary", 60.0))
+    bus.publish(OutcomeEvent(result.outcome, result.reason))
 
 
 def write_log(path: Path, *, finish: bool = True) -> RunResult:
@@ -74,9 +88,9 @@ def test_lines_are_flushed_as_ticks_end(tmp_path: Path) -> None:
     """A tick's line is on disk as soon as the next tick begins, before the writer is closed."""
     path = tmp_path / "run.jsonl"
     writer = LogWriter(path, header())
-    writer(Event(0.0, 1, "step", {"n": 1}))
+    writer(Event(0.0, 1, TreeEvent("Start", "REX")))
     assert len(path.read_text().splitlines()) == 1  # only the header: tick 1 may still grow
-    writer(Event(5.0, 2, "step", {"n": 2}))
+    writer(Event(5.0, 2, TreeEvent("Preplan", "REX")))
     assert json.loads(path.read_text().splitlines()[1])["tick"] == 1
     writer.close()
     writer.close()  # idempotent
@@ -90,16 +104,18 @@ def test_read_back_events(tmp_path: Path) -> None:
     log = read_log(path)
     assert not log.truncated and log.result == result.as_json()
     report = next(e for e in log.events if e.kind == "report")
-    assert report.tick == 3 and report.t_s == 270.0 and report.data["removed_m3"] == 0.0
+    assert report.tick == 3 and report.t_s == 270.0
+    assert report.payload == ReportEvent("scan", (), detections=0)
 
 
 def test_payload_kind_key_survives(tmp_path: Path) -> None:
     """A payload with its own `kind` key does not clobber the event's kind in the log."""
     path = tmp_path / "run.jsonl"
     with LogWriter(path, header()) as writer:
-        writer(Event(1.0, 1, "report", {"kind": "scan", "contacts": []}))
+        writer(Event(1.0, 1, ReportEvent("scan", ("sonar",), detections=2)))
     (event,) = read_log(path).events
-    assert (event.kind, event.data) == ("report", {"kind": "scan", "contacts": []})
+    assert (event.kind, event.data) == ("report", {"kind": "scan", "faults": ["sonar"],
+                                                   "detections": 2})
 
 
 def test_replay_reproduces_the_report(tmp_path: Path) -> None:
@@ -142,8 +158,7 @@ def test_unfinished_run_without_outcome_reads_as_halted(tmp_path: Path) -> None:
     """A log that stops before any outcome replays as halted, saying where it ends."""
     path = tmp_path / "run.jsonl"
     with LogWriter(path, header()) as writer:
-        writer(Event(0.0, 1, "step", {"n": 1, "activity": "start", "region": "", "reason": "hi",
-                                      "rule": "start"}))
+        writer(Event(0.0, 1, StepEvent(1, "start", "", "hi", "start", None, None)))
     result = result_from_log(path)
     assert result.outcome == "halted"
     assert result.reason == "the log ends at tick 1 without a result (the run did not finish)"

@@ -9,6 +9,8 @@ from types import SimpleNamespace
 
 import pytest
 
+from rex_bt.interface import TimedMotion
+from rex_bt.run.event_kinds import MotionEvent, ReportEvent
 from rex_bt.run.events import Event
 from rex_bt.viz.plot import PlotListener, write_plot
 from rex_bt.world.geometry import Cuboid
@@ -16,9 +18,15 @@ from rex_bt.world.geometry import Cuboid
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def _swept(x0: float) -> dict[str, float]:
-    return {"min_x": x0, "max_x": x0 + 0.1, "min_y": 0.0, "max_y": 0.1, "min_z": -0.1,
-            "max_z": 0.0}
+def _motion(tool: str, t0_s: float, x0: float) -> Event:
+    """A 5 s motion of `tool` from `t0_s`, sweeping a 10 cm box from x = `x0`."""
+    motion = TimedMotion(tool, 5.0, (0.0, 5.0), ((0.0,), (0.0,)))
+    return Event(t0_s, 0, MotionEvent(motion, t0_s, Cuboid((x0, 0.0, -0.1), (x0 + 0.1, 0.1, 0.0))))
+
+
+def _work(t_s: float, removed_m3: float) -> Event:
+    return Event(t_s, 0, ReportEvent("work", (), removed_m3=removed_m3, contacts=0, strikes=0,
+                                     halted=False))
 
 
 def test_plot_keeps_tools_volume_and_clearance_and_writes_a_png(tmp_path: Path) -> None:
@@ -26,15 +34,13 @@ def test_plot_keeps_tools_volume_and_clearance_and_writes_a_png(tmp_path: Path) 
     plot = PlotListener()
     truth = {"pipe": Cuboid((1.0, 0.0, -0.5), (1.2, 1.0, -0.4))}
     plot.attach(ground=SimpleNamespace(true_object_bounds=lambda: truth))
-    plot(Event(0.0, 0, "step", {"n": 1}))
-    plot(Event(10.0, 1, "motion", {"tool": "scanner", "t0_s": 10.0, "duration_s": 5.0,
-                                   "swept": _swept(0.0)}))
-    plot(Event(20.0, 2, "motion", {"tool": "primary", "t0_s": 20.0, "duration_s": 5.0,
-                                   "swept": _swept(0.5)}))
-    plot(Event(25.0, 2, "report", {"kind": "work", "removed_m3": 0.25}))
-    plot(Event(30.0, 3, "motion", {"tool": "primary", "t0_s": 30.0, "duration_s": 5.0,
-                                   "swept": _swept(0.8)}))
-    plot(Event(35.0, 3, "report", {"kind": "work", "removed_m3": 0.5}))
+    plot(Event.of(0.0, 0, "step", {"n": 1, "activity": "start", "region": "", "reason": "",
+                                   "rule": "", "domain": None, "heading": None}))
+    plot(_motion("scanner", 10.0, 0.0))
+    plot(_motion("primary", 20.0, 0.5))
+    plot(_work(25.0, 0.25))
+    plot(_motion("primary", 30.0, 0.8))
+    plot(_work(35.0, 0.5))
     assert [t for t, _, _ in plot.spans] == ["scanner", "primary", "primary"]
     assert plot.removed == [(25.0, 0.25), (35.0, 0.75)]
     assert [t for t, _ in plot.clearance] == [20.0, 30.0]  # the scanner never counts

@@ -52,9 +52,9 @@ def test_world_model_nodes_come_only_from_world_model_events(paper) -> None:  # 
     assert {"truth/objects/gas_main", "truth/objects/water_line", "site/outline"} <= set(
         recorder.scene.nodes)
     box = Cuboid((0.0, 0.5, -1.3), (1.5, 0.6, -1.2))
-    recorder(Event(5.0, 1, "world_model", {"change": "object_added", "name": "found_1",
-                                          "role": "obstruction", "bounds": box.as_dict(),
-                                          "uncertainty_m": 0.05}))
+    recorder(Event.of(5.0, 1, "world_model", {"change": "object_added", "name": "found_1",
+                                             "role": "obstruction", "bounds": box.as_dict(),
+                                             "uncertainty_m": 0.05}))
     assert {"world_model/objects/found_1", "world_model/envelopes/found_1"} <= set(
         recorder.scene.nodes)
 

@@ -7,6 +7,7 @@ from typing import ClassVar
 from py_trees.common import Access, Status
 
 from rex_bt.behaviours.base import RexBehaviour
+from rex_bt.run.event_kinds import OutcomeEvent, WorldModelEvent
 from rex_bt.world_model import WorldModel
 
 
@@ -47,7 +48,7 @@ class Preplan(RexBehaviour):
             "preplan::map",
         )
         for obj in ctx.model.objects.values():
-            ctx.bus.emit("world_model", change="object_added", **obj.summary())
+            ctx.bus.publish(WorldModelEvent.of("object_added", obj.name, obj.summary()))
         transition = ctx.knowledge.after_preplan()
         self.enable(transition.path)
         return Status.SUCCESS
@@ -69,5 +70,5 @@ class StopActivity(RexBehaviour):
             ctx.advance_clock(motion.duration_s)
         ctx.decision = None
         ctx.add_step("stop", "site", ctx.reason, "stop::" + (ctx.outcome or "stop"))
-        ctx.bus.emit("outcome", outcome=ctx.outcome, reason=ctx.reason)
+        ctx.bus.publish(OutcomeEvent(ctx.outcome, ctx.reason))
         return Status.SUCCESS

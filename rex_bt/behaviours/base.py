@@ -9,6 +9,7 @@ from py_trees.common import Access
 
 from rex_bt.behaviours.context import RunContext
 from rex_bt.knowledge.fallbacks import Attempt
+from rex_bt.run.event_kinds import BlackboardEvent
 
 
 class RexBehaviour(py_trees.behaviour.Behaviour):
@@ -41,8 +42,8 @@ class RexBehaviour(py_trees.behaviour.Behaviour):
         """Enable the path to `activity` (a registered WRITE of `path`)."""
         assert self.blackboard is not None, f"{self.name} has no blackboard access"
         self.blackboard.path = activity
-        self.ctx.bus.emit("blackboard", key=f"{self.ctx.blackboard_ns}/path", value=activity,
-                          writer=self.name)
+        self.ctx.bus.publish(BlackboardEvent(f"{self.ctx.blackboard_ns}/path", activity,
+                                             self.name))
 
     def fail(self, attempt: Attempt) -> None:
         """Record why a plan cannot be worked (registered WRITEs of `failure` and `attempts`)."""
@@ -50,16 +51,16 @@ class RexBehaviour(py_trees.behaviour.Behaviour):
         self.blackboard.failure = attempt.failure
         self.blackboard.attempts = (*self.blackboard.attempts, attempt)
         self.feedback_message = attempt.failure
-        self.ctx.bus.emit("blackboard", key=f"{self.ctx.blackboard_ns}/failure",
-                          value=attempt.failure, writer=self.name, rule=attempt.rule)
+        self.ctx.bus.publish(BlackboardEvent(f"{self.ctx.blackboard_ns}/failure",
+                                             attempt.failure, self.name, attempt.rule))
 
     def recover(self) -> None:
         """The activity goes on: clear the failure, if one was recorded (a registered WRITE)."""
         assert self.blackboard is not None, f"{self.name} has no blackboard access"
         if self.blackboard.failure is not None:
             self.blackboard.failure = None
-            self.ctx.bus.emit("blackboard", key=f"{self.ctx.blackboard_ns}/failure",
-                              value=None, writer=self.name)
+            self.ctx.bus.publish(BlackboardEvent(f"{self.ctx.blackboard_ns}/failure", None,
+                                                 self.name))
 
     @property
     def ctx(self) -> RunContext:

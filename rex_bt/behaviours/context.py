@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import itertools
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 from py_trees.blackboard import Blackboard
@@ -13,10 +13,12 @@ from rex_bt.knowledge.decisions import Decision
 from rex_bt.knowledge.evaluation import Knowledge
 from rex_bt.knowledge.fallbacks import Attempt
 from rex_bt.machine import Machine, TimedMotion
+from rex_bt.run.event_kinds import MotionEvent, StepEvent, WorldModelEvent, box
 from rex_bt.run.events import EventBus
 from rex_bt.run.results import Step
 from rex_bt.run.tally import Tally
 from rex_bt.strategies import Piece, Strategy
+from rex_bt.world.geometry import Cuboid
 from rex_bt.world.scenario_types import SiteSpec
 from rex_bt.world_model import ModelChange, WorldModel
 
@@ -113,26 +115,26 @@ class RunContext:
         step = Step(len(self.steps) + 1, activity, region, reason, rule, self.clock_s)
         self.steps.append(step)
         domain = self.decision.domain if self.decision is not None else None
-        self.bus.emit(
-            "step", n=step.n, activity=activity, region=region, reason=reason, rule=rule,
-            domain=domain.as_dict() if domain is not None and activity != "stop" else None,
-            heading=self.decision.heading if self.decision is not None else None,
-        )
+        self.bus.publish(StepEvent(
+            step.n, activity, region, reason, rule,
+            box(domain) if domain is not None and activity != "stop" else None,
+            self.decision.heading if self.decision is not None else None,
+        ))
         return step
 
     def publish_motion(self, motion: TimedMotion, t0_s: float | None = None,
-                       **extra: Any) -> None:
+                       swept: Cuboid | None = None) -> None:
         """A timed arm motion as a `motion` event (starting now unless `t0_s` is given)."""
-        self.bus.emit(
-            "motion", tool=motion.tool, t0_s=round(self.clock_s if t0_s is None else t0_s, 3),
-            duration_s=round(motion.duration_s, 3), times_s=list(motion.times_s),
-            q=[list(q) for q in motion.q], **extra,
-        )
+        self.bus.publish(MotionEvent(
+            replace(motion, duration_s=round(motion.duration_s, 3)),
+            round(self.clock_s if t0_s is None else t0_s, 3),
+            None if swept is None else box(swept),
+        ))
 
     def publish_changes(self, changes: list[ModelChange]) -> None:
         """World-model changes as events; a map the scan contradicted is a line of the listing."""
         for ch in changes:
-            self.bus.emit("world_model", **{**ch.detail, "change": ch.change, "name": ch.name})
+            self.bus.publish(WorldModelEvent.of(ch.change, ch.name, ch.detail))
             if ch.change == "map_disagreed":
                 moved = ", ".join(f"{d:+.2f}" for d in ch.detail["scan_minus_map_m"])  # type: ignore[attr-defined]
                 self.add_step(

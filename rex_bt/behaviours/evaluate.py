@@ -8,6 +8,7 @@ from py_trees.common import Access, Status
 
 from rex_bt.behaviours.base import RexBehaviour
 from rex_bt.knowledge.fallbacks import FALLBACK, Attempt
+from rex_bt.run.event_kinds import TransitionEvent
 
 # An evaluation that gives up hands the verdict to the fallbacks of this activity first.
 GIVE_UP = {"unreachable": "secondary", "not_found": "scan"}
@@ -57,7 +58,6 @@ class Evaluate(RexBehaviour):
             self.enable(transition.path)
         if transition.outcome is not None and fallback is None:
             ctx.outcome, ctx.reason = transition.outcome, transition.reason
-        ctx.bus.emit("transition", path=transition.path, rule=transition.rule,
-                     reason=transition.reason)
+        ctx.bus.publish(TransitionEvent(transition.path, transition.rule, transition.reason))
         self.feedback_message = f"next: {transition.path} ({transition.rule})"
         return Status.SUCCESS

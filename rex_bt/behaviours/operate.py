@@ -16,6 +16,13 @@ from rex_bt.behaviours.plan import TOOL_OF, element_for
 from rex_bt.interface import Command, Report, ScanCommand, ScanReport, WorkCommand, WorkReport
 from rex_bt.knowledge.fallbacks import Attempt, lean_axis, standoff_of
 from rex_bt.machine import Prepared, Unworkable
+from rex_bt.run.event_kinds import (
+    CommandEvent,
+    GuardEvent,
+    HaltEvent,
+    ReportEvent,
+    ToolChangeEvent,
+)
 from rex_bt.safety.interrupted import (
     Interrupted,
     Resend,
@@ -96,8 +103,7 @@ class Operate(RexBehaviour):
         if stowing is not None:
             ctx.publish_motion(stowing)
         if change_s > 0:
-            ctx.bus.emit("tool_change", from_tool=before, to_tool=self.tool,
-                         duration_s=round(change_s, 3))
+            ctx.bus.publish(ToolChangeEvent(before, self.tool, round(change_s, 3)))
             self._job = _Job("tool_change", change_s)
 
     def update(self) -> Status:
@@ -159,8 +165,8 @@ class Operate(RexBehaviour):
             if report is not None:
                 self._receive(report)
                 self._hold(report)
-            ctx.bus.emit("halt", reason=f"{self.name} halted",
-                         q=[round(float(v), 5) for v in ctx.machine.q])
+            ctx.bus.publish(HaltEvent(f"{self.name} halted",
+                                      tuple(round(float(v), 5) for v in ctx.machine.q)))
         if new_status == Status.INVALID and self._job is not None and (
                 self._job.kind == "tool_change"):
             change_left_s = self._job.remaining_s
@@ -185,7 +191,7 @@ class Operate(RexBehaviour):
         if self.tool == "primary":  # the last line: nothing destructive into a tolerance zone
             refused = zone_violation(volume, model, ctx.knowledge.rules.tolerance_zone_m)
             if refused is not None:
-                ctx.bus.emit("guard", guard="tolerance zone", state="refused", detail=refused)
+                ctx.bus.publish(GuardEvent("tolerance zone", "refused", refused))
                 return refused
         standoff = standoff_of(decision, tools.scanner.standoff_m)
         if self.activity == "scan":
@@ -250,22 +256,17 @@ class Operate(RexBehaviour):
         self._sent += 1
         duration = (command.duration_s if isinstance(command, ScanCommand)
                     else sum(p.duration_s for p in command.passes))
-        ctx.bus.emit("command", tool=self.tool, heading=getattr(command, "heading", "down"),
-                     volume=(command.domain if isinstance(command, ScanCommand)
-                             else command.volume).as_dict(),
-                     passes=len(getattr(command, "passes", ())), duration_s=round(duration, 3),
-                     resent=True)
+        passes = len(command.passes) if isinstance(command, WorkCommand) else 0
+        ctx.bus.publish(CommandEvent.of(self.tool, command, passes, duration, resent=True))
         self._job = _Job("command", duration)
 
     def _publish(self, command: Command, prepared: Prepared) -> None:
         ctx = self.ctx
-        heading = command.heading if isinstance(command, WorkCommand) else "down"
-        ctx.bus.emit("command", tool=self.tool, heading=heading, volume=command.domain.as_dict()
-                     if isinstance(command, ScanCommand) else command.volume.as_dict(),
-                     passes=len(prepared.passes), duration_s=round(prepared.duration_s, 3))
+        ctx.bus.publish(CommandEvent.of(self.tool, command, len(prepared.passes),
+                                        prepared.duration_s))
         t0 = ctx.clock_s
         for motion, work_pass in zip(prepared.motions, prepared.passes, strict=True):
-            ctx.publish_motion(motion, t0, swept=work_pass.swept.as_dict())
+            ctx.publish_motion(motion, t0, swept=work_pass.swept)
             t0 += work_pass.duration_s
 
     def _receive(self, report: Report) -> None:
@@ -273,12 +274,13 @@ class Operate(RexBehaviour):
         ctx = self.ctx
         if isinstance(report, ScanReport):
             changes = ctx.model.integrate(report.detections)
-            ctx.bus.emit("report", kind="scan", detections=len(report.detections),
-                         faults=list(report.faults))
+            ctx.bus.publish(ReportEvent("scan", tuple(report.faults),
+                                        detections=len(report.detections)))
         else:
             changes = ctx.model.integrate(report.exposed, exposed=True)
             strikes = [c for c in report.contacts if c.destructive]
-            ctx.bus.emit("report", kind="work", removed_m3=round(report.removed_m3, 6),
-                         contacts=len(report.contacts), strikes=len(strikes),
-                         halted=report.halted, faults=list(report.faults))
+            ctx.bus.publish(ReportEvent("work", tuple(report.faults),
+                                        removed_m3=round(report.removed_m3, 6),
+                                        contacts=len(report.contacts), strikes=len(strikes),
+                                        halted=report.halted))
         ctx.publish_changes(changes)

@@ -50,6 +50,10 @@ def _report(args: argparse.Namespace, log: Any) -> int:
     if log.skipped:
         print(f"rex: {args.log}: skipped {log.skipped} malformed line"
               f"{'s' if log.skipped != 1 else ''}", file=sys.stderr)
+    if log.skipped_events:
+        print(f"rex: {args.log}: skipped {log.skipped_events} event"
+              f"{'s' if log.skipped_events != 1 else ''} that do not read as their kind",
+              file=sys.stderr)
     if args.json:
         print(json.dumps(result.as_json(), indent=2, sort_keys=True))
     else:

@@ -5,6 +5,16 @@ from __future__ import annotations
 import threading
 from typing import Any
 
+from rex_bt.run.event_kinds import (
+    GuardEvent,
+    HaltEvent,
+    OutcomeEvent,
+    ResumeEvent,
+    StepEvent,
+    TreeEvent,
+    TreeShapeEvent,
+    TreeStatusEvent,
+)
 from rex_bt.run.events import Event
 
 
@@ -33,32 +43,35 @@ class ConsoleState:
         """Take one event."""
         with self._lock:
             self.t_s, self.tick = event.t_s, event.tick
-            d = event.data
-            if event.kind == "tree":
-                self.tree, self.tip = d["ascii"], d["tip"]
-                if self.status == "starting":
-                    self.status = "running"
-            elif event.kind == "step":
-                self.steps.append({"n": d["n"], "activity": d["activity"],
-                                   "region": d["region"], "reason": d["reason"]})
-            elif event.kind == "tree_shape":
-                self.shape = list(d["nodes"])
-            elif event.kind == "tree_status":
-                self.letters, self.feedback = str(d["status"]), dict(d["feedback"])
-            elif event.kind == "guard":
-                self.guards[d["guard"]] = {"state": d["state"], "detail": d.get("detail", "")}
-                if d["state"] == "halted" and d["guard"] == "Operator stop":
-                    self.halt_tick = event.tick
-                if d["state"] == "paused" and self.status in ("running", "starting"):
-                    self.status, self.reason = "paused", str(d.get("detail", ""))
-                elif d["state"] == "ok" and self.status == "paused":
+            match event.payload:
+                case TreeEvent() as tree:
+                    self.tree, self.tip = tree.ascii, tree.tip
+                    if self.status == "starting":
+                        self.status = "running"
+                case StepEvent() as step:
+                    self.steps.append({"n": step.n, "activity": step.activity,
+                                       "region": step.region, "reason": step.reason})
+                case TreeShapeEvent(nodes=nodes):
+                    self.shape = [dict(node) for node in nodes]
+                case TreeStatusEvent(status=letters, feedback=feedback):
+                    self.letters, self.feedback = letters, dict(feedback)
+                case GuardEvent() as guard:
+                    self._guard(guard, event.tick)
+                case HaltEvent() as halt if halt.of_run:
+                    self.status, self.reason = "halted", halt.reason
+                case ResumeEvent():
                     self.status, self.reason = "running", ""
-            elif event.kind == "halt" and "q" not in d:
-                self.status, self.reason = "halted", d["reason"]
-            elif event.kind == "resume":
-                self.status, self.reason = "running", ""
-            elif event.kind == "outcome":
-                self.status, self.reason = str(d["outcome"]), str(d["reason"])
+                case OutcomeEvent() as outcome:
+                    self.status, self.reason = str(outcome.outcome), outcome.reason
+
+    def _guard(self, guard: GuardEvent, tick: int) -> None:
+        self.guards[guard.guard] = {"state": guard.state, "detail": guard.detail}
+        if guard.state == "halted" and guard.guard == "Operator stop":
+            self.halt_tick = tick
+        if guard.state == "paused" and self.status in ("running", "starting"):
+            self.status, self.reason = "paused", guard.detail
+        elif guard.state == "ok" and self.status == "paused":
+            self.status, self.reason = "running", ""
 
     def ticked(self, tick: int) -> None:
         """The run finished tick `tick` (events come only on some ticks)."""

@@ -19,7 +19,8 @@ import meshcat.geometry as g
 import numpy as np
 import numpy.typing as npt
 
-from rex_bt.viz.listener import MotionSamples, SceneListener
+from rex_bt.run.event_kinds import MotionEvent
+from rex_bt.viz.listener import SceneListener
 from rex_bt.viz.live import FRAME_S, LiveSink
 
 
@@ -72,7 +73,7 @@ class ConsoleView(SceneListener):
         self._lock = threading.RLock()  # replace() calls define()
         super().__init__(LockedSink(vis, self._lock))
         self.speed_of: Callable[[], float] = lambda: 60.0
-        self._pending: MotionSamples | None = None
+        self._pending: MotionEvent | None = None
         self._wake = threading.Condition()
         self._closed = False
         self._thread = threading.Thread(target=self._animate, daemon=True, name="console-arm")
@@ -92,7 +93,7 @@ class ConsoleView(SceneListener):
             self._closed = True
             self._wake.notify_all()
 
-    def play(self, motion: MotionSamples) -> None:
+    def play(self, motion: MotionEvent) -> None:
         """Hand the motion to the animation thread (the run thread never waits on drawing)."""
         with self._wake:
             self._pending = motion
@@ -109,7 +110,8 @@ class ConsoleView(SceneListener):
             assert motion is not None
             self._glide(motion)
 
-    def _glide(self, motion: MotionSamples) -> None:
+    def _glide(self, event: MotionEvent) -> None:
+        motion, t0_s = event.motion, event.t0_s
         times, qs = np.asarray(motion.times_s), np.asarray(motion.q)
         if not len(qs):
             return
@@ -119,7 +121,7 @@ class ConsoleView(SceneListener):
             if t >= motion.duration_s or self._pending is not None or self._closed:
                 break
             q = np.array([np.interp(t, times, qs[:, j]) for j in range(qs.shape[1])])
-            self.scene.robot_pose(q, motion.t0_s + t)
+            self.scene.robot_pose(q, t0_s + t)
             time.sleep(FRAME_S)
         if self._pending is None:
-            self.scene.robot_pose(qs[-1], motion.t0_s + motion.duration_s)
+            self.scene.robot_pose(qs[-1], t0_s + motion.duration_s)

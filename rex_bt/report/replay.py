@@ -8,6 +8,14 @@ from pathlib import Path
 from typing import Any, cast, get_args
 
 from rex_bt.errors import RexError
+from rex_bt.run.event_kinds import (
+    CommandEvent,
+    OutcomeEvent,
+    ReportEvent,
+    StepEvent,
+    ToolChangeEvent,
+    WorldModelEvent,
+)
 from rex_bt.run.events import Event
 from rex_bt.run.log import LogError, RunLog, read_log
 from rex_bt.run.results import STRIKE_CAUSE_KEYS, Outcome, RunResult, RunStats, Step
@@ -70,56 +78,40 @@ def site_from_header(header: Mapping[str, Any]) -> Site | None:
     return Site(*sizes)
 
 
-def _count(value: Any) -> int:
-    """Read a count written as a number or as a list of items."""
-    if value is None:
-        return 0
-    return int(value) if isinstance(value, int | float) else len(value)
-
-
 def result_from_events(events: Iterable[Event], header: Mapping[str, Any]) -> RunResult:
     """Rebuild what the events alone tell of a run that left no result (killed, interrupted).
 
     Steps, passed, extensions, tool changes, excavated/primary %, strikes, simulated time and ticks
     come from the events; clips, min clearance, target exposure and model disagreement are not in
-    the event stream and read as 0 / unknown.
+    the event stream and read as 0 / unknown. The soil removed is each work report's
+    `removed_m3`, charged to the tool of the command it answers (one command is under way at a
+    time, so the last `command` event names it).
     """
     steps: list[Step] = []
     passed = extensions = tool_changes = strikes = 0
-    by_soil: dict[str, float] = {}  # removed per tool from `soil` events, when the run emits them
-    by_report: dict[str, float] = {}  # else from work reports, charged to the last command's tool
+    removed: dict[str, float] = {}  # per tool [m^3]
     tool = "?"
     outcome: str | None = None
     reason = ""
     last_t, last_tick = 0.0, -1
     for e in events:
-        d = e.data
-        try:  # each kind's values are read before any count changes: a bad event changes none
-            if e.kind == "step":
-                steps.append(Step(int(d["n"]), str(d["activity"]), str(d.get("region", "")),
-                                  str(d.get("reason", "")), str(d.get("rule", "")), e.t_s))
-            elif e.kind == "command":
-                tool = str(d.get("tool", "?"))
+        match e.payload:
+            case StepEvent() as step:
+                steps.append(Step(step.n, step.activity, step.region, step.reason, step.rule,
+                                  e.t_s))
+            case CommandEvent(tool=tool):
                 passed += 1
-            elif e.kind == "report":
-                struck = _count(d.get("strikes", d.get("contacts")))
-                removed_m3 = float(d["removed_m3"]) if d.get("removed_m3") else 0.0
-                passed, strikes = passed + 1, strikes + struck
-                if removed_m3:
-                    by_report[tool] = by_report.get(tool, 0.0) + removed_m3
-            elif e.kind == "world_model" and d.get("change") == "object_extended":
+            case ReportEvent() as report:
+                passed, strikes = passed + 1, strikes + (report.strikes or 0)
+                if report.removed_m3:
+                    removed[tool] = removed.get(tool, 0.0) + report.removed_m3
+            case WorldModelEvent(change="object_extended"):
                 extensions += 1
-            elif e.kind == "tool_change" and d.get("from_tool") is not None:
+            case ToolChangeEvent(from_tool=str()):
                 tool_changes += 1  # mounting the first tool is no change
-            elif e.kind == "soil":
-                name, removed_m3 = str(d.get("tool", "?")), float(d.get("removed_m3", 0.0))
-                by_soil[name] = by_soil.get(name, 0.0) + removed_m3
-            elif e.kind == "outcome":
-                outcome, reason = str(d["outcome"]), str(d.get("reason", ""))
-        except (KeyError, TypeError, ValueError, OverflowError):
-            continue  # an event of the wrong shape (a hand-edited log) tells nothing
+            case OutcomeEvent(outcome=str() as said, reason=why):
+                outcome, reason = said, why
         last_t, last_tick = max(last_t, e.t_s), max(last_tick, e.tick)
-    removed = by_soil or by_report
     total = sum(removed.values())
     volume = _site_volume_m3(header)
     excavated = 100.0 * total / volume if volume else math.nan

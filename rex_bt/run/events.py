@@ -1,36 +1,24 @@
 """The run's event stream: everything a listener (report, log, viewer, console) may know.
 
-Listeners never drive the run. Every event carries the simulated time and the tick it happened in.
-Payloads are plain JSON-able data (floats rounded where they are written), so a JSON-lines log of
-the events is enough to rebuild the listing and the statistics without re-running.
+Listeners never drive the run. Every event carries the simulated time and the tick it happened
+in, and one typed payload (`rex_bt.run.event_kinds`: one frozen dataclass per kind), whose JSON is
+what the log writes, so a log is enough to rebuild the listing and the statistics.
+
+Isolation: a listener that raises is detached at once, a `listener_failed` event and a line on
+stderr name it, and the run goes on without it (a viewer's bug never halts the excavation).
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from dataclasses import dataclass, field
-from typing import Any
+import sys
+from collections.abc import Iterable, Iterator, Mapping
+from contextlib import contextmanager
+from dataclasses import dataclass
+from typing import Any, Protocol, runtime_checkable
 
-JSON = Any
+from rex_bt.run.event_kinds import JSON, ListenerFailedEvent, Payload, payload_of
 
-# Event kinds and their payloads (keys of `data`):
-#   "step":        n, activity (start|preplan|scan|primary|secondary|stop), region, reason, rule,
-#                  tool, heading, domain (Cuboid.as_dict() or None)
-#   "tree":        tip (name of the running leaf), ascii (the tree with status marks)
-#   "tree_shape":  nodes (pre-order list of {i, p, name, cls, kind}), once before the first tick
-#   "tree_status": status (one letter R/S/F/I per node, pre-order), feedback ({index: text}
-#                  for the nodes not idle), after every tick that changed either
-#   "blackboard":  key, value
-#   "world_model": change (object_added|object_updated|target_identified|domain_active|
-#                  domain_completed|object_extended), name, role, status, bounds, uncertainty_m
-#   "command":     tool, heading, volume (dict), passes (int)       -- one message to the ground
-#   "report":      kind (scan|work), detections, removed_m3, contacts, halted  -- one message back
-#   "motion":      tool, t0_s, duration_s, times_s (list), q (list of joint vectors)
-#   "soil":        tool, swept (dict), removed_m3                   -- one completed pass
-#   "tool_change": from_tool, to_tool, duration_s
-#   "guard":       guard, state, detail
-#   "halt":        reason
-#   "outcome":     outcome (exposed|not_found|unreachable|halted), reason
+__all__ = ["JSON", "AttachingListener", "Event", "EventBus", "Listener", "listener_name"]
 
 
 @dataclass(frozen=True)
@@ -39,19 +27,56 @@ class Event:
 
     t_s: float
     tick: int
-    kind: str
-    data: dict[str, JSON] = field(default_factory=dict)
+    payload: Payload
 
-    def as_json(self) -> dict[str, JSON]:
-        """A JSON-able dict, as one line of the log."""
-        return {"t_s": round(self.t_s, 3), "tick": self.tick, "kind": self.kind, **self.data}
+    @property
+    def kind(self) -> str:
+        """The payload's kind (`step`, `command`, ...)."""
+        return self.payload.KIND
+
+    @property
+    def data(self) -> dict[str, JSON]:
+        """The payload as JSON (what the log writes as the event's `data`)."""
+        return self.payload.to_json()
+
+    @classmethod
+    def of(cls, t_s: float, tick: int, kind: str, data: Mapping[str, JSON]) -> Event:
+        """An event from its JSON parts (EventDataError when `data` does not fit `kind`)."""
+        return cls(t_s, tick, payload_of(kind, data))
 
 
-Listener = Callable[[Event], None]
+class Listener(Protocol):
+    """Anything called with every event of a run; it must not change the run."""
+
+    def __call__(self, event: Event) -> None:
+        """Take one event."""
+
+
+@runtime_checkable
+class AttachingListener(Protocol):
+    """A listener that also wants read-only access to the site, the ground and the arm (viewers).
+
+    The runner calls `attach` once, before the first tick (and before a resumed run's events so
+    far are replayed to it).
+    """
+
+    def __call__(self, event: Event) -> None:
+        """Take one event."""
+
+    def attach(self, *, scenario: Any, ground: Any, arm: Any) -> None:
+        """Read what the view needs before the run starts."""
+
+
+def listener_name(listener: object) -> str:
+    """A listener's name for a warning: its class, or the function's qualified name."""
+    name = getattr(listener, "__qualname__", None)
+    if isinstance(name, str):
+        return name
+    return type(listener).__qualname__
 
 
 class EventBus:
-    """Fan-out of events to listeners; keeps nothing itself unless `record` is set."""
+    """Fan-out of events to listeners; keeps the events too unless `record` is off."""
 
     def __init__(self, record: bool = True) -> None:
         self._listeners: list[Listener] = []
@@ -60,15 +85,64 @@ class EventBus:
         self.t_s = 0.0
         self.tick = 0
 
+    @property
+    def listeners(self) -> tuple[Listener, ...]:
+        """The listeners still subscribed (a failed one is gone)."""
+        return tuple(self._listeners)
+
     def subscribe(self, listener: Listener) -> None:
         """Call `listener` with every later event."""
         self._listeners.append(listener)
 
-    def emit(self, kind: str, /, **data: JSON) -> Event:
+    def publish(self, payload: Payload) -> Event:
         """Publish one event at the current simulated time and tick."""
-        event = Event(self.t_s, self.tick, kind, data)
+        event = Event(self.t_s, self.tick, payload)
         if self._record:
             self.events.append(event)
-        for listener in self._listeners:
-            listener(event)
+        self._deliver(event)
         return event
+
+    def emit(self, kind: str, /, **data: JSON) -> Event:
+        """Publish one event given by kind and JSON fields (checked against the kind's class)."""
+        return self.publish(payload_of(kind, data))
+
+    def attach(self, **views: Any) -> None:
+        """Give each `AttachingListener` its read-only views (isolated like any delivery)."""
+        for listener in self.listeners:
+            if isinstance(listener, AttachingListener):
+                try:
+                    listener.attach(**views)
+                except Exception as err:
+                    self._isolate(listener, err)
+
+    def replay(self, events: Iterable[Event]) -> None:
+        """Take `events` as this bus's own so far and send each to the listeners (a resume)."""
+        for event in events:
+            if self._record:
+                self.events.append(event)
+            self._deliver(event)
+
+    @contextmanager
+    def detached(self) -> Iterator[None]:
+        """No listeners inside the block (a state file keeps the events, not the listeners)."""
+        listeners, self._listeners = self._listeners, []
+        try:
+            yield
+        finally:
+            self._listeners = listeners
+
+    def _deliver(self, event: Event) -> None:
+        for listener in list(self._listeners):
+            try:
+                listener(event)
+            except Exception as err:
+                self._isolate(listener, err)
+
+    def _isolate(self, listener: Listener, err: Exception) -> None:
+        """Detach a listener that raised; say so on stderr and as a `listener_failed` event."""
+        if listener in self._listeners:
+            self._listeners.remove(listener)
+        name = listener_name(listener)
+        print(f"rex: warning: listener {name} raised {type(err).__name__}: {err}; "
+              "detached, the run goes on without it", file=sys.stderr, flush=True)
+        self.publish(ListenerFailedEvent(name, type(err).__name__, str(err)[:500]))

@@ -7,7 +7,8 @@ up to its last complete line. The reader skips (and counts) malformed lines and 
 
 Line shapes (each a JSON object with a `type`):
   header  format, log_version, version, world, strategy, rulebook, rules, seed, site (or null)
-  tick    tick, t_s, events: [{t_s, kind, data}]
+  tick    tick, t_s, events: [{t_s, kind, data}]; `data` is the payload's `to_json()`
+          (`rex_bt.run.event_kinds`), read back with the kind's `from_json`
   result  result (`RunResult.as_json()`)
 """
 
@@ -22,6 +23,7 @@ from typing import IO, Any
 
 from rex_bt import __version__
 from rex_bt.errors import RexError
+from rex_bt.run.event_kinds import EventDataError
 from rex_bt.run.events import Event
 from rex_bt.run.results import RunResult
 from rex_bt.world.input_files import MAX_LOG_BYTES, InputFileError, read_input_bytes
@@ -101,8 +103,8 @@ class LogWriter:
         first = self._buffer[0]
         self._write({
             "type": "tick", "tick": first.tick, "t_s": round(first.t_s, 6),
-            "events": [{"t_s": round(e.t_s, 6), "kind": e.kind, "data": _plain(e.data)}
-                       for e in self._buffer],
+            "events": [{"t_s": round(e.t_s, 6), "kind": e.kind,
+                        "data": _plain(e.payload.to_json())} for e in self._buffer],
         })
         self._buffer = []
 
@@ -142,6 +144,7 @@ class RunLog:
     result: dict[str, Any] | None  # `RunResult.as_json()`, None if the run did not finish
     truncated: bool  # the last line was incomplete (cut off mid-write) and was dropped
     skipped: int = 0  # malformed lines in between, skipped
+    skipped_events: int = 0  # events of an unknown kind or a shape their kind does not have
 
     @property
     def events(self) -> tuple[Event, ...]:
@@ -149,11 +152,17 @@ class RunLog:
         return tuple(e for t in self.ticks for e in t.events)
 
 
-def _tick_record(doc: dict[str, Any]) -> TickRecord:
+def _tick_record(doc: dict[str, Any]) -> tuple[TickRecord, int]:
+    """One tick line, and how many of its events did not read as their kind."""
     tick = int(doc["tick"])
-    events = tuple(Event(float(e["t_s"]), tick, str(e["kind"]), dict(e.get("data", {})))
-                   for e in doc["events"])
-    return TickRecord(tick, float(doc["t_s"]), events)
+    events: list[Event] = []
+    bad = 0
+    for e in doc["events"]:
+        try:
+            events.append(Event.of(float(e["t_s"]), tick, str(e["kind"]), e.get("data", {})))
+        except (EventDataError, KeyError, TypeError, ValueError, AttributeError, OverflowError):
+            bad += 1
+    return TickRecord(tick, float(doc["t_s"]), tuple(events)), bad
 
 
 def _parse_line(line: bytes) -> dict[str, Any] | None:
@@ -181,7 +190,8 @@ def read_log(path: str | Path) -> RunLog:
 
     A line that is not JSON, or a tick/result line of the wrong shape, is skipped and counted
     (`skipped`) rather than ending the read; a last line without its newline was cut off
-    mid-write (`truncated`). The file must be a regular file of at most MAX_LOG_BYTES.
+    mid-write (`truncated`). An event that does not read as its kind (`from_json`) is left
+    out and counted (`skipped_events`). The file must be a regular file of at most MAX_LOG_BYTES.
     """
     try:
         raw = read_input_bytes(path, "a REX log file", MAX_LOG_BYTES)
@@ -193,18 +203,20 @@ def read_log(path: str | Path) -> RunLog:
     header = _header(path, _parse_line(lines[0]) if len(lines) > 1 else None)
     ticks: list[TickRecord] = []
     result: dict[str, Any] | None = None
-    skipped = 0
+    skipped = skipped_events = 0
     for line in lines[1:-1]:
         doc = _parse_line(line)
         try:
             if doc is None:
                 raise ValueError("not a JSON object")
             if doc.get("type") == "tick":
-                ticks.append(_tick_record(doc))
+                record, bad = _tick_record(doc)
+                ticks.append(record)
+                skipped_events += bad
             elif doc.get("type") == "result" and isinstance(doc.get("result"), dict):
                 result = dict(doc["result"])
             else:
                 raise ValueError(f"unknown line type {doc.get('type')!r}")
         except (KeyError, TypeError, ValueError, AttributeError, OverflowError):
             skipped += 1
-    return RunLog(header, tuple(ticks), result, truncated, skipped)
+    return RunLog(header, tuple(ticks), result, truncated, skipped, skipped_events)

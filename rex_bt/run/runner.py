@@ -18,6 +18,14 @@ from rex_bt.knowledge.choose import make_knowledge
 from rex_bt.knowledge.planning import ToolSizes
 from rex_bt.knowledge.rulebook import load_rulebook
 from rex_bt.machine import Machine
+from rex_bt.run.event_kinds import (
+    ExceptionEvent,
+    OutcomeEvent,
+    TickEvent,
+    TreeEvent,
+    TreeShapeEvent,
+    TreeStatusEvent,
+)
 from rex_bt.run.events import EventBus, Listener
 from rex_bt.run.results import RunResult, RunStats
 from rex_bt.run.state import STATE_VERSION, SavedRun, resume_context, save_state
@@ -126,7 +134,7 @@ def run_scenario(
     tree.setup(context=ctx, operator=operator)
     last_tip = ""
     bus.tick = ticks
-    bus.emit("tree_shape", nodes=[node.as_json() for node in tree_shape(root)])
+    bus.publish(TreeShapeEvent(tuple(node.as_json() for node in tree_shape(root))))
     last_snapshot: tuple[str, dict[str, str]] | None = None
     while ctx.outcome is None or ctx.path != "done":
         if ticks >= max_ticks:
@@ -140,8 +148,7 @@ def run_scenario(
             if strict and not isinstance(err, ours):
                 raise
             if not isinstance(err, ours):
-                bus.emit("exception", error=type(err).__name__, message=str(err),
-                         traceback=traceback.format_exc())
+                bus.publish(ExceptionEvent(type(err).__name__, str(err), traceback.format_exc()))
             tip = root.tip()
             root.stop(Status.INVALID)  # terminate(INVALID) halts the command under way
             ctx.outcome = "halted"
@@ -151,23 +158,23 @@ def run_scenario(
                 safe_state(ctx)
             if state_path is not None:
                 save_state(state_path, SavedRun(STATE_VERSION, ctx, ground, ticks, strategy, seed))
-            bus.emit("outcome", outcome=ctx.outcome, reason=ctx.reason)
+            bus.publish(OutcomeEvent(ctx.outcome, ctx.reason))
             ticks += 1
             break
         ticks += 1
         tip = root.tip()
         tip_name = tip.name if tip is not None else ""
         # one line per tick in a log: where the tree is, and the supervisor's running counts
-        bus.emit("tick", status=root.status.name, tip=tip_name, clips=ctx.tally.clips,
-                 passed=ctx.link.passed, extensions=ctx.tally.extensions)
+        bus.publish(TickEvent(root.status.name, tip_name, ctx.tally.clips, ctx.link.passed,
+                              ctx.tally.extensions))
         snapshot = tree_snapshot(root)
         if snapshot != last_snapshot:  # the viewers replay the tree from these
             last_snapshot = snapshot
-            bus.emit("tree_status", status=snapshot[0], feedback=snapshot[1])
+            bus.publish(TreeStatusEvent(*snapshot))
         if tip_name != last_tip:
             last_tip = tip_name
             text = py_trees.display.unicode_tree(root, show_status=True)
-            bus.emit("tree", tip=tip_name, ascii=text)
+            bus.publish(TreeEvent(tip_name, text))
             if trace is not None:
                 trace(text)
         if on_tick is not None:
@@ -178,7 +185,7 @@ def run_scenario(
             if guards and handle_halt(saved, operator, state_path):
                 continue  # the operator resumed
             ctx.outcome, ctx.reason = "halted", halt_reason(ctx)
-            bus.emit("outcome", outcome=ctx.outcome, reason=ctx.reason)
+            bus.publish(OutcomeEvent(ctx.outcome, ctx.reason))
             break
         if ctx.steps and ctx.steps[-1].activity == "stop":
             ctx.path = "done"

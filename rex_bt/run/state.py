@@ -27,12 +27,13 @@ from pathlib import Path
 from typing import Any
 
 from rex_bt.behaviours.context import RunContext
+from rex_bt.run.event_kinds import ResumeEvent
 from rex_bt.run.events import EventBus
 from rex_bt.run.state_codec import StateError, build_graph, check_graph, encode_graph
 from rex_bt.sim.site import SimulatedSite
 
 STATE_FORMAT = "rex-state"
-STATE_VERSION = 1
+STATE_VERSION = 2  # 2: events hold typed payloads (rex_bt.run.event_kinds)
 MAX_STATE_BYTES = 256 * 2**20  # a saved paper run is about 1 MB
 __all__ = ["STATE_FORMAT", "STATE_VERSION", "SavedRun", "StateError", "load_state",
            "resume_context", "save_state"]
@@ -54,12 +55,12 @@ def save_state(path: str | Path, saved: SavedRun) -> Path:
     """Write `saved` atomically (temp file + os.replace); listeners and the arm stay out."""
     target = Path(path)
     bus, machine = saved.ctx.bus, saved.ctx.machine
-    listeners, arm = bus._listeners, machine.arm
-    bus._listeners, machine.arm = [], None  # type: ignore[assignment]
+    arm = machine.arm
+    machine.arm = None  # type: ignore[assignment]
     try:
         doc = {"format": STATE_FORMAT, "version": STATE_VERSION, "strategy": saved.strategy,
                "seed": saved.seed, "ticks": saved.ticks, "world": saved.ctx.scenario.source,
-               "run": encode_graph(saved)}
+               "run": _encoded(saved, bus)}
         fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", dir=target.parent or Path("."))
         try:
             with os.fdopen(fd, "w", encoding="utf-8") as f:
@@ -71,8 +72,14 @@ def save_state(path: str | Path, saved: SavedRun) -> Path:
             Path(tmp).unlink(missing_ok=True)
             raise
     finally:
-        bus._listeners, machine.arm = listeners, arm
+        machine.arm = arm
     return target
+
+
+def _encoded(saved: SavedRun, bus: EventBus) -> Any:
+    """The run as data, its event bus without the listeners (the resumed run brings its own)."""
+    with bus.detached():
+        return encode_graph(saved)
 
 
 def _read_document(path: str | Path) -> dict[str, Any]:
@@ -137,17 +144,13 @@ def resume_context(saved: SavedRun, bus: EventBus) -> tuple[RunContext, Simulate
     from rex_bt.safety.monitor import SafetyMonitor
 
     ctx = saved.ctx
-    old = ctx.bus
-    bus.events = list(old.events)
-    for event in old.events:
-        for listener in bus._listeners:
-            listener(event)
+    bus.replay(ctx.bus.events)
     bus.t_s, bus.tick = ctx.clock_s, saved.ticks
     ctx.bus = bus
     ctx.outcome, ctx.reason = None, ""
     if isinstance(ctx.safety, SafetyMonitor):
         ctx.safety.clear_halt()
-    bus.emit("resume", reason="resumed from a saved state", ticks=saved.ticks)
+    bus.publish(ResumeEvent("resumed from a saved state", saved.ticks))
     from rex_bt.safety.halting import return_to_work
 
     return_to_work(ctx)

@@ -30,15 +30,17 @@ from typing import Any, cast
 import numpy as np
 
 from rex_bt.errors import RexError
+from rex_bt.run.event_kinds import KINDS
 
 # module -> class names a state file may contain (everything a halted run's context and ground
 # hold; the pinocchio arm and the event listeners are left out and rebuilt on load)
 _ALLOWED_NAMES: dict[str, tuple[str, ...]] = {
     "rex_bt.behaviours.context": ("RunContext",),
     "rex_bt.run.events": ("Event", "EventBus"),
+    "rex_bt.run.event_kinds": tuple(sorted(cls.__name__ for cls in KINDS.values())),
     "rex_bt.world.geometry": ("Cuboid", "TwoPoint"),
     "rex_bt.interface": ("CountingLink", "SiteSensors", "ScanCommand", "WorkCommand", "WorkPass",
-                         "Detection", "Contact", "ScanReport", "WorkReport"),
+                         "Detection", "Contact", "ScanReport", "WorkReport", "TimedMotion"),
     "rex_bt.knowledge.decisions": ("Decision",),
     "rex_bt.knowledge.evaluation": ("Knowledge",),
     "rex_bt.knowledge.fallbacks": ("Attempt",),

@@ -14,6 +14,7 @@ from py_trees.common import Status
 
 from rex_bt.behaviours.base import RexBehaviour
 from rex_bt.behaviours.plan import TOOL_OF
+from rex_bt.run.event_kinds import GuardEvent
 from rex_bt.safety.monitor import GuardState, SafetyMonitor
 from rex_bt.safety.operator import Operator
 
@@ -43,7 +44,7 @@ class Guard(RexBehaviour):
         self.feedback_message = detail or state
         old = self.monitor.states.get(self.name)
         if old is None or old.state != state:
-            self.ctx.bus.emit("guard", guard=self.name, state=state, detail=detail)
+            self.ctx.bus.publish(GuardEvent(self.name, state, detail))
         self.monitor.states[self.name] = GuardState(state, detail)
 
 

@@ -8,6 +8,7 @@ import numpy as np
 
 from rex_bt.behaviours.context import RunContext
 from rex_bt.machine import TimedMotion
+from rex_bt.run.event_kinds import HaltEvent, ResumeEvent, SafeStateEvent
 from rex_bt.run.state import SavedRun, save_state
 from rex_bt.safety.interrupted import joint_move
 from rex_bt.safety.monitor import SafetyMonitor
@@ -18,7 +19,7 @@ def safe_state(ctx: RunContext) -> None:
     """Motion stopped (done by the halt), tool off, then stow where stowing is safe."""
     monitor = ctx.safety
     person = isinstance(monitor, SafetyMonitor) and monitor.reading.person_in_zone
-    ctx.bus.emit("safe_state", tool_off=True, stowed=not person)
+    ctx.bus.publish(SafeStateEvent(tool_off=True, stowed=not person))
     ctx.add_halt_overhead(0.0)  # a halted run reports its overhead, even when nothing moved
     if person:  # never move the arm with someone in the danger zone
         return
@@ -73,7 +74,7 @@ def handle_halt(saved: SavedRun, operator: Operator | None,
                 state_path: str | Path | None) -> bool:
     """After the tree halted: safe state, state to disk; True when the operator resumes."""
     ctx = saved.ctx
-    ctx.bus.emit("halt", reason=halt_reason(ctx))
+    ctx.bus.publish(HaltEvent(halt_reason(ctx)))
     safe_state(ctx)
     if state_path is not None:
         save_state(state_path, saved)
@@ -81,6 +82,6 @@ def handle_halt(saved: SavedRun, operator: Operator | None,
         return False
     assert isinstance(ctx.safety, SafetyMonitor)
     ctx.safety.clear_halt()
-    ctx.bus.emit("resume", reason="the operator pressed Resume")
+    ctx.bus.publish(ResumeEvent("the operator pressed Resume"))
     return_to_work(ctx)
     return True

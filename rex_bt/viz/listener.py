@@ -13,11 +13,20 @@ from typing import Any
 import numpy as np
 
 from rex_bt.interface import DESTRUCTIVE_TOOLS
+from rex_bt.run.event_kinds import (
+    MotionEvent,
+    OutcomeEvent,
+    ReportEvent,
+    StepEvent,
+    ToolChangeEvent,
+    TreeEvent,
+    WorldModelEvent,
+)
 from rex_bt.run.events import Event
 from rex_bt.viz.camera import camera_presets, set_camera
 from rex_bt.viz.markers import Markers
 from rex_bt.viz.robot_view import RobotView
-from rex_bt.viz.scene import Scene, Sink, cuboid_of
+from rex_bt.viz.scene import Scene, Sink
 from rex_bt.world.geometry import Cuboid
 from robot.model import TOOL_LINKS
 
@@ -35,17 +44,6 @@ class StepMark:
     reason: str
     rule: str
     tree: str
-
-
-@dataclass(frozen=True)
-class MotionSamples:
-    """A planned trajectory: joint vectors `q` at times `t0_s + times_s` [s]."""
-
-    tool: str
-    t0_s: float
-    duration_s: float
-    times_s: tuple[float, ...]
-    q: tuple[tuple[float, ...], ...]
 
 
 class SceneListener:
@@ -85,79 +83,61 @@ class SceneListener:
     def __call__(self, event: Event) -> None:
         """Take one event: advance the clock, then draw what it changed."""
         self.advance_to(event.t_s)
-        handler = getattr(self, f"_on_{event.kind}", None)
-        if handler is not None:
-            handler(event)
-        self._refresh_soil(event.t_s)
+        t_s = event.t_s
+        match event.payload:
+            case StepEvent() as step:
+                self._activity = step.activity
+                self.steps.append(StepMark(step.n, t_s, step.activity, step.region, step.reason,
+                                           step.rule, self.tree))
+            case TreeEvent(ascii=text):
+                self.tree = text
+            case WorldModelEvent() as change:
+                self._believe(change, t_s)
+            case ToolChangeEvent(to_tool=tool):
+                self.tool = tool
+                self.scene.mount(tool, t_s)
+            case MotionEvent() as motion:
+                if motion.motion.tool != self.tool:
+                    self.tool = motion.motion.tool
+                    self.scene.mount(self.tool, motion.t0_s)
+                if motion.motion.times_s and len(motion.motion.times_s) == len(motion.motion.q):
+                    self._mark_motion(motion)
+                    self.play(motion)
+            case ReportEvent(kind="work", strikes=int(struck)) if struck > 0:
+                self.markers.strike(t_s)
+            case OutcomeEvent() as outcome:
+                self.outcome = outcome.to_json()
+        self._refresh_soil(t_s)
 
     # --- hooks ----------------------------------------------------------------------------
     def advance_to(self, t_s: float) -> None:
         """Simulated time has reached `t_s` (the live view sleeps here)."""
 
-    def play(self, motion: MotionSamples) -> None:
+    def play(self, motion: MotionEvent) -> None:
         """Show the arm moving along `motion` (live: in real time; recorded: as keyframes)."""
 
     # --- events ---------------------------------------------------------------------------
-    def _on_step(self, event: Event) -> None:
-        d = event.data
-        self._activity = str(d.get("activity", ""))
-        self.steps.append(StepMark(int(d.get("n", len(self.steps) + 1)), event.t_s,
-                                   self._activity, str(d.get("region", "")),
-                                   str(d.get("reason", "")), str(d.get("rule", "")), self.tree))
+    def _believe(self, change: WorldModelEvent, t_s: float) -> None:
+        if change.change in _OBJECT_CHANGES and change.bounds is not None:
+            self.scene.believe(change.name, change.role or "obstruction", change.bounds,
+                               change.uncertainty_m or 0.0, t_s)
+        elif change.change == "domain_active" and change.region is not None:
+            self.scene.operating(change.region, t_s)
+        elif change.change == "domain_completed":
+            self.scene.operating(None, t_s)
+            if self._activity != "scan" and change.region is not None:
+                self.scene.working(change.name, change.region, t_s)
 
-    def _on_tree(self, event: Event) -> None:
-        self.tree = str(event.data.get("ascii", ""))
-
-    def _on_world_model(self, event: Event) -> None:
-        d = event.data
-        change = d.get("change")
-        if change in _OBJECT_CHANGES and isinstance(d.get("bounds"), dict):
-            self.scene.believe(str(d["name"]), str(d.get("role", "obstruction")),
-                               cuboid_of(d["bounds"]), float(d.get("uncertainty_m") or 0.0),
-                               event.t_s)
-        elif change == "domain_active" and isinstance(d.get("region"), dict):
-            self.scene.operating(cuboid_of(d["region"]), event.t_s)
-        elif change == "domain_completed":
-            self.scene.operating(None, event.t_s)
-            if self._activity != "scan" and isinstance(d.get("region"), dict):
-                self.scene.working(str(d.get("name", "domain")), cuboid_of(d["region"]),
-                                   event.t_s)
-
-    def _on_tool_change(self, event: Event) -> None:
-        self.tool = str(event.data.get("to_tool"))
-        self.scene.mount(self.tool, event.t_s)
-
-    def _on_motion(self, event: Event) -> None:
-        d = event.data
-        tool = str(d.get("tool", self.tool))
-        if tool != self.tool:
-            self.tool = tool
-            self.scene.mount(tool, float(d.get("t0_s", event.t_s)))
-        times = tuple(float(t) for t in d.get("times_s", ()))
-        qs = tuple(tuple(float(v) for v in q) for q in d.get("q", ()))
-        if times and len(times) == len(qs):
-            motion = MotionSamples(tool, float(d.get("t0_s", event.t_s)),
-                                   float(d.get("duration_s", times[-1])), times, qs)
-            self._mark_motion(motion, d.get("swept"))
-            self.play(motion)
-
-    def _on_report(self, event: Event) -> None:
-        if event.data.get("kind") == "work" and int(event.data.get("strikes") or 0) > 0:
-            self.markers.strike(event.t_s)
-
-    def _mark_motion(self, motion: MotionSamples, swept: object) -> None:
-        robot = self.scene.robot
+    def _mark_motion(self, event: MotionEvent) -> None:
+        robot, motion = self.scene.robot, event.motion
         links = TOOL_LINKS.get(motion.tool)
         if robot is not None and links is not None:
             tip = f"robot/{(links[1] or links[0])[-1]}"
             poses = [robot.poses(q) for q in motion.q]
             tips = np.array([pose[tip][:3, 3] for pose in poses if tip in pose])
-            self.markers.motion(tips, motion.t0_s + motion.duration_s)
-        if motion.tool in DESTRUCTIVE_TOOLS and isinstance(swept, dict) and self.truth:
-            self.markers.primary_pass(cuboid_of(swept), self.truth, motion.t0_s)
-
-    def _on_outcome(self, event: Event) -> None:
-        self.outcome = dict(event.data)
+            self.markers.motion(tips, event.end_s)
+        if motion.tool in DESTRUCTIVE_TOOLS and event.swept is not None and self.truth:
+            self.markers.primary_pass(event.swept, self.truth, event.t0_s)
 
     def _refresh_soil(self, t_s: float) -> None:
         if self.ground is None:

@@ -28,7 +28,8 @@ import numpy.typing as npt
 import zmq
 
 from rex_bt.errors import RexError
-from rex_bt.viz.listener import MotionSamples, SceneListener
+from rex_bt.run.event_kinds import MotionEvent
+from rex_bt.viz.listener import SceneListener
 
 FRAME_S = 1.0 / 30.0  # wall-clock period of arm updates while a trajectory plays
 MAX_LAG_S = 0.5  # further behind than this, the view skips ahead instead of rushing
@@ -188,19 +189,20 @@ class LiveViewer(SceneListener):
         self._wait_for(t_s)
         self._sim_s = t_s
 
-    def play(self, motion: MotionSamples) -> None:
+    def play(self, motion: MotionEvent) -> None:
         """Move the arm along the trajectory, one frame every FRAME_S of wall-clock time."""
-        self.advance_to(motion.t0_s)
-        times = np.asarray(motion.times_s)
-        qs = np.asarray(motion.q)
+        t0_s, duration_s = motion.t0_s, motion.motion.duration_s
+        self.advance_to(t0_s)
+        times = np.asarray(motion.motion.times_s)
+        qs = np.asarray(motion.motion.q)
         step_s = FRAME_S * self.speed
         t = 0.0
-        while t < motion.duration_s:
-            self._show(times, qs, t, motion.t0_s)
+        while t < duration_s:
+            self._show(times, qs, t, t0_s)
             t += step_s
-            self._wait_for(motion.t0_s + min(t, motion.duration_s))
-        self.scene.robot_pose(qs[-1], motion.t0_s + motion.duration_s)
-        self._sim_s = max(self._sim_s, motion.t0_s + motion.duration_s)
+            self._wait_for(t0_s + min(t, duration_s))
+        self.scene.robot_pose(qs[-1], motion.end_s)
+        self._sim_s = max(self._sim_s, motion.end_s)
 
     def _show(self, times: npt.NDArray[np.float64], qs: npt.NDArray[np.float64], t: float,
               t0_s: float) -> None:

@@ -15,6 +15,7 @@ from typing import Any
 
 from rex_bt.interface import DESTRUCTIVE_TOOLS
 from rex_bt.report.text import format_duration
+from rex_bt.run.event_kinds import MotionEvent, ReportEvent, StepEvent
 from rex_bt.run.events import Event
 from rex_bt.world.geometry import Cuboid
 
@@ -38,20 +39,17 @@ class PlotListener:
 
     def __call__(self, event: Event) -> None:
         """Take one event."""
-        d = event.data
-        if event.kind == "motion":
-            t0, tool = float(d.get("t0_s", event.t_s)), str(d.get("tool"))
-            self.spans.append((tool, t0, t0 + float(d.get("duration_s", 0.0))))
-            swept = d.get("swept")
-            if tool in DESTRUCTIVE_TOOLS and isinstance(swept, dict) and self.truth:
-                box = Cuboid.from_bounds(swept["min_x"], swept["max_x"], swept["min_y"],
-                                         swept["max_y"], swept["min_z"], swept["max_z"])
-                self.clearance.append((t0, min(box.distance_to(b) for b in self.truth.values())))
-        elif event.kind == "report" and d.get("kind") == "work":
-            total = (self.removed[-1][1] if self.removed else 0.0) + float(d.get("removed_m3", 0))
-            self.removed.append((event.t_s, total))
-        elif event.kind == "step":
-            self.steps.append((event.t_s, int(d.get("n", len(self.steps) + 1))))
+        match event.payload:
+            case MotionEvent(motion=motion, t0_s=t0, swept=swept):
+                self.spans.append((motion.tool, t0, t0 + motion.duration_s))
+                if motion.tool in DESTRUCTIVE_TOOLS and swept is not None and self.truth:
+                    self.clearance.append(
+                        (t0, min(swept.distance_to(b) for b in self.truth.values())))
+            case ReportEvent(kind="work", removed_m3=removed_m3):
+                total = (self.removed[-1][1] if self.removed else 0.0) + (removed_m3 or 0.0)
+                self.removed.append((event.t_s, total))
+            case StepEvent(n=n):
+                self.steps.append((event.t_s, n))
 
 
 def write_plot(path: str | Path, data: PlotListener, title: str = "REX run") -> Path:

@@ -5,9 +5,10 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
+from rex_bt.run.event_kinds import MotionEvent
 from rex_bt.run.events import Event
 from rex_bt.run.results import RunResult
-from rex_bt.viz.listener import MotionSamples, SceneListener
+from rex_bt.viz.listener import SceneListener
 from rex_bt.viz.page import Panel, render_page
 from rex_bt.viz.record_sink import RecordSink
 from rex_bt.viz.replay_data import ReplayData
@@ -22,7 +23,7 @@ class Recorder(SceneListener):
     def __init__(self) -> None:
         self.sink = RecordSink()
         super().__init__(self.sink)
-        self.motions: list[MotionSamples] = []
+        self.motions: list[MotionEvent] = []
         self.last_t_s = 0.0
         self.replay = ReplayData()
 
@@ -35,26 +36,27 @@ class Recorder(SceneListener):
         """Remember how far the run got."""
         self.last_t_s = max(self.last_t_s, t_s)
 
-    def play(self, motion: MotionSamples) -> None:
+    def play(self, motion: MotionEvent) -> None:
         """Keep the trajectory; its keyframes are chosen once the time map is known."""
         self.motions.append(motion)
-        self.last_t_s = max(self.last_t_s, motion.t0_s + motion.duration_s)
+        self.last_t_s = max(self.last_t_s, motion.end_s)
 
     def time_map(self) -> TimeMap:
         """The map from simulated to animation time for what has been recorded so far."""
-        spans = [(m.t0_s, m.t0_s + m.duration_s) for m in self.motions]
+        spans = [(m.t0_s, m.end_s) for m in self.motions]
         return TimeMap.build(spans, self.last_t_s, self.replay.beats())
 
     def html(self, result: RunResult | None = None, site: Any = None) -> str:
         """The page: the scene, its animation, and the panel (listing, statistics, tree)."""
         time_map = self.time_map()
-        for motion in self.motions:
+        for event in self.motions:
             last = -1.0
+            motion, t0_s = event.motion, event.t0_s
             n = len(motion.times_s)
             for i, (t, q) in enumerate(zip(motion.times_s, motion.q, strict=True)):
-                a = time_map(motion.t0_s + t)
+                a = time_map(t0_s + t)
                 if i in (0, n - 1) or a - last >= KEY_SPACING_S:
-                    self.scene.robot_pose(q, motion.t0_s + t)
+                    self.scene.robot_pose(q, t0_s + t)
                     last = a
         self.sink.vis.set_animation(self.sink.bake(time_map), play=True, repetitions=1)
         replay = self.replay.as_json(time_map)

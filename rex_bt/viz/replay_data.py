@@ -10,8 +10,22 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
+from rex_bt.run.event_kinds import (
+    BlackboardEvent,
+    CommandEvent,
+    GuardEvent,
+    HaltEvent,
+    OutcomeEvent,
+    ResumeEvent,
+    StepEvent,
+    ToolChangeEvent,
+    TreeShapeEvent,
+    TreeStatusEvent,
+    WorldModelEvent,
+)
 from rex_bt.run.events import Event
 from rex_bt.viz.timeline import TimeMap
+from rex_bt.world.geometry import Cuboid
 
 _EPS_DIGITS = 6  # simulated instants closer than a microsecond are one instant
 _MARKED_GUARD_STATES = {"paused", "halted", "degraded", "refused"}
@@ -25,11 +39,9 @@ class _Item:
     data: dict[str, Any]
 
 
-def _box_text(bounds: dict[str, float]) -> str:
-    lo = [bounds["min_x"], bounds["min_y"], bounds["min_z"]]
-    hi = [bounds["max_x"], bounds["max_y"], bounds["max_z"]]
-    centre = ", ".join(f"{(a + b) / 2:.2f}" for a, b in zip(lo, hi, strict=True))
-    size = " x ".join(f"{b - a:.2f}" for a, b in zip(lo, hi, strict=True))
+def _box_text(bounds: Cuboid) -> str:
+    centre = ", ".join(f"{(a + b) / 2:.2f}" for a, b in zip(bounds.lo, bounds.hi, strict=True))
+    size = " x ".join(f"{b - a:.2f}" for a, b in zip(bounds.lo, bounds.hi, strict=True))
     return f"at ({centre}) m, {size} m"
 
 
@@ -46,77 +58,59 @@ class ReplayData:
 
     def take(self, event: Event) -> None:
         """Keep what the panel needs of one event."""
-        handler = getattr(self, f"_on_{event.kind}", None)
-        if handler is not None:
-            handler(event)
+        match event.payload:
+            case TreeShapeEvent(nodes=nodes):
+                self.shape = [dict(node) for node in nodes]
+            case TreeStatusEvent(status=letters, feedback=feedback):
+                self._add(self.snapshots, event, st=letters, fb=dict(feedback))
+            case StepEvent(n=n):
+                self._add(self.steps, event, n=n)
+            case GuardEvent() as guard:
+                self._guard(event, guard)
+            case HaltEvent() as halt if halt.of_run:  # not the halt of a command under way
+                self._add(self.marks, event, kind="halt", text=f"halt: {halt.reason}")
+            case ResumeEvent(reason=reason):
+                self._add(self.marks, event, kind="resume", text=f"resume: {reason}")
+            case ToolChangeEvent() as change:
+                self._add(self.marks, event, kind="tool",
+                          text=f"tool change: {change.from_tool} -> {change.to_tool}")
+                self._add(self.state, event, f="tool", v=change.to_tool)
+            case OutcomeEvent() as outcome:
+                self._add(self.marks, event, kind="outcome",
+                          text=f"outcome: {outcome.outcome} - {outcome.reason}")
+            case BlackboardEvent() as write:
+                self._add(self.state, event, f=f"bb:{write.key}", v=str(write.value))
+            case CommandEvent() as command:
+                self._add(self.state, event, f="command",
+                          v=f"{command.tool} heading {command.heading}, {command.passes} passes "
+                            f"{_box_text(command.volume)}".strip())
+            case WorldModelEvent() as change:
+                self._world_model(event, change)
 
     def _add(self, items: list[_Item], event: Event, **data: Any) -> None:
         items.append(_Item(event.tick, event.t_s, data))
 
-    def _on_tree_shape(self, event: Event) -> None:
-        self.shape = list(event.data.get("nodes", []))
-
-    def _on_tree_status(self, event: Event) -> None:
-        self._add(self.snapshots, event, st=event.data.get("status", ""),
-                  fb=dict(event.data.get("feedback", {})))
-
-    def _on_step(self, event: Event) -> None:
-        self._add(self.steps, event, n=event.data.get("n"))
-
-    def _on_guard(self, event: Event) -> None:
-        d = event.data
-        name, state = str(d.get("guard", "")), str(d.get("state", ""))
+    def _guard(self, event: Event, guard: GuardEvent) -> None:
+        name, state = guard.guard, guard.state
         before = self._guards.get(name, "ok")
         self._guards[name] = state
-        text = f"{name}: {state}" + (f" ({d['detail']})" if d.get("detail") else "")
+        text = f"{name}: {state}" + (f" ({guard.detail})" if guard.detail else "")
         if state in _MARKED_GUARD_STATES:
             self._add(self.marks, event, kind="pause" if state == "paused" else "fault",
                       text=text)
         elif before in _MARKED_GUARD_STATES:
             self._add(self.marks, event, kind="clear", text=text)
-        self._add(self.state, event, f=f"guard:{name}", v=f"{state} {d.get('detail', '')}".strip())
+        self._add(self.state, event, f=f"guard:{name}", v=f"{state} {guard.detail}".strip())
 
-    def _on_halt(self, event: Event) -> None:
-        if "q" not in event.data:  # the halt of a command under way is not the run's halt
-            self._add(self.marks, event, kind="halt", text=f"halt: {event.data.get('reason', '')}")
-
-    def _on_resume(self, event: Event) -> None:
-        self._add(self.marks, event, kind="resume", text=f"resume: {event.data.get('reason', '')}")
-
-    def _on_tool_change(self, event: Event) -> None:
-        d = event.data
-        self._add(self.marks, event, kind="tool",
-                  text=f"tool change: {d.get('from_tool')} -> {d.get('to_tool')}")
-        self._add(self.state, event, f="tool", v=str(d.get("to_tool")))
-
-    def _on_outcome(self, event: Event) -> None:
-        d = event.data
-        self._add(self.marks, event, kind="outcome",
-                  text=f"outcome: {d.get('outcome')} - {d.get('reason', '')}")
-
-    def _on_blackboard(self, event: Event) -> None:
-        d = event.data
-        self._add(self.state, event, f=f"bb:{d.get('key')}", v=str(d.get("value")))
-
-    def _on_command(self, event: Event) -> None:
-        d = event.data
-        volume = d.get("volume")
-        where = _box_text(volume) if isinstance(volume, dict) else ""
-        self._add(self.state, event, f="command",
-                  v=f"{d.get('tool')} heading {d.get('heading')}, {d.get('passes', 1)} passes "
-                    f"{where}".strip())
-
-    def _on_world_model(self, event: Event) -> None:
-        d = event.data
-        change = d.get("change")
-        if change in _OBJECT_CHANGES and isinstance(d.get("bounds"), dict):
-            unc = float(d.get("uncertainty_m") or 0.0)
-            self._add(self.state, event, f=f"obj:{d.get('name')}",
-                      v=f"{d.get('role', 'object')}, {d.get('status', '?')}, "
-                        f"{_box_text(d['bounds'])}, \u00b1{unc:.3f} m")
-        elif change == "domain_active":
-            self._add(self.state, event, f="domain", v=str(d.get("name", "")))
-        elif change == "domain_completed":
+    def _world_model(self, event: Event, change: WorldModelEvent) -> None:
+        if change.change in _OBJECT_CHANGES and change.bounds is not None:
+            unc = change.uncertainty_m or 0.0
+            self._add(self.state, event, f=f"obj:{change.name}",
+                      v=f"{change.role or 'object'}, {change.status or '?'}, "
+                        f"{_box_text(change.bounds)}, \u00b1{unc:.3f} m")
+        elif change.change == "domain_active":
+            self._add(self.state, event, f="domain", v=change.name)
+        elif change.change == "domain_completed":
             self._add(self.state, event, f="domain", v="(none)")
 
     # --- the clock ------------------------------------------------------------------------
