@@ -56,8 +56,8 @@ class Listener(Protocol):
 class AttachingListener(Protocol):
     """A listener that also wants read-only access to the site, the ground and the arm (viewers).
 
-    The runner calls `attach` once, before the first tick (and before a resumed run's events so
-    far are replayed to it).
+    The runner calls `attach` once, before the first tick (on a resume, after the saved run's
+    events so far were replayed to it).
     """
 
     def __call__(self, event: Event) -> None:
@@ -112,7 +112,7 @@ class EventBus:
             if isinstance(listener, AttachingListener):
                 try:
                     listener.attach(**views)
-                except Exception as err:
+                except Exception as err:  # a viewer's bug never halts the run
                     self._isolate(listener, err)
 
     def replay(self, events: Iterable[Event]) -> None:
@@ -132,11 +132,14 @@ class EventBus:
             self._listeners = listeners
 
     def _deliver(self, event: Event) -> None:
+        failed: list[tuple[Listener, Exception]] = []
         for listener in list(self._listeners):
             try:
                 listener(event)
-            except Exception as err:
-                self._isolate(listener, err)
+            except Exception as err:  # isolated: detached, named, and the run goes on
+                failed.append((listener, err))
+        for broken, error in failed:  # after the others had this event: notices keep the order
+            self._isolate(broken, error)
 
     def _isolate(self, listener: Listener, err: Exception) -> None:
         """Detach a listener that raised; say so on stderr and as a `listener_failed` event."""

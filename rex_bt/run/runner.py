@@ -125,10 +125,8 @@ def run_scenario(
     else:
         ctx, ground, ticks = resume_context(resume, bus)
     watch_beliefs(ground, ctx)
-    for listener in listeners:
-        attach = getattr(listener, "attach", None)
-        if callable(attach):  # viewers get read-only access to the soil and the arm model
-            attach(scenario=scenario, ground=ground, arm=ctx.machine.arm)
+    # viewers (`AttachingListener`s) get read-only access to the soil and the arm model
+    bus.attach(scenario=scenario, ground=ground, arm=ctx.machine.arm)
     root = create_rex_tree(create_guards() if guards else ())
     tree = py_trees.trees.BehaviourTree(root)
     tree.setup(context=ctx, operator=operator)
