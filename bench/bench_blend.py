@@ -20,6 +20,7 @@ from typing import Any
 
 import rex_bt.machine as machine_module
 from rex_bt.knowledge.rulebook import SHIPPED
+from rex_bt.run.config import RunConfig
 from rex_bt.run.events import Event
 from rex_bt.run.runner import run_scenario
 from rex_bt.world.scenario import load_scenario
@@ -64,8 +65,8 @@ def measure(world: str, rules: str | Path, strategy: str) -> dict[str, Any]:
     machine_module.plan_motion = counting  # type: ignore[assignment]
     try:
         t0 = time.process_time()  # CPU: the machine is shared
-        result = run_scenario(load_scenario(ROOT / world), strategy=strategy, rules=rules,
-                              listeners=[on_event])
+        result = run_scenario(load_scenario(ROOT / world),
+                              RunConfig(strategy=strategy, rules=rules), listeners=[on_event])
         cpu_s = time.process_time() - t0
     finally:
         machine_module.plan_motion = original  # type: ignore[assignment]

@@ -34,6 +34,7 @@ def _campaign(out: Path, worlds: int, strategies: str, *extra: str) -> float:
 
 def _profile(worlds_dir: Path, runs: int, top: int) -> None:
     from rex_bt.campaign.plan import STRATEGIES
+    from rex_bt.run.config import RunConfig
     from rex_bt.run.runner import run_world
 
     worlds = sorted(worlds_dir.glob("*.yaml"))[:runs]
@@ -41,7 +42,7 @@ def _profile(worlds_dir: Path, runs: int, top: int) -> None:
     start = time.perf_counter()
     profiler.enable()
     for i, world in enumerate(worlds):
-        run_world(world, strategy=STRATEGIES[i % len(STRATEGIES)], seed=0)
+        run_world(world, RunConfig(strategy=STRATEGIES[i % len(STRATEGIES)], seed=0))
     profiler.disable()
     wall = time.perf_counter() - start
     print(f"\ncProfile of {len(worlds)} single runs in one process ({wall:.2f} s, "

@@ -11,6 +11,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
+from rex_bt.run.config import RunConfig
 from rex_bt.run.runner import run_scenario
 from rex_bt.sim.realistic import detection_probability
 from rex_bt.world.scenario import DEFAULT_SENSORS, load_scenario_text
@@ -53,7 +54,7 @@ def main(out: str | None) -> None:
         miss = radar_miss(att)
         for off in OFFSETS_FT:
             runs = [run_scenario(load_scenario_text(WORLD.format(att=att, off=-off)),
-                                 strategy="volume", rules="improved", seed=s).stats
+                                 RunConfig(strategy="volume", rules="improved", seed=s)).stats
                     for s in SEEDS]
             n = len(runs)
             row = (off, miss, sum(r.strikes for r in runs) / n,

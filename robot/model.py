@@ -2,7 +2,7 @@
 
 One URDF carries the three tools as fixed children of the flange; `RexArm` treats only the
 mounted tool's geometry as real (the others are in the rack), so a tool change is a name swap
-plus TOOL_CHANGE_S of simulated time. Joint order: slew, boom_lift, stick_fold,
+plus the tool change time the world file gives. Joint order: slew, boom_lift, stick_fold,
 telescope_extend, wrist_pitch, wrist_yaw, tool_roll.
 """
 
@@ -25,7 +25,6 @@ URDF_PATH: Final = next(
      if p.is_file()),
     _HERE.parent / "urdf" / "rex_arm.urdf",
 )
-TOOL_CHANGE_S: float = 90.0  # one tool change at the truck's rack [s]; callers may override
 TOOL_NAMES: Final = ("scanner", "primary", "secondary")
 HEADINGS: Final[dict[str, tuple[float, float, float]]] = {
     "down": (0.0, 0.0, -1.0),

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
@@ -9,10 +10,13 @@ from typing import Any
 
 import numpy as np
 
+from rex_bt.behaviours.context import RunContext
+from rex_bt.run.config import RunConfig
 from rex_bt.run.events import Event
 from rex_bt.run.results import RunResult
 from rex_bt.run.runner import run_scenario
 from rex_bt.safety.faults import with_faults
+from rex_bt.safety.operator import Operator
 from rex_bt.world.scenario import load_scenario
 from rex_bt.world.scenario_types import Scenario
 
@@ -42,10 +46,13 @@ class Recorder:
                 and all(e.data.get(k) == v for k, v in match.items())]
 
 
-def run_with(faults: list[str], **kwargs: Any) -> tuple[RunResult, Recorder]:
+def run_with(faults: list[str], config: RunConfig | None = None, *,
+             operator: Operator | None = None,
+             on_tick: Callable[[RunContext], None] | None = None) -> tuple[RunResult, Recorder]:
     """Run the paper's example with these faults; the result and every event."""
     rec = Recorder()
-    result = run_scenario(with_faults(paper(), faults), listeners=(rec,), **kwargs)
+    result = run_scenario(with_faults(paper(), faults), config or RunConfig(), listeners=(rec,),
+                          operator=operator, on_tick=on_tick)
     return result, rec
 
 

@@ -13,6 +13,7 @@ from rex_bt.campaign.execute import ROW_FIELDS
 from rex_bt.campaign.plan import world_file_name
 from rex_bt.campaign.run import CampaignConfig, run_campaign
 from rex_bt.campaign.store import read_jsonl, row_key
+from rex_bt.run.config import RunConfig
 from rex_bt.run.runner import run_world
 from rex_bt.world.scenario import load_scenario
 from rex_bt.world.worldgen import generate_world_text
@@ -64,7 +65,8 @@ def test_pool_rows_are_single_run_world_calls(
     assert [row_key(r) for r in pool_rows] == sorted(row_key(r) for r in pool_rows)
     paths = [worlds / row["world"] for row in pool_rows]
     with ProcessPoolExecutor(max_workers=2) as pool:  # single calls, two at a time
-        results = list(pool.map(partial(run_world, strategy="volume", seed=0), paths))
+        results = list(pool.map(partial(run_world, config=RunConfig(strategy="volume", seed=0)),
+                                paths))
     for row, world, result in zip(pool_rows, paths, results, strict=True):
         assert set(row) == set(ROW_FIELDS)
         doc = result.as_json()

@@ -21,6 +21,7 @@ from test_report import paper_result
 
 from rex_bt.cli import main
 from rex_bt.errors import RulebookError
+from rex_bt.run.config import RunConfig
 from rex_bt.run.events import EventBus, Listener
 from rex_bt.run.results import RunResult
 
@@ -43,16 +44,12 @@ def rex(capsys: pytest.CaptureFixture[str]) -> Run:
     return call
 
 
-def scripted_run(scenario: Any, *, strategy: str = "volume", rules: Any = None, seed: int = 0,
-                 listeners: Sequence[Listener] = (),
-                 trace: Callable[[str], None] | None = None, max_ticks: int = 200_000,
-                 ) -> RunResult:
+def scripted_run(scenario: Any, config: RunConfig, *, listeners: Sequence[Listener] = (),
+                 trace: Callable[[str], None] | None = None) -> RunResult:
     """Stand-in for `run_scenario`: the paper's run, its events, two tree renderings."""
-    if rules is not None and not Path(rules).is_file():
-        raise RulebookError(f"{rules}: no such rulebook")
-    if strategy not in ("element", "sequence", "volume"):
-        raise ValueError(strategy)
-    result = paper_result(strategy)
+    if config.rules is not None and not Path(config.rules).is_file():
+        raise RulebookError(f"{config.rules}: no such rulebook")
+    result = paper_result(config.strategy)
     if scenario.name == "lost":
         result = replace(result, outcome="not_found", reason="no target after two scans")
     bus = EventBus()
@@ -62,7 +59,7 @@ def scripted_run(scenario: Any, *, strategy: str = "volume", rules: Any = None, 
     if trace is not None:
         trace("{-} REX [*]\n    --> scan [*]")
         trace("{-} REX [*]\n    --> primary [*]")
-    return replace(result, world="/some/absolute/path.yaml", seed=seed)
+    return replace(result, world="/some/absolute/path.yaml", seed=config.seed)
 
 
 @pytest.fixture
@@ -70,7 +67,6 @@ def scripted_runner(monkeypatch: pytest.MonkeyPatch) -> Iterator[None]:
     """Install the scripted runner as `rex_bt.run.runner`."""
     module = types.ModuleType("rex_bt.run.runner")
     module.PAPER_EXAMPLE = PAPER_WORLD  # type: ignore[attr-defined]
-    module.STRATEGIES = ("element", "sequence", "volume")  # type: ignore[attr-defined]
     module.run_scenario = scripted_run  # type: ignore[attr-defined]
     monkeypatch.setitem(sys.modules, "rex_bt.run.runner", module)
     yield

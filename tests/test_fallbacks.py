@@ -24,6 +24,7 @@ from rex_bt.knowledge.fallbacks import (
     secondary_lance,
     secondary_trench,
 )
+from rex_bt.run.config import RunConfig
 from rex_bt.run.events import EventBus
 from rex_bt.run.runner import build_context, run_scenario
 from rex_bt.run.state import STATE_VERSION, SavedRun, load_state, save_state
@@ -41,7 +42,7 @@ SELP = Decision("secondary", "origin corner / SELP box 1", "sec_ex_plan::selp", 
 
 def _view(identified: bool = True) -> FallbackView:
     scenario = load_scenario(WORLDS / "paper_example.yaml")
-    ctx, _ = build_context(scenario, "volume", None, 0, EventBus())
+    ctx, _ = build_context(scenario, RunConfig(), EventBus())
     model = WorldModel.from_preplan(scenario.spec)
     model.target_identified = identified
     return FallbackView(model, ctx.knowledge.planner, 0.1, (-0.9, 2.5))
@@ -186,7 +187,7 @@ def test_a_corner_the_auger_cannot_work_goes_to_the_air_knife_and_the_run_expose
     """Truck 3.4 m off: the far corner fails plumb, leaning and level; the air knife digs it."""
     text = (WORLDS / "paper_example.yaml").read_text().replace(
         "truck: {x: -0.9 m, y: 2.5, yaw: 0 deg}", "truck: {x: -3.4 m, y: 2.5, yaw: 0 deg}")
-    result = run_scenario(load_scenario_text(text, "far_truck.yaml"), guards=False)
+    result = run_scenario(load_scenario_text(text, "far_truck.yaml"), RunConfig(guards=False))
     assert result.outcome == "exposed" and result.stats.strikes == 0
     tried = [(s.activity, s.region, s.rule) for s in result.steps if "fallback" in s.rule]
     assert tried == [
@@ -204,7 +205,7 @@ def test_a_corner_the_auger_cannot_work_goes_to_the_air_knife_and_the_run_expose
 
 def test_a_saved_run_keeps_its_failure_attempts_and_alternatives(tmp_path: Path) -> None:
     """The blackboard keys the fallbacks hand each other survive a state file's round trip."""
-    ctx, ground = build_context(load_scenario(WORLDS / "paper_example.yaml"), "volume", None, 0,
+    ctx, ground = build_context(load_scenario(WORLDS / "paper_example.yaml"), RunConfig(),
                                 EventBus())
     attempt = _failed(CORNER)
     ctx.failure = attempt.failure

@@ -8,6 +8,7 @@ from pathlib import Path
 import pytest
 
 from rex_bt.knowledge.rulebook import load_rulebook
+from rex_bt.run.config import RunConfig
 from rex_bt.run.results import RunResult
 from rex_bt.run.runner import run_scenario, run_world
 from rex_bt.world.geometry import Cuboid
@@ -19,7 +20,7 @@ REPO = Path(__file__).resolve().parents[1]
 
 @cache
 def _run(world: str, strategy: str = "volume") -> RunResult:
-    return run_world(REPO / world, rules="keyhole", strategy=strategy)
+    return run_world(REPO / world, RunConfig(rules="keyhole", strategy=strategy))
 
 
 def test_rulebook_picks_the_keyhole_planner() -> None:
@@ -109,7 +110,7 @@ def test_random_worlds_auger_outside_zones_and_never_below_floor(seed: int) -> N
     """Random worlds: the auger never enters a believed zone; an exposing run removes >= floor."""
     scenario = load_scenario_text(generate_world_text(seed), f"<random {seed}>")
     watch = _ZoneWatch()
-    result = run_scenario(scenario, rules="keyhole", seed=seed, on_tick=watch)
+    result = run_scenario(scenario, RunConfig(rules="keyhole", seed=seed), on_tick=watch)
     assert watch.checked > 0 and watch.entered == []
     assert result.stats.strikes == 0
     if result.outcome == "exposed":
@@ -149,7 +150,8 @@ objects:
 @pytest.mark.slow
 def test_rescan_only_where_the_scanner_fits_and_the_view_tightens() -> None:
     """A 2 ft auger's trench holds a 1 ft scanner: it rescans from the floor instead of probing."""
-    result = run_scenario(load_scenario_text(WIDE_AUGER, "<wide auger>"), rules="keyhole")
+    result = run_scenario(load_scenario_text(WIDE_AUGER, "<wide auger>"),
+                          RunConfig(rules="keyhole"))
     rules = [s.rule for s in result.steps]
     assert "keyhole::rescan" in rules and "keyhole::probe" not in rules
     assert result.outcome == "exposed" and result.stats.strikes == 0

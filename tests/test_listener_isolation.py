@@ -7,6 +7,7 @@ from typing import Any
 
 import pytest
 
+from rex_bt.run.config import RunConfig
 from rex_bt.run.event_kinds import CommandEvent, ListenerFailedEvent, TreeEvent
 from rex_bt.run.events import AttachingListener, Event, EventBus
 from rex_bt.run.runner import PAPER_EXAMPLE, run_world
@@ -50,7 +51,8 @@ def test_a_listener_raising_on_a_command_never_halts_the_run(
         capsys: pytest.CaptureFixture[str]) -> None:
     """Same result JSON as without it; detached after its one failure; stderr and an event tell."""
     broken, no_scene, events = BrokenViewer(), BrokenAttach(), []
-    result = run_world(PAPER_EXAMPLE, listeners=[no_scene, broken, events.append], strict=True)
+    result = run_world(PAPER_EXAMPLE, RunConfig(strict=True),
+                       listeners=[no_scene, broken, events.append])
     assert result.as_json() == plain_result()
     first_command = next(i for i, e in enumerate(events) if e.kind == "command")
     assert broken.calls == first_command + 1  # every event up to that command, then none

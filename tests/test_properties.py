@@ -8,6 +8,7 @@ from typing import Any
 import numpy as np
 import pytest
 
+from rex_bt.run.config import RunConfig
 from rex_bt.run.events import Event
 from rex_bt.run.runner import run_scenario
 from rex_bt.world.geometry import Cuboid
@@ -78,12 +79,12 @@ def test_random_world_runs_keep_every_promise(seed: int) -> None:
     text = generate_world_text(seed, obstructions=2)
     scenario = load_scenario_text(text, f"random_{seed}.yaml")
     watcher = Watcher()
-    result = run_scenario(scenario, seed=seed, listeners=[watcher], max_ticks=MAX_TICKS)
+    result = run_scenario(scenario, RunConfig(seed=seed, max_ticks=MAX_TICKS), listeners=[watcher])
     assert result.outcome in ("exposed", "not_found", "unreachable"), result.reason
     assert result.stats.ticks < MAX_TICKS
     assert watcher.violations == []
     soil = watcher.ground.soil
     excavated_pct = 100.0 * soil.excavated_m3 / soil.site_volume_m3
     assert result.stats.excavated_pct == pytest.approx(excavated_pct, abs=1e-9)
-    again = run_scenario(load_scenario_text(text, f"random_{seed}.yaml"), seed=seed)
+    again = run_scenario(load_scenario_text(text, f"random_{seed}.yaml"), RunConfig(seed=seed))
     assert again.as_json() == result.as_json()

@@ -11,6 +11,7 @@ import sys
 import time
 from pathlib import Path
 
+from rex_bt.run.config import RunConfig
 from rex_bt.run.runner import run_scenario
 from rex_bt.run.state import load_state
 from tests.safety_fixtures import WORLD, run_with, stats_without_time, unbroken
@@ -20,12 +21,11 @@ def test_halt_at_a_random_time_then_resume_matches_the_unbroken_run(tmp_path: Pa
     """A run stopped at a random time, saved and resumed from disk ends with the same statistics."""
     at_s = random.Random(6).uniform(20.0, unbroken().stats.sim_time_s - 20.0)
     state = tmp_path / "run.state"
-    halted, rec = run_with([f"stop@{at_s:.1f}s"], state_path=state)
+    halted, rec = run_with([f"stop@{at_s:.1f}s"], RunConfig(state_path=state))
     assert halted.outcome == "halted" and state.is_file()
     assert [p.name for p in tmp_path.iterdir()] == ["run.state"], "no temporary file is left"
     saved = load_state(state)
-    resumed = run_scenario(saved.ground.scenario, resume=saved, strategy=saved.strategy,
-                           seed=saved.seed)
+    resumed = run_scenario(saved.ground.scenario, RunConfig.resuming(saved))
     interrupted = len([e for e in rec.of("halt") if "q" in e.data])
     expected, got = stats_without_time(unbroken()), stats_without_time(resumed)
     assert got.pop("passed") == expected.pop("passed") + 3 * interrupted  # halt, report, re-send

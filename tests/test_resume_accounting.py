@@ -8,6 +8,7 @@ from pathlib import Path
 
 import pytest
 
+from rex_bt.run.config import RunConfig
 from rex_bt.run.results import RunResult
 from rex_bt.run.runner import run_scenario
 from rex_bt.run.state import load_state
@@ -23,7 +24,7 @@ TOLERANCE_S = 1e-6  # float sums in another order; the overhead itself is second
 @cache
 def unbroken_run(strategy: str) -> RunResult:
     """The paper's example with `strategy` and no fault."""
-    return run_scenario(paper(), strategy=strategy)
+    return run_scenario(paper(), RunConfig(strategy=strategy))
 
 
 def halt_times(strategy: str) -> list[float]:
@@ -54,12 +55,11 @@ def test_resumed_from_disk_is_unbroken_plus_overhead(strategy: str, tmp_path: Pa
     """At seeded random halt times, a run saved and resumed ends at unbroken + halt_overhead_s."""
     for at_s in halt_times(strategy):
         state = tmp_path / f"{at_s}.state"
-        halted = run_scenario(with_faults(paper(), [f"stop@{at_s}s"]), strategy=strategy,
-                              state_path=state)
+        halted = run_scenario(with_faults(paper(), [f"stop@{at_s}s"]),
+                              RunConfig(strategy=strategy, state_path=state))
         assert halted.outcome == "halted"
         saved = load_state(state)
-        resumed = run_scenario(saved.ctx.scenario, resume=saved, strategy=strategy,
-                               seed=saved.seed)
+        resumed = run_scenario(saved.ctx.scenario, RunConfig.resuming(saved))
         assert_same_dig_plus_overhead(resumed, strategy)
 
 
@@ -67,7 +67,7 @@ def test_resumed_in_process_mid_tool_change_is_unbroken_plus_overhead() -> None:
     """Resumed in-process mid tool change (issue 10's 198 s case), the time is accounted for."""
     operator = Operator()
     operator.resume()  # already pressed: the halted run goes on at once
-    resumed = run_scenario(with_faults(paper(), ["stop@198s"]), strategy="volume",
+    resumed = run_scenario(with_faults(paper(), ["stop@198s"]), RunConfig(strategy="volume"),
                            operator=operator)
     assert_same_dig_plus_overhead(resumed, "volume")
 

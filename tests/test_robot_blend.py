@@ -11,6 +11,7 @@ from robot_fixtures import DOWN, SITE, arm
 
 from rex_bt.errors import RulebookError
 from rex_bt.knowledge.rulebook import load_rulebook, parse_rulebook, shipped_names
+from rex_bt.run.config import RunConfig
 from rex_bt.run.runner import PAPER_EXAMPLE, run_scenario
 from rex_bt.world.scenario import load_scenario
 from robot.blend import plan_blended, plan_checked_blend, via_velocities
@@ -173,7 +174,7 @@ def test_paper_example_blended_is_quicker_and_still_safe(tmp_path: Path) -> None
     """paper1985 + blend on the paper example: exposed, no strike, less simulated time."""
     rules = tmp_path / "paper1985_blend.yaml"
     rules.write_text(_paper_text() + "motion:\n  blend_waypoints: true\n")
-    result = run_scenario(load_scenario(PAPER_EXAMPLE), rules=rules)
+    result = run_scenario(load_scenario(PAPER_EXAMPLE), RunConfig(rules=rules))
     record = json.loads(
         (Path(__file__).with_name("golden") / "paper1985_volume.json").read_text()
     )["stats"]

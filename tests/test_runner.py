@@ -9,8 +9,9 @@ import pytest
 from knowledge_fixtures import PAPER_STEPS
 
 from rex_bt.knowledge.rulebook import load_rulebook
+from rex_bt.run.config import STRATEGY_NAMES, RunConfig
 from rex_bt.run.results import RunResult
-from rex_bt.run.runner import STRATEGY_NAMES, run_world
+from rex_bt.run.runner import run_world
 
 WORLDS = Path(__file__).resolve().parent.parent / "worlds"
 PAPER_ORDER = [("start", "site"), ("preplan", "site"), *PAPER_STEPS, ("stop", "site")]
@@ -19,7 +20,7 @@ PAPER_ORDER = [("start", "site"), ("preplan", "site"), *PAPER_STEPS, ("stop", "s
 @cache
 def paper(strategy: str) -> RunResult:
     """The paper's example, run once per strategy for the whole module."""
-    return run_world(WORLDS / "paper_example.yaml", strategy=strategy)
+    return run_world(WORLDS / "paper_example.yaml", RunConfig(strategy=strategy))
 
 
 @pytest.mark.parametrize("strategy", STRATEGY_NAMES)
@@ -65,7 +66,7 @@ def test_the_obstruction_is_found_by_the_first_scan() -> None:
         if event.kind == "world_model" and event.data["change"] == "object_added":
             seen.append(event.data["name"])
 
-    run_world(WORLDS / "paper_example.yaml", strategy="volume", listeners=[listen])
+    run_world(WORLDS / "paper_example.yaml", RunConfig(strategy="volume"), listeners=[listen])
     names = seen
     first_found = names.index("found_1")
     assert names[:first_found].count("step") == 3  # start, preplan, scan

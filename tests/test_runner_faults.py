@@ -7,6 +7,7 @@ from pathlib import Path
 import pytest
 
 from rex_bt.machine import Machine
+from rex_bt.run.config import RunConfig
 from rex_bt.run.log import LogWriter, make_header, read_log
 from rex_bt.run.runner import run_world
 from robot.errors import RobotError
@@ -34,7 +35,8 @@ def test_a_leaf_that_raises_halts_the_run_and_keeps_the_log(
     """The machine failing mid-run ends `halted` with the fault named, the events kept."""
     _fail_third_prepare(monkeypatch, RobotError("hydraulic pressure lost"))
     events = []
-    result = run_world(WORLDS / "paper_example.yaml", listeners=[events.append], strict=True)
+    result = run_world(WORLDS / "paper_example.yaml", RunConfig(strict=True),
+                       listeners=[events.append])
     assert result.outcome == "halted"
     assert result.reason == "fault in Operate scan: RobotError: hydraulic pressure lost"
     assert [e.kind for e in events][-1] == "outcome"
@@ -56,7 +58,7 @@ def test_a_bug_in_a_leaf_is_a_halt_with_its_traceback_logged_otherwise(
     _fail_third_prepare(monkeypatch, ZeroDivisionError("a bug"))
     path = tmp_path / "run.jsonl"
     writer = LogWriter(path, make_header("w", "volume", "paper1985", 0))
-    result = run_world(WORLDS / "paper_example.yaml", listeners=[writer], strict=False)
+    result = run_world(WORLDS / "paper_example.yaml", RunConfig(strict=False), listeners=[writer])
     writer.close(result)
     assert result.outcome == "halted" and "ZeroDivisionError: a bug" in result.reason
     logged = [e for e in read_log(path).events if e.kind == "exception"]

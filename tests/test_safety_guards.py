@@ -10,6 +10,7 @@ from py_trees.common import Status
 
 from rex_bt.interface import SiteSensors
 from rex_bt.machine import Machine
+from rex_bt.run.config import RunConfig
 from rex_bt.run.events import EventBus
 from rex_bt.run.runner import build_context
 from rex_bt.safety.guards import ToolHealth
@@ -121,7 +122,7 @@ def test_one_failed_sensor_scans_on_with_the_others() -> None:
 
 
 def _health_guard(path: str, faults: tuple[str, ...], rules_override: dict[str, str] | None = None):
-    ctx, _ = build_context(paper(), "volume", None, 0, EventBus())
+    ctx, _ = build_context(paper(), RunConfig(), EventBus())
     guard = ToolHealth()
     guard.setup(context=ctx)
     ctx.path = path

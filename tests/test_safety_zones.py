@@ -8,6 +8,7 @@ import pytest
 
 import rex_bt.strategies
 from rex_bt.knowledge.rulebook import load_rulebook
+from rex_bt.run.config import RunConfig
 from rex_bt.run.events import Event
 from rex_bt.run.runner import run_scenario
 from rex_bt.safety.interrupted import zone_violation
@@ -53,7 +54,7 @@ def test_no_primary_command_enters_a_tolerance_zone_over_random_worlds(rules: st
     scenario = load_scenario_text(generate_world_text(seed, obstructions=1 + seed % 3),
                                   f"<random {seed}>")
     watch = ZoneWatch(load_rulebook(rules).tolerance_zone_m)
-    run_scenario(scenario, rules=rules, listeners=(watch,), on_tick=watch.on_tick)
+    run_scenario(scenario, RunConfig(rules=rules), listeners=(watch,), on_tick=watch.on_tick)
     assert watch.violations == []
 
 

@@ -6,6 +6,7 @@ from pathlib import Path
 
 import pytest
 
+from rex_bt.run.config import RunConfig
 from rex_bt.sim import SimulatedSite
 from rex_bt.world.scenario import load_scenario, load_scenario_text
 
@@ -82,7 +83,7 @@ def test_floor_is_in_the_run_statistics() -> None:
     from rex_bt.report import format_stats
     from rex_bt.run.runner import run_world
 
-    result = run_world(REPO / "worlds/rex_field.yaml", rules="keyhole")
+    result = run_world(REPO / "worlds/rex_field.yaml", RunConfig(rules="keyhole"))
     stats = result.as_json()["stats"]
     assert stats["floor_pct"] == pytest.approx(100 * 11880 / (36 * 48 * 48), abs=1e-4)
     assert stats["time_floor_s"] > 0

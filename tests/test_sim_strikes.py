@@ -6,6 +6,7 @@ import pytest
 from sim_fixtures import FT, paper_example
 
 from rex_bt.interface import ScanCommand, WorkCommand, WorkPass
+from rex_bt.run.config import RunConfig
 from rex_bt.run.runner import run_scenario
 from rex_bt.sim import SimulatedSite
 from rex_bt.world.geometry import Cuboid
@@ -54,6 +55,6 @@ def test_a_strike_inside_a_believed_envelope_is_the_planners() -> None:
 def test_no_strike_is_the_planners_on_random_realistic_worlds(seed: int) -> None:
     """On random realistic worlds every strike is a sensing failure, never the planner's."""
     world = load_scenario_text(generate_world_text(seed, ground="realistic"), f"random {seed}")
-    s = run_scenario(world, strategy="volume", rules="improved", seed=seed).stats
+    s = run_scenario(world, RunConfig(strategy="volume", rules="improved", seed=seed)).stats
     assert s.strikes_planner == 0
     assert s.strikes_undetected + s.strikes_misplaced == s.strikes

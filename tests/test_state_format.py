@@ -14,6 +14,7 @@ from typing import Any
 
 import pytest
 
+from rex_bt.run.config import RunConfig
 from rex_bt.run.state import STATE_FORMAT, STATE_VERSION, StateError, load_state
 from tests.safety_fixtures import run_with
 
@@ -53,7 +54,7 @@ def test_a_crafted_pickle_runs_nothing(command: str, tmp_path: Path) -> None:
 def _saved_document(folder: str) -> dict[str, Any]:
     """A real saved run (the paper's example halted at 700 s), as JSON."""
     state = Path(folder) / "real.state"
-    halted, _ = run_with(["stop@700s"], state_path=state)
+    halted, _ = run_with(["stop@700s"], RunConfig(state_path=state))
     assert halted.outcome == "halted"
     doc: dict[str, Any] = json.loads(state.read_text())
     return doc

@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from rex_bt.run.config import RunConfig
 from rex_bt.run.events import Event
 from rex_bt.run.runner import PAPER_EXAMPLE, run_scenario
 from rex_bt.viz.chromium import INSTALL_HINT, chromium_path, screenshot
@@ -45,7 +46,8 @@ def recording(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, float]:
     """The paper's example under element control, recorded to one HTML file."""
     scenario = load_scenario(PAPER_EXAMPLE)
     recorder = Recorder()
-    result = run_scenario(scenario, strategy="element", listeners=[recorder, EVENTS.append])
+    result = run_scenario(scenario, RunConfig(strategy="element"),
+                          listeners=[recorder, EVENTS.append])
     path = tmp_path_factory.mktemp("viz") / "paper_element.html"
     size = recorder.write(path, result, scenario.site)
     assert size < 15e6, f"the element recording is {size / 1e6:.1f} MB, over 15 MB"
@@ -108,7 +110,7 @@ def test_live_page_renders_and_no_server_is_left(tmp_path: Path) -> None:
     holder = ResultHolder()
     scenario = load_scenario(PAPER_EXAMPLE)
     with viz_session(args, holder) as listeners:
-        holder.result = run_scenario(scenario, strategy="volume", listeners=listeners)
+        holder.result = run_scenario(scenario, RunConfig(strategy="volume"), listeners=listeners)
         url = listeners[0].scene.sink.vis.url()  # type: ignore[attr-defined]
         assert url.startswith("http://127.0.0.1:")
         shot = screenshot(url, tmp_path / "live.png", virtual_time_ms=3000)

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from rex_bt.machine import Machine
+from rex_bt.run.config import RunConfig
 from rex_bt.run.events import Event
 from rex_bt.run.runner import PAPER_EXAMPLE, run_scenario
 from rex_bt.sim.site import SimulatedSite
@@ -34,7 +35,7 @@ def test_an_undetected_object_has_no_world_model_node_until_a_scan_finds_it(pape
                     any(p.startswith("world_model/objects/found") for p in recorder.scene.nodes))
 
     probe = Probe()
-    run_scenario(paper, strategy="volume", listeners=[probe, recorder])
+    run_scenario(paper, RunConfig(strategy="volume"), listeners=[probe, recorder])
     assert seen_before_scan == [False]  # the probe hears the scan report before the recorder
     found = [p for p in recorder.scene.nodes if p.startswith("world_model/objects/found")]
     assert found, sorted(recorder.scene.nodes)

@@ -8,6 +8,7 @@ from pathlib import Path
 import py_trees
 
 from rex_bt.behaviours.context import RunContext
+from rex_bt.run.config import RunConfig
 from rex_bt.run.events import EventBus
 from rex_bt.run.runner import build_context
 from rex_bt.run.trees import create_rex_tree
@@ -28,7 +29,7 @@ class Ticked:
 def tick_world(text: str, strategy: str = "volume", max_ticks: int = 20_000) -> Ticked:
     """Build a run from world text and tick it to its stop step."""
     scenario = load_scenario_text(text, "test.yaml")
-    ctx, _ = build_context(scenario, strategy, None, 0, EventBus())
+    ctx, _ = build_context(scenario, RunConfig(strategy=strategy), EventBus())
     root = create_rex_tree()
     tree = py_trees.trees.BehaviourTree(root)
     tree.setup(context=ctx)
@@ -57,7 +58,7 @@ def tick_statuses(text: str, watch: tuple[str, ...], until_steps: int,
                   strategy: str = "volume", max_ticks: int = 20_000) -> Statuses:
     """Tick a run until its listing has `until_steps` steps, recording the `watch`ed nodes."""
     scenario = load_scenario_text(text, "test.yaml")
-    ctx, _ = build_context(scenario, strategy, None, 0, EventBus())
+    ctx, _ = build_context(scenario, RunConfig(strategy=strategy), EventBus())
     root = create_rex_tree()
     tree = py_trees.trees.BehaviourTree(root)
     tree.setup(context=ctx)

@@ -13,6 +13,7 @@ from rex_bt.knowledge.decisions import Decision
 from rex_bt.knowledge.evaluation import Knowledge
 from rex_bt.knowledge.fallbacks import Attempt
 from rex_bt.machine import Machine, TimedMotion
+from rex_bt.run.config import MAX_TICK_S
 from rex_bt.run.event_kinds import MotionEvent, StepEvent, WorldModelEvent, box
 from rex_bt.run.events import EventBus
 from rex_bt.run.results import Step
@@ -22,7 +23,6 @@ from rex_bt.world.geometry import Cuboid
 from rex_bt.world.scenario_types import SiteSpec
 from rex_bt.world_model import ModelChange, WorldModel
 
-MAX_TICK_S = 5.0  # a tick never advances the simulated clock by more than this [s]
 _RUN_IDS = itertools.count()  # each run's blackboard keys live in a namespace of their own
 
 

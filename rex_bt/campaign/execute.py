@@ -52,12 +52,14 @@ def run_task(task: Task) -> Row:
     """Run one task headless and return its row; never raises for a failing run."""
     start = time.perf_counter()
     try:
+        from rex_bt.run.config import RunConfig
         from rex_bt.run.runner import run_scenario
         from rex_bt.world.scenario import load_scenario, load_scenario_text
 
         scenario = (load_scenario(task.world_path) if task.world_text is None
                     else load_scenario_text(task.world_text, task.world_path))
-        result = run_scenario(scenario, strategy=task.strategy, rules=task.rules, seed=task.seed)
+        config = RunConfig(strategy=task.strategy, rules=task.rules, seed=task.seed)
+        result = run_scenario(scenario, config)
         doc = result.as_json()
     except Exception as err:  # one failing run is a row, not the end of the campaign
         if strict_mode() and not isinstance(err, project_errors()):

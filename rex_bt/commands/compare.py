@@ -20,14 +20,15 @@ def register(subparsers: Any) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run every strategy; 0 when all expose the target and the paper's claims hold, else 1."""
-    from rex_bt.run.runner import STRATEGIES, run_scenario
+    from rex_bt.run.config import STRATEGY_NAMES, RunConfig
+    from rex_bt.run.runner import run_scenario
     from rex_bt.world.scenario import load_scenario
 
     world = resolve_world(args.world)
     scenario = load_scenario(world.path)
-    results = [shown_result(run_scenario(scenario, strategy=name, rules=args.rules,
-                                         seed=args.seed), world.shown)
-               for name in STRATEGIES]
+    configs = [RunConfig(strategy=name, rules=args.rules, seed=args.seed)
+               for name in STRATEGY_NAMES]
+    results = [shown_result(run_scenario(scenario, config), world.shown) for config in configs]
     if args.json:
         doc = {"world": world.shown, "seed": args.seed, **compare_as_json(results)}
         print(json.dumps(doc, indent=2, sort_keys=True))

@@ -36,24 +36,23 @@ def register(subparsers: Any) -> None:
 
 def console(args: argparse.Namespace) -> int:
     """Start meshcat, the run and the page; serve until Ctrl-C (every input checked first)."""
-    from rex_bt.commands.run import check_run_outputs, check_strategy, resolve_world
+    from rex_bt.commands.run import check_run_outputs, resolve_world
     from rex_bt.console.app import ConsoleRun
     from rex_bt.knowledge.rulebook import load_rulebook
+    from rex_bt.run.config import DEFAULT_STRATEGY, check_strategy
     from rex_bt.safety.cli_options import apply_safety_arguments
     from rex_bt.world.scenario import load_scenario
 
-    strategy = check_strategy(args.strategy or "volume")
+    check_strategy(args.strategy or DEFAULT_STRATEGY)  # before the port and the world
     if args.resume is None:
         load_rulebook(args.rules)  # a bad rulebook is one line here, not a page showing an error
     _check_port_free(args.port)
     world = None if args.resume and args.world is None else resolve_world(args.world)
     check_run_outputs(args, world)
-    scenario, kwargs = apply_safety_arguments(
+    scenario, config = apply_safety_arguments(
         args, None if world is None else load_scenario(world.path))
-    kwargs = {"strategy": strategy, "rules": args.rules,
-              "seed": 0 if args.seed is None else args.seed, **kwargs}
     if args.no_view:
-        return _serve(ConsoleRun(scenario, speed=args.speed, run_kwargs=kwargs,
+        return _serve(ConsoleRun(scenario, speed=args.speed, config=config,
                                  paused=args.paused), args.port)
     from rex_bt.console.view import ConsoleView
     from rex_bt.viz.live import LiveServer
@@ -61,7 +60,7 @@ def console(args: argparse.Namespace) -> int:
     with LiveServer() as live:
         assert live.vis is not None
         run = ConsoleRun(scenario, viewer_url=live.url, listeners=(ConsoleView(live.vis),),
-                         speed=args.speed, run_kwargs=kwargs, paused=args.paused)
+                         speed=args.speed, config=config, paused=args.paused)
         return _serve(run, args.port)
 
 

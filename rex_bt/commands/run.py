@@ -14,14 +14,14 @@ from typing import Any, TextIO
 
 from rex_bt.commands import replay
 from rex_bt.commands.arg_types import SEED, rules_help
-from rex_bt.errors import RexError, WorldFileError
+from rex_bt.errors import WorldFileError
 from rex_bt.report import format_report, result_from_json
+from rex_bt.run.config import DEFAULT_STRATEGY, check_strategy
 from rex_bt.run.log import LogWriter, make_header
 from rex_bt.run.results import RunResult
 from rex_bt.safety.cli_options import add_safety_arguments, apply_safety_arguments
 from rex_bt.viz.cli_options import ResultHolder, add_viz_arguments, viz_session
 
-DEFAULT_STRATEGY = "volume"
 DEFAULT_RULEBOOK = "paper1985"
 
 
@@ -49,15 +49,6 @@ def resolve_world(arg: str | None) -> WorldChoice:
     if not path.exists():
         raise WorldFileError(shown, "(file)", "an existing world file", "no such file")
     return WorldChoice(path, shown, path.resolve() == Path(PAPER_EXAMPLE).resolve())
-
-
-def check_strategy(name: str) -> str:
-    """Return the strategy name, or raise a one-line error naming the valid ones."""
-    from rex_bt.run.runner import STRATEGIES
-
-    if name not in STRATEGIES:
-        raise RexError(f"unknown strategy {name!r}: expected one of {', '.join(STRATEGIES)}")
-    return name
 
 
 def add_run_options(parser: argparse.ArgumentParser) -> None:
@@ -138,10 +129,9 @@ def run(args: argparse.Namespace) -> int:
         check_strategy(args.strategy)
     world = None if args.resume and args.world is None else resolve_world(args.world)
     check_run_outputs(args, world)
-    scenario, safety = apply_safety_arguments(
+    scenario, config = apply_safety_arguments(
         args, None if world is None else load_scenario(world.path))
-    strategy = str(safety.pop("strategy", args.strategy or DEFAULT_STRATEGY))
-    seed = int(safety.pop("seed", 0 if args.seed is None else args.seed))
+    strategy, seed = config.strategy, config.seed
     shown = scenario.source if args.resume else world.shown if world is not None else "?"
     writer: LogWriter | None = None
     if args.log:
@@ -154,9 +144,7 @@ def run(args: argparse.Namespace) -> int:
         holder = ResultHolder()
         with viz_session(args, holder) as viz:
             listeners = ((writer,) if writer else ()) + tuple(viz)
-            raw = run_scenario(scenario, **{"strategy": strategy, "rules": args.rules,
-                                            "seed": seed, "listeners": listeners,
-                                            "trace": trace, **safety})
+            raw = run_scenario(scenario, config, listeners=listeners, trace=trace)
             result = holder.result = shown_result(raw, shown)
     except BaseException:
         if writer is not None:

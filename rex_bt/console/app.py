@@ -18,6 +18,7 @@ from rex_bt.console.pacing import Pacer
 from rex_bt.console.record import RunRecord
 from rex_bt.console.state import ConsoleState
 from rex_bt.knowledge.rulebook import SHIPPED
+from rex_bt.run.config import RunConfig
 from rex_bt.run.events import Event, Listener
 from rex_bt.run.results import RunResult
 from rex_bt.safety.operator import Operator
@@ -144,7 +145,7 @@ class ConsoleRun:
 
     def __init__(self, scenario: Scenario, *, viewer_url: str = "about:blank",
                  listeners: tuple[Listener, ...] = (), speed: float = 60.0,
-                 run_kwargs: dict[str, Any] | None = None, paused: bool = False) -> None:
+                 config: RunConfig | None = None, paused: bool = False) -> None:
         self.scenario = scenario
         self.viewer_url = viewer_url
         self.speed = speed
@@ -155,7 +156,7 @@ class ConsoleRun:
         for listener in listeners:  # the 3-D view glides the arm at the console's pace
             if hasattr(listener, "speed_of"):
                 listener.speed_of = lambda: self.pacer.speed
-        self.run_kwargs = run_kwargs or {}
+        self.config = config or RunConfig()
         self.result: RunResult | None = None
         self.port = 0
         self.token = secrets.token_urlsafe(24)  # per launch, printed only in the console's URL
@@ -203,16 +204,15 @@ class ConsoleRun:
             result = run_scenario(self.scenario,
                                   listeners=(state, record, *self.listeners, self._hold_start),
                                   operator=self.operator, on_tick=self._pace,
-                                  **self.run_kwargs)
+                                  config=self.config)
             self.result = result
             state.finished(record.finish(result))
         except Exception as err:  # shown on the page, never a silent thread death
             state.status, state.reason = "error", f"{type(err).__name__}: {err}"
 
     def _new_record(self) -> RunRecord:
-        kw = self.run_kwargs
-        return RunRecord(self.scenario, str(kw.get("strategy", "volume")),
-                         str(kw.get("rules") or SHIPPED[0]), int(kw.get("seed", 0)))
+        c = self.config
+        return RunRecord(self.scenario, c.strategy, str(c.rules or SHIPPED[0]), c.seed)
 
     def _hold_start(self, event: Event) -> None:
         """Before the first tick (the scene drawn, the tree's shape out): wait for Start."""

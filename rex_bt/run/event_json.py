@@ -2,7 +2,8 @@
 
 A payload's JSON is the `data` of one event in the run log; the field names are the JSON keys.
 A field with `metadata=WHEN_SET` is written only when it is set (so a log says `resent: true`
-only for a resent command); every other field is always written, `null` included. Reading
+only for a resent command); every other field is always written, `null` included (and reads as
+`null` when a hand-written line leaves it out). Reading
 (`from_json`) checks every key and value against the annotations and builds the same types
 the run published (boxes as `Cuboid`, sequences as tuples), so a log read back feeds the same
 listeners as the live run.
@@ -131,9 +132,11 @@ class Payload:
         if extra:
             raise EventDataError(f"{cls.KIND}: unknown field {extra[0]!r}")
         values: dict[str, Any] = {}
-        for name, f in known.items():
+        for name in known:
             if name in data:
                 values[name] = _decode(data[name], hints[name], f"{cls.KIND}.{name}")
-            elif not f.metadata.get(_OMIT):
+            elif type(None) in typing.get_args(hints[name]):
+                values[name] = None  # a nullable field left out reads as null
+            else:
                 raise EventDataError(f"{cls.KIND}: missing field {name!r}")
         return cls(**values)

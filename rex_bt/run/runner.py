@@ -18,6 +18,7 @@ from rex_bt.knowledge.choose import make_knowledge
 from rex_bt.knowledge.planning import ToolSizes
 from rex_bt.knowledge.rulebook import load_rulebook
 from rex_bt.machine import Machine
+from rex_bt.run.config import RunConfig
 from rex_bt.run.event_kinds import (
     ExceptionEvent,
     OutcomeEvent,
@@ -38,7 +39,7 @@ from rex_bt.safety.monitor import SafetyMonitor
 from rex_bt.safety.operator import Operator
 from rex_bt.safety.sensed_site import SensedSite
 from rex_bt.sim.site import SimulatedSite
-from rex_bt.strategies import STRATEGIES, make_strategy
+from rex_bt.strategies import make_strategy
 from rex_bt.viz.tree_data import tree_shape, tree_snapshot
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world.scenario import load_scenario
@@ -47,25 +48,18 @@ from rex_bt.world_model import WorldModel
 
 _HERE = Path(__file__).resolve().parent.parent  # the rex_bt package
 # the repository's worlds/ (a checkout or an editable install), else the copy a wheel carries
+DEFAULT_CONFIG = RunConfig()
 PAPER_EXAMPLE = next(
     (p for p in (_HERE.parent / "worlds" / "paper_example.yaml",
                  _HERE / "worlds" / "paper_example.yaml") if p.is_file()),
     _HERE.parent / "worlds" / "paper_example.yaml",
 )
-STRATEGY_NAMES = tuple(STRATEGIES)
-MAX_TICKS = 200_000
-
-
 def build_context(
-    scenario: Scenario, strategy: str, rules: str | Path | None, seed: int, bus: EventBus
+    scenario: Scenario, config: RunConfig, bus: EventBus
 ) -> tuple[RunContext, SimulatedSite]:
     """Everything a run needs; the ground is returned apart, for the report's truth metrics."""
-    if strategy not in STRATEGIES:
-        from rex_bt.errors import RexError
-
-        raise RexError(f"unknown strategy {strategy!r}; expected one of {', '.join(STRATEGIES)}")
-    rulebook = load_rulebook(rules)
-    ground = SimulatedSite(scenario, seed)
+    rulebook = load_rulebook(config.rules)
+    ground = SimulatedSite(scenario, config.seed)
     spec = scenario.spec  # all the supervisor may know; the truth stays with the ground
     schedule = FaultSchedule.of(scenario)  # `stop` and `person`; the ground honours the rest
     tally = Tally()
@@ -81,53 +75,60 @@ def build_context(
     ctx = RunContext(
         scenario=spec,
         knowledge=make_knowledge(rulebook, sizes, tally),
-        strategy=make_strategy(strategy),
+        strategy=make_strategy(config.strategy),
         machine=Machine(spec, blend_waypoints=rulebook.blend_waypoints),
         link=CountingLink(SensedSite(ground, schedule)),
         safety=SafetyMonitor(schedule),
         bus=bus,
         tally=tally,
         model=WorldModel(spec.site.bounds, spec.target_name),
+        max_tick_s=config.max_tick_s,
     )
     return ctx, ground
 
 
 def run_scenario(
     scenario: Scenario,
+    config: RunConfig = DEFAULT_CONFIG,
     *,
-    strategy: str = "volume",
-    rules: str | Path | None = None,
-    seed: int = 0,
     listeners: Sequence[Listener] = (),
     trace: Callable[[str], None] | None = None,
-    max_ticks: int = MAX_TICKS,
-    guards: bool = True,
     operator: Operator | None = None,
-    state_path: str | Path | None = None,
-    resume: SavedRun | None = None,
     on_tick: Callable[[RunContext], None] | None = None,
-    strict: bool | None = None,
 ) -> RunResult:
     """Run one excavation headless, to its outcome (or carry a saved, halted one on).
 
     A RexError or robot error raised in a leaf halts the run; any other exception is a bug:
-    with `strict` (default: the REX_STRICT environment variable) it propagates, otherwise the
-    run ends `halted` and its traceback goes into the log (an `exception` event).
+    with `config.strict` it propagates, otherwise the run ends `halted` and its traceback goes
+    into the log (an `exception` event). A listener that raises is detached and the run goes on.
+
+    Args:
+        scenario: the validated world (`load_scenario`); on resume, the saved run's.
+        config: strategy, rulebook, seed, limits, guards, state saving, resume, strictness.
+        listeners: called with every event (`Listener`); `AttachingListener`s also get
+            read-only views of the scenario, the ground and the arm before the first tick.
+        trace: called with the tree, drawn with its statuses, whenever the running leaf changes.
+        operator: the operator's Stop/Resume (a console); None runs unattended.
+        on_tick: called with the run's context after every tick (pacing, watching).
+
+    Returns:
+        The run's `RunResult`: outcome, reason, the listing's steps and the statistics.
     """
-    strict = strict_mode(strict)
+    strict = strict_mode(config.strict)
+    strategy, seed, state_path = config.strategy, config.seed, config.state_path
     ours = project_errors()
     bus = EventBus()
     for listener in listeners:
         bus.subscribe(listener)
     ticks = 0
-    if resume is None:
-        ctx, ground = build_context(scenario, strategy, rules, seed, bus)
+    if config.resume is None:
+        ctx, ground = build_context(scenario, config, bus)
     else:
-        ctx, ground, ticks = resume_context(resume, bus)
+        ctx, ground, ticks = resume_context(config.resume, bus)
     watch_beliefs(ground, ctx)
     # viewers (`AttachingListener`s) get read-only access to the soil and the arm model
     bus.attach(scenario=scenario, ground=ground, arm=ctx.machine.arm)
-    root = create_rex_tree(create_guards() if guards else ())
+    root = create_rex_tree(create_guards() if config.guards else ())
     tree = py_trees.trees.BehaviourTree(root)
     tree.setup(context=ctx, operator=operator)
     last_tip = ""
@@ -135,9 +136,9 @@ def run_scenario(
     bus.publish(TreeShapeEvent(tuple(node.as_json() for node in tree_shape(root))))
     last_snapshot: tuple[str, dict[str, str]] | None = None
     while ctx.outcome is None or ctx.path != "done":
-        if ticks >= max_ticks:
+        if ticks >= config.max_ticks:
             root.stop(Status.INVALID)
-            ctx.outcome, ctx.reason = "halted", f"no outcome after {max_ticks} ticks"
+            ctx.outcome, ctx.reason = "halted", f"no outcome after {config.max_ticks} ticks"
             break
         bus.tick = ticks
         try:
@@ -180,7 +181,7 @@ def run_scenario(
         if root.status == Status.FAILURE and ctx.outcome is None:
             root.stop(Status.INVALID)
             saved = SavedRun(STATE_VERSION, ctx, ground, ticks, strategy, seed)
-            if guards and handle_halt(saved, operator, state_path):
+            if config.guards and handle_halt(saved, operator, state_path):
                 continue  # the operator resumed
             ctx.outcome, ctx.reason = "halted", halt_reason(ctx)
             bus.publish(OutcomeEvent(ctx.outcome, ctx.reason))
@@ -198,9 +199,30 @@ def watch_beliefs(ground: SimulatedSite, ctx: RunContext) -> None:
     )
 
 
-def run_world(world: str | Path, **kwargs: object) -> RunResult:
-    """Load a world file (the one loader) and run it."""
-    return run_scenario(load_scenario(world), **kwargs)  # type: ignore[arg-type]
+def run_world(
+    world: str | Path,
+    config: RunConfig = DEFAULT_CONFIG,
+    *,
+    listeners: Sequence[Listener] = (),
+    trace: Callable[[str], None] | None = None,
+    operator: Operator | None = None,
+    on_tick: Callable[[RunContext], None] | None = None,
+) -> RunResult:
+    """Load a world file (the one loader) and run it.
+
+    Args:
+        world: the world file (YAML; `load_scenario` checks it, RexError when it is bad).
+        config: how to run it (`RunConfig`; default: volume control, paper1985, seed 0).
+        listeners: as for `run_scenario`.
+        trace: as for `run_scenario`.
+        operator: as for `run_scenario`.
+        on_tick: as for `run_scenario`.
+
+    Returns:
+        The run's `RunResult`.
+    """
+    return run_scenario(load_scenario(world), config, listeners=listeners, trace=trace,
+                        operator=operator, on_tick=on_tick)
 
 
 def _result(

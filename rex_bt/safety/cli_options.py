@@ -4,10 +4,13 @@ from __future__ import annotations
 
 import argparse
 from dataclasses import replace
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from rex_bt.safety.faults import with_faults
 from rex_bt.world.scenario_types import Scenario
+
+if TYPE_CHECKING:
+    from rex_bt.run.config import RunConfig
 
 
 def add_safety_arguments(parser: argparse.ArgumentParser) -> None:
@@ -24,28 +27,32 @@ def add_safety_arguments(parser: argparse.ArgumentParser) -> None:
 
 def apply_safety_arguments(
     args: argparse.Namespace, scenario: Scenario | None
-) -> tuple[Scenario, dict[str, Any]]:
-    """The scenario to run (the saved one on --resume) and the keyword arguments for the runner.
+) -> tuple[Scenario, RunConfig]:
+    """The scenario to run (the saved one on --resume) and the run's configuration.
 
-    On --resume, `scenario` is the WORLD the user named (None when none was): it, --strategy,
-    --seed and --rules must agree with the saved run, since the saved run is what carries on.
+    The configuration takes --strategy (default volume), --rules and --seed (default 0) from
+    `args`, with --state; on --resume, the saved run's strategy and seed. There `scenario` is
+    the WORLD the user named (None when none was): it, --strategy, --seed and --rules must agree
+    with the saved run, since the saved run is what carries on.
     """
     from rex_bt.errors import RexError
+    from rex_bt.run.config import DEFAULT_STRATEGY, RunConfig
     from rex_bt.run.state import load_state
 
-    kwargs: dict[str, Any] = {"state_path": args.state} if args.state else {}
+    state_path = args.state or None
     if args.resume:
         saved = load_state(args.resume)
         if args.fault:
             raise RexError("--fault cannot change a resumed run: its faults were saved with it")
         check_resume_agrees(args, saved, scenario)
-        kwargs["resume"] = saved
-        kwargs["strategy"] = saved.strategy
-        kwargs["seed"] = saved.seed
-        return saved.ground.scenario, kwargs  # the whole world lives with the saved ground
+        # the whole world lives with the saved ground
+        return saved.ground.scenario, RunConfig.resuming(saved, state_path)
     if scenario is None:
         raise RexError("a world file is needed unless --resume is given")
-    return with_faults(scenario, args.fault), kwargs
+    config = RunConfig(strategy=getattr(args, "strategy", None) or DEFAULT_STRATEGY,
+                       rules=args.rules, seed=0 if args.seed is None else args.seed,
+                       state_path=state_path)
+    return with_faults(scenario, args.fault), config
 
 
 def _same_world(given: Scenario, saved: Scenario) -> bool:

@@ -1,0 +1,67 @@
+"""`RunConfig`: how one run is made (everything but the world and the listeners), checked once."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from rex_bt.errors import RexError
+from rex_bt.strategies import STRATEGIES
+
+if TYPE_CHECKING:
+    from rex_bt.run.state import SavedRun
+
+STRATEGY_NAMES = tuple(STRATEGIES)
+DEFAULT_STRATEGY = "volume"
+MAX_TICKS = 200_000  # a run with no outcome after this many ticks ends halted
+MAX_TICK_S = 5.0  # a tick never advances the simulated clock by more than this [s]
+
+
+def check_strategy(name: str) -> str:
+    """Return the strategy name, or raise a one-line RexError naming the valid ones."""
+    if name not in STRATEGIES:
+        raise RexError(f"unknown strategy {name!r}: expected one of {', '.join(STRATEGIES)}")
+    return name
+
+
+@dataclass(frozen=True)
+class RunConfig:
+    """What a run is made with; the listeners and the operator are handed to the runner apart.
+
+    Attributes:
+        strategy: element | sequence | volume control (checked here, once).
+        rules: a shipped rulebook's name or a rulebook file; None is `paper1985`.
+        seed: the sensor-noise seed.
+        max_ticks: ticks without an outcome before the run ends `halted`.
+        max_tick_s: the most simulated time one tick may spend [s], so a guard acts promptly.
+        guards: with the safety guards (operator stop, gas, tool health, danger zone).
+        state_path: where a halt saves the run (None: not saved).
+        resume: a saved, halted run to carry on (its strategy and seed must be these).
+        strict: let a bug (not a REX error) in a leaf propagate instead of halting the run;
+            None reads the REX_STRICT environment variable.
+    """
+
+    strategy: str = DEFAULT_STRATEGY
+    rules: str | Path | None = None
+    seed: int = 0
+    max_ticks: int = MAX_TICKS
+    max_tick_s: float = MAX_TICK_S
+    guards: bool = True
+    state_path: str | Path | None = None
+    resume: SavedRun | None = None
+    strict: bool | None = None
+
+    def __post_init__(self) -> None:
+        check_strategy(self.strategy)
+        if self.resume is not None and (self.resume.strategy, self.resume.seed) != (
+                self.strategy, self.seed):
+            raise RexError(f"a resumed run keeps its strategy and seed "
+                           f"({self.resume.strategy}, seed {self.resume.seed}); "
+                           f"found {self.strategy}, seed {self.seed}")
+
+    @classmethod
+    def resuming(cls, saved: SavedRun, state_path: str | Path | None = None) -> RunConfig:
+        """The configuration that carries `saved` on: its strategy and seed."""
+        return cls(strategy=saved.strategy, seed=saved.seed, state_path=state_path,
+                   resume=saved)
