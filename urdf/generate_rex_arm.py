@@ -14,6 +14,24 @@ from __future__ import annotations
 from pathlib import Path
 
 HALF_PI = 1.5707963267948966
+Limit = tuple[float, float, float, float]  # lower, upper [rad or m], velocity, effort
+# name, type, parent, child, origin xyz [m], axis, limit: the seven joints, slew to tool roll
+# (the bed top is 1.1 m above the ground)
+ARM_JOINTS: tuple[tuple[str, str, str, str, tuple[float, float, float], str, Limit], ...] = (
+    ("slew", "revolute", "base_link", "turret", (0, 0, 1.1), "0 0 1",
+     (-3.05, 3.05, 0.6, 30000.0)),
+    ("boom_lift", "revolute", "turret", "boom", (0.25, 0, 0.5), "0 -1 0",
+     (-0.6, 1.4, 0.4, 60000.0)),
+    ("stick_fold", "revolute", "boom", "stick", (2.2, 0, 0), "0 1 0", (0.1, 2.95, 0.5, 30000.0)),
+    ("telescope_extend", "prismatic", "stick", "telescope", (0.2, 0, 0), "1 0 0",
+     (0.0, 1.2, 0.3, 20000.0)),
+    ("wrist_pitch", "revolute", "telescope", "wrist_pitch_link", (1.3, 0, 0), "0 1 0",
+     (-2.6, 2.6, 1.0, 4000.0)),
+    ("wrist_yaw", "revolute", "wrist_pitch_link", "wrist_yaw_link", (0.12, 0, 0), "0 0 1",
+     (-2.9, 2.9, 1.0, 3000.0)),
+    ("tool_roll", "revolute", "wrist_yaw_link", "flange", (0.12, 0, 0), "1 0 0",
+     (-3.1, 3.1, 1.5, 1500.0)),
+)
 
 
 def _box_inertia(m: float, sx: float, sy: float, sz: float) -> tuple[float, float, float]:
@@ -93,7 +111,7 @@ def joint(
     child: str,
     xyz: tuple[float, float, float],
     axis: str = "",
-    limit: tuple[float, float, float, float] | None = None,
+    limit: Limit | None = None,
     rpy: str = "0 0 0",
 ) -> str:
     """Return a URDF joint; limit = (lower, upper, velocity, effort)."""
@@ -116,6 +134,12 @@ def tcp(tool: str, x: float) -> str:
     )
 
 
+def tool_parts(tool: str, bracket: str, part: str, part_link: str, tcp_x: float) -> list[str]:
+    """A tool's bracket and working part (links), their fixed joints, and its tool frame."""
+    return [bracket, part_link, joint(f"{tool}_mount", "fixed", "flange", tool, (0, 0, 0)),
+            joint(f"{part}_joint", "fixed", tool, part, (0, 0, 0)), tcp(tool, tcp_x)]
+
+
 def build() -> str:
     """Return the whole URDF as a string."""
     parts = ['<?xml version="1.0"?>\n<robot name="rex_arm">\n']
@@ -133,113 +157,36 @@ def build() -> str:
     parts.append(box_link("base_link", 6000.0, (5.0, 2.2, 0.8), (-2.0, 0.0, 0.7), "grey"))
     parts.append(box_link("tool_rack", 150.0, (0.9, 0.5, 0.6), (-1.6, 0.75, 1.4), "grey"))
     parts.append(joint("rack_joint", "fixed", "base_link", "tool_rack", (0, 0, 0)))
-    # Slew turret on the bed (bed top at 1.1 m); shoulder 1.6 m above the ground.
-    parts.append(cyl_z_link("turret", 400.0, 0.4, 0.5))
-    parts.append(
-        joint(
-            "slew",
-            "revolute",
-            "base_link",
-            "turret",
-            (0, 0, 1.1),
-            "0 0 1",
-            (-3.05, 3.05, 0.6, 30000.0),
-        )
-    )
-    parts.append(box_link("boom", 350.0, (2.2, 0.25, 0.3), (1.1, 0.0, 0.0), "yellow"))
-    parts.append(
-        joint(
-            "boom_lift",
-            "revolute",
-            "turret",
-            "boom",
-            (0.25, 0, 0.5),
-            "0 -1 0",
-            (-0.6, 1.4, 0.4, 60000.0),
-        )
-    )
-    parts.append(box_link("stick", 180.0, (1.5, 0.2, 0.22), (0.75, 0.0, 0.0), "yellow"))
-    parts.append(
-        joint(
-            "stick_fold",
-            "revolute",
-            "boom",
-            "stick",
-            (2.2, 0, 0),
-            "0 1 0",
-            (0.1, 2.95, 0.5, 30000.0),
-        )
-    )
-    parts.append(box_link("telescope", 90.0, (1.3, 0.12, 0.12), (0.65, 0.0, 0.0), "steel"))
-    parts.append(
-        joint(
-            "telescope_extend",
-            "prismatic",
-            "stick",
-            "telescope",
-            (0.2, 0, 0),
-            "1 0 0",
-            (0.0, 1.2, 0.3, 20000.0),
-        )
-    )
-    parts.append(box_link("wrist_pitch_link", 30.0, (0.12, 0.16, 0.16), (0.06, 0.0, 0.0), "blue"))
-    parts.append(
-        joint(
-            "wrist_pitch",
-            "revolute",
-            "telescope",
-            "wrist_pitch_link",
-            (1.3, 0, 0),
-            "0 1 0",
-            (-2.6, 2.6, 1.0, 4000.0),
-        )
-    )
-    parts.append(box_link("wrist_yaw_link", 25.0, (0.12, 0.15, 0.15), (0.06, 0.0, 0.0), "blue"))
-    parts.append(
-        joint(
-            "wrist_yaw",
-            "revolute",
-            "wrist_pitch_link",
-            "wrist_yaw_link",
-            (0.12, 0, 0),
-            "0 0 1",
-            (-2.9, 2.9, 1.0, 3000.0),
-        )
-    )
-    parts.append(cyl_x_link("flange", 15.0, 0.09, 0.06, 0.0, "blue"))
-    parts.append(
-        joint(
-            "tool_roll",
-            "revolute",
-            "wrist_yaw_link",
-            "flange",
-            (0.12, 0, 0),
-            "1 0 0",
-            (-3.1, 3.1, 1.5, 1500.0),
-        )
-    )
+    # The moving chain, base to flange: each link, then the joint that carries it (`ARM_JOINTS`).
+    links = [
+        cyl_z_link("turret", 400.0, 0.4, 0.5),  # slew turret on the bed; shoulder 1.6 m up
+        box_link("boom", 350.0, (2.2, 0.25, 0.3), (1.1, 0.0, 0.0), "yellow"),
+        box_link("stick", 180.0, (1.5, 0.2, 0.22), (0.75, 0.0, 0.0), "yellow"),
+        box_link("telescope", 90.0, (1.3, 0.12, 0.12), (0.65, 0.0, 0.0), "steel"),
+        box_link("wrist_pitch_link", 30.0, (0.12, 0.16, 0.16), (0.06, 0.0, 0.0), "blue"),
+        box_link("wrist_yaw_link", 25.0, (0.12, 0.15, 0.15), (0.06, 0.0, 0.0), "blue"),
+        cyl_x_link("flange", 15.0, 0.09, 0.06, 0.0, "blue"),
+    ]
+    for link, (name, kind, parent, child, xyz, axis, limit) in zip(links, ARM_JOINTS,
+                                                                   strict=True):
+        parts.append(link)
+        parts.append(joint(name, kind, parent, child, xyz, axis, limit))
+    # Each tool: its bracket on the flange, its working part, and its tool frame (`tool_parts`).
     # Scanner: a 0.35 m bracket and a flat 0.6 x 0.6 m sensor array facing along the tool axis.
-    parts.append(cyl_x_link("scanner", 20.0, 0.04, 0.35, 0.06, "red"))
-    parts.append(box_link("scanner_head", 25.0, (0.08, 0.6, 0.6), (0.45, 0.0, 0.0), "red"))
-    parts.append(joint("scanner_mount", "fixed", "flange", "scanner", (0, 0, 0)))
-    parts.append(joint("scanner_head_joint", "fixed", "scanner", "scanner_head", (0, 0, 0)))
-    parts.append(tcp("scanner", 0.49))
+    parts += tool_parts("scanner", cyl_x_link("scanner", 20.0, 0.04, 0.35, 0.06, "red"),
+                        "scanner_head",
+                        box_link("scanner_head", 25.0, (0.08, 0.6, 0.6), (0.45, 0.0, 0.0), "red"),
+                        0.49)
     # Primary: auger, 0.55 m shank, 0.3 m-diameter flights over the last 0.3 m (the cutting zone).
-    parts.append(cyl_x_link("primary", 40.0, 0.05, 0.55, 0.06, "steel"))
-    parts.append(cyl_x_link("primary_cutter", 35.0, 0.15, 0.3, 0.61, "steel"))
-    parts.append(joint("primary_mount", "fixed", "flange", "primary", (0, 0, 0)))
-    parts.append(joint("primary_cutter_joint", "fixed", "primary", "primary_cutter", (0, 0, 0)))
-    parts.append(tcp("primary", 0.91))
+    parts += tool_parts("primary", cyl_x_link("primary", 40.0, 0.05, 0.55, 0.06, "steel"),
+                        "primary_cutter",
+                        cyl_x_link("primary_cutter", 35.0, 0.15, 0.3, 0.61, "steel"), 0.91)
     # Secondary: a 60 in (1.5 m) air-knife lance, nozzle at 1.56 m; the jet cuts 0.1 m ahead of it.
     # The lance is longer than the site is deep, so the flange and wrist stay above ground when
     # it works straight down next to a wall of the hole.
-    parts.append(cyl_x_link("secondary", 18.0, 0.03, 1.5, 0.06, "steel"))
-    parts.append(cyl_x_link("secondary_cutter", 0.001, 0.05, 0.12, 1.56, "red"))
-    parts.append(joint("secondary_mount", "fixed", "flange", "secondary", (0, 0, 0)))
-    parts.append(
-        joint("secondary_cutter_joint", "fixed", "secondary", "secondary_cutter", (0, 0, 0))
-    )
-    parts.append(tcp("secondary", 1.66))
+    parts += tool_parts("secondary", cyl_x_link("secondary", 18.0, 0.03, 1.5, 0.06, "steel"),
+                        "secondary_cutter",
+                        cyl_x_link("secondary_cutter", 0.001, 0.05, 0.12, 1.56, "red"), 1.66)
     parts.append("</robot>\n")
     return "".join(parts)
 

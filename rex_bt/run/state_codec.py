@@ -1,12 +1,12 @@
 """A saved run as plain JSON data: an object graph of allow-listed REX classes, never code.
 
 Why not pickle: unpickling calls whatever the file names (`__reduce__` -> `os.system`). Here a
-file can only name classes from `ALLOWED` (the supervisor's and the ground's own data classes);
-an object is built with `cls.__new__` and its attributes set directly, so no constructor,
-`__reduce__` or import named by the file ever runs. The whole document is checked first
-(`check_graph`: tags, class names, attribute names, array dtypes and byte counts, references),
-and only then built (`build_graph`), after which each dataclass's fields are checked against
-their annotations.
+file can only name classes from the allow-list in `rex_bt.run.state_classes` (the supervisor's
+and the ground's own data classes); an object is built with `cls.__new__` and its attributes
+set directly, so no constructor, `__reduce__` or import named by the file ever runs. The whole
+document is checked first (`check_graph`: tags, class names, attribute names, array dtypes and
+byte counts, references), and only then built (`build_graph`), after which each dataclass's
+fields are checked against their annotations (`state_classes.check_fields`).
 
 Nodes: JSON null/bool/int/str stand for themselves; a finite float is a JSON number; everything
 else is an object with one tag: `$float` (inf/nan), `$list`, `$tuple`, `$dict` (pairs),
@@ -19,81 +19,18 @@ from __future__ import annotations
 import base64
 import binascii
 import dataclasses
-import importlib
 import math
 import re
-import types
-import typing
-from functools import cache
-from typing import Any, cast
+from typing import Any
 
 import numpy as np
 
-from rex_bt.errors import RexError
-from rex_bt.run.event_kinds import KINDS
+from rex_bt.run.state_classes import OWN_STATE, StateError, allowed, check_fields, class_name
 
-# module -> class names a state file may contain (everything a halted run's context and ground
-# hold; the pinocchio arm and the event listeners are left out and rebuilt on load)
-_ALLOWED_NAMES: dict[str, tuple[str, ...]] = {
-    "rex_bt.behaviours.context": ("RunContext",),
-    "rex_bt.run.events": ("Event", "EventBus"),
-    "rex_bt.run.event_kinds": tuple(sorted(cls.__name__ for cls in KINDS.values())),
-    "rex_bt.world.geometry": ("Cuboid", "TwoPoint"),
-    "rex_bt.interface": ("CountingLink", "SiteSensors", "ScanCommand", "WorkCommand", "WorkPass",
-                         "Detection", "Contact", "ScanReport", "WorkReport", "TimedMotion"),
-    "rex_bt.knowledge.decisions": ("Decision",),
-    "rex_bt.knowledge.evaluation": ("Knowledge",),
-    "rex_bt.knowledge.fallbacks": ("Attempt",),
-    "rex_bt.knowledge.planning": ("Planner", "ToolSizes"),
-    "rex_bt.knowledge.rulebook": ("Rulebook",),
-    "rex_bt.machine": ("Machine",),
-    "rex_bt.run.results": ("Step",),
-    "rex_bt.safety.faults": ("FaultSchedule",),
-    "rex_bt.safety.interrupted": ("Interrupted", "Resend"),
-    "rex_bt.safety.monitor": ("GuardState", "SafetyMonitor"),
-    "rex_bt.safety.sensed_site": ("SensedSite",),
-    "rex_bt.world.scenario_types": ("BuriedObject", "ExcavatorSpec", "Fault", "GroundPhysics",
-                              "GroundTruth", "MapRecord", "ScannerSpec", "Scenario",
-                              "SensorSpec", "Site", "SiteSpec", "Tools", "Truck", "UtilityMap"),
-    "rex_bt.sim.floor": ("Floor",),
-    "rex_bt.sim.metrics": ("ExposureShell", "GasModel"),
-    "rex_bt.sim.site": ("SimulatedSite",),
-    "rex_bt.sim.soil": ("SoilGrid",),
-    "rex_bt.sim.truth": ("TrueObjects",),
-    "rex_bt.run.state": ("SavedRun",),
-    "rex_bt.strategies": ("ElementControl", "Piece", "SequenceControl", "VolumeControl"),
-    "rex_bt.run.tally": ("Tally",),
-    "rex_bt.world_model": ("Domain", "KnownObject", "WorldModel"),
-    "robot.clearance": ("Box",),
-}
 _DTYPES = frozenset({"|b1", "|i1", "|u1", "<i2", "<u2", "<i4", "<u4", "<i8", "<u8", "<f4", "<f8"})
 _ATTR = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
-# classes whose own __getstate__ says what is state: the blackboard keys (RunContext), and the
-# ground without its callback into the live run (SimulatedSite; the runner re-attaches it)
-_OWN_STATE = frozenset({"rex_bt.behaviours.context.RunContext", "rex_bt.sim.site.SimulatedSite"})
 MAX_DEPTH = 200  # deeper than any saved run; a deeper file is refused, not a RecursionError
 MAX_ARRAY_BYTES = 512 * 2**20
-
-
-class StateError(RexError):
-    """A state file cannot be read back (or a run cannot be written as one)."""
-
-
-@cache
-def allowed() -> dict[str, type]:
-    """`module.Class` -> class, for every class a state file may name (imported by us)."""
-    table: dict[str, type] = {}
-    for module_name, names in _ALLOWED_NAMES.items():
-        module = importlib.import_module(module_name)
-        for name in names:
-            cls = getattr(module, name, None)
-            if isinstance(cls, type):
-                table[f"{module_name}.{name}"] = cls
-    return table
-
-
-def _class_name(cls: type) -> str:
-    return f"{cls.__module__}.{cls.__qualname__}"
 
 
 def _slot_names(cls: type) -> list[str]:
@@ -108,7 +45,7 @@ def _slot_names(cls: type) -> list[str]:
 
 def _attrs_of(obj: object) -> dict[str, Any]:
     cls = type(obj)
-    if _class_name(cls) in _OWN_STATE:
+    if class_name(cls) in OWN_STATE:
         state: Any = obj.__getstate__()
         return dict(state)
     attrs = dict(getattr(obj, "__dict__", {}))
@@ -160,7 +97,7 @@ class _Encoder:
         if isinstance(obj, dict):
             return {"$dict": [[self.encode(k, where), self.encode(v, f"{where}[{k!r}]")]
                               for k, v in obj.items()], "id": n}
-        name = _class_name(type(obj))
+        name = class_name(type(obj))
         if allowed().get(name) is not type(obj):
             raise StateError(f"cannot save {where}: {name} is not a state-file class")
         attrs = {k: self.encode(v, f"{where}.{k}") for k, v in _attrs_of(obj).items()}
@@ -332,12 +269,12 @@ class _Builder:
         obj: Any = object.__new__(cls)  # no __init__: the file's data, set as it was saved
         self.memo[n] = obj
         attrs = {k: self.build(v) for k, v in node["attrs"].items()}
-        if node["$obj"] in _OWN_STATE and hasattr(cls, "__setstate__"):
+        if node["$obj"] in OWN_STATE and hasattr(cls, "__setstate__"):
             obj.__setstate__(attrs)
         else:
             for key, value in attrs.items():
                 object.__setattr__(obj, key, value)
-        _check_fields(obj, node["$obj"])
+        check_fields(obj, node["$obj"])
         return obj
 
 
@@ -349,69 +286,3 @@ def build_graph(node: Any) -> Any:
         raise
     except (TypeError, ValueError, KeyError, AttributeError) as err:
         raise StateError(f"the saved run does not fit REX's classes: {err}") from err
-
-
-# -- field types ------------------------------------------------------------------------------
-@cache
-def _hints(cls: type) -> dict[str, Any]:
-    try:
-        return typing.get_type_hints(cls)
-    except Exception:
-        return {}
-
-
-def _conforms(value: Any, hint: Any, depth: int = 0) -> bool:
-    if depth > 6 or hint is Any or isinstance(hint, (str, typing.TypeVar)):
-        return True
-    origin = typing.get_origin(hint)
-    args = typing.get_args(hint)
-    if origin in (typing.Union, types.UnionType):
-        return any(_conforms(value, a, depth + 1) for a in args)
-    if origin is typing.Literal:
-        return value in args
-    if origin is typing.ClassVar or hint is type(None):
-        return value is None if hint is type(None) else True
-    if origin is not None:
-        if not isinstance(origin, type):
-            return True
-        if not isinstance(value, origin):
-            return False
-        value = cast(Any, value)
-        if origin is tuple and args:
-            if len(args) == 2 and args[1] is Ellipsis:
-                return all(_conforms(v, args[0], depth + 1) for v in value)
-            return len(args) == len(value) and all(
-                _conforms(v, a, depth + 1) for v, a in zip(value, args, strict=True))
-        if origin in (list, set, frozenset) and args:
-            return all(_conforms(v, args[0], depth + 1) for v in value)
-        if origin is dict and len(args) == 2:
-            return all(_conforms(k, args[0], depth + 1) and _conforms(v, args[1], depth + 1)
-                       for k, v in value.items())
-        return True
-    if hint is float:
-        return isinstance(value, (int, float, np.floating, np.integer)) and not isinstance(
-            value, bool)
-    if hint is int:
-        return isinstance(value, (int, np.integer)) and not isinstance(value, bool)
-    if isinstance(hint, type):
-        if typing.get_origin(hint) is None and getattr(hint, "_is_protocol", False):
-            return True
-        return isinstance(value, hint)
-    return True
-
-
-def _check_fields(obj: Any, name: str) -> None:
-    if not dataclasses.is_dataclass(obj) or isinstance(obj, type):
-        return
-    hints = _hints(type(obj))
-    for f in dataclasses.fields(obj):
-        hint = hints.get(f.name, Any)
-        value = getattr(obj, f.name)
-        if not _conforms(value, hint):
-            raise StateError(f"{name}.{f.name}: expected {_hint_text(hint)}, "
-                             f"found {type(value).__name__}")
-
-
-def _hint_text(hint: Any) -> str:
-    return getattr(hint, "__name__", None) or str(hint).replace("typing.", "")
-
