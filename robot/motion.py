@@ -263,6 +263,28 @@ def plan_motion(
 
     With `blend`, the checked waypoints are passed moving where the blended path still keeps
     every clearance rule and position limit (`robot.blend`), else the arm stops there.
+
+    Args:
+        arm: the arm model (its joint limits and the mounted tools' geometry).
+        tool: the mounted tool, `scanner` | `primary` | `secondary`; only its geometry is checked.
+        q_start: the joint configuration the motion starts from [rad, m].
+        targets: the tool poses to reach in order (`ToolTarget`: cutting point in the site frame
+            [m], working axis, and how far each may tilt or slide when the exact pose fails).
+        obstacles: buried boxes the arm must clear, each by its own `tolerance_m` [m].
+        free_space: boxes excavated so far (with the pass under way): the unexcavated soil
+            the links must clear is the ground near the site minus these.
+        site: the site box [m] (below ground near it is soil).
+        max_step_m: the largest displacement of any arm point between clearance samples [m]
+            (smaller where an obstacle's tolerance is smaller, never below MIN_STEP_M).
+        allow_detour: when the straight leg breaks a rule, try lifting the tool to a safe
+            height, across, and down to the target.
+        limit_dt_s: the sampling step of the joint-limit check along the timed trajectory [s].
+        blend: pass waypoints moving where it is safe (`motion.blend_waypoints`), else stop.
+
+    Returns:
+        A `MotionPlan` (the checked, timed trajectory, its duration [s], q at the end, the
+        closest approach and its pair), or a `MotionFailure` naming the rule that prevents the
+        motion (`unreachable`, `clearance` at t_s, or a joint `limit`) and the target index.
     """
     q_start = arm.check_q(q_start)
     checker = ClearanceChecker(arm, tool, obstacles, free_space, site)
