@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
+from pathlib import Path
 
 import pytest
 
@@ -96,3 +97,10 @@ def test_command_event_is_built_from_the_command() -> None:
     assert (event.heading, event.volume, event.duration_s, event.resent) == ("-y", BOX, 1.235,
                                                                              True)
 
+
+def test_the_architecture_table_lists_exactly_the_kinds() -> None:
+    """docs/ARCHITECTURE.md's event table has one row per registered kind, and no `soil`."""
+    doc = (Path(__file__).resolve().parents[1] / "docs" / "ARCHITECTURE.md").read_text()
+    rows = [line.split("|")[1].strip().strip("`") for line in doc.splitlines()
+            if line.startswith("| `")]
+    assert sorted(rows) == sorted(ek.KINDS) and "soil" not in rows
