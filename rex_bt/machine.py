@@ -15,7 +15,7 @@ from typing import Literal
 
 import numpy as np
 
-from rex_bt.interface import HEADING_AXIS, Heading, ToolName, WorkPass
+from rex_bt.interface import HEADING_AXIS, Heading, TimedMotion, ToolName, WorkPass
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world.scenario_types import SiteSpec
 from robot.clearance import Box
@@ -28,16 +28,6 @@ from robot.trajectory import JointTrajectory, plan_segments
 _PLANNERS = {"scanner": scanner, "primary": primary, "secondary": secondary}
 MOTION_SAMPLES_PER_S = 2.0  # how densely motions are recorded for a viewer [1/s]
 STOW_LIFT_Z_M = 0.3  # the tool rises to this height above the ground before stowing [m]
-
-
-@dataclass(frozen=True)
-class TimedMotion:
-    """A recorded motion, for the event stream: joint samples at simulated times."""
-
-    tool: ToolName | Literal[""]  # "" for a move with no tool mounted
-    duration_s: float
-    times_s: tuple[float, ...]
-    q: tuple[tuple[float, ...], ...]
 
 
 def timed_motion(tool: ToolName | Literal[""], trajectory: JointTrajectory) -> TimedMotion:

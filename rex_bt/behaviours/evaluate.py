@@ -9,6 +9,7 @@ from py_trees.common import Access, Status
 from rex_bt.behaviours.base import ActivityLeaf
 from rex_bt.knowledge.fallbacks import FALLBACK, Attempt
 from rex_bt.knowledge.vocabulary import ActivityName
+from rex_bt.run.event_kinds import TransitionEvent
 
 # An evaluation that gives up hands the verdict to the fallbacks of this activity first.
 GIVE_UP: dict[str, ActivityName] = {"unreachable": "secondary", "not_found": "scan"}
@@ -54,7 +55,6 @@ class Evaluate(ActivityLeaf):
             self.enable(transition.path)
         if transition.outcome is not None and fallback is None:
             ctx.outcome, ctx.reason = transition.outcome, transition.reason
-        ctx.bus.emit("transition", path=transition.path, rule=transition.rule,
-                     reason=transition.reason)
+        ctx.bus.publish(TransitionEvent(transition.path, transition.rule, transition.reason))
         self.feedback_message = f"next: {transition.path} ({transition.rule})"
         return Status.SUCCESS

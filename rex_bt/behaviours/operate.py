@@ -27,6 +27,13 @@ from rex_bt.interface import (
 from rex_bt.knowledge.fallbacks import Attempt
 from rex_bt.knowledge.vocabulary import ActivityName
 from rex_bt.machine import Prepared, TimedMotion, Unworkable
+from rex_bt.run.event_kinds import (
+    CommandEvent,
+    GuardEvent,
+    HaltEvent,
+    ReportEvent,
+    ToolChangeEvent,
+)
 from rex_bt.safety.interrupted import (
     Interrupted,
     Resend,
@@ -90,8 +97,7 @@ class Operate(ActivityLeaf):
         if stowing is not None:
             ctx.publish_motion(stowing)
         if change_s > 0:
-            ctx.bus.emit("tool_change", from_tool=before, to_tool=self.tool,
-                         duration_s=round(change_s, 3))
+            ctx.bus.publish(ToolChangeEvent(before, self.tool, round(change_s, 3)))
             self._job = _Job("tool_change", change_s)
 
     def update(self) -> Status:
@@ -152,8 +158,8 @@ class Operate(ActivityLeaf):
             if report is not None:
                 self._receive(report)
                 self._hold(report)
-            ctx.bus.emit("halt", reason=f"{self.name} halted",
-                         q=[round(float(v), 5) for v in ctx.machine.q])
+            ctx.bus.publish(HaltEvent(f"{self.name} halted",
+                                      tuple(round(float(v), 5) for v in ctx.machine.q)))
         if new_status == Status.INVALID and self._job is not None and (
                 self._job.kind == "tool_change"):
             change_left_s = self._job.remaining_s
@@ -173,7 +179,7 @@ class Operate(ActivityLeaf):
         if self.tool in DESTRUCTIVE_TOOLS:  # the last line: nothing destructive into a zone
             refused = zone_violation(piece.volume, ctx.model, ctx.knowledge.rules.tolerance_zone_m)
             if refused is not None:
-                ctx.bus.emit("guard", guard="tolerance zone", state="refused", detail=refused)
+                ctx.bus.publish(GuardEvent("tolerance zone", "refused", refused))
                 return refused
         prepared = self.work.prepare(ctx, self.tool, piece, decision)
         if isinstance(prepared, Unworkable):
@@ -219,11 +225,10 @@ class Operate(ActivityLeaf):
         self._sent += 1
         duration = (command.duration_s if isinstance(command, ScanCommand)
                     else sum(p.duration_s for p in command.passes))
-        ctx.bus.emit("command", tool=self.tool, heading=getattr(command, "heading", "down"),
-                     volume=(command.domain if isinstance(command, ScanCommand)
-                             else command.volume).as_dict(),
-                     passes=len(getattr(command, "passes", ())), duration_s=round(duration, 3),
-                     resent=True)
+        ctx.bus.publish(CommandEvent.of(
+            self.tool, command,
+            len(command.passes) if isinstance(command, WorkCommand) else 0, duration,
+            resent=True))
         if isinstance(command, WorkCommand):
             passes = command.passes
         elif passes:  # a scan swept again: its lanes, the first after the way back
@@ -237,13 +242,11 @@ class Operate(ActivityLeaf):
 
     def _publish(self, command: Command, prepared: Prepared) -> None:
         ctx = self.ctx
-        heading = command.heading if isinstance(command, WorkCommand) else "down"
-        ctx.bus.emit("command", tool=self.tool, heading=heading, volume=command.domain.as_dict()
-                     if isinstance(command, ScanCommand) else command.volume.as_dict(),
-                     passes=len(prepared.passes), duration_s=round(prepared.duration_s, 3))
+        ctx.bus.publish(CommandEvent.of(self.tool, command, len(prepared.passes),
+                                        prepared.duration_s))
         t0 = ctx.clock_s
         for motion, work_pass in zip(prepared.motions, prepared.passes, strict=True):
-            ctx.publish_motion(motion, t0, swept=work_pass.swept.as_dict())
+            ctx.publish_motion(motion, t0, swept=work_pass.swept)
             t0 += work_pass.duration_s
 
     def _receive(self, report: Report) -> None:
@@ -251,12 +254,13 @@ class Operate(ActivityLeaf):
         ctx = self.ctx
         if isinstance(report, ScanReport):
             changes = ctx.model.integrate(report.detections)
-            ctx.bus.emit("report", kind="scan", detections=len(report.detections),
-                         faults=list(report.faults))
+            ctx.bus.publish(ReportEvent("scan", tuple(report.faults),
+                                        detections=len(report.detections)))
         else:
             changes = ctx.model.integrate(report.exposed, exposed=True)
             strikes = [c for c in report.contacts if c.destructive]
-            ctx.bus.emit("report", kind="work", removed_m3=round(report.removed_m3, 6),
-                         contacts=len(report.contacts), strikes=len(strikes),
-                         halted=report.halted, faults=list(report.faults))
+            ctx.bus.publish(ReportEvent("work", tuple(report.faults),
+                                        removed_m3=round(report.removed_m3, 6),
+                                        contacts=len(report.contacts), strikes=len(strikes),
+                                        halted=report.halted))
         ctx.publish_changes(changes)

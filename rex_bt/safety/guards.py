@@ -13,6 +13,7 @@ from py_trees.behaviour import Behaviour
 from py_trees.common import Status
 
 from rex_bt.knowledge.vocabulary import TOOL_OF, is_activity
+from rex_bt.run.event_kinds import GuardEvent
 from rex_bt.safety.monitor import GuardState, SafetyMonitor
 from rex_bt.safety.operator import Operator
 from rex_bt.safety.run_view import GuardedRun
@@ -54,7 +55,7 @@ class Guard(Behaviour):
         self.feedback_message = detail or state
         old = self.monitor.states.get(self.name)
         if old is None or old.state != state:
-            self.ctx.bus.emit("guard", guard=self.name, state=state, detail=detail)
+            self.ctx.bus.publish(GuardEvent(self.name, state, detail))
         self.monitor.states[self.name] = GuardState(state, detail)
 
 

@@ -14,6 +14,7 @@ from rex_bt.knowledge.vocabulary import ActivityName, PathName
 from rex_bt.machine import Machine, TimedMotion
 from rex_bt.run.events import EventBus
 from rex_bt.run.results import Step
+from rex_bt.world.geometry import Cuboid
 from rex_bt.world.scenario_types import SiteSpec
 
 
@@ -80,5 +81,5 @@ class GuardedRun(Protocol):
         """Count time spent only because of a halt."""
 
     def publish_motion(self, motion: TimedMotion, t0_s: float | None = None,
-                       **extra: Any) -> None:
+                       swept: Cuboid | None = None) -> None:
         """A timed arm motion as a `motion` event."""
