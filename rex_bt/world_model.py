@@ -166,7 +166,7 @@ class WorldModel:
                 self.objects[name] = obj
                 changes.append(ModelChange("object_added", name, obj.summary()))
                 continue
-            if displaced_from_map(match, det, self.map_search_m):
+            if displaced_from_map(match, det, self.map_search_m, self.site):
                 changes += self._keep_mapped_position(match, det)
             updated = self._update(match, det, exposed)
             if updated != match:
@@ -183,20 +183,21 @@ class WorldModel:
         A report's detections are of distinct objects (the sensors fuse per object), so two of
         them never update one known object. A pair is a candidate only when one side's bounds lie
         within the other's uncertainty envelope: two uncertain neighbours do not merge just
-        because their envelopes touch.
+        because their envelopes touch. The best overlap is the largest share of the two boxes'
+        union (not of volume: a big uncertain record must not take a small one's detection).
         """
         pairs: list[tuple[float, int, str]] = []
         for k, det in enumerate(detections):
             probe = det.bounds.inflated(det.uncertainty_m)
             for name, obj in sorted(self.objects.items()):
-                common = probe.intersection(obj.envelope)
-                if common is not None and (
-                    probe.overlaps(obj.bounds) or det.bounds.overlaps(obj.envelope)
-                ):
-                    pairs.append((-common.volume, k, name))
+                common = _overlap_match(det, obj)
+                if common is not None and _like(det, obj):  # no blob is taken for a pipe
+                    probe_m3, envelope_m3 = probe.volume, obj.envelope.volume
+                    share = common.volume / max(probe_m3 + envelope_m3 - common.volume, 1e-12)
+                    pairs.append((-share, k, name))
                 elif _collinear(probe, obj):  # the next stretch of a known pipe
                     pairs.append((0.0, k, name))
-                elif displaced_from_map(obj, det, self.map_search_m):  # the map was off
+                elif displaced_from_map(obj, det, self.map_search_m, self.site):  # the map was off
                     pairs.append((1.0 + _axis_gap_m(det.bounds, obj.bounds), k, name))
         out: dict[int, KnownObject] = {}
         taken: set[str] = set()
@@ -250,33 +251,70 @@ class WorldModel:
         return ModelChange("object_extended", name, self.objects[name].summary())
 
 
-def displaced_from_map(record: KnownObject, det: Detection, search_m: float) -> bool:
+def displaced_from_map(record: KnownObject, det: Detection, search_m: float,
+                       site: Cuboid | None = None) -> bool:
     """Tell whether `det` is `record` found away from where an unconfirmed map drew it.
 
     Only a map record nothing has confirmed yet, and only from a scan whose footprint spanned
-    the record's mapped place across its line (so the scan looked there and did not see it
-    where drawn). The detection lies outside the record's envelope but within `search_m` of
-    it, and is the same kind of thing: a pipe along the same axis with a similar
-    cross-section, ferrous exactly when the map's material is (the magnetometer must tell).
+    the record's mapped place across its line, as far as that place lies inside the `site`
+    (so the scan looked there and did not see it where drawn; a map may draw a line beyond
+    the site's edge). The detection lies outside the record's envelope but within `search_m`
+    of it, and is the same kind of thing: a pipe along the same axis with a similar
+    cross-section; not ferrous exactly when the map's material is not, and for a ferrous
+    record ferrous or unknown (a magnetometer that missed the pipe says nothing).
     """
     if search_m <= 0.0 or record.source != "map" or record.status != "suspected":
         return False
-    if det.scanned is None or det.ferrous is None or det.ferrous != record.ferrous:
+    if det.scanned is None or (det.ferrous != record.ferrous and not (
+            record.ferrous and det.ferrous is None)):
         return False
     probe = det.bounds.inflated(det.uncertainty_m)
-    if probe.overlaps(record.envelope) or _axis_gap_m(det.bounds, record.bounds) > search_m:
+    if _overlap_match(det, record) is not None or _collinear(probe, record):
+        return False  # found where drawn, or on its line: the map was right
+    if _axis_gap_m(det.bounds, record.bounds) > search_m:
         return False
     axis = _long_axis(record.bounds)
     if axis is None or _long_axis(det.bounds) not in (axis, None):
         return False
     across = 1 - axis if axis < 2 else None  # a vertical pipe has no plan line to span
     looked = det.scanned
-    if across is None or not (looked.lo[across] <= record.bounds.lo[across]
-                              and record.bounds.hi[across] <= looked.hi[across]):
+    if across is None:
+        return False
+    # as long as the record's stretch under the scan, give or take half: no clutter blob
+    drawn = record.bounds.intersection(looked)
+    if drawn is not None and det.bounds.size[axis] < 0.5 * drawn.size[axis]:
+        return False
+    lo, hi = record.bounds.lo[across], record.bounds.hi[across]
+    if site is not None:  # only the part of the mapped place inside the site can be looked at
+        lo = min(max(lo, site.lo[across]), site.hi[across])
+        hi = min(max(hi, site.lo[across]), site.hi[across])
+    if not looked.lo[across] <= lo + 1e-9 or not hi - 1e-9 <= looked.hi[across]:
         return False
     others = [i for i in range(3) if i != axis]
     slack = det.uncertainty_m + record.uncertainty_m + 0.025
     return all(abs(det.bounds.size[i] - record.bounds.size[i]) <= slack for i in others)
+
+
+def _overlap_match(det: Detection, obj: KnownObject) -> Cuboid | None:
+    """Where `det` and `obj` share space, when one's bounds lie in the other's envelope."""
+    probe = det.bounds.inflated(det.uncertainty_m)
+    common = probe.intersection(obj.envelope)
+    if common is not None and (probe.overlaps(obj.bounds) or det.bounds.overlaps(obj.envelope)):
+        return common
+    return None
+
+
+def _like(det: Detection, obj: KnownObject) -> bool:
+    """Whether a scan's detection could be of the pipe (or block) `obj` it overlaps.
+
+    A pipe the scan passed over shows at least half as long as its stretch under the scan; a
+    rock or a clutter echo lying over the pipe's place does not. A tool's view may be a stub.
+    """
+    axis = _long_axis(obj.bounds)
+    if det.scanned is None or axis is None:
+        return True
+    drawn = obj.bounds.intersection(det.scanned)
+    return drawn is None or det.bounds.size[axis] >= 0.5 * drawn.size[axis]
 
 
 def _long_axis(box: Cuboid) -> int | None:

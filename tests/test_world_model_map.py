@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 from rex_bt.interface import Detection
@@ -52,12 +53,13 @@ def test_without_a_search_radius_the_map_is_taken_at_its_word() -> None:
 
 
 def test_a_different_kind_of_thing_is_not_the_record() -> None:
-    """No displaced match: wrong or unknown ferrousness, a boulder, too far, or not looked at."""
+    """No displaced match: wrong ferrousness, a boulder, a short blob, too far, or not looked at."""
     model = _model(2 * FT)
     record = model.objects["gas_main"]
     true = _true_target()
     assert not displaced_from_map(record, _seen(true, ferrous=False), 2 * FT)
-    assert not displaced_from_map(record, _seen(true, ferrous=None), 2 * FT)
+    blob = Cuboid(true.lo, (true.lo[0] + 0.3, true.hi[1], true.hi[2]))  # clutter, not a pipe
+    assert not displaced_from_map(record, _seen(blob), 2 * FT)
     block = Cuboid(true.lo, (true.lo[0] + 0.4, true.lo[1] + 0.4, true.lo[2] + 0.4))
     assert not displaced_from_map(record, _seen(block), 2 * FT)
     far = Cuboid((true.lo[0], true.lo[1] + 3 * FT, true.lo[2]),
@@ -74,3 +76,21 @@ def test_map_only_records_are_believed_possible() -> None:
     model = WorldModel.from_preplan(load_scenario(WORLDS / "phantom_and_plastic.yaml").spec)
     assert model.objects["old_drain"].status == "suspected"
     assert model.objects["old_drain"].role == "obstruction"
+
+
+def test_a_magnetometer_that_missed_a_steel_pipe_does_not_hide_it() -> None:
+    """Unknown ferrousness (no magnetometer reading) may still be a ferrous record, found off."""
+    model = _model(2 * FT)
+    assert displaced_from_map(model.objects["gas_main"], _seen(_true_target(), ferrous=None),
+                              2 * FT)
+
+
+def test_a_record_drawn_beyond_the_site_edge_is_found_inside_it() -> None:
+    """The map may draw a line outside the site; a scan of the whole site looked at its edge."""
+    model = _model(4 * FT)
+    record = model.objects["gas_main"]
+    outside = Cuboid((record.bounds.lo[0], 5.5 * FT, record.bounds.lo[2]),
+                     (record.bounds.hi[0], 5.5 * FT + record.bounds.size[1], record.bounds.hi[2]))
+    beyond = replace(record, bounds=outside)
+    assert not displaced_from_map(beyond, _seen(_true_target()), 4 * FT)
+    assert displaced_from_map(beyond, _seen(_true_target()), 4 * FT, SITE)

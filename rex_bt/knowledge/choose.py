@@ -15,6 +15,11 @@ class KeyholeKnowledge(Knowledge):
 
     planner: KeyholePlanner
 
+    def after_scan(self, model: WorldModel) -> Transition:
+        """Count the scan against the map records it did not see, then the paper's rule 2."""
+        self.planner.count_looks(model)
+        return super().after_scan(model)
+
     def after_primary(self, model: WorldModel, region: str) -> Transition:
         """Rescan from the trench floor only where the closer view tightens the target."""
         if region != "top slice":

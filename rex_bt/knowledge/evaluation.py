@@ -11,6 +11,7 @@ from dataclasses import dataclass
 from rex_bt.knowledge.decisions import Decision
 from rex_bt.knowledge.planning import Planner
 from rex_bt.knowledge.site_frame import uncovered_spans
+from rex_bt.knowledge.unseen import SLIT_RULE
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world.units import format_ft_in
 from rex_bt.world_model import WorldModel
@@ -104,7 +105,8 @@ class Knowledge:
         frame = self.planner.frame(model)
         assert frame is not None
         want = frame.along_range(Cuboid.intersection(target.bounds, model.site) or target.bounds)
-        spans = [frame.along_range(d.region) for d in model.completed("secondary")]
+        spans = [frame.along_range(d.region) for d in model.completed("secondary")
+                 if d.rule != SLIT_RULE]  # the slit stops above the target: no exposure
         missing = uncovered_spans(spans, want)
         covered = (want[1] - want[0]) - sum(b - a for a, b in missing)
         if covered >= (want[1] - want[0]) - 1e-3:

@@ -15,11 +15,13 @@ Then rule 8 stops as soon as the trench runs the target's length.
 from __future__ import annotations
 
 from rex_bt.knowledge.decisions import Decision
+from rex_bt.knowledge.fallbacks import FALLBACK, SCAN_CLOSE_STANDOFF_M
 from rex_bt.knowledge.planning import Planner, ToolSizes
 from rex_bt.knowledge.rulebook import Rulebook
 from rex_bt.knowledge.selp import _merge_and_number
 from rex_bt.knowledge.site_frame import TargetFrame
 from rex_bt.knowledge.trench import AugerBlock, Span, Station, Zone, auger_blocks
+from rex_bt.knowledge.unseen import LookRules, empty_looks, extend_crossings, slit_decision
 from rex_bt.run.tally import Tally
 from rex_bt.strategies import _subtract
 from rex_bt.world.geometry import Cuboid
@@ -53,7 +55,11 @@ class KeyholePlanner(Planner):
         self._coarse: Cuboid | None = None  # the target's envelope before the probe
         self._rescan_checked = False
         self._rescan: Decision | None = None
-        self.note = ""  # why no rescan was made, for the next decision's reason
+        self._slit: Decision | None = None  # the air-knife slit before the auger (issue 13)
+        self._slit_planned = False
+        self._slit_sent = False
+        self._looks: dict[str, tuple[float, ...]] = {}  # record -> heights of empty looks [m]
+        self.note = ""  # what the next decision's reason should add (no rescan, map records)
 
     # -- geometry --------------------------------------------------------------------------
     @property
@@ -115,9 +121,46 @@ class KeyholePlanner(Planner):
         frame = self.frame(model)
         if frame is None:
             return None
+        if self._slit_first(model, frame):
+            return None  # the slit is the next secondary, before any auger work
         if self._primary is None:
+            if self._slit is not None and self._slit.domain is not None:
+                ran_on = extend_crossings(model, frame, self._slit.domain)
+                if ran_on:
+                    self.add_note(f"the slit uncovered {', '.join(ran_on)}: believed to run on "
+                                  "across the site")
             self._primary = self._plan_auger(model, frame)
-        return self._primary.pop(0) if self._primary else None
+        return self._with_note(self._primary.pop(0)) if self._primary else None
+
+    def add_note(self, text: str) -> None:
+        """Say `text` in the next decision's reason."""
+        self.note = f"{self.note}; {text}" if self.note else text
+
+    def _slit_first(self, model: WorldModel, frame: TargetFrame) -> bool:
+        """True while the rulebook's slit is planned and not yet sent."""
+        if not (self.rules.keyhole_slit and self.tools.sensors_may_miss) or (
+                self._primary is not None):
+            return False
+        if not self._slit_planned:
+            self._slit_planned = True
+            _, _, knife = self._widths(frame)
+            bottom = max(model.site.lo[2], frame.target.hi[2] + self.zone_m)
+            self._slit = slit_decision(model, frame, self._along(model, frame), knife, bottom)
+            self._slit_sent = self._slit is None
+        return not self._slit_sent
+
+    def count_looks(self, model: WorldModel) -> None:
+        """The scan just done, counted against the map records it covered and did not see."""
+        scans = model.completed("scan")
+        if not scans or self.rules.map_trusted_range_m <= 0.0:
+            return
+        scan = scans[-1]
+        standoff = (SCAN_CLOSE_STANDOFF_M if scan.rule == FALLBACK + "scan_closer"
+                    else self.tools.scanner_standoff_m)
+        rules = LookRules(self.rules.map_trusted_range_m, self.rules.map_clear_after_looks)
+        for text in empty_looks(model, scan.region, scan.region.hi[2] + standoff, rules,
+                                self._looks):
+            self.add_note(text)
 
     def _plan_auger(self, model: WorldModel, frame: TargetFrame) -> list[Decision]:
         width, length, _ = self._widths(frame)
@@ -253,6 +296,10 @@ class KeyholePlanner(Planner):
         frame = self.frame(model)
         if frame is None:
             return None
+        if self._slit_first(model, frame):
+            self._slit_sent = True
+            assert self._slit is not None
+            return self._with_note(self._slit)
         if self._probe is not None and not self._probe_sent:
             self._probe_sent = True
             return self._with_note(self._probe)

@@ -32,8 +32,11 @@ keyhole:
   zone_margin: 0.5                 # the auger keeps this much more than the zone (its arm's sag)
   probe_above_uncertainty: 1       # less sure of the target than this: an air-knife probe first
   rescan_min_gain: 1               # rescan from the trench floor only to tighten by this much
+  slit: true                       # issue 13: sensors that may miss: the air knife slits first
 map:
-  search_radius: 24                # a scan finding a mapped pipe up to 2 ft off the map moves it
+  search_radius: 48                # a scan finding a mapped pipe up to 4 ft off the map moves it
+  trusted_range: 36                # an empty scan counts against a record only from this close
+  clear_after_empty_looks: 2       # so many empty looks, from different heights, clear a record
 motion:
   blend_waypoints: true            # motions pass their waypoints moving (issue 12, item 3)
 health:                            # paper 2.3.2, status monitoring: what follows a fault

@@ -55,6 +55,10 @@ class Rulebook:
     keyhole_probe_uncertainty_m: float = 0.0254  # probe the target when less sure than this
     keyhole_rescan_gain_m: float = 0.0254  # rescan only when the view tightens this much
     map_search_m: float = 0.0  # a scan may find a mapped record this far off the map (0: never)
+    map_trusted_range_m: float = 0.0  # an empty scan counts against a record this close (0: none)
+    map_clear_after_looks: int = 0  # empty looks from different heights that clear a record
+    keyhole_slit: bool = False  # the air knife slits the trench's middle before the auger
+    keyhole_rescan_step_m: float = 0.0  # rescan after a layer this much deeper (0: once, at end)
 
 
 _SCHEMA: dict[str, dict[str, str]] = {
@@ -76,18 +80,23 @@ _OPTIONAL: dict[str, dict[str, str]] = {  # sections a rulebook may leave out (d
                "primary": "action", "secondary": "action"},
     "motion": {"blend_waypoints": "bool"},
     "keyhole": {"margin_beyond_target": "length", "zone_margin": "length",
-                "probe_above_uncertainty": "length", "rescan_min_gain": "length"},
-    "map": {"search_radius": "length"},  # issue 13: trust a scan over a map that is off
+                "probe_above_uncertainty": "length", "rescan_min_gain": "length",
+                "slit": "bool", "rescan_step": "length"},
+    # issue 13: trust a scan over a map that is off; clear a record only after empty looks
+    "map": {"search_radius": "length", "trusted_range": "length",
+            "clear_after_empty_looks": "int"},
 }
 _OPTIONAL_FIELDS = {  # optional rule -> Rulebook field
     "health": {"gas_alarm_ppm": "gas_alarm_ppm", "scanner_sensor": "on_scanner_sensor_fault",
                "scanner": "on_scanner_fault", "primary": "on_primary_fault",
                "secondary": "on_secondary_fault"},
     "motion": {"blend_waypoints": "blend_waypoints"},
-    "map": {"search_radius": "map_search_m"},
+    "map": {"search_radius": "map_search_m", "trusted_range": "map_trusted_range_m",
+            "clear_after_empty_looks": "map_clear_after_looks"},
     "keyhole": {"margin_beyond_target": "keyhole_margin_m", "zone_margin": "keyhole_zone_margin_m",
                 "probe_above_uncertainty": "keyhole_probe_uncertainty_m",
-                "rescan_min_gain": "keyhole_rescan_gain_m"},
+                "rescan_min_gain": "keyhole_rescan_gain_m", "slit": "keyhole_slit",
+                "rescan_step": "keyhole_rescan_step_m"},
 }
 # The range of every kind of number (lengths in metres): a rulebook length beyond 100 m, a scan
 # count beyond 100 or a gas alarm above 1e6 ppm (all gas) is a typo, not a rule. NaN and inf are

@@ -69,6 +69,7 @@ def build_context(
         (t.scanner.head_x_m, t.scanner.head_y_m),
         t.scanner.standoff_m,
         min(s.accuracy_m for s in t.scanner.sensors),
+        spec.sensors_may_miss,
     )
     ctx = RunContext(
         scenario=spec,

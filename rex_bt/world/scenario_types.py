@@ -162,6 +162,8 @@ class SiteSpec:
     target_name: str  # the work order: which object to expose, by its name on the map
     utility_map: UtilityMap
     faults: tuple[Fault, ...] = field(default=())
+    # the scanner's data sheet: it may miss what is in range (a realistic ground), or never does
+    sensors_may_miss: bool = False
 
 
 @dataclass(frozen=True)
@@ -207,7 +209,8 @@ class Scenario:
     def spec(self) -> SiteSpec:
         """The part of the file the supervisor may read."""
         return SiteSpec(self.name, self.source, self.site, self.tools, self.truck,
-                        self.target.name, self.utility_map, self.faults)
+                        self.target.name, self.utility_map, self.faults,
+                        self.physics.sensing == "realistic")
 
     @property
     def truth(self) -> GroundTruth:
