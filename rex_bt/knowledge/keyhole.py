@@ -14,14 +14,13 @@ Then rule 8 stops as soon as the trench runs the target's length.
 
 from __future__ import annotations
 
+from rex_bt.knowledge import unseen
 from rex_bt.knowledge.decisions import Decision
-from rex_bt.knowledge.fallbacks import FALLBACK, SCAN_CLOSE_STANDOFF_M
 from rex_bt.knowledge.planning import Planner, ToolSizes
 from rex_bt.knowledge.rulebook import Rulebook
 from rex_bt.knowledge.selp import _merge_and_number
-from rex_bt.knowledge.site_frame import TargetFrame
+from rex_bt.knowledge.site_frame import TargetFrame, lance_wide, merge_along
 from rex_bt.knowledge.trench import AugerBlock, Span, Station, Zone, auger_blocks
-from rex_bt.knowledge.unseen import LookRules, empty_looks, extend_crossings, slit_decision
 from rex_bt.run.tally import Tally
 from rex_bt.strategies import _subtract
 from rex_bt.world.geometry import Cuboid
@@ -58,6 +57,7 @@ class KeyholePlanner(Planner):
         self._slit: Decision | None = None  # the air-knife slit before the auger (issue 13)
         self._slit_planned = False
         self._slit_sent = False
+        self._no_deeper = False  # a deeper rescan was found not to fit
         self._looks: dict[str, tuple[float, ...]] = {}  # record -> heights of empty looks [m]
         self.note = ""  # what the next decision's reason should add (no rescan, map records)
 
@@ -125,11 +125,13 @@ class KeyholePlanner(Planner):
             return None  # the slit is the next secondary, before any auger work
         if self._primary is None:
             if self._slit is not None and self._slit.domain is not None:
-                ran_on = extend_crossings(model, frame, self._slit.domain)
+                ran_on = unseen.extend_crossings(model, frame, self._slit.domain)
                 if ran_on:
                     self.add_note(f"the slit uncovered {', '.join(ran_on)}: believed to run on "
                                   "across the site")
-            self._primary = self._plan_auger(model, frame)
+            dug = model.working_regions()
+            self._primary = [d for d in self._plan_auger(model, frame) if d.domain is None
+                             or not any(w.contains(d.domain) for w in dug)]
         return self._with_note(self._primary.pop(0)) if self._primary else None
 
     def add_note(self, text: str) -> None:
@@ -145,21 +147,15 @@ class KeyholePlanner(Planner):
             self._slit_planned = True
             _, _, knife = self._widths(frame)
             bottom = max(model.site.lo[2], frame.target.hi[2] + self.zone_m)
-            self._slit = slit_decision(model, frame, self._along(model, frame), knife, bottom)
+            along = self._along(model, frame)
+            self._slit = unseen.slit_decision(model, frame, along, knife, bottom)
             self._slit_sent = self._slit is None
         return not self._slit_sent
 
     def count_looks(self, model: WorldModel) -> None:
         """The scan just done, counted against the map records it covered and did not see."""
-        scans = model.completed("scan")
-        if not scans or self.rules.map_trusted_range_m <= 0.0:
-            return
-        scan = scans[-1]
-        standoff = (SCAN_CLOSE_STANDOFF_M if scan.rule == FALLBACK + "scan_closer"
-                    else self.tools.scanner_standoff_m)
-        rules = LookRules(self.rules.map_trusted_range_m, self.rules.map_clear_after_looks)
-        for text in empty_looks(model, scan.region, scan.region.hi[2] + standoff, rules,
-                                self._looks):
+        for text in unseen.count_last_scan(model, self.rules, self.tools.scanner_standoff_m,
+                                           self._looks):
             self.add_note(text)
 
     def _plan_auger(self, model: WorldModel, frame: TargetFrame) -> list[Decision]:
@@ -251,7 +247,25 @@ class KeyholePlanner(Planner):
 
     # -- rescan ----------------------------------------------------------------------------
     def rescan_decision(self, model: WorldModel) -> Decision | None:
-        """Once the auger is done: a scan of the trench floor, if it fits and tightens enough."""
+        """Once the auger is done: a scan of the trench floor, if it fits and tightens enough.
+
+        With a rulebook `rescan_step` and a scanner that may miss, after every auger layer
+        instead: a scan from the floor
+        once it lies that much below the last scan's (`unseen.deeper_rescan`), and the rest of
+        the auger's trench planned again from what it showed.
+        """
+        if self.rules.keyhole_rescan_step_m > 0.0 and self.tools.sensors_may_miss:
+            if self._primary is None or self._no_deeper:
+                return None
+            head = self.tools.scanner_head_m
+            self._rescan, why = unseen.deeper_rescan(model, head, SCAN_WALL_MARGIN_M,
+                                              self.rules.keyhole_rescan_step_m)
+            if why:
+                self._no_deeper = True  # the trench only narrows going down
+                self.add_note(why)
+            if self._rescan is not None and self._primary:
+                self._primary = None  # planned again, below what is dug, once it is seen
+            return self._rescan
         if self._rescan_checked or self._primary is None or self._primary:
             return None
         self._rescan_checked = True
@@ -342,11 +356,11 @@ class KeyholePlanner(Planner):
         for done in model.working_regions():
             pieces = [q for p in pieces for q in _subtract(p, done, self.tally)]
         # thin across or in depth: no shell cell in it; thin along it still closes the length
-        pieces = [_lance_wide(p, frame, across, knife / 2) for p in pieces
+        pieces = [lance_wide(p, frame, across, knife / 2) for p in pieces
                   if p.size[frame.across] >= MIN_PIECE_M and p.size[2] >= MIN_PIECE_M]
         pieces.sort(key=lambda p: (round(frame.along_range(p)[0], 4), -p.hi[2]))
         out: list[Decision] = []
-        for k, piece in enumerate(_merge_along(pieces, frame), start=1):
+        for k, piece in enumerate(merge_along(pieces, frame), start=1):
             out += self._selp_piece(model, frame, piece, k)
         return out
 
@@ -384,31 +398,3 @@ class KeyholePlanner(Planner):
                 f"air knife beneath {names} toward the target, {where}, "
                 f"{_depths((beneath.lo[2], beneath.hi[2]), top)}", beneath, "down"))
         return out
-
-
-def _lance_wide(piece: Cuboid, frame: TargetFrame, trench: Span, min_m: float) -> Cuboid:
-    """A sliver beside the auger's block, widened into the dug block so the lance fits it."""
-    lo, hi = frame.across_range(piece)
-    if hi - lo >= min_m:
-        return piece
-    if abs(lo - trench[0]) < 1e-6:  # on the trench's near wall: grow toward its middle
-        hi = min(lo + min_m, trench[1])
-    else:
-        lo = max(hi - min_m, trench[0])
-    return frame.box(frame.along_range(piece), (lo, hi), (piece.lo[2], piece.hi[2]))
-
-
-def _merge_along(pieces: list[Cuboid], frame: TargetFrame) -> list[Cuboid]:
-    """Join pieces that meet end to end along the trench with the same section."""
-    out: list[Cuboid] = []
-    for p in pieces:
-        last = out[-1] if out else None
-        if (last is not None and abs(frame.along_range(last)[1] - frame.along_range(p)[0]) < 1e-6
-                and frame.across_range(last) == frame.across_range(p)
-                and (last.lo[2], last.hi[2]) == (p.lo[2], p.hi[2])):
-            a = (frame.along_range(last)[0], frame.along_range(p)[1])
-            out[-1] = frame.box(a, frame.across_range(p), (p.lo[2], p.hi[2]))
-        else:
-            out.append(p)
-    return out
-

@@ -33,6 +33,7 @@ keyhole:
   probe_above_uncertainty: 1       # less sure of the target than this: an air-knife probe first
   rescan_min_gain: 1               # rescan from the trench floor only to tighten by this much
   slit: true                       # issue 13: sensors that may miss: the air knife slits first
+  rescan_step: 12                  # ... and a scan from every trench floor 12 in deeper, if it fits
 map:
   search_radius: 48                # a scan finding a mapped pipe up to 4 ft off the map moves it
   trusted_range: 36                # an empty scan counts against a record only from this close

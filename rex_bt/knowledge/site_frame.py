@@ -92,3 +92,32 @@ def uncovered_spans(
     if want[1] - end > min_m:
         out.append((end, want[1]))
     return out
+
+
+def lance_wide(piece: Cuboid, frame: TargetFrame, trench: tuple[float, float], min_m: float
+               ) -> Cuboid:
+    """A sliver beside the auger's block, widened into the dug block so the lance fits it."""
+    lo, hi = frame.across_range(piece)
+    if hi - lo >= min_m:
+        return piece
+    if abs(lo - trench[0]) < 1e-6:  # on the trench's near wall: grow toward its middle
+        hi = min(lo + min_m, trench[1])
+    else:
+        lo = max(hi - min_m, trench[0])
+    return frame.box(frame.along_range(piece), (lo, hi), (piece.lo[2], piece.hi[2]))
+
+
+def merge_along(pieces: list[Cuboid], frame: TargetFrame) -> list[Cuboid]:
+    """Join pieces that meet end to end along the trench with the same section."""
+    out: list[Cuboid] = []
+    for p in pieces:
+        last = out[-1] if out else None
+        if (last is not None and abs(frame.along_range(last)[1] - frame.along_range(p)[0]) < 1e-6
+                and frame.across_range(last) == frame.across_range(p)
+                and (last.lo[2], last.hi[2]) == (p.lo[2], p.hi[2])):
+            a = (frame.along_range(last)[0], frame.along_range(p)[1])
+            out[-1] = frame.box(a, frame.across_range(p), (p.lo[2], p.hi[2]))
+        else:
+            out.append(p)
+    return out
+

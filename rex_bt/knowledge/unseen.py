@@ -15,6 +15,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from rex_bt.knowledge.decisions import Decision
+from rex_bt.knowledge.fallbacks import FALLBACK, SCAN_CLOSE_STANDOFF_M
+from rex_bt.knowledge.rulebook import Rulebook
 from rex_bt.knowledge.site_frame import TargetFrame
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world.units import m_to_in
@@ -80,6 +82,19 @@ class LookRules:
     clear_after: int  # this many empty looks from different heights clear a record (0: never)
 
 
+def count_last_scan(model: WorldModel, rules: Rulebook, standoff_m: float,
+                    looks: dict[str, tuple[float, ...]]) -> list[str]:
+    """`empty_looks` for the scan just completed, from the height its array swept at."""
+    scans = model.completed("scan")
+    if not scans or rules.map_trusted_range_m <= 0.0:
+        return []
+    scan = scans[-1]
+    if scan.rule == FALLBACK + "scan_closer":
+        standoff_m = SCAN_CLOSE_STANDOFF_M
+    return empty_looks(model, scan.region, scan.region.hi[2] + standoff_m,
+                       LookRules(rules.map_trusted_range_m, rules.map_clear_after_looks), looks)
+
+
 def empty_looks(model: WorldModel, scan: Cuboid, sensor_z_m: float, rules: LookRules,
                 looks: dict[str, tuple[float, ...]]) -> list[str]:
     """Count this scan against the map records it covered and did not see; notes for the listing.
@@ -115,3 +130,33 @@ def empty_looks(model: WorldModel, scan: Cuboid, sensor_z_m: float, rules: LookR
                          f"possible there, {_in(obj.uncertainty_m)} about the record, and kept "
                          "clear of the auger")
     return notes
+
+
+def deeper_rescan(model: WorldModel, head_m: tuple[float, float], wall_margin_m: float,
+                  step_m: float) -> tuple[Decision | None, str]:
+    """A scan from the deepest trench floor once it lies `step_m` below the last scan's floor.
+
+    Closer, every sensor has a new chance at what lies beneath, and the soil between is no
+    longer in the way. The scanner's head must fit the floor with its housing off the walls.
+    Returns the decision, or None and why not (empty when the floor is not deep enough yet).
+    """
+    scans = model.completed("scan")
+    floors = [d.region for d in model.completed("primary") if d.name.startswith("trench")]
+    if not scans or not floors or model.target is None:
+        return None, ""
+    floor = min(floors, key=lambda r: (r.lo[2], -r.volume))
+    last_z = scans[-1].region.hi[2]
+    if last_z - floor.lo[2] < step_m:
+        return None, ""
+    if floor.size[0] < head_m[0] + 2 * wall_margin_m or floor.size[1] < head_m[1] + 2 * (
+            wall_margin_m):
+        return None, (f"no rescan from {_in(-floor.lo[2])} down: the scanner head "
+                      f"({_in(head_m[0])} x {_in(head_m[1])}) does not fit the "
+                      f"{_in(min(floor.size[0], floor.size[1]))} trench; the slit and the air "
+                      "knife stand in for it")
+    domain = floor.inflated(-wall_margin_m).with_face(2, 0, floor.lo[2] - 0.001)
+    domain = domain.with_face(2, 1, floor.lo[2])
+    why = (f"scan again from the trench floor {_in(-floor.lo[2])} down, "
+           f"{_in(last_z - floor.lo[2])} below the last scan: closer, the sensors have a new "
+           "chance at what lies beneath")
+    return Decision("scan", "trench floor", "keyhole::rescan_deeper", why, domain, "down"), ""
