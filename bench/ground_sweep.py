@@ -1,9 +1,11 @@
 """Sweep the map's error and the radar's miss rate (issue 13); print a table, save a plot.
 
-Run by hand (minutes): `PYTHONPATH=. python bench/ground_sweep.py docs/ground_sweep.png`.
+Run by hand (tens of minutes): `PYTHONPATH=. python bench/ground_sweep.py docs/ground_sweep.png`.
 The world is the paper's site in a realistic ground: the steel gas main mapped `offset` off its
 line (claiming 3 in) and a 3 in plastic water line mapped with the same error; the soil's radar
-attenuation sets how often radar misses the plastic line.
+attenuation sets how often radar misses the plastic line. Each cell runs under the rulebooks
+`RULES` lists (`keyhole`: the slit before the auger; add `improved` for the paper's digging with
+the scan trusted over the map), one seed per cell: an illustration, not a statistic.
 """
 
 from __future__ import annotations
@@ -17,7 +19,8 @@ from rex_bt.world.scenario import DEFAULT_SENSORS, load_scenario_text
 
 OFFSETS_FT = (0.0, 0.5, 1.0, 2.0)
 ATTENUATIONS_DB_M = (2.0, 16.0, 24.0)
-SEEDS = (0, 1)
+SEEDS = (0,)
+RULES = ("keyhole",)
 WORLD = """name: sweep
 units: ft
 site: {{length_x: 5, width_y: 5, depth: 5}}
@@ -46,24 +49,27 @@ def radar_miss(att_db_m: float) -> float:
 
 
 def main(out: str | None) -> None:
-    """Run the sweep under `improved` (volume control) and print one row per cell."""
+    """Run the sweep under each rulebook (volume control) and print one row per cell."""
     rows = []
-    print("offset_ft  radar_miss  strikes  undetected  misplaced  planner  excavated%  exposed%")
-    for att in ATTENUATIONS_DB_M:
-        miss = radar_miss(att)
-        for off in OFFSETS_FT:
-            runs = [run_scenario(load_scenario_text(WORLD.format(att=att, off=-off)),
-                                 strategy="volume", rules="improved", seed=s).stats
-                    for s in SEEDS]
-            n = len(runs)
-            row = (off, miss, sum(r.strikes for r in runs) / n,
-                   sum(r.strikes_undetected for r in runs) / n,
-                   sum(r.strikes_misplaced for r in runs) / n,
-                   sum(r.strikes_planner for r in runs) / n,
-                   sum(r.excavated_pct for r in runs) / n,
-                   sum(r.target_exposed_pct for r in runs) / n)
-            rows.append(row)
-            print("  ".join(f"{v:9.2f}" for v in row), flush=True)
+    print("rules     offset_ft  radar_miss  strikes  undetected  misplaced  planner  excavated%  "
+          "exposed%  minutes")
+    for k, rules in enumerate(RULES):
+        for att in ATTENUATIONS_DB_M:
+            miss = radar_miss(att)
+            for off in OFFSETS_FT:
+                runs = [run_scenario(load_scenario_text(WORLD.format(att=att, off=-off)),
+                                     strategy="volume", rules=rules, seed=s).stats
+                        for s in SEEDS]
+                n = len(runs)
+                row = (float(k), off, miss, sum(r.strikes for r in runs) / n,
+                       sum(r.strikes_undetected for r in runs) / n,
+                       sum(r.strikes_misplaced for r in runs) / n,
+                       sum(r.strikes_planner for r in runs) / n,
+                       sum(r.excavated_pct for r in runs) / n,
+                       sum(r.target_exposed_pct for r in runs) / n,
+                       sum(r.sim_time_s for r in runs) / n / 60.0)
+                rows.append(row)
+                print(f"{rules:9s} " + "  ".join(f"{v:9.2f}" for v in row[1:]), flush=True)
     if out is not None:
         _plot(rows, Path(out))
 
@@ -74,16 +80,22 @@ def _plot(rows: list[tuple[float, ...]], path: Path) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(9, 3.6))
-    for miss in sorted({r[1] for r in rows}):
-        mine = [r for r in rows if r[1] == miss]
-        label = f"radar misses plastic {100 * miss:.0f} %"
-        ax1.plot([r[0] for r in mine], [r[2] for r in mine], "o-", label=label)
-        ax2.plot([r[0] for r in mine], [r[6] for r in mine], "o-", label=label)
-    ax1.set(xlabel="map error [ft] (map claims 3 in)", ylabel="strikes per run")
-    ax2.set(xlabel="map error [ft] (map claims 3 in)", ylabel="excavated [% of site]")
-    ax1.legend(fontsize=8)
-    fig.suptitle("improved rules, realistic ground: what a worse survey costs", fontsize=10)
+    fig, axes = plt.subplots(1, 3, figsize=(12, 3.8))
+    panels = ((3, "strikes per run"), (7, "excavated [% of site]"), (9, "simulated time [min]"))
+    colours = ("tab:blue", "tab:orange", "tab:red")
+    for k, rules in enumerate(RULES):
+        style = "o--" if rules == "improved" else "s-"
+        for colour, miss in zip(colours, sorted({r[2] for r in rows}), strict=False):
+            mine = [r for r in rows if r[0] == k and r[2] == miss]
+            label = f"{rules}, radar misses plastic {100 * miss:.0f} %"
+            for ax, (col, _) in zip(axes, panels, strict=True):
+                ax.plot([r[1] for r in mine], [r[col] for r in mine], style, color=colour,
+                        label=label)
+    for ax, (_, name) in zip(axes, panels, strict=True):
+        ax.set(xlabel="map error [ft] (map claims 3 in)", ylabel=name)
+    axes[0].legend(fontsize=7)
+    fig.suptitle(f"realistic ground, {', '.join(RULES)} rules: what a worse survey costs",
+                 fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     print(f"plot: {path}")

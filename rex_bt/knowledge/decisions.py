@@ -6,6 +6,8 @@ from dataclasses import dataclass
 
 from rex_bt.world.geometry import Cuboid
 
+SLIT_RULE = "keyhole::slit"  # the air-knife slit before the auger: it exposes nothing of the target
+
 
 @dataclass(frozen=True)
 class Decision:

@@ -8,10 +8,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from rex_bt.knowledge.decisions import Decision
+from rex_bt.knowledge.decisions import SLIT_RULE, Decision
 from rex_bt.knowledge.planning import Planner
 from rex_bt.knowledge.site_frame import uncovered_spans
-from rex_bt.knowledge.unseen import SLIT_RULE
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world.units import format_ft_in
 from rex_bt.world_model import WorldModel

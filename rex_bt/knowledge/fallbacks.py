@@ -13,7 +13,7 @@ import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
-from rex_bt.knowledge.decisions import Decision
+from rex_bt.knowledge.decisions import SLIT_RULE, Decision
 from rex_bt.knowledge.planning import Planner
 from rex_bt.knowledge.site_frame import uncovered_spans
 from rex_bt.world.geometry import Cuboid
@@ -234,7 +234,8 @@ def secondary_trench(attempts: Sequence[Attempt], view: FallbackView) -> Decisio
     if frame is None:
         return None
     target = frame.target.intersection(model.site) or frame.target
-    spans = [frame.along_range(d.region) for d in model.completed("secondary")]
+    spans = [frame.along_range(d.region) for d in model.completed("secondary")
+             if d.rule != SLIT_RULE]  # the slit stops above the target
     failed = [d.domain for d in view.offered if d.rule == FALLBACK + "secondary_trench"]
     beyond = planner.rules.beyond_target_m
     across = (max(target.lo[frame.across] - beyond, model.site.lo[frame.across]),

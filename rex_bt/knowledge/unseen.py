@@ -14,7 +14,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from rex_bt.knowledge.decisions import Decision
+from rex_bt.knowledge.decisions import SLIT_RULE, Decision
 from rex_bt.knowledge.fallbacks import FALLBACK, SCAN_CLOSE_STANDOFF_M
 from rex_bt.knowledge.rulebook import Rulebook
 from rex_bt.knowledge.site_frame import TargetFrame
@@ -22,7 +22,9 @@ from rex_bt.world.geometry import Cuboid
 from rex_bt.world.units import m_to_in
 from rex_bt.world_model import AS_MAPPED, WorldModel
 
-SLIT_RULE = "keyhole::slit"
+__all__ = ["SLIT_RULE", "LookRules", "count_last_scan", "deeper_rescan", "empty_looks",
+           "extend_crossings", "slit_decision"]
+
 WALL_TOUCH_M = 0.03  # an uncovered object this close to both slit walls runs through them [m]
 MIN_SLIT_M = 0.05  # a slit shallower than this is not worth a tool change [m]
 
