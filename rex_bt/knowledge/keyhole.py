@@ -6,8 +6,7 @@
    envelope and the air knife uncovers a full cross-section there (the *probe*): the exposure
    tightens the target along its whole length, so the rest of the air-knife trench is narrow.
 3. A rescan from the trench floor only where the scanner fits and the closer view tightens the
-   target by more than the rulebook asks (`rescan_decision`); with a scanner that may miss, an
-   air-knife slit before the auger and rescans as the floor descends (`unseen`, issue 13).
+   target enough (`rescan_decision`); a scanner that may miss: a slit first, rescans (`unseen`).
 4. The air knife: what is left of the trench, all inside tolerance zones, around and beneath what
    lies in its path (SELP step 3 merges close obstacles), along the trench from the probe's end.
 """
@@ -353,8 +352,8 @@ class KeyholePlanner(Planner):
         top = model.floor_z_m()
         bottom = max(model.site.lo[2], frame.target.lo[2])
         pieces = [frame.box(along, across, (bottom, top))]
-        for done in [d.region for d in model.completed() if d.activity != "scan"
-                     and d.rule != SLIT_RULE]:  # the knife passes the slit again: rule 8's span
+        for done in [d.region for d in model.completed() if d.activity != "scan" and d.rule
+                     != SLIT_RULE]:  # the knife passes the slit again: rule 8 needs its span
             pieces = [q for p in pieces for q in _subtract(p, done, self.tally)]
         # thin across or in depth: no shell cell in it; thin along it still closes the length
         pieces = [lance_wide(p, frame, across, knife / 2) for p in pieces
