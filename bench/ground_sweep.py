@@ -93,6 +93,7 @@ def _plot(rows: list[tuple[float, ...]], path: Path) -> None:
                         label=label)
     for ax, (_, name) in zip(axes, panels, strict=True):
         ax.set(xlabel="map error [ft] (map claims 3 in)", ylabel=name)
+    axes[0].set_ylim(bottom=0.0, top=max(1.0, *(r[3] for r in rows)))
     axes[0].legend(fontsize=7)
     fig.suptitle(f"realistic ground, {', '.join(RULES)} rules: what a worse survey costs",
                  fontsize=10)
