@@ -6,19 +6,19 @@
    envelope and the air knife uncovers a full cross-section there (the *probe*): the exposure
    tightens the target along its whole length, so the rest of the air-knife trench is narrow.
 3. A rescan from the trench floor only where the scanner fits and the closer view tightens the
-   target by more than the rulebook asks (`KeyholeKnowledge`, `rescan_decision`).
+   target enough (`rescan_decision`); a scanner that may miss: a slit first, rescans (`unseen`).
 4. The air knife: what is left of the trench, all inside tolerance zones, around and beneath what
    lies in its path (SELP step 3 merges close obstacles), along the trench from the probe's end.
-Then rule 8 stops as soon as the trench runs the target's length.
 """
 
 from __future__ import annotations
 
-from rex_bt.knowledge.decisions import Decision
+from rex_bt.knowledge import unseen
+from rex_bt.knowledge.decisions import SLIT_RULE, Decision
 from rex_bt.knowledge.planning import Planner, ToolSizes
 from rex_bt.knowledge.rulebook import Rulebook
 from rex_bt.knowledge.selp import _merge_and_number
-from rex_bt.knowledge.site_frame import TargetFrame
+from rex_bt.knowledge.site_frame import TargetFrame, lance_wide, merge_along
 from rex_bt.knowledge.trench import AugerBlock, Span, Station, Zone, auger_blocks
 from rex_bt.run.tally import Tally
 from rex_bt.strategies import _subtract
@@ -53,7 +53,12 @@ class KeyholePlanner(Planner):
         self._coarse: Cuboid | None = None  # the target's envelope before the probe
         self._rescan_checked = False
         self._rescan: Decision | None = None
-        self.note = ""  # why no rescan was made, for the next decision's reason
+        self._slit: Decision | None = None  # the air-knife slit before the auger (issue 13)
+        self._slit_planned = False
+        self._slit_sent = False
+        self._no_deeper = False  # a deeper rescan was found not to fit
+        self._looks: dict[str, tuple[float, ...]] = {}  # record -> heights of empty looks [m]
+        self.note = ""  # what the next decision's reason should add (no rescan, map records)
 
     # -- geometry --------------------------------------------------------------------------
     @property
@@ -115,9 +120,42 @@ class KeyholePlanner(Planner):
         frame = self.frame(model)
         if frame is None:
             return None
+        if self._slit_first(model, frame):
+            return None  # the slit is the next secondary, before any auger work
         if self._primary is None:
-            self._primary = self._plan_auger(model, frame)
-        return self._primary.pop(0) if self._primary else None
+            if self._slit is not None and self._slit.domain is not None:
+                ran_on = unseen.extend_crossings(model, frame, self._slit.domain)
+                if ran_on:
+                    self.add_note(f"the slit uncovered {', '.join(ran_on)}: believed to run on "
+                                  "across the site")
+            dug = model.working_regions()
+            self._primary = [d for d in self._plan_auger(model, frame) if d.domain is None
+                             or not any(w.contains(d.domain) for w in dug)]
+        return self._with_note(self._primary.pop(0)) if self._primary else None
+
+    def add_note(self, text: str) -> None:
+        """Say `text` in the next decision's reason."""
+        self.note = f"{self.note}; {text}" if self.note else text
+
+    def _slit_first(self, model: WorldModel, frame: TargetFrame) -> bool:
+        """True while the rulebook's slit is planned and not yet sent."""
+        if not (self.rules.keyhole_slit and self.tools.sensors_may_miss) or (
+                self._primary is not None):
+            return False
+        if not self._slit_planned:
+            self._slit_planned = True
+            _, _, knife = self._widths(frame)
+            bottom = max(model.site.lo[2], frame.target.hi[2] + self.zone_m)
+            along = self._along(model, frame)
+            self._slit = unseen.slit_decision(model, frame, along, knife, bottom)
+            self._slit_sent = self._slit is None
+        return not self._slit_sent
+
+    def count_looks(self, model: WorldModel) -> None:
+        """The scan just done, counted against the map records it covered and did not see."""
+        for text in unseen.count_last_scan(model, self.rules, self.tools.scanner_standoff_m,
+                                           self._looks):
+            self.add_note(text)
 
     def _plan_auger(self, model: WorldModel, frame: TargetFrame) -> list[Decision]:
         width, length, _ = self._widths(frame)
@@ -208,7 +246,25 @@ class KeyholePlanner(Planner):
 
     # -- rescan ----------------------------------------------------------------------------
     def rescan_decision(self, model: WorldModel) -> Decision | None:
-        """Once the auger is done: a scan of the trench floor, if it fits and tightens enough."""
+        """Once the auger is done: a scan of the trench floor, if it fits and tightens enough.
+
+        With a rulebook `rescan_step` and a scanner that may miss, after every auger layer
+        instead: a scan from the floor
+        once it lies that much below the last scan's (`unseen.deeper_rescan`), and the rest of
+        the auger's trench planned again from what it showed.
+        """
+        if self.rules.keyhole_rescan_step_m > 0.0 and self.tools.sensors_may_miss:
+            if self._primary is None or self._no_deeper:
+                return None
+            head = self.tools.scanner_head_m
+            self._rescan, why = unseen.deeper_rescan(model, head, SCAN_WALL_MARGIN_M,
+                                              self.rules.keyhole_rescan_step_m)
+            if why:
+                self._no_deeper = True  # the trench only narrows going down
+                self.add_note(why)
+            if self._rescan is not None and self._primary:
+                self._primary = None  # planned again, below what is dug, once it is seen
+            return self._rescan
         if self._rescan_checked or self._primary is None or self._primary:
             return None
         self._rescan_checked = True
@@ -253,6 +309,10 @@ class KeyholePlanner(Planner):
         frame = self.frame(model)
         if frame is None:
             return None
+        if self._slit_first(model, frame):
+            self._slit_sent = True
+            assert self._slit is not None
+            return self._with_note(self._slit)
         if self._probe is not None and not self._probe_sent:
             self._probe_sent = True
             return self._with_note(self._probe)
@@ -292,14 +352,15 @@ class KeyholePlanner(Planner):
         top = model.floor_z_m()
         bottom = max(model.site.lo[2], frame.target.lo[2])
         pieces = [frame.box(along, across, (bottom, top))]
-        for done in model.working_regions():
+        for done in [d.region for d in model.completed() if d.activity != "scan" and d.rule
+                     != SLIT_RULE]:  # the knife passes the slit again: rule 8 needs its span
             pieces = [q for p in pieces for q in _subtract(p, done, self.tally)]
         # thin across or in depth: no shell cell in it; thin along it still closes the length
-        pieces = [_lance_wide(p, frame, across, knife / 2) for p in pieces
+        pieces = [lance_wide(p, frame, across, knife / 2) for p in pieces
                   if p.size[frame.across] >= MIN_PIECE_M and p.size[2] >= MIN_PIECE_M]
         pieces.sort(key=lambda p: (round(frame.along_range(p)[0], 4), -p.hi[2]))
         out: list[Decision] = []
-        for k, piece in enumerate(_merge_along(pieces, frame), start=1):
+        for k, piece in enumerate(merge_along(pieces, frame), start=1):
             out += self._selp_piece(model, frame, piece, k)
         return out
 
@@ -337,31 +398,3 @@ class KeyholePlanner(Planner):
                 f"air knife beneath {names} toward the target, {where}, "
                 f"{_depths((beneath.lo[2], beneath.hi[2]), top)}", beneath, "down"))
         return out
-
-
-def _lance_wide(piece: Cuboid, frame: TargetFrame, trench: Span, min_m: float) -> Cuboid:
-    """A sliver beside the auger's block, widened into the dug block so the lance fits it."""
-    lo, hi = frame.across_range(piece)
-    if hi - lo >= min_m:
-        return piece
-    if abs(lo - trench[0]) < 1e-6:  # on the trench's near wall: grow toward its middle
-        hi = min(lo + min_m, trench[1])
-    else:
-        lo = max(hi - min_m, trench[0])
-    return frame.box(frame.along_range(piece), (lo, hi), (piece.lo[2], piece.hi[2]))
-
-
-def _merge_along(pieces: list[Cuboid], frame: TargetFrame) -> list[Cuboid]:
-    """Join pieces that meet end to end along the trench with the same section."""
-    out: list[Cuboid] = []
-    for p in pieces:
-        last = out[-1] if out else None
-        if (last is not None and abs(frame.along_range(last)[1] - frame.along_range(p)[0]) < 1e-6
-                and frame.across_range(last) == frame.across_range(p)
-                and (last.lo[2], last.hi[2]) == (p.lo[2], p.hi[2])):
-            a = (frame.along_range(last)[0], frame.along_range(p)[1])
-            out[-1] = frame.box(a, frame.across_range(p), (p.lo[2], p.hi[2]))
-        else:
-            out.append(p)
-    return out
-
