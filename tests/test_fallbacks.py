@@ -121,6 +121,7 @@ def test_a_length_no_domain_reached_is_trenched_from_above() -> None:
     verdict = Attempt("secondary", "stop::unreachable", "no rule can clear the target")
     trench = secondary_trench([verdict], view)
     assert trench is not None and trench.rule == "fallback::secondary_trench"
+    assert "no rule can clear the target" in trench.reason and "air knife" in trench.reason
     assert trench.domain is not None and trench.heading == "down"
     target = view.model.objects["gas_main"].envelope
     assert trench.domain.lo[0] <= max(target.lo[0], 0.0) + 1e-9

@@ -20,6 +20,7 @@ import pytest
 from robot_fixtures import DOWN, SITE, arm
 
 from robot.clearance import Box, ClearanceChecker
+from robot.ik import POSITION_TOL_M
 from robot.model import RexArm
 from robot.motion import MotionFailure, MotionPlan, ToolTarget, plan_motion
 from robot.tools import secondary
@@ -74,7 +75,7 @@ def test_a_deep_auger_pass_by_the_far_wall_plans_a_little_off_plumb(
     tilt = math.degrees(math.acos(float(np.clip(-axis[2], -1.0, 1.0))))
     assert 0.5 < tilt <= math.degrees(PLUMB_TOLERANCE_RAD) + 1e-6
     tip = arm.tool_position(r.q_end, "primary")
-    assert np.linalg.norm(tip - np.array(case["targets"][-1])) < 1e-3
+    assert np.linalg.norm(tip - np.array(case["targets"][-1])) < POSITION_TOL_M
     # the end configuration really is in free space (rules as plan_motion checks them)
     checker = ClearanceChecker(arm, "primary", case["obstacles"], case["free"], SITE)
     assert checker.check(r.q_end).ok

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pinocchio as pin
 from robot_fixtures import arm, site_grid
 
 from robot.ik import AXIS_TOL_RAD, POSITION_TOL_M, ToolIk
@@ -72,9 +73,11 @@ def test_full_pose_ik_fixes_the_roll(arm: RexArm) -> None:
     res = ToolIk(arm).solve("primary", goal.translation, goal.rotation[:, 2], q_seed, goal.rotation)
     assert res.converged
     got = arm.frame_pose_in_site(res.q, arm.tcp_frame("primary"))
-    # the rotation's entries move by at most the angle between the two frames
-    np.testing.assert_allclose(got.rotation, goal.rotation, atol=2 * AXIS_TOL_RAD)
-    np.testing.assert_allclose(got.translation, goal.translation, atol=2 * POSITION_TOL_M)
+    # the whole rotation between the frames (roll included) and the position, as the solver
+    # measures them: within its own tolerances
+    angle = np.linalg.norm(pin.log3(goal.rotation @ got.rotation.T))
+    assert angle < AXIS_TOL_RAD
+    assert np.linalg.norm(got.translation - goal.translation) < POSITION_TOL_M
 
 
 def test_ik_is_deterministic(arm: RexArm) -> None:
@@ -83,3 +86,8 @@ def test_ik_is_deterministic(arm: RexArm) -> None:
     q1 = ToolIk(arm).solve("primary", p, a, np.zeros(7)).q
     q2 = ToolIk(arm).solve("primary", p, a, np.zeros(7)).q
     assert q1.tobytes() == q2.tobytes()
+    # a target that only the random restarts try (and fail): the same best attempt each time
+    far, down = np.array([3.9, 0.76, -1.5]), np.array([0.0, 0.0, -1.0])
+    r1, r2 = (ToolIk(arm, restarts=2).solve("primary", far, down, arm.q_stow) for _ in range(2))
+    assert r1.attempts == r2.attempts == 4 and not r1.converged
+    assert r1.q.tobytes() == r2.q.tobytes()

@@ -6,6 +6,7 @@ import numpy as np
 from robot_fixtures import DOWN, SITE, arm
 
 from robot.clearance import Box
+from robot.ik import POSITION_TOL_M
 from robot.model import RexArm
 from robot.motion import MotionFailure, MotionPlan, ToolTarget, plan_motion
 
@@ -31,9 +32,8 @@ def _into_hole(arm: RexArm) -> MotionPlan:
 def test_plan_reaches_each_target_in_real_seconds(arm: RexArm) -> None:
     """A plan ends at the last target, lasts seconds, and keeps its clearance to the pipe."""
     plan = _into_hole(arm)
-    np.testing.assert_allclose(
-        arm.tool_position(plan.q_end, "primary"), (0.3, 0.3, -0.55), atol=1e-3
-    )
+    tip = arm.tool_position(plan.q_end, "primary")
+    assert np.linalg.norm(tip - (0.3, 0.3, -0.55)) < POSITION_TOL_M  # the IK's own tolerance
     assert 1.0 < plan.duration_s < 60.0
     assert plan.closest_pair[1] == "target" and plan.min_clearance_m > 0.5
     np.testing.assert_allclose(plan.trajectory.sample(plan.duration_s), plan.q_end, atol=1e-9)

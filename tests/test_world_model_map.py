@@ -42,6 +42,8 @@ def test_a_scan_moves_a_record_the_map_drew_off_and_says_so() -> None:
     assert ghost.role == "obstruction" and ghost.status == "suspected" and ghost.source == "map"
     (disagreed,) = [c for c in changes if c.change == "map_disagreed"]
     assert disagreed.detail["scan_minus_map_m"][1] == round(FT, 4)  # y: +1 ft
+    record = _model(2 * FT).objects["gas_main"]
+    assert disagreed.detail["map_uncertainty_m"] == round(record.uncertainty_m, 5) > 0.05
 
 
 def test_without_a_search_radius_the_map_is_taken_at_its_word() -> None:
