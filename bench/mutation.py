@@ -38,38 +38,41 @@ GROUPS: dict[str, tuple[list[str], list[str]]] = {
         ["rex_bt/knowledge/*"],
         ["test_knowledge_planning.py", "test_knowledge_margins.py", "test_knowledge_selp.py",
          "test_knowledge_rulebook.py", "test_knowledge_evaluation.py", "test_knowledge_trench.py",
-         "test_knowledge_keyhole.py", "test_fallbacks.py", "test_strategies.py"],
+         "test_knowledge_keyhole.py", "test_fallbacks.py", "test_strategies.py",
+         "test_knowledge_inactive.py"],
     ),
     "world_model": (
         ["rex_bt/world_model.py"],
         ["test_world_model.py", "test_world_model_merging.py", "test_world_model_map.py",
-         "test_knowledge_planning.py", "test_knowledge_margins.py", "test_knowledge_selp.py"],
+         "test_knowledge_planning.py", "test_knowledge_margins.py", "test_knowledge_selp.py",
+         "test_world_model_views.py"],
     ),
     "metrics": (
         ["rex_bt/sim/metrics.py"],
         ["test_sim_metrics.py", "test_sim_edges.py", "test_sim_site.py", "test_sim_strikes.py",
-         "test_faults_parse.py"],
+         "test_faults_parse.py", "test_sim_gas.py"],
     ),
     "sensors": (
         ["rex_bt/sim/sensors.py"],
         ["test_sim_sensors.py", "test_sim_sensor_limits.py", "test_sim_edges.py",
          "test_sim_site.py", "test_sim_determinism.py", "test_sim_realistic.py",
-         "test_sim_strikes.py"],
+         "test_sim_strikes.py", "test_sim_sensor_noise.py"],
     ),
     "clearance": (
         ["robot/clearance.py"],
         ["test_robot_clearance.py", "test_robot_clearance_rules.py", "test_robot_tolerances.py",
-         "test_robot_motion.py", "test_robot_tools.py", "test_robot_approach.py"],
+         "test_robot_motion.py", "test_robot_tools.py", "test_robot_approach.py",
+         "test_robot_clearance_edges.py"],
     ),
     "motion": (
         ["robot/motion.py"],
         ["test_robot_motion.py", "test_robot_tolerances.py", "test_robot_approach.py",
-         "test_robot_blend.py", "test_robot_posture.py"],
+         "test_robot_blend.py", "test_robot_posture.py", "test_robot_motion_edges.py"],
     ),
     "ik": (
         ["robot/ik.py"],
         ["test_robot_ik.py", "test_robot_tolerances.py", "test_robot_reach.py",
-         "test_robot_posture.py", "test_robot_motion.py"],
+         "test_robot_posture.py", "test_robot_motion.py", "test_robot_ik_edges.py"],
     ),
     "safety": (
         ["rex_bt/safety/*"],
@@ -78,7 +81,7 @@ GROUPS: dict[str, tuple[list[str], list[str]]] = {
     ),
     "strategies": (
         ["rex_bt/strategies.py"],
-        ["test_strategies.py", "test_safety_zones.py"],
+        ["test_strategies.py", "test_safety_zones.py", "test_strategies_order.py"],
     ),
 }
 # Mutants sampled per group by default: at least 40, more where a group has many modules.

@@ -92,6 +92,8 @@ def test_gas_over_alarm_aborts_stows_and_ends_halted_with_the_reading() -> None:
     assert stow and np.allclose(stow[-1].data["q"][-1], q_stow, atol=1e-6), "stowed at the end"
     assert result.outcome == "halted"
     assert result.reason.startswith("gas ") and "over the 1000 ppm alarm" in result.reason
+    halted = rec.of("guard", guard="Gas below alarm", state="halted")
+    assert halted and halted[0].data["detail"] == result.reason  # the event says why, too
 
 
 def test_primary_fault_hands_the_primary_work_to_the_air_knife() -> None:
@@ -107,9 +109,10 @@ def test_primary_fault_hands_the_primary_work_to_the_air_knife() -> None:
 
 def test_whole_scanner_fault_stops_the_run() -> None:
     """With every scanner sensor failed the rule is stop: the run ends halted, saying why."""
-    result, _ = run_with(["scanner_fault@0s"])
+    result, rec = run_with(["scanner_fault@0s"])
     assert result.outcome == "halted"
     assert result.reason == "scanner failed during scan (health.scanner: stop)"
+    assert rec.of("guard", guard="Tools healthy", state="halted", detail=result.reason)
 
 
 def test_one_failed_sensor_scans_on_with_the_others() -> None:
