@@ -96,3 +96,14 @@ def test_pieces_stay_on_the_site_and_slivers_are_dropped() -> None:
     rock = Cuboid((0.1005, 0.0, -1.0), (1.5, 1.5, 0.0))  # all of DOMAIN but its first 0.5 mm
     model.objects["rock"] = KnownObject("rock", "obstruction", rock, 0.0, "detected", "radar")
     assert _pieces("volume", "down", model=model, zones={"rock": 0.0}) == []
+
+
+def test_only_a_pipe_running_out_of_the_site_is_extended() -> None:
+    """A pipe ending inside the site is not a pipeline through it: no extension is counted."""
+    model = WorldModel(SITE, "target")
+    short = Cuboid((0.4, 0.45, -0.5), (0.8, 0.55, -0.4))  # along x, both ends inside the site
+    model.objects["stub"] = KnownObject("stub", "obstruction", short, 0.01, "detected", "radar")
+    tally = Tally()
+    pieces = make_strategy("volume").commands(DOMAIN, "down", ELEMENT, model, {"stub": 0.05},
+                                              tally, "d")
+    assert pieces and tally.extensions == 0
