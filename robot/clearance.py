@@ -9,113 +9,24 @@ bound culls pairs before the exact coal query, so a path of many samples stays c
 
 from __future__ import annotations
 
-import weakref
-from collections import OrderedDict
 from collections.abc import Sequence
 from dataclasses import dataclass
-from functools import lru_cache
 from typing import Any, Literal
 
 import coal
 import numpy as np
 
+from robot.boxes import SOIL_APRON_M, Box, soil_boxes, subtract
 from robot.model import ARM_LINKS, TOOL_LINKS, TRUCK_LINKS, RexArm
 
-Vec3 = tuple[float, float, float]
+__all__ = ["SOIL_APRON_M", "Box", "ClearanceChecker", "ClearanceReport", "Violation",
+           "soil_boxes", "subtract"]  # Box and the soil live in robot.boxes; re-exported
 SOIL_SLACK_M = 0.01  # an arm link may graze soil this deep (the wall of a hole it works in)
 # A tool's shank follows its cutting zone into the cut (an auger's shaft, an air-knife lance), so
 # it may meet the soil the zone is loosening a little deeper; it carries no load from the soil.
 SHANK_SOIL_SLACK_M = 0.025
-SOIL_APRON_M = 10.0  # how far beyond the site the soil slab extends (all of it is soil)
 SELF_TOOL_LINKS = ("turret", "boom", "stick", "telescope")
 SELF_TRUCK_LINKS = ("stick", "telescope", "wrist_pitch_link", "wrist_yaw_link", "flange")
-
-
-@dataclass(frozen=True)
-class Box:
-    """An axis-aligned box in the site frame [m], with the clearance its rule requires."""
-
-    lo: Vec3
-    hi: Vec3
-    name: str = ""
-    tolerance_m: float = 0.0
-
-    @property
-    def centre(self) -> np.ndarray:
-        """Centre point [m]."""
-        return (np.asarray(self.lo) + np.asarray(self.hi)) / 2
-
-    @property
-    def size(self) -> np.ndarray:
-        """Full side lengths [m]."""
-        return np.asarray(self.hi) - np.asarray(self.lo)
-
-    @property
-    def volume_m3(self) -> float:
-        """Volume [m^3] (0 for an empty box)."""
-        sx, sy, sz = (max(h - lo, 0.0) for lo, h in zip(self.lo, self.hi, strict=True))
-        return float(sx * sy * sz)  # = np.prod(np.clip(self.size, 0, None)), same rounding
-
-
-def subtract(a: Box, b: Box) -> list[Box]:
-    """Subtract b from a, giving up to six disjoint boxes (slabs along x, then y, then z)."""
-    alo, ahi = list(a.lo), list(a.hi)
-    blo = [max(alo[i], b.lo[i]) for i in range(3)]
-    bhi = [min(ahi[i], b.hi[i]) for i in range(3)]
-    if any(blo[i] >= bhi[i] for i in range(3)):
-        return [a]
-    out: list[Box] = []
-    lo, hi = alo[:], ahi[:]
-    for axis in range(3):
-        if lo[axis] < blo[axis]:
-            piece_hi = hi[:]
-            piece_hi[axis] = blo[axis]
-            out.append(Box((lo[0], lo[1], lo[2]), (piece_hi[0], piece_hi[1], piece_hi[2]), a.name))
-        if bhi[axis] < hi[axis]:
-            piece_lo = lo[:]
-            piece_lo[axis] = bhi[axis]
-            out.append(Box((piece_lo[0], piece_lo[1], piece_lo[2]), (hi[0], hi[1], hi[2]), a.name))
-        lo[axis], hi[axis] = blo[axis], bhi[axis]
-    return out
-
-
-_SOIL_CACHE: OrderedDict[tuple[Box, tuple[Box, ...]], tuple[Box, ...]] = OrderedDict()
-_SOIL_CACHE_SIZE = 256
-
-
-def soil_boxes(site: Box, free_space: tuple[Box, ...]) -> tuple[Box, ...]:
-    """Unexcavated soil: everything below z = 0 near the site, minus the free boxes.
-
-    Callers pass a growing list (what is excavated so far plus the next pass), so results are
-    cached per prefix and only the free boxes past the longest cached prefix are subtracted.
-    Dropping empty pieces after each box gives the same pieces as dropping them at the end
-    (a piece of an empty box is empty).
-    """
-    free_space = tuple(free_space)
-    start = len(free_space)
-    while start >= 0 and (site, free_space[:start]) not in _SOIL_CACHE:
-        start -= 1
-    if start >= 0:
-        pieces = _SOIL_CACHE[(site, free_space[:start])]
-        _SOIL_CACHE.move_to_end((site, free_space[:start]))
-    else:
-        slab = Box(
-            (site.lo[0] - SOIL_APRON_M, site.lo[1] - SOIL_APRON_M, site.lo[2] - SOIL_APRON_M),
-            (site.hi[0] + SOIL_APRON_M, site.hi[1] + SOIL_APRON_M, 0.0),
-            "soil",
-        )
-        pieces = tuple(p for p in (slab,) if p.volume_m3 > 1e-12)
-        start = 0
-        _SOIL_CACHE[(site, ())] = pieces
-    for k in range(start, len(free_space)):
-        free = free_space[k]
-        pieces = tuple(
-            p for piece in pieces for p in subtract(piece, free) if p.volume_m3 > 1e-12
-        )
-        _SOIL_CACHE[(site, free_space[: k + 1])] = pieces
-    while len(_SOIL_CACHE) > _SOIL_CACHE_SIZE:
-        _SOIL_CACHE.popitem(last=False)
-    return pieces
 
 
 @dataclass(frozen=True)
@@ -162,7 +73,7 @@ def _aabb_touch(glo: np.ndarray, ghi: np.ndarray, blo: np.ndarray, bhi: np.ndarr
     return np.asarray(np.all((blo <= ghi[..., None, :]) & (glo[..., None, :] <= bhi), axis=-1))
 
 
-class _Boxes:
+class Boxes:
     """Axis-aligned boxes as arrays for vectorised culling; coal shapes built when first queried."""
 
     def __init__(self, boxes: Sequence[Box]):
@@ -184,9 +95,12 @@ class _Boxes:
         return shape_pose
 
 
-@lru_cache(maxsize=64)
-def _soil(site: Box, free_space: tuple[Box, ...]) -> _Boxes:
-    return _Boxes(soil_boxes(site, free_space))
+def _soil(arm: RexArm, site: Box, free_space: tuple[Box, ...]) -> Boxes:
+    """The soil's culling arrays, kept on the arm's context per (site, free space)."""
+    ctx = arm.context
+    return ctx.soil_arrays.get_or_make(
+        (site, free_space), lambda: Boxes(soil_boxes(site, free_space, ctx.soil))
+    )
 
 
 class _Poses:
@@ -206,7 +120,7 @@ class _Poses:
 
 
 @dataclass(frozen=True, eq=False)
-class _ToolGeometry:
+class ToolGeometry:
     """What a checker needs of the arm with one tool mounted; fixed per arm and tool."""
 
     links: tuple[str, ...]
@@ -224,13 +138,9 @@ class _ToolGeometry:
     self_j: np.ndarray
 
 
-_TOOL_GEOMETRY: weakref.WeakKeyDictionary[RexArm, dict[str, _ToolGeometry]] = (
-    weakref.WeakKeyDictionary()
-)
-
-
-def _tool_geometry(arm: RexArm, tool: str) -> _ToolGeometry:
-    per_tool = _TOOL_GEOMETRY.setdefault(arm, {})
+def _tool_geometry(arm: RexArm, tool: str) -> ToolGeometry:
+    """The tool's geometry arrays, made once per arm and tool (kept on the arm's context)."""
+    per_tool = arm.context.tool_geometry
     cached = per_tool.get(tool)
     if cached is not None:
         return cached
@@ -245,7 +155,7 @@ def _tool_geometry(arm: RexArm, tool: str) -> _ToolGeometry:
     idx = {name: i for i, name in enumerate(links)}
     self_pairs = [(idx[t], idx[o]) for t in shank + cutter for o in SELF_TOOL_LINKS + TRUCK_LINKS]
     self_pairs += [(idx[a], idx[t]) for a in SELF_TRUCK_LINKS for t in TRUCK_LINKS]
-    geometry = per_tool[tool] = _ToolGeometry(
+    geometry = per_tool[tool] = ToolGeometry(
         links, gids, shapes,
         np.array([_half_extents(s) for s in shapes]),
         np.array([geoms[g].parentJoint for g in gids]),
@@ -285,8 +195,8 @@ class ClearanceChecker:
         )
         self.moving, self.in_soil_rule, self._soil_moving = g.moving, g.in_soil_rule, g.soil_moving
         self.self_pairs, self._self_i, self._self_j = g.self_pairs, g.self_i, g.self_j
-        self.obstacles = _Boxes(obstacles)
-        self.soil = _soil(site, tuple(free_space))
+        self.obstacles = Boxes(obstacles)
+        self.soil = _soil(arm, site, tuple(free_space))
         self.soil_slack_m = soil_slack_m
         shank = set(TOOL_LINKS[tool][0])
         self._slack = [max(soil_slack_m, SHANK_SOIL_SLACK_M) if link in shank else soil_slack_m

@@ -16,6 +16,7 @@ from typing import Final
 import numpy as np
 import pinocchio as pin
 
+from robot.arm_context import ArmContext
 from robot.errors import FrameNotFound, ShapeError, UnknownTool, UrdfError
 
 _HERE = Path(__file__).resolve().parent
@@ -146,6 +147,7 @@ class RexArm:
         self.q_stow: np.ndarray = np.array([0.0, 1.35, 2.9, 0.0, 0.02, 0.0, 0.0])
         self.envelope = self._envelope()
         self._chain = _joint_chain(model)
+        self.context = ArmContext()  # planning's memoised state for this arm
 
     @classmethod
     def load(cls, placement: TruckPlacement, urdf_path: Path | None = None) -> RexArm:

@@ -21,7 +21,6 @@ leaves the straight leg, so it is sampled and checked again, and where it fails 
 from __future__ import annotations
 
 import math
-import weakref
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Literal
@@ -42,7 +41,6 @@ SAFE_HEIGHT_M = 0.3  # detours carry the tool's cutting point this high above gr
 DETOUR_STEP_M = 0.15  # IK waypoint spacing along a detour's straight lines [m]
 GEOMETRY_MARGIN_M = 0.5  # how far collision geometry reaches beyond the tool point [m]
 TILT_STEP_RAD = math.radians(1.0)  # tilted-axis retries go this far apart [rad]
-_IK: weakref.WeakKeyDictionary[RexArm, ToolIk] = weakref.WeakKeyDictionary()
 
 
 @dataclass(frozen=True)
@@ -86,10 +84,10 @@ def limits_of(arm: RexArm) -> JointLimits:
 
 
 def ik_for(arm: RexArm) -> ToolIk:
-    """Return the arm's IK solver (one per arm, deterministic)."""
-    solver = _IK.get(arm)
+    """Return the arm's IK solver (one per arm, kept on its context; deterministic)."""
+    solver = arm.context.ik
     if solver is None:
-        solver = _IK[arm] = ToolIk(arm)
+        solver = arm.context.ik = ToolIk(arm)
     return solver
 
 
@@ -191,6 +189,22 @@ def _tilted_axes(arm: RexArm, target: ToolTarget) -> list[Vec3]:
     return out
 
 
+@dataclass(frozen=True, eq=False)
+class _Way:
+    """One target's IK answer and the checked legs there (q_next None: IK failed, `why`)."""
+
+    q_next: np.ndarray | None
+    why: str
+    report: ClearanceReport
+    tags: list[tuple[int, float]]  # each sample's (leg, fraction)
+    legs: list[np.ndarray]
+
+    @property
+    def ok(self) -> bool:
+        """IK converged and the way there keeps every clearance rule."""
+        return self.q_next is not None and self.report.ok
+
+
 def _reach(
     arm: RexArm,
     tool: str,
@@ -199,14 +213,20 @@ def _reach(
     target: ToolTarget,
     step_m: float,
     allow_detour: bool,
-) -> tuple[np.ndarray | None, str, ClearanceReport, list[tuple[int, float]], list[np.ndarray]]:
+    end_clear: bool = False,
+) -> _Way:
     """IK for one target and a checked way there (straight, else the detour).
 
-    Returns (q_next or None if IK fails, IK failure text, report, sample tags, legs).
+    With `end_clear`, a target whose configuration already breaks a rule is given up at once
+    (no way there can be clear): how the tilted and slid variants are tried.
     """
     q_next, why = _solve(arm, tool, target, q)
     if why:
-        return None, why, ClearanceReport(np.inf, ("", ""), None), [], []
+        return _Way(None, why, ClearanceReport(np.inf, ("", ""), None), [], [])
+    if end_clear:
+        end = checker.check(q_next)
+        if not end.ok:
+            return _Way(q_next, "", end, [], [])
     legs = [q, q_next]
     rep, leg_qs = _check_legs(arm, tool, checker, legs, step_m)
     if not rep.ok and allow_detour:
@@ -215,35 +235,18 @@ def _reach(
             rep2, leg_qs2 = _check_legs(arm, tool, checker, [q, *detour], step_m)
             if rep2.ok:
                 rep, leg_qs, legs = rep2, leg_qs2, [q, *detour]
-    return q_next, "", rep, leg_qs, legs
+    return _Way(q_next, "", rep, leg_qs, legs)
 
 
-def _reach_tilted(
-    arm: RexArm,
-    tool: str,
-    checker: ClearanceChecker,
-    q: np.ndarray,
-    target: ToolTarget,
-    step_m: float,
-    allow_detour: bool,
-) -> tuple[np.ndarray, ClearanceReport, list[tuple[int, float]], list[np.ndarray]] | None:
-    """The first tilted axis (then slid point) within tolerance whose end is clear and way plans."""
+def _variants(arm: RexArm, target: ToolTarget) -> list[ToolTarget]:
+    """The target's tilted axes within tolerance, then its slid points (the exact axis kept)."""
     variants = [ToolTarget(target.position_m, axis) for axis in _tilted_axes(arm, target)]
     for i, slack in enumerate(target.slide_m):
         for sign in (-1.0, 1.0) if slack > 0 else ():
             p = list(target.position_m)
             p[i] += sign * slack
             variants.append(ToolTarget((p[0], p[1], p[2]), target.axis))
-    for tilted in variants:
-        q_alt, why = _solve(arm, tool, tilted, q)
-        if why or not checker.check(q_alt).ok:
-            continue  # a configuration in the soil: no way there can be clear
-        q_next, why, rep, leg_qs, legs = _reach(
-            arm, tool, checker, q, tilted, step_m, allow_detour
-        )
-        if q_next is not None and rep.ok:
-            return q_next, rep, leg_qs, legs
-    return None
+    return variants
 
 
 def plan_motion(
@@ -272,21 +275,20 @@ def plan_motion(
     n_samples = 0
     worst = ClearanceReport(np.inf, ("", ""), None)
     for i, target in enumerate(targets):
-        solved, why, rep, leg_qs, legs = _reach(
-            arm, tool, checker, q, target, step_m, allow_detour
-        )
-        if solved is None:
+        way = _reach(arm, tool, checker, q, target, step_m, allow_detour)
+        if way.q_next is None:
             return MotionFailure(
                 "unreachable",
-                f"target {i} at {target.position_m} axis {target.axis} for {tool}: {why}",
+                f"target {i} at {target.position_m} axis {target.axis} for {tool}: {way.why}",
                 i,
                 None,
             )
-        q_next = solved
-        if not rep.ok:
-            tilted = _reach_tilted(arm, tool, checker, q, target, step_m, allow_detour)
-            if tilted is not None:
-                q_next, rep, leg_qs, legs = tilted
+        if not way.ok:  # the first variant that plans, else the exact target's failure
+            way = next((alt for variant in _variants(arm, target)
+                        if (alt := _reach(arm, tool, checker, q, variant, step_m, allow_detour,
+                                          end_clear=True)).ok), way)
+        q_next, rep, leg_qs, legs = way.q_next, way.report, way.tags, way.legs
+        assert q_next is not None
         first_segment = len(waypoints) - 1
         if not rep.ok:
             assert rep.violation is not None

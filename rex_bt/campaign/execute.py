@@ -52,12 +52,16 @@ def run_task(task: Task) -> Row:
     """Run one task headless and return its row; never raises for a failing run."""
     start = time.perf_counter()
     try:
+        from rex_bt.knowledge.rulebook import Rulebook, parse_rulebook
         from rex_bt.run.runner import run_scenario
         from rex_bt.world.scenario import load_scenario, load_scenario_text
 
         scenario = (load_scenario(task.world_path) if task.world_text is None
                     else load_scenario_text(task.world_text, task.world_path))
-        result = run_scenario(scenario, strategy=task.strategy, rules=task.rules, seed=task.seed)
+        rules: str | Rulebook | None = task.rules
+        if task.rules_text is not None and task.rules is not None:  # parsed as the file would be
+            rules = parse_rulebook(task.rules_text, task.rules)
+        result = run_scenario(scenario, strategy=task.strategy, rules=rules, seed=task.seed)
         doc = result.as_json()
     except Exception as err:  # one failing run is a row, not the end of the campaign
         if strict_mode() and not isinstance(err, project_errors()):

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 from rex_bt.errors import RexError
@@ -20,6 +20,7 @@ class Rulebook:
 
     label: str  # "paper1985" or the file's stem
     rules: str | None  # None for the built-in paper1985, else a file path
+    text: str | None = None  # a file's text, sent with each task (shipped ones: None)
 
 
 @dataclass(frozen=True)
@@ -32,6 +33,7 @@ class Task:
     rules: str | None  # what `run_scenario(rules=...)` gets
     seed: int
     world_text: str | None = None  # the file's text, so that workers need no shared disk
+    rules_text: str | None = None  # the rulebook file's text, likewise (None: by name or built in)
 
     @property
     def world(self) -> str:
@@ -81,7 +83,9 @@ def resolve_rulebooks(values: list[str] | None) -> tuple[Rulebook, ...]:
                 f"({', '.join(shipped_names())}), found {value!r}"
             )
     for book in books:
-        load_rulebook(book.rules)
+        load_rulebook(book.rules)  # checked, so its text below reads as UTF-8
+    books = [replace(b, text=Path(b.rules).read_text(encoding="utf-8"))  # files: absolute paths
+             if b.rules is not None and Path(b.rules).is_absolute() else b for b in books]
     labels = [b.label for b in books]
     clashes = sorted({label for label in labels if labels.count(label) > 1})
     if clashes:
@@ -149,7 +153,7 @@ def build_plan(
     """Every world x strategy x rulebook at `seed`, sorted by key."""
     texts = {world: _read_text(world) for world in worlds}
     tasks = [
-        Task(str(world), strategy, book.label, book.rules, seed, texts[world])
+        Task(str(world), strategy, book.label, book.rules, seed, texts[world], book.text)
         for world in worlds
         for strategy in strategies
         for book in rulebooks

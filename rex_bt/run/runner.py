@@ -16,7 +16,7 @@ from rex_bt.errors import project_errors, strict_mode
 from rex_bt.interface import CountingLink
 from rex_bt.knowledge.choose import make_knowledge
 from rex_bt.knowledge.planning import ToolSizes
-from rex_bt.knowledge.rulebook import load_rulebook
+from rex_bt.knowledge.rulebook import Rulebook, load_rulebook
 from rex_bt.machine import Machine
 from rex_bt.run.events import EventBus, Listener
 from rex_bt.run.results import RunResult, RunStats
@@ -49,14 +49,16 @@ MAX_TICKS = 200_000
 
 
 def build_context(
-    scenario: Scenario, strategy: str, rules: str | Path | None, seed: int, bus: EventBus
+    scenario: Scenario, strategy: str, rules: str | Path | Rulebook | None, seed: int,
+    bus: EventBus,
 ) -> tuple[RunContext, SimulatedSite]:
     """Everything a run needs; the ground is returned apart, for the report's truth metrics."""
     if strategy not in STRATEGIES:
         from rex_bt.errors import RexError
 
         raise RexError(f"unknown strategy {strategy!r}; expected one of {', '.join(STRATEGIES)}")
-    rulebook = load_rulebook(rules)
+    # a campaign's worker is handed the parsed rulebook (its file need not exist there)
+    rulebook = rules if isinstance(rules, Rulebook) else load_rulebook(rules)
     ground = SimulatedSite(scenario, seed)
     spec = scenario.spec  # all the supervisor may know; the truth stays with the ground
     schedule = FaultSchedule.of(scenario)  # `stop` and `person`; the ground honours the rest
@@ -88,7 +90,7 @@ def run_scenario(
     scenario: Scenario,
     *,
     strategy: str = "volume",
-    rules: str | Path | None = None,
+    rules: str | Path | Rulebook | None = None,
     seed: int = 0,
     listeners: Sequence[Listener] = (),
     trace: Callable[[str], None] | None = None,

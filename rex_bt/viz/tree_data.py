@@ -18,6 +18,7 @@ from py_trees.decorators import Decorator
 
 STATUS_LETTER = {Status.RUNNING: "R", Status.SUCCESS: "S", Status.FAILURE: "F",
                  Status.INVALID: "I"}
+_LETTER_BY_ID = {id(status): letter for status, letter in STATUS_LETTER.items()}
 # modules whose leaves only check something (BehaviorTree.CPP "Condition"); the rest act
 _CONDITION_MODULES = ("rex_bt.behaviours.conditions", "rex_bt.safety.guards")
 
@@ -73,11 +74,22 @@ def tree_shape(root: Behaviour) -> list[TreeNode]:
 
 
 def tree_snapshot(root: Behaviour) -> tuple[str, dict[str, str]]:
-    """Status letters in pre-order, and feedback {index: message} of the nodes not idle."""
+    """Status letters in pre-order, and feedback {index: message} of the nodes not idle.
+
+    Run after every tick, so it walks the tree without `preorder`'s generator and tuples and
+    looks letters up by the status member's identity (an Enum's hash is Python code); the
+    order and the result are preorder's.
+    """
     letters: list[str] = []
     feedback: dict[str, str] = {}
-    for i, (node, _) in enumerate(preorder(root)):
-        letters.append(STATUS_LETTER[node.status])
-        if node.status != Status.INVALID and node.feedback_message:
-            feedback[str(i)] = str(node.feedback_message)
+    invalid = Status.INVALID
+    stack = [root]
+    while stack:
+        node = stack.pop()
+        status = node.status
+        if status is not invalid and node.feedback_message:
+            feedback[str(len(letters))] = str(node.feedback_message)
+        letters.append(_LETTER_BY_ID[id(status)])
+        if node.children:
+            stack.extend(reversed(node.children))
     return "".join(letters), feedback

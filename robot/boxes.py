@@ -1,0 +1,136 @@
+"""Axis-aligned boxes in the site frame, box subtraction, and the soil left around a site.
+
+Soil is a slab around the site minus the free boxes (what is excavated so far plus the pass
+being planned). Callers pass a growing list of free boxes, so a `SoilCache` keeps the pieces per
+prefix and subtracts only the boxes past the longest prefix it has seen.
+"""
+
+from __future__ import annotations
+
+from collections import OrderedDict
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import Generic, TypeVar
+
+import numpy as np
+
+Vec3 = tuple[float, float, float]
+SOIL_APRON_M = 10.0  # how far beyond the site the soil slab extends (all of it is soil)
+SOIL_PREFIXES = 256  # free-space prefixes a SoilCache keeps (least recently used dropped)
+
+K = TypeVar("K")
+V = TypeVar("V")
+
+
+@dataclass(frozen=True)
+class Box:
+    """An axis-aligned box in the site frame [m], with the clearance its rule requires."""
+
+    lo: Vec3
+    hi: Vec3
+    name: str = ""
+    tolerance_m: float = 0.0
+
+    @property
+    def centre(self) -> np.ndarray:
+        """Centre point [m]."""
+        return (np.asarray(self.lo) + np.asarray(self.hi)) / 2
+
+    @property
+    def size(self) -> np.ndarray:
+        """Full side lengths [m]."""
+        return np.asarray(self.hi) - np.asarray(self.lo)
+
+    @property
+    def volume_m3(self) -> float:
+        """Volume [m^3] (0 for an empty box)."""
+        sx, sy, sz = (max(h - lo, 0.0) for lo, h in zip(self.lo, self.hi, strict=True))
+        return float(sx * sy * sz)  # = np.prod(np.clip(self.size, 0, None)), same rounding
+
+
+def subtract(a: Box, b: Box) -> list[Box]:
+    """Subtract b from a, giving up to six disjoint boxes (slabs along x, then y, then z)."""
+    alo, ahi = list(a.lo), list(a.hi)
+    blo = [max(alo[i], b.lo[i]) for i in range(3)]
+    bhi = [min(ahi[i], b.hi[i]) for i in range(3)]
+    if any(blo[i] >= bhi[i] for i in range(3)):
+        return [a]
+    out: list[Box] = []
+    lo, hi = alo[:], ahi[:]
+    for axis in range(3):
+        if lo[axis] < blo[axis]:
+            piece_hi = hi[:]
+            piece_hi[axis] = blo[axis]
+            out.append(Box((lo[0], lo[1], lo[2]), (piece_hi[0], piece_hi[1], piece_hi[2]), a.name))
+        if bhi[axis] < hi[axis]:
+            piece_lo = lo[:]
+            piece_lo[axis] = bhi[axis]
+            out.append(Box((piece_lo[0], piece_lo[1], piece_lo[2]), (hi[0], hi[1], hi[2]), a.name))
+        lo[axis], hi[axis] = blo[axis], bhi[axis]
+    return out
+
+
+class Lru(Generic[K, V]):
+    """A small least-recently-used map: `get` refreshes a key; `put` drops the oldest."""
+
+    def __init__(self, size: int) -> None:
+        self.size = size
+        self._items: OrderedDict[K, V] = OrderedDict()
+
+    def get(self, key: K) -> V | None:
+        """The value of key (now the most recent), or None."""
+        value = self._items.get(key)
+        if value is not None:
+            self._items.move_to_end(key)
+        return value
+
+    def put(self, key: K, value: V) -> V:
+        """Store value under key and return it."""
+        self._items[key] = value
+        self._items.move_to_end(key)
+        while len(self._items) > self.size:
+            self._items.popitem(last=False)
+        return value
+
+    def get_or_make(self, key: K, make: Callable[[], V]) -> V:
+        """The value of key, made and stored when absent."""
+        value = self.get(key)
+        return self.put(key, make()) if value is None else value
+
+    def __contains__(self, key: K) -> bool:
+        return key in self._items
+
+
+SoilCache = Lru[tuple[Box, tuple[Box, ...]], tuple[Box, ...]]
+
+
+def soil_boxes(
+    site: Box, free_space: Sequence[Box], cache: SoilCache | None = None
+) -> tuple[Box, ...]:
+    """Unexcavated soil: everything below z = 0 near the site, minus the free boxes.
+
+    With a cache, only the free boxes past the longest cached prefix are subtracted. Dropping
+    empty pieces after each box gives the same pieces as dropping them at the end (a piece of
+    an empty box is empty).
+    """
+    free_space = tuple(free_space)
+    cache = cache if cache is not None else SoilCache(len(free_space) + 1)
+    start = len(free_space)
+    while start >= 0 and (site, free_space[:start]) not in cache:
+        start -= 1
+    if start >= 0:
+        pieces = cache.get((site, free_space[:start])) or ()
+    else:
+        slab = Box(
+            (site.lo[0] - SOIL_APRON_M, site.lo[1] - SOIL_APRON_M, site.lo[2] - SOIL_APRON_M),
+            (site.hi[0] + SOIL_APRON_M, site.hi[1] + SOIL_APRON_M, 0.0),
+            "soil",
+        )
+        pieces = cache.put((site, ()), tuple(p for p in (slab,) if p.volume_m3 > 1e-12))
+        start = 0
+    for k in range(start, len(free_space)):
+        free = free_space[k]
+        pieces = cache.put((site, free_space[: k + 1]), tuple(
+            p for piece in pieces for p in subtract(piece, free) if p.volume_m3 > 1e-12
+        ))
+    return pieces
