@@ -6,9 +6,10 @@ Run by hand: `python bench/bench_run.py [--repeat N] [WORLD]`. Each run is a fre
 imports the same stack and exits; every run is also printed as a multiple of it.
 Targets on a 2-core machine: volume < 2 s, element < 5 s, peak memory < 500 MB.
 
-`--cpu` prints issue 15's ratios instead: CPU time (user + sys, from getrusage of the children)
-of whole processes, median of N, each command alternated with the issue's imports-only command,
-so a loaded machine's wall clock does not enter the ratio.
+`--cpu` prints issue 15's ratios instead: CPU time (user + sys, from wait4 of each child) and
+peak RSS of whole processes, median of N, each command alternated with the issue's imports-only
+command, so a loaded machine's wall clock does not enter the ratio. `--before DIR` runs an
+earlier source tree alternated with this one, for a before/after ratio from the same session.
 """
 
 from __future__ import annotations
@@ -16,7 +17,6 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import resource
 import statistics
 import subprocess
 import sys
@@ -43,31 +43,55 @@ def timed(argv: list[str]) -> tuple[float, float, bytes]:
 ISSUE_BASELINE = "import rex_bt.cli, pinocchio, coal, ruckig, py_trees, numpy, yaml"
 
 
-def cpu_s(argv: list[str]) -> float:
-    """CPU time [s] (user + sys) of one child process run to the end."""
-    before = resource.getrusage(resource.RUSAGE_CHILDREN)
-    subprocess.run(argv, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=ROOT, check=True)
-    after = resource.getrusage(resource.RUSAGE_CHILDREN)
-    return (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+def cpu_s(argv: list[str], root: Path = ROOT) -> tuple[float, float]:
+    """CPU time [s] (user + sys) and peak RSS [MB] of one child process run to the end."""
+    env = {**os.environ, "PYTHONPATH": str(root)}
+    proc = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=root,
+                            env=env)
+    _, status, usage = os.wait4(proc.pid, 0)
+    proc.returncode = 0
+    if status != 0:
+        sys.exit(f"{' '.join(argv)} failed in {root} (wait status {status})")
+    return usage.ru_utime + usage.ru_stime, usage.ru_maxrss / 1024.0
 
 
-def cpu_ratios(world: str, repeat: int) -> int:
-    """Print each command's median CPU time and its ratio to the imports-only command."""
+def cpu_ratios(world: str, repeat: int, before: Path | None, only: str | None = None) -> int:
+    """Print each command's median CPU time and its ratio to the imports-only command.
+
+    With `before` (a source tree of earlier code), each command also runs from there, alternated
+    with this tree's, and the after/before ratio of the medians is printed.
+    """
     py = sys.executable
     commands = {
         "run volume": [py, "-m", "rex_bt.cli", "run", world, "--json"],
         "run element": [py, "-m", "rex_bt.cli", "run", world, "--strategy", "element", "--json"],
         "reach --json": [py, "-m", "rex_bt.cli", "reach", world, "--json"],
     }
+    if only:
+        commands = {k: v for k, v in commands.items() if k.split()[-1].lstrip("-") in only}
     print(f"CPU time (user+sys) of whole processes, median of {repeat}, alternated with "
-          f"`python -c \"{ISSUE_BASELINE}\"`")
+          f"`python -c \"{ISSUE_BASELINE}\"`; load average {os.getloadavg()[0]:.1f}")
+    roots = [ROOT] if before is None else [before, ROOT]
     for name, argv in commands.items():
-        base, cost = [], []
+        base: list[float] = []
+        cost: dict[Path, list[float]] = {r: [] for r in roots}
+        peak: dict[Path, float] = dict.fromkeys(roots, 0.0)
         for _ in range(repeat):
-            base.append(cpu_s([py, "-c", ISSUE_BASELINE]))
-            cost.append(cpu_s(argv))
-        b, c = statistics.median(base), statistics.median(cost)
-        print(f"{name:13} {c:6.2f} s CPU  baseline {b:5.2f} s  ratio {c / b:5.1f}x", flush=True)
+            base.append(cpu_s([py, "-c", ISSUE_BASELINE])[0])
+            for root in roots:
+                cpu, rss = cpu_s(argv, root)
+                cost[root].append(cpu)
+                peak[root] = max(peak[root], rss)
+        b = statistics.median(base)
+        for root in roots:
+            c = statistics.median(cost[root])
+            label = "before" if root != ROOT else "now"
+            print(f"{name:13} {label:6} {c:6.2f} s CPU  baseline {b:5.2f} s  ratio {c / b:5.1f}x"
+                  f"  peak {peak[root]:4.0f} MB", flush=True)
+        if before is not None:
+            ratio = statistics.median(cost[ROOT]) / statistics.median(cost[before])
+            print(f"{name:13} now/before {ratio:.2f}")
+    print(f"load average at the end {os.getloadavg()[0]:.1f}")
     return 0
 
 
@@ -76,9 +100,14 @@ def main() -> int:
     parser.add_argument("world", nargs="?", default="worlds/paper_example.yaml")
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--cpu", action="store_true", help="issue 15's CPU-time ratios")
+    parser.add_argument("--only", metavar="LIST", help="with --cpu: some of volume,element,json "
+                        "(json = reach --json)")
+    parser.add_argument("--before", type=Path, metavar="DIR",
+                        help="with --cpu: also run an earlier source tree, e.g. from "
+                        "`git archive COMMIT | tar -x -C DIR`")
     args = parser.parse_args()
     if args.cpu:
-        return cpu_ratios(args.world, args.repeat)
+        return cpu_ratios(args.world, args.repeat, args.before, args.only)
     py = sys.executable
     base = [timed([py, "-c", STARTUP])[0] for _ in range(args.repeat)]
     base_s = min(base)

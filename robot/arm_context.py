@@ -1,7 +1,8 @@
 """What planning keeps per arm between calls, held on the arm instead of in module caches.
 
 As pink keeps its state on its Configuration: the IK solver, each tool's collision geometry
-arrays, the soil pieces per free-space prefix and their culling arrays.
+arrays, the soil pieces per free-space prefix and their culling arrays, and the joint radii
+that bound how far a leg moves the arm.
 
 Everything here is a pure function of the arm and its inputs, memoised: a fresh context gives
 the same answers, only slower.
@@ -18,6 +19,7 @@ if TYPE_CHECKING:
     from robot.ik import ToolIk
 
 SOIL_ARRAYS = 64  # soil piece sets kept as culling arrays (least recently used dropped)
+JOINT_RADII = 512  # configurations whose joint radii are kept (legs share their ends)
 
 
 class ArmContext:
@@ -28,3 +30,5 @@ class ArmContext:
         self.tool_geometry: dict[str, ToolGeometry] = {}  # by tool, made by robot.clearance
         self.soil: SoilCache = SoilCache(SOIL_PREFIXES)
         self.soil_arrays: Lru[tuple[Box, tuple[Box, ...]], Boxes] = Lru(SOIL_ARRAYS)
+        # tool point's distance from each revolute joint, by (tool, q bytes): robot.motion
+        self.joint_radii: Lru[tuple[str, bytes], list[float]] = Lru(JOINT_RADII)

@@ -56,6 +56,16 @@ def _norm(v: np.ndarray) -> float:
     return math.sqrt(v.dot(v))
 
 
+try:  # np.linalg.solve's own gufunc (the same LAPACK call), without its ~10 us of checks
+    from numpy.linalg import _umath_linalg
+
+    def _solve(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        """np.linalg.solve(a, b) for a float square a and a 1-d b, bit for bit."""
+        return np.asarray(_umath_linalg.solve1(a, b, signature="dd->d"))
+except ImportError:  # pragma: no cover - a numpy without the private module
+    _solve = np.linalg.solve
+
+
 _Z = np.array([0.0, 0.0, 1.0])
 _EYE3 = np.eye(3)
 _DAMP6 = DAMPING * np.eye(6)  # adding 0.0 off the diagonal changes nothing
@@ -161,8 +171,8 @@ class ToolIk:
             if r_goal is None:
                 err[3:] = _axis_error(axis_now, a_goal)
                 # Roll about the tool axis is free: drop that direction from the angular rows.
-                proj = _EYE3 - np.outer(axis_now, axis_now)
-                jac = np.vstack([jac[:3], proj @ jac[3:]])
+                proj = _EYE3 - axis_now[:, None] * axis_now[None, :]  # = np.outer, cheaper
+                jac[3:] = proj @ jac[3:]  # in place: = np.vstack([jac[:3], proj @ jac[3:]])
             else:
                 err[3:] = pin.log3(r_goal @ pose.rotation.T)
             e_p, e_a = _norm(err[:3]), _norm(err[3:])
@@ -212,7 +222,7 @@ class ToolIk:
         jjt = jf @ jf.T + _DAMP6
         sf = step[free]
         dq = np.zeros_like(step)
-        dq[free] = sf - jf.T @ np.linalg.solve(jjt, jf @ sf)
+        dq[free] = sf - jf.T @ _solve(jjt, jf @ sf)
         biggest = float(np.abs(dq).max())
         if biggest > 0.1:
             dq *= 0.1 / biggest
@@ -231,7 +241,7 @@ class ToolIk:
 
 def _dls_step(jac: np.ndarray, err: np.ndarray) -> np.ndarray:
     jjt = jac @ jac.T + _DAMP6
-    return np.asarray(jac.T @ np.linalg.solve(jjt, err))
+    return np.asarray(jac.T @ _solve(jjt, err))
 
 
 def analytic_seed(

@@ -148,6 +148,7 @@ class RexArm:
         self.envelope = self._envelope()
         self._chain = _joint_chain(model)
         self.context = ArmContext()  # planning's memoised state for this arm
+        self._tool_reach: dict[str, float] = {}
 
     @classmethod
     def load(cls, placement: TruckPlacement, urdf_path: Path | None = None) -> RexArm:
@@ -284,9 +285,14 @@ class RexArm:
 
     def tool_reach_from_wrist_m(self, tool: str) -> float:
         """Distance from the wrist-yaw joint to the tool's cutting point (straight tool) [m]."""
-        tcp = self.model.frames[self.tcp_frame(tool)]
-        tool_roll_to_tcp = np.linalg.norm(tcp.placement.translation)
-        return float(tool_roll_to_tcp + np.linalg.norm(self.model.jointPlacements[7].translation))
+        reach = self._tool_reach.get(tool)
+        if reach is None:  # fixed per arm and tool; every IK solve asks
+            tcp = self.model.frames[self.tcp_frame(tool)]
+            tool_roll_to_tcp = np.linalg.norm(tcp.placement.translation)
+            reach = self._tool_reach[tool] = float(
+                tool_roll_to_tcp + np.linalg.norm(self.model.jointPlacements[7].translation)
+            )
+        return reach
 
     def within_envelope(
         self, position_in_site: np.ndarray, axis_in_site: np.ndarray, tool: str

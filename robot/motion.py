@@ -94,16 +94,29 @@ def ik_for(arm: RexArm) -> ToolIk:
 def _reach_radii(arm: RexArm, tool: str, qs: Sequence[np.ndarray]) -> np.ndarray:
     """Per joint: how far an arm point can be from that joint's axis [m] (1 for prismatic)."""
     radii = np.where(arm.revolute, 0.0, 1.0)
-    fid = arm.tcp_frame(tool)
     revolute = [j for j in range(arm.model.nq) if arm.revolute[j]]
     for q in qs:
-        pin.forwardKinematics(arm.model, arm.data, q)
-        tip = pin.updateFramePlacement(arm.model, arm.data, fid).translation
-        for j in revolute:
-            v = tip - arm.data.oMi[j + 1].translation
-            r = math.sqrt(v.dot(v)) + GEOMETRY_MARGIN_M  # = np.linalg.norm(v), without overhead
+        for j, r in zip(revolute, _joint_radii(arm, tool, q, revolute), strict=True):
             radii[j] = max(radii[j], r)
     return radii
+
+
+def _joint_radii(arm: RexArm, tool: str, q: np.ndarray, revolute: list[int]) -> list[float]:
+    """Tool point's distance from each revolute joint at q, plus the geometry margin [m].
+
+    Kept on the arm's context per (tool, q): a leg's end is the next leg's start.
+    """
+    key = (tool, np.asarray(q, dtype=float).tobytes())
+    cached = arm.context.joint_radii.get(key)
+    if cached is not None:
+        return cached
+    pin.forwardKinematics(arm.model, arm.data, q)
+    tip = pin.updateFramePlacement(arm.model, arm.data, arm.tcp_frame(tool)).translation
+    out = []
+    for j in revolute:
+        v = tip - arm.data.oMi[j + 1].translation
+        out.append(math.sqrt(v.dot(v)) + GEOMETRY_MARGIN_M)  # = np.linalg.norm(v), cheaper
+    return arm.context.joint_radii.put(key, out)
 
 
 def _leg_samples(
