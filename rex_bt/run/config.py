@@ -10,6 +10,7 @@ from rex_bt.errors import RexError
 from rex_bt.strategies import STRATEGIES
 
 if TYPE_CHECKING:
+    from rex_bt.knowledge.rulebook import Rulebook
     from rex_bt.run.state import SavedRun
 
 STRATEGY_NAMES = tuple(STRATEGIES)
@@ -31,7 +32,8 @@ class RunConfig:
 
     Attributes:
         strategy: element | sequence | volume control (checked here, once).
-        rules: a shipped rulebook's name or a rulebook file; None is `paper1985`.
+        rules: a shipped rulebook's name, a rulebook file, or a parsed `Rulebook` (what a
+            campaign's worker is handed, so the file need not exist there); None is `paper1985`.
         seed: the sensor-noise seed.
         max_ticks: ticks without an outcome before the run ends `halted`.
         max_tick_s: the most simulated time one tick may spend [s], so a guard acts promptly.
@@ -43,7 +45,7 @@ class RunConfig:
     """
 
     strategy: str = DEFAULT_STRATEGY
-    rules: str | Path | None = None
+    rules: str | Path | Rulebook | None = None
     seed: int = 0
     max_ticks: int = MAX_TICKS
     max_tick_s: float = MAX_TICK_S

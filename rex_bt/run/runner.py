@@ -16,7 +16,7 @@ from rex_bt.errors import project_errors, strict_mode
 from rex_bt.interface import CountingLink
 from rex_bt.knowledge.choose import make_knowledge
 from rex_bt.knowledge.planning import ToolSizes
-from rex_bt.knowledge.rulebook import load_rulebook
+from rex_bt.knowledge.rulebook import Rulebook, load_rulebook
 from rex_bt.machine import Machine
 from rex_bt.run.config import RunConfig
 from rex_bt.run.event_kinds import (
@@ -58,7 +58,9 @@ def build_context(
     scenario: Scenario, config: RunConfig, bus: EventBus
 ) -> tuple[RunContext, SimulatedSite]:
     """Everything a run needs; the ground is returned apart, for the report's truth metrics."""
-    rulebook = load_rulebook(config.rules)
+    # a campaign's worker is handed the parsed rulebook (its file need not exist there)
+    rules = config.rules
+    rulebook = rules if isinstance(rules, Rulebook) else load_rulebook(rules)
     ground = SimulatedSite(scenario, config.seed)
     spec = scenario.spec  # all the supervisor may know; the truth stays with the ground
     schedule = FaultSchedule.of(scenario)  # `stop` and `person`; the ground honours the rest
