@@ -12,6 +12,7 @@ import argparse
 import tempfile
 from pathlib import Path
 
+from rex_bt.run.config import RunConfig
 from rex_bt.run.runner import PAPER_EXAMPLE, run_scenario
 from rex_bt.viz.chromium import screenshot
 from rex_bt.viz.recorder import Recorder
@@ -30,7 +31,7 @@ def main() -> None:
     args = parser.parse_args()
     scenario = load_scenario(PAPER_EXAMPLE)
     recorder = Recorder()
-    result = run_scenario(scenario, strategy="element", listeners=[recorder])
+    result = run_scenario(scenario, RunConfig(strategy="element"), listeners=[recorder])
     with tempfile.TemporaryDirectory() as tmp:
         html = Path(args.html) if args.html else Path(tmp) / "paper_example.html"
         size = recorder.write(html, result, scenario.site)
