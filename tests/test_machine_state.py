@@ -76,3 +76,28 @@ def test_spend_keeps_the_supervisors_and_the_grounds_clocks_equal() -> None:
         assert ctx.clock_s == pytest.approx(ground.now_s, abs=1e-12)
         assert ctx.bus.t_s == ctx.clock_s
     assert ctx.clock_s == pytest.approx(7.751)
+
+
+def test_a_resent_command_halts_on_its_way_back_or_on_its_passes(machine: Machine) -> None:
+    """A resent command's timeline is the move back, then the undone passes' own motions."""
+    from rex_bt.interface import WorkPass
+
+    before = machine.q.copy()
+    prepared = _scan(machine)
+    q_start = np.array(prepared.motions[0].q[0])
+    machine.q = q_start + 0.2  # where a halt left the arm, away from the undone work
+    back = machine.joint_move(q_start)
+    assert back is not None
+    first = prepared.passes[0]
+    passes = (WorkPass(first.swept, first.duration_s + back.duration_s), *prepared.passes[1:])
+    timeline = machine.resumed(back, passes, prepared.motions, q_start, prepared.q_end)
+    assert timeline.duration_s == pytest.approx(prepared.duration_s + back.duration_s)
+    np.testing.assert_allclose(machine.halt_at(timeline, 0.0), q_start + 0.2, atol=1e-5)
+    t_s = back.duration_s + prepared.motions[0].duration_s / 2
+    np.testing.assert_allclose(machine.halt_at(timeline, t_s),
+                               prepared.pose_at(t_s - back.duration_s), atol=1e-9)
+    unknown = machine.resumed(back, passes, (), q_start, prepared.q_end)  # from a state file
+    np.testing.assert_allclose(machine.halt_at(unknown, t_s), q_start, atol=1e-5)
+    machine.execute(timeline)
+    np.testing.assert_array_equal(machine.q, prepared.q_end)
+    machine.q = before
