@@ -25,18 +25,20 @@ BUCKETS = (
     ("plan_motion", "plan_motion", "robot/motion.py"),
     ("  IK (ToolIk.solve)", "solve", "robot/ik.py"),
     ("  clearance (check_path)", "check_path", "robot/clearance.py"),
-    ("  soil boxes", "soil_boxes", "robot/clearance.py"),
+    ("  soil boxes", "soil_boxes", "robot/"),  # robot/boxes.py (robot/clearance.py before)
     ("  timing (plan_segments)", "plan_segments", "robot/trajectory.py"),
     ("  limits (check_limits)", "check_limits", "robot/trajectory.py"),
     ("ground advance", "advance", "rex_bt/sim/site.py"),
     ("world model (integrate)", "integrate", "rex_bt/world_model.py"),
+    ("tree snapshot per tick", "tree_snapshot", "rex_bt/viz/tree_data.py"),
 )
 
 
 def _inclusive(frame: Frame, name: str, suffix: str) -> float:
     """Time in outermost frames of function `name` from a file ending in `suffix`."""
     path = (frame.file_path or "").replace("\\", "/")
-    if frame.function == name and path.endswith(suffix):
+    inside = path.endswith(suffix) or (suffix.endswith("/") and suffix in path)  # a folder
+    if frame.function == name and inside:
         return frame.time
     return sum(_inclusive(child, name, suffix) for child in frame.children)
 
