@@ -62,7 +62,8 @@ _ALLOWED_NAMES: dict[str, tuple[str, ...]] = {
     "rex_bt.strategies": ("ElementControl", "Piece", "SequenceControl", "VolumeControl"),
     "rex_bt.run.tally": ("Tally",),
     "rex_bt.world_model": ("Domain", "KnownObject", "WorldModel"),
-    "robot.clearance": ("Box",),
+    "robot.boxes": ("Box",),
+    "robot.clearance": ("Box",),  # the name state files written before robot/boxes.py use
 }
 _DTYPES = frozenset({"|b1", "|i1", "|u1", "<i2", "<u2", "<i4", "<u4", "<i8", "<u8", "<f4", "<f8"})
 _ATTR = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
