@@ -75,3 +75,20 @@ def test_resumed_in_process_mid_tool_change_is_unbroken_plus_overhead() -> None:
 def test_an_unbroken_run_has_no_halt_overhead_in_its_json() -> None:
     """`halt_overhead_s` is absent from a run that was never halted (the golden JSON holds)."""
     assert "halt_overhead_s" not in unbroken_run("volume").as_json()["stats"]
+
+
+def test_keyhole_run_saves_and_resumes_to_the_unbroken_dig(tmp_path: Path) -> None:
+    """A `keyhole` run (its own knowledge and planner classes) is saved at a halt and resumed."""
+    config = RunConfig(rules="keyhole")
+    unbroken = run_scenario(paper(), config)
+    state = tmp_path / "keyhole.state"
+    halted = run_scenario(with_faults(paper(), ["stop@300s"]),
+                          RunConfig(rules="keyhole", state_path=state))
+    assert halted.outcome == "halted" and state.is_file()
+    saved = load_state(state)
+    resumed = run_scenario(saved.ctx.scenario, RunConfig.resuming(saved))
+    assert resumed.rulebook == unbroken.rulebook == "keyhole"
+    assert [s.rule for s in resumed.steps] == [s.rule for s in unbroken.steps]
+    got, want = stats_without_time(resumed), stats_without_time(unbroken)
+    got.pop("passed"), want.pop("passed")
+    assert got == want

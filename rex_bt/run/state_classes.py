@@ -33,6 +33,11 @@ ALLOWED_NAMES: dict[str, tuple[str, ...]] = {
     "rex_bt.knowledge.evaluation": ("Knowledge",),
     "rex_bt.knowledge.fallbacks": ("Attempt",),
     "rex_bt.knowledge.planning": ("Planner", "ToolSizes"),
+    "rex_bt.knowledge.choose": ("KeyholeKnowledge",),
+    "rex_bt.knowledge.keyhole": ("KeyholePlanner",),
+    "rex_bt.knowledge.unseen": ("LookRules",),
+    "rex_bt.knowledge.trench": ("AugerBlock", "Station", "Zone"),
+    "rex_bt.knowledge.site_frame": ("TargetFrame",),
     "rex_bt.knowledge.rulebook": ("Rulebook",),
     "rex_bt.machine": ("Machine",),
     "rex_bt.run.results": ("Step",),
@@ -52,7 +57,7 @@ ALLOWED_NAMES: dict[str, tuple[str, ...]] = {
     "rex_bt.strategies": ("ElementControl", "Piece", "SequenceControl", "VolumeControl"),
     "rex_bt.run.tally": ("Tally",),
     "rex_bt.world_model": ("Domain", "KnownObject", "WorldModel"),
-    "robot.clearance": ("Box",),
+    "robot.boxes": ("Box",),
 }
 # classes whose own __getstate__ says what is state: the blackboard keys (RunContext), and the
 # ground without its callback into the live run (SimulatedSite; the runner re-attaches it)
