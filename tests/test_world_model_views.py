@@ -21,10 +21,15 @@ def _model(uncertainty_m: float = 0.0625) -> WorldModel:
 
 def test_two_tiles_of_one_sweep_join_into_the_box_holding_both() -> None:
     """The same sensor at the same uncertainty: the object becomes the hull of both views."""
-    model = _model()
-    tile = Cuboid((0.5, 0.3125, -1.0625), (1.5, 0.5625, -0.8125))
-    model.integrate([Detection(tile, 0.0625, "radar")])
-    assert model.objects["pipe"].bounds == Cuboid((0.0, 0.25, -1.0625), (1.5, 0.5625, -0.75))
+    for tile, hull in [  # each side of each axis comes from the view reaching farther there
+        (Cuboid((0.5, 0.3125, -1.0625), (1.5, 0.5625, -0.8125)),
+         Cuboid((0.0, 0.25, -1.0625), (1.5, 0.5625, -0.75))),
+        (Cuboid((-0.5, 0.1875, -0.9375), (0.5, 0.4375, -0.6875)),
+         Cuboid((-0.5, 0.1875, -1.0), (1.0, 0.5, -0.6875))),
+    ]:
+        model = _model()
+        model.integrate([Detection(tile, 0.0625, "radar")])
+        assert model.objects["pipe"].bounds == hull
 
 
 def test_a_more_precise_sensor_keeps_its_section_and_only_stretches_the_length() -> None:
