@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-from functools import cache
 from pathlib import Path
 from types import SimpleNamespace
 
@@ -28,7 +27,6 @@ from tests.safety_fixtures import WORLD, Recorder, paper, run_with, stats_withou
 TOLERANCE_S = 1e-6  # float sums in another order; a halt's overhead is seconds
 
 
-@cache
 def _stopped_mid_scan() -> tuple[RunResult, Recorder]:
     """The paper's example stopped at 100 s, inside its first scan (90 s to 136 s), resumed."""
     operator = Operator()
@@ -37,7 +35,11 @@ def _stopped_mid_scan() -> tuple[RunResult, Recorder]:
 
 
 def test_a_scan_stopped_and_resumed_is_swept_again_at_the_unbroken_cost() -> None:
-    """The halted scan is re-sent; the run digs as unbroken, in its time plus halt_overhead_s."""
+    """The halted scan is re-sent; the run digs as unbroken, in its time plus halt_overhead_s.
+
+    Every motion (the stow, the move back, the work) names the tool the arm carries. Not cached:
+    a cached run would hide a changed module from a later run in the same process (mutmut).
+    """
     result, rec = _stopped_mid_scan()
     assert rec.of("resume") and rec.of("command", resent=True, tool="scanner")
     expected, got = stats_without_time(unbroken()), stats_without_time(result)
@@ -46,11 +48,6 @@ def test_a_scan_stopped_and_resumed_is_swept_again_at_the_unbroken_cost() -> Non
     assert result.stats.halt_overhead_s is not None and result.stats.halt_overhead_s > 1.0
     assert result.stats.sim_time_s == pytest.approx(
         unbroken().stats.sim_time_s + result.stats.halt_overhead_s, abs=TOLERANCE_S)
-
-
-def test_every_motion_of_a_resumed_run_names_a_tool() -> None:
-    """The stow, the move back and the work all say which tool the arm carries."""
-    _, rec = _stopped_mid_scan()
     tools = {e.data["tool"] for e in rec.of("motion")}
     assert tools <= {"primary", "secondary", "scanner"} and "scanner" in tools
 

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from functools import cache
-
 import numpy as np
 from sim_fixtures import FT, IN, pipe_along_x
 
@@ -20,7 +18,6 @@ DOMAIN = Cuboid((-0.5, -0.5, -1.5), (2.0, 2.0, 0.0))
 SEEDS = range(1000)  # about 3 faces in 1000 pass 3 sigma each way before the clip
 
 
-@cache
 def _face_errors_over_seeds() -> tuple[np.ndarray, np.ndarray]:
     """Each seed's six face errors (reported minus true, lo then hi) [m] and its uncertainty."""
     truth = np.array([*PIPE.bounds.lo, *PIPE.bounds.hi])
@@ -33,18 +30,17 @@ def _face_errors_over_seeds() -> tuple[np.ndarray, np.ndarray]:
     return np.array(errors), np.array(uncertainty)
 
 
-def test_every_face_lies_within_the_reported_uncertainty_on_both_sides() -> None:
-    """No reported face is farther than the detection's uncertainty (3 sigma) out or in."""
+def test_every_face_lies_within_the_uncertainty_both_ways_and_is_unbiased() -> None:
+    """No face is farther than the uncertainty (3 sigma) out or in; the mean error is near zero.
+
+    Some faces sit at the bound; averaged over seeds each face's error is under a quarter of
+    sigma. One test computes the readings once: a cache would keep them from a process's first run.
+    """
     errors, uncertainty = _face_errors_over_seeds()
     assert np.all(np.abs(errors) <= uncertainty[:, None] + 1e-12)
-    # and the bound is met both ways: some faces sit at it, where unclipped noise would pass it
+    # the bound is met both ways: some faces sit at it, where unclipped noise would pass it
     at_bound = np.abs(np.abs(errors) - uncertainty[:, None]) < 1e-12
     assert (at_bound & (errors > 0)).any() and (at_bound & (errors < 0)).any()
-
-
-def test_face_noise_is_unbiased() -> None:
-    """Averaged over seeds, each face's error is near zero (under a quarter of sigma)."""
-    errors, uncertainty = _face_errors_over_seeds()
     sigma = float(uncertainty.mean()) / NOISE_CLIP_SIGMA
     # the mean of 1000 unit normals has a standard deviation of 0.032: 0.25 is 8 of them
     assert np.all(np.abs(errors.mean(axis=0)) < 0.25 * sigma)
