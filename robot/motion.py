@@ -26,11 +26,11 @@ from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
-import pinocchio as pin
 
 from robot.blend import Blended, plan_checked_blend
 from robot.clearance import Box, ClearanceChecker, ClearanceReport
 from robot.ik import ToolIk
+from robot.leg_sampling import leg_samples, reach_radii
 from robot.model import RexArm
 from robot.trajectory import JointLimits, JointTrajectory, check_limits, plan_segments
 
@@ -39,7 +39,6 @@ MAX_STEP_M = 0.05  # largest displacement of any arm point between clearance sam
 MIN_STEP_M = 0.01  # floor, so a zero tolerance does not mean infinitely many samples [m]
 SAFE_HEIGHT_M = 0.3  # detours carry the tool's cutting point this high above ground [m]
 DETOUR_STEP_M = 0.15  # IK waypoint spacing along a detour's straight lines [m]
-GEOMETRY_MARGIN_M = 0.5  # how far collision geometry reaches beyond the tool point [m]
 TILT_STEP_RAD = math.radians(1.0)  # tilted-axis retries go this far apart [rad]
 
 
@@ -89,44 +88,6 @@ def ik_for(arm: RexArm) -> ToolIk:
     if solver is None:
         solver = arm.context.ik = ToolIk(arm)
     return solver
-
-
-def _reach_radii(arm: RexArm, tool: str, qs: Sequence[np.ndarray]) -> np.ndarray:
-    """Per joint: how far an arm point can be from that joint's axis [m] (1 for prismatic)."""
-    radii = np.where(arm.revolute, 0.0, 1.0)
-    revolute = [j for j in range(arm.model.nq) if arm.revolute[j]]
-    for q in qs:
-        for j, r in zip(revolute, _joint_radii(arm, tool, q, revolute), strict=True):
-            radii[j] = max(radii[j], r)
-    return radii
-
-
-def _joint_radii(arm: RexArm, tool: str, q: np.ndarray, revolute: list[int]) -> list[float]:
-    """Tool point's distance from each revolute joint at q, plus the geometry margin [m].
-
-    Kept on the arm's context per (tool, q): a leg's end is the next leg's start.
-    """
-    key = (tool, np.asarray(q, dtype=float).tobytes())
-    cached = arm.context.joint_radii.get(key)
-    if cached is not None:
-        return cached
-    pin.forwardKinematics(arm.model, arm.data, q)
-    tip = pin.updateFramePlacement(arm.model, arm.data, arm.tcp_frame(tool)).translation
-    out = []
-    for j in revolute:
-        v = tip - arm.data.oMi[j + 1].translation
-        out.append(math.sqrt(v.dot(v)) + GEOMETRY_MARGIN_M)  # = np.linalg.norm(v), cheaper
-    return arm.context.joint_radii.put(key, out)
-
-
-def _leg_samples(
-    arm: RexArm, tool: str, q_a: np.ndarray, q_b: np.ndarray, step_m: float
-) -> np.ndarray:
-    """Return configurations along q_a -> q_b; no arm point moves more than step_m between two."""
-    bound_m = float(np.abs(q_b - q_a) @ _reach_radii(arm, tool, (q_a, q_b)))
-    n = max(1, int(np.ceil(bound_m / step_m)))
-    s = np.linspace(0.0, 1.0, n + 1)[:, None]
-    return np.asarray(q_a + s * (q_b - q_a))
 
 
 def _solve(
@@ -378,7 +339,7 @@ def _blend(
 
     The straight legs are the fallback, so their approach stays in (conservative).
     """
-    radii = np.array([_reach_radii(arm, tool, waypoints[k:k + 2])
+    radii = np.array([reach_radii(arm, tool, waypoints[k:k + 2])
                       for k in range(len(waypoints) - 1)])
     blended, reports = plan_checked_blend(
         np.array(waypoints), limits_of(arm), checker, radii, step_m
@@ -399,7 +360,7 @@ def _check_legs(
     tags: list[tuple[int, float]] = []
     samples: list[np.ndarray] = []
     for k in range(len(legs) - 1):
-        qs = _leg_samples(arm, tool, legs[k], legs[k + 1], step_m)
+        qs = leg_samples(arm, tool, legs[k], legs[k + 1], step_m)
         fracs = np.linspace(0.0, 1.0, len(qs))
         tags += [(k, f) for f in fracs[1:].tolist()]
         samples.append(qs[1:])

@@ -16,8 +16,9 @@ from rex_bt.run.runner import PAPER_EXAMPLE, run_scenario
 from rex_bt.world.scenario import load_scenario
 from robot.blend import plan_blended, plan_checked_blend, via_velocities
 from robot.clearance import Box, ClearanceChecker
+from robot.leg_sampling import reach_radii
 from robot.model import RexArm
-from robot.motion import MotionPlan, ToolTarget, _reach_radii, limits_of, plan_motion
+from robot.motion import MotionPlan, ToolTarget, limits_of, plan_motion
 from robot.trajectory import JointLimits, JointTrajectory, plan_segments
 
 __all__ = ["arm"]
@@ -53,7 +54,7 @@ def test_blended_chains_pass_every_waypoint_within_all_limits(arm: RexArm) -> No
     blended_any = 0
     dt = 0.005
     for wps in _chains(arm, 6, seed=3):
-        radii = np.array([_reach_radii(arm, "primary", wps[k:k + 2]) for k in range(5)])
+        radii = np.array([reach_radii(arm, "primary", wps[k:k + 2]) for k in range(5)])
         result, _ = plan_checked_blend(wps, limits, None, radii, 0.05)
         traj = result.trajectory
         blended_any += result.vias_blended
@@ -105,7 +106,7 @@ def test_a_blend_past_a_position_limit_stops_at_that_via_only(arm: RexArm) -> No
     limits = limits_of(arm)
     wps = _roll_to_limit(arm)
     checker = ClearanceChecker(arm, "primary", [], [], SITE)
-    radii = np.array([_reach_radii(arm, "primary", wps[k:k + 2]) for k in range(3)])
+    radii = np.array([reach_radii(arm, "primary", wps[k:k + 2]) for k in range(3)])
     result, _ = plan_checked_blend(wps, limits, checker, radii, 0.05)
     traj = result.trajectory
     assert (result.vias, result.vias_blended) == (2, 1)
