@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from rex_bt.machine import MOTION_SAMPLES_PER_S, Machine, Prepared
+from rex_bt.run.config import RunConfig
 from rex_bt.run.events import EventBus
 from rex_bt.run.runner import build_context
 from rex_bt.world.geometry import Cuboid
@@ -70,7 +71,7 @@ def test_a_joint_move_is_recorded_like_every_motion(machine: Machine) -> None:
 
 def test_spend_keeps_the_supervisors_and_the_grounds_clocks_equal() -> None:
     """Every `spend(dt)` advances the run's clock, the ground's and the event bus's together."""
-    ctx, ground = build_context(paper(), "volume", None, 0, EventBus())
+    ctx, ground = build_context(paper(), RunConfig(), EventBus())
     for dt in (0.5, 2.25, 5.0, 1e-3):
         ctx.spend(dt)
         assert ctx.clock_s == pytest.approx(ground.now_s, abs=1e-12)

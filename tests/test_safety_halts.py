@@ -11,6 +11,7 @@ import pytest
 
 from rex_bt.errors import RexError
 from rex_bt.knowledge.rulebook import load_rulebook
+from rex_bt.run.config import RunConfig
 from rex_bt.run.events import EventBus
 from rex_bt.run.results import RunResult
 from rex_bt.run.runner import build_context
@@ -54,7 +55,7 @@ def test_a_scan_stopped_and_resumed_is_swept_again_at_the_unbroken_cost() -> Non
 
 def test_return_to_work_moves_the_arm_back_and_counts_the_move() -> None:
     """With no command to re-send, resuming moves the arm back to where the halt found it."""
-    ctx, _ = build_context(paper(), "volume", None, 0, EventBus())
+    ctx, _ = build_context(paper(), RunConfig(), EventBus())
     q_work = ctx.machine.arm.q_stow + np.array([0.2, 0.1, -0.1, 0.2, 0.1, 0.0, 0.0])
     ctx.halt_q = tuple(float(v) for v in q_work)
     clock = ctx.clock_s
@@ -67,7 +68,8 @@ def test_return_to_work_moves_the_arm_back_and_counts_the_move() -> None:
 def _args(*argv: str) -> argparse.Namespace:
     parser = argparse.ArgumentParser()
     add_safety_arguments(parser)
-    return parser.parse_args(argv)
+    # the options `rex run` adds beside these, unset (what apply_safety_arguments reads)
+    return parser.parse_args(argv, argparse.Namespace(strategy=None, rules=None, seed=None))
 
 
 def test_the_options_parse_repeated_faults_a_state_file_and_a_resume() -> None:
@@ -82,10 +84,10 @@ def test_the_options_parse_repeated_faults_a_state_file_and_a_resume() -> None:
 
 def test_without_resume_the_faults_join_the_world_and_the_state_path_is_passed() -> None:
     """The world comes back with the injected faults; `--state` becomes the runner's state_path."""
-    scenario, kwargs = apply_safety_arguments(_args("--fault", "stop@300s"), paper())
-    assert [f.kind for f in scenario.faults][-1] == "stop" and kwargs == {}
-    _, kwargs = apply_safety_arguments(_args("--state", "s.json"), paper())
-    assert kwargs == {"state_path": "s.json"}
+    scenario, config = apply_safety_arguments(_args("--fault", "stop@300s"), paper())
+    assert [f.kind for f in scenario.faults][-1] == "stop" and config == RunConfig()
+    _, config = apply_safety_arguments(_args("--state", "s.json"), paper())
+    assert config == RunConfig(state_path="s.json")
     with pytest.raises(RexError, match="a world file is needed"):
         apply_safety_arguments(_args(), None)
 
@@ -134,11 +136,11 @@ def test_a_resume_refuses_another_world() -> None:
 def test_resume_carries_on_the_saved_run_and_refuses_what_would_change_it(tmp_path: Path) -> None:
     """`--resume` gives the saved world, strategy and seed; a new fault or world is refused."""
     state = tmp_path / "run.state"
-    halted, _ = run_with(["stop@100s"], strategy="element", seed=4, state_path=state)
+    halted, _ = run_with(["stop@100s"], RunConfig(strategy="element", seed=4, state_path=state))
     assert halted.outcome == "halted" and state.exists()
-    scenario, kwargs = apply_safety_arguments(_args("--resume", str(state)), None)
+    scenario, config = apply_safety_arguments(_args("--resume", str(state)), None)
     assert scenario.name == paper().name and [f.kind for f in scenario.faults] == ["stop"]
-    assert (kwargs["strategy"], kwargs["seed"]) == ("element", 4) and "resume" in kwargs
+    assert (config.strategy, config.seed) == ("element", 4) and config.resume is not None
     with pytest.raises(RexError, match="--fault cannot change a resumed run"):
         apply_safety_arguments(_args("--resume", str(state), "--fault", "gas@9s"), None)
     other = load_scenario(WORLD.parent / "target_along_y.yaml")

@@ -5,6 +5,7 @@ from __future__ import annotations
 import py_trees
 from py_trees.blackboard import Blackboard
 
+from rex_bt.run.config import RunConfig
 from rex_bt.run.events import EventBus
 from rex_bt.run.runner import build_context
 from rex_bt.run.trees import blackboard_access, create_rex_tree
@@ -32,7 +33,7 @@ def test_a_run_registers_the_keys_and_the_context_reads_them_there() -> None:
 
     The context's `decision` and `pieces` are those very values (no second copy).
     """
-    ctx, _ = build_context(paper(), "volume", None, 0, EventBus())
+    ctx, _ = build_context(paper(), RunConfig(), EventBus())
     root = create_rex_tree()
     tree = py_trees.trees.BehaviourTree(root)
     tree.setup(context=ctx)
