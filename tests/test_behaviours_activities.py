@@ -73,6 +73,6 @@ def test_the_activities_send_the_kept_record_of_commands(strategy: str) -> None:
 
     `tests/golden/paper1985_commands.json` was written from the code before the activity objects.
     """
-    _, rec = run_with([], strategy=strategy)
+    _, rec = run_with([], RunConfig(strategy=strategy))
     got = [{"t_s": round(e.t_s, 6), **e.data} for e in rec.of("command")]
     assert got == json.loads(GOLDEN.read_text())[strategy]
