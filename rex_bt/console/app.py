@@ -195,6 +195,7 @@ class ConsoleRun:
         """After each tick, keep pace (and wait while the operator holds the run)."""
         self.state.ticked(ctx.bus.tick)
         self.pacer.after_tick(ctx.clock_s)
+        self.state.tick_starts()
 
     def _run(self) -> None:
         from rex_bt.run.runner import run_scenario

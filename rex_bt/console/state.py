@@ -32,7 +32,10 @@ class ConsoleState:
         self.t_s = 0.0
         self.tick = 0
         self.last_tick = 0
-        self.stop_tick: int | None = None  # the tick during which Stop was pressed
+        self.between_ticks = False  # the run is pacing after `last_tick`, not inside a tick
+        # the first tick whose guards can see Stop: the next one when pressed between ticks,
+        # the one under way when pressed inside it (its guards have already been checked)
+        self.stop_tick: int | None = None
         self.halt_tick: int | None = None  # the tick whose guard halted the run
         self.shape: list[dict[str, Any]] = []  # the tree's nodes, pre-order (tree_shape event)
         self.letters = ""  # their statuses now, one letter each (tree_status event)
@@ -76,7 +79,12 @@ class ConsoleState:
     def ticked(self, tick: int) -> None:
         """The run finished tick `tick` (events come only on some ticks)."""
         with self._lock:
-            self.last_tick = tick
+            self.last_tick, self.between_ticks = tick, True
+
+    def tick_starts(self) -> None:
+        """The run leaves its pacing: the next tick is under way."""
+        with self._lock:
+            self.between_ticks = False
 
     def finished(self, stats: str) -> None:
         """The run has ended: keep its outcome and statistics for the page."""
@@ -84,9 +92,9 @@ class ConsoleState:
             self.stats = stats
 
     def pressed_stop(self) -> None:
-        """Note the last tick finished when Stop was pressed."""
+        """Note the tick under way (or the last finished, between ticks) when Stop was pressed."""
         with self._lock:
-            self.stop_tick = self.last_tick
+            self.stop_tick = self.last_tick if self.between_ticks else self.last_tick + 1
 
     def snapshot(self) -> dict[str, Any]:
         """The page's JSON."""
