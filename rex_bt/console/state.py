@@ -33,8 +33,8 @@ class ConsoleState:
         self.tick = 0
         self.last_tick = 0
         self.between_ticks = False  # the run is pacing after `last_tick`, not inside a tick
-        # the first tick whose guards can see Stop: the next one when pressed between ticks,
-        # the one under way when pressed inside it (its guards have already been checked)
+        # the tick under way when Stop was pressed (its guards were already checked), or the last
+        # finished one when pressed between ticks: the guards of the tick after it act on Stop
         self.stop_tick: int | None = None
         self.halt_tick: int | None = None  # the tick whose guard halted the run
         self.shape: list[dict[str, Any]] = []  # the tree's nodes, pre-order (tree_shape event)
