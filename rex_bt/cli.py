@@ -24,6 +24,9 @@ COMMAND_MODULES = (
     "campaign",
     "console",
 )
+# The module behind each command name, so `rex run` imports run's module and not the other
+# seven (a campaign's or a console's imports cost a run ~0.1 s of start-up for nothing).
+MODULE_OF_COMMAND = {"new-world": "new_world", "report": "run"}
 
 
 class OneLineParser(argparse.ArgumentParser):
@@ -34,11 +37,21 @@ class OneLineParser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: {message} (see {self.prog} --help)\n")
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The whole command line, from the command modules that are present."""
+def modules_for(argv: Sequence[str] | None) -> tuple[str, ...]:
+    """The command modules a command line needs: the one it names, else all (help, errors)."""
+    args = sys.argv[1:] if argv is None else list(argv)
+    if args:
+        name = MODULE_OF_COMMAND.get(args[0], args[0])
+        if name in COMMAND_MODULES:
+            return (name,)
+    return COMMAND_MODULES
+
+
+def build_parser(modules: Sequence[str] = COMMAND_MODULES) -> argparse.ArgumentParser:
+    """The command line of the given command modules (all by default) that are present."""
     parser = OneLineParser(prog="rex", description="REX Monitor/Controller")
     sub = parser.add_subparsers(dest="command", required=True)
-    for name in COMMAND_MODULES:
+    for name in modules:
         try:
             module = importlib.import_module(f"rex_bt.commands.{name}")
         except ModuleNotFoundError as err:
@@ -65,7 +78,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     Besides our own errors: a closed stdout pipe ends quietly (status 0); a write that fails
     (`--log /dev/full`), nesting too deep for the parser, or memory running out is one line.
     """
-    args = build_parser().parse_args(argv)
+    args = build_parser(modules_for(argv)).parse_args(argv)
     try:
         return int(args.func(args))
     except (RexError, RobotError) as err:

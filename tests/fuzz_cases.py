@@ -318,7 +318,7 @@ def stubbed_work() -> Iterator[None]:
     try:
         for module, name in saved:
             setattr(module, name, Stub if name[0].isupper() else accept)
-        cli.build_parser = lambda: parser  # type: ignore[assignment]
+        cli.build_parser = lambda *_: parser  # type: ignore[assignment]
         yield
     finally:
         for (module, name), value in zip(saved, before, strict=True):

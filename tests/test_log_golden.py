@@ -2,7 +2,10 @@
 
 The digests below are of the logs written by the code before issue 11's typed events (commit
 2248560), with the header's package `version` blanked (the one field that may change without the
-run changing). A change here means the log format or the run changed: if that is deliberate,
+run changing). Re-recorded in session 4, when the log stopped writing `-0.0`: the digests of
+2248560 did not hold on a fresh machine (AMD EPYC, the same package versions on the index), even
+at the commit that recorded them; the log carried 1245 wrist rolls of -1e-17 printed `-0.0`,
+whose sign is the BLAS kernels' choice, not the run's. A change here means the log format or the run changed: if that is deliberate,
 print the new digest with `python tests/test_log_golden.py` and say why in the commit.
 """
 
@@ -18,9 +21,9 @@ REPO = Path(__file__).resolve().parents[1]
 # strategy -> sha256 of the paper example's log (header version blanked); element and sequence
 # were recorded too, only volume is run here (each run costs ~10 s)
 LOG_SHA256 = {
-    "element": "18fd8ef745438cc0758c81380c2e2fad072a665422a7b6faa3b9f4dd3a0ed468",
-    "sequence": "efef3a091ce3e42f876766ced4509bcec892b329c67fd3ec17320065a77be46f",
-    "volume": "6bb109a2c934eac86ac7ebe403031ae03f12e6d23600d7f326abe79350888959",
+    "element": "50827eea8a1ec967a4c7b9734483c3b65832e7108cc7acb132dcefcadb0c1e15",
+    "sequence": "8045f58a39c783f9337fa9e9f7d773b42c9c6a925db3a9b5d335044372470a8c",
+    "volume": "61bc7a7ef2ea92b23f682862f99b32a8318dee44d59c5581f341dbeacbe56684",
 }
 
 

@@ -39,7 +39,9 @@ class LogError(RexError):
 def _plain(value: Any) -> Any:
     """JSON-able form of an event payload: tuples to lists, numpy scalars/arrays to Python."""
     if isinstance(value, float):
-        return round(value, 6) if math.isfinite(value) else None
+        # + 0.0: a rounded zero has no sign. -1e-17 (a wrist roll that should be 0) rounds to
+        # -0.0 on one CPU's BLAS kernels and 0.0 on another's; the log must not depend on which.
+        return round(value, 6) + 0.0 if math.isfinite(value) else None
     if isinstance(value, bool | int | str) or value is None:
         return value
     if isinstance(value, dict):
