@@ -5,8 +5,9 @@ The digests below are of the logs written by the code before issue 11's typed ev
 run changing). Re-recorded in session 4, when the log stopped writing `-0.0`: the digests of
 2248560 did not hold on a fresh machine (AMD EPYC, the same package versions on the index), even
 at the commit that recorded them; the log carried 1245 wrist rolls of -1e-17 printed `-0.0`,
-whose sign is the BLAS kernels' choice, not the run's. A change here means the log format or the run changed: if that is deliberate,
-print the new digest with `python tests/test_log_golden.py` and say why in the commit.
+whose sign is the BLAS kernels' choice, not the run's. A change here means the log format or
+the run changed: if that is deliberate, print the new digest with
+`python tests/test_log_golden.py` and say why in the commit.
 """
 
 from __future__ import annotations
