@@ -22,13 +22,12 @@ POSITION_TOL_M = 5e-4
 AXIS_TOL_RAD = 1e-3
 MAX_STEP_RAD = 0.4  # largest joint change per iteration; keeps DLS in its linear range
 DAMPING = 1e-3
-# Posture: the arm is redundant for a position + axis target (telescope extension against boom
-# and stick), so after the target is met the null space is used to turn the telescope toward
-# straight down: a steep telescope enters a narrow hole without touching its walls.
-POSTURE_GAIN = 1.0  # null-space step per unit gradient of the telescope's z direction
-POSTURE_ITERATIONS = 12  # extra iterations spent on posture once the target is met
-POSTURE_TOL = 1e-3  # stop when the null-space step is this small [rad or m]
-POSTURE_LINK = "telescope"
+# No posture step: the arm is redundant for a position + axis target (telescope extension against
+# boom and stick), and the solver returns the first configuration that meets the target. A null-
+# space step toward a steeper telescope was here until session 4; it read the telescope's Jacobian
+# with getFrameJacobian after computeFrameJacobian, which leaves data.J zero, so it never moved
+# (zero in all 25,401 calls of 8 runs) and cost a fifth of IK. A working one changes every plan,
+# the paper's reproduction included: a deliberate change for later, not a speed-up.
 
 
 @dataclass(frozen=True, eq=False)
@@ -66,7 +65,6 @@ except ImportError:  # pragma: no cover - a numpy without the private module
     _solve = np.linalg.solve
 
 
-_Z = np.array([0.0, 0.0, 1.0])
 _EYE3 = np.eye(3)
 _DAMP6 = DAMPING * np.eye(6)  # adding 0.0 off the diagonal changes nothing
 
@@ -92,14 +90,11 @@ class ToolIk:
         max_iterations: int = 60,
         restarts: int = 8,
         seed: int = 0,
-        posture_iterations: int = POSTURE_ITERATIONS,
     ):
         self.arm = arm
         self.max_iterations = max_iterations
         self.restarts = restarts
         self.seed = seed
-        self.posture_iterations = posture_iterations
-        self._posture_fid = arm.frame_id(POSTURE_LINK)
 
     def solve(
         self,
@@ -160,9 +155,7 @@ class ToolIk:
         lo, hi = arm.q_lower, arm.q_upper
         lo_pin, hi_pin = lo + 1e-9, hi - 1e-9
         e_p = e_a = np.inf
-        posture_left = self.posture_iterations
-        done: tuple[np.ndarray, int, float, float] | None = None  # last q meeting the target
-        for it in range(self.max_iterations + self.posture_iterations):
+        for it in range(self.max_iterations + 1):  # the last one only checks the last step
             jac = pin.computeFrameJacobian(model, data, q, fid, pin.LOCAL_WORLD_ALIGNED)
             pose = pin.updateFramePlacement(model, data, fid)
             err = np.empty(6)
@@ -176,18 +169,9 @@ class ToolIk:
             else:
                 err[3:] = pin.log3(r_goal @ pose.rotation.T)
             e_p, e_a = _norm(err[:3]), _norm(err[3:])
-            met = e_p < POSITION_TOL_M and e_a < AXIS_TOL_RAD
-            if met:
-                done = (q, it, e_p, e_a)
-                if posture_left <= 0:
-                    return q, True, it, e_p, e_a
-                dq = self._posture_step(q, jac)
-                posture_left -= 1
-                if float(np.abs(dq).max()) < POSTURE_TOL:
-                    return q, True, it, e_p, e_a
-                q = np.minimum(np.maximum(q + dq, lo), hi)  # = np.clip, cheaper
-                continue
-            if it >= self.max_iterations and done is None:
+            if e_p < POSITION_TOL_M and e_a < AXIS_TOL_RAD:
+                return q, True, it, e_p, e_a
+            if it >= self.max_iterations:
                 break
             dq = _dls_step(jac, err)
             # Joints pinned at a limit and pushed outward are frozen, and the rest re-solved.
@@ -200,33 +184,7 @@ class ToolIk:
             if biggest > MAX_STEP_RAD:
                 dq *= MAX_STEP_RAD / biggest
             q = np.minimum(np.maximum(q + dq, lo), hi)  # = np.clip, cheaper
-        if done is not None:
-            return done[0], True, done[1], done[2], done[3]
         return q, False, self.max_iterations, e_p, e_a
-
-    def _posture_step(self, q: np.ndarray, task_jac: np.ndarray) -> np.ndarray:
-        """Null-space step turning the telescope toward straight down (task unchanged to 1st order).
-
-        Run right after computeFrameJacobian at q, so the joint placements are current.
-        """
-        arm = self.arm
-        fid = self._posture_fid
-        jw = pin.getFrameJacobian(arm.model, arm.data, fid, pin.LOCAL_WORLD_ALIGNED)[3:]
-        d = pin.updateFramePlacement(arm.model, arm.data, fid).rotation[:, 0]
-        grad = jw.T @ _cross(d, _Z)  # d(d_z)/dq
-        lo, hi = arm.q_lower, arm.q_upper
-        step = -POSTURE_GAIN * grad
-        # Joints at a limit and pushed outward take no part (the projection sees them fixed).
-        free = ~(((q <= lo + 1e-9) & (step < 0)) | ((q >= hi - 1e-9) & (step > 0)))
-        jf = task_jac[:, free]
-        jjt = jf @ jf.T + _DAMP6
-        sf = step[free]
-        dq = np.zeros_like(step)
-        dq[free] = sf - jf.T @ _solve(jjt, jf @ sf)
-        biggest = float(np.abs(dq).max())
-        if biggest > 0.1:
-            dq *= 0.1 / biggest
-        return dq
 
     def _why(self, fid: int, q: np.ndarray) -> IkFailure:
         arm = self.arm

@@ -1,4 +1,4 @@
-"""IK edges: an exactly reversed axis, the analytic seed off plumb, the best failed try, posture."""
+"""IK edges: a reversed axis, the analytic seed off plumb, the best failed try, a met seed."""
 
 from __future__ import annotations
 
@@ -52,19 +52,15 @@ def test_a_failed_solve_reports_its_best_attempt(arm: RexArm) -> None:
     assert misses == sorted(misses, reverse=True) and misses[-1] < misses[0]
 
 
-@pytest.mark.xfail(strict=True, reason="the posture step is always zero: ToolIk._posture_step "
-                   "reads getFrameJacobian after computeFrameJacobian, which fills only the tcp "
-                   "frame's columns, so the telescope's Jacobian is read as zeros")
-def test_posture_turns_the_telescope_steeper_somewhere_on_the_site(arm: RexArm) -> None:
-    """Somewhere deep in the site, the posture iterations leave the telescope steeper than none."""
-    from robot_fixtures import site_grid
+def test_a_met_target_returns_its_seed_unmoved(arm: RexArm) -> None:
+    """Seeded with a configuration that meets the target, the solver returns it, bit for bit.
 
-    fid = arm.frame_id("telescope")
-    steeper = 0
-    for p in site_grid(3):
-        plain = ToolIk(arm, posture_iterations=0).solve("primary", p, DOWN, arm.q_stow)
-        posed = ToolIk(arm).solve("primary", p, DOWN, arm.q_stow)
-        assert plain.converged and posed.converged
-        dz = [arm.frame_pose_in_site(r.q, fid).rotation[2, 0] for r in (plain, posed)]
-        steeper += dz[1] < dz[0] - 1e-6
-    assert steeper > 0
+    There is no posture step after the target is met (the one there was never moved: see
+    robot/ik.py), so nothing spends the arm's redundancy.
+    """
+    target = np.array([0.3, 0.4, -0.8])
+    first = ToolIk(arm).solve("primary", target, DOWN, arm.q_stow)
+    assert first.converged and first.iterations > 0
+    again = ToolIk(arm).solve("primary", target, DOWN, first.q)
+    assert again.converged and again.iterations == 0
+    assert again.q.tobytes() == first.q.tobytes()

@@ -1,4 +1,4 @@
-"""Tests for IK posture and tool geometry: deep passes in the corner domains next to the truck.
+"""Tests for tool geometry deep in the site: passes in the corner domains next to the truck.
 
 The supervisor digs the paper's site domain by domain; each pass is one plan_motion call with the
 excavated boxes as free space. These are the claims: every pass of both corner domains plans for
@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import time
 
-import numpy as np
 import pytest
 from robot_fixtures import SITE, arm
 
@@ -48,17 +47,3 @@ def test_every_pass_of_a_corner_domain_plans(arm: RexArm, tool: str, volume: Box
     failures, _elapsed, _calls = _work(arm, tool, volume)
     assert not failures, failures[:3]
 
-
-def test_posture_turns_the_telescope_down(arm: RexArm) -> None:
-    """For a deep down target the solver uses the redundancy to steepen the telescope."""
-    from robot.ik import ToolIk
-
-    target = np.array([0.1524, 0.1524, -1.43])
-    down = np.array([0.0, 0.0, -1.0])
-    plain = ToolIk(arm, posture_iterations=0).solve("primary", target, down, arm.q_stow)
-    posed = ToolIk(arm).solve("primary", target, down, arm.q_stow)
-    assert plain.converged and posed.converged
-    fid = arm.frame_id("telescope")
-    dz = [arm.frame_pose_in_site(r.q, fid).rotation[2, 0] for r in (plain, posed)]
-    assert dz[1] <= dz[0] + 1e-9
-    assert np.linalg.norm(arm.tool_position(posed.q, "primary") - target) < 5e-4
