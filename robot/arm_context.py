@@ -12,6 +12,8 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
+import numpy as np
+
 from robot.boxes import SOIL_PREFIXES, Box, Lru, SoilCache
 
 if TYPE_CHECKING:
@@ -31,4 +33,5 @@ class ArmContext:
         self.soil: SoilCache = SoilCache(SOIL_PREFIXES)
         self.soil_arrays: Lru[tuple[Box, tuple[Box, ...]], Boxes] = Lru(SOIL_ARRAYS)
         # tool point's distance from each revolute joint, by (tool, q bytes): robot.motion
-        self.joint_radii: Lru[tuple[str, bytes], list[float]] = Lru(JOINT_RADII)
+        self.joint_radii: Lru[tuple[str, bytes], np.ndarray] = Lru(JOINT_RADII)
+        self.revolute_joints: np.ndarray | None = None  # indices of the revolute joints in q

@@ -21,14 +21,17 @@ GEOMETRY_MARGIN_M = 0.5  # how far collision geometry reaches beyond the tool po
 def reach_radii(arm: RexArm, tool: str, qs: Sequence[np.ndarray]) -> np.ndarray:
     """Per joint: how far an arm point can be from that joint's axis [m] (1 for prismatic)."""
     radii = np.where(arm.revolute, 0.0, 1.0)
-    revolute = [j for j in range(arm.model.nq) if arm.revolute[j]]
-    for q in qs:
-        for j, r in zip(revolute, _joint_radii(arm, tool, q, revolute), strict=True):
-            radii[j] = max(radii[j], r)
+    revolute = arm.context.revolute_joints
+    if revolute is None:
+        revolute = arm.context.revolute_joints = np.nonzero(arm.revolute)[0]
+    # max over the configurations, elementwise; every radius is > 0, so max(0, r) = r as before
+    per_q = [_joint_radii(arm, tool, q, revolute) for q in qs]
+    if per_q:
+        radii[revolute] = np.maximum.reduce(per_q) if len(per_q) > 1 else per_q[0]
     return radii
 
 
-def _joint_radii(arm: RexArm, tool: str, q: np.ndarray, revolute: list[int]) -> list[float]:
+def _joint_radii(arm: RexArm, tool: str, q: np.ndarray, revolute: np.ndarray) -> np.ndarray:
     """Tool point's distance from each revolute joint at q, plus the geometry margin [m].
 
     Kept on the arm's context per (tool, q): a leg's end is the next leg's start.
@@ -39,11 +42,12 @@ def _joint_radii(arm: RexArm, tool: str, q: np.ndarray, revolute: list[int]) -> 
         return cached
     pin.forwardKinematics(arm.model, arm.data, q)
     tip = pin.updateFramePlacement(arm.model, arm.data, arm.tcp_frame(tool)).translation
+    joints_in_site = arm.data.oMi
     out = []
-    for j in revolute:
-        v = tip - arm.data.oMi[j + 1].translation
+    for j in revolute.tolist():
+        v = tip - joints_in_site[j + 1].translation
         out.append(math.sqrt(v.dot(v)) + GEOMETRY_MARGIN_M)  # = np.linalg.norm(v), cheaper
-    return arm.context.joint_radii.put(key, out)
+    return arm.context.joint_radii.put(key, np.array(out))
 
 
 def leg_samples(
