@@ -40,7 +40,7 @@ from rex_bt.safety.operator import Operator
 from rex_bt.safety.sensed_site import SensedSite
 from rex_bt.sim.site import SimulatedSite
 from rex_bt.strategies import make_strategy
-from rex_bt.viz.tree_data import tree_shape, tree_snapshot
+from rex_bt.viz.tree_data import preorder_nodes, snapshot_of, tree_shape
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world.scenario import load_scenario
 from rex_bt.world.scenario_types import Scenario
@@ -134,6 +134,8 @@ def run_scenario(
     root = create_rex_tree(create_guards() if config.guards else ())
     tree = py_trees.trees.BehaviourTree(root)
     tree.setup(context=ctx, operator=operator)
+    tick = _ticker(tree)
+    nodes = preorder_nodes(root)
     last_tip = ""
     bus.tick = ticks
     bus.publish(TreeShapeEvent(tuple(node.as_json() for node in tree_shape(root))))
@@ -145,7 +147,7 @@ def run_scenario(
             break
         bus.tick = ticks
         try:
-            tree.tick()
+            tick()
         except Exception as err:  # a fault in a leaf: halt the arm, keep the model and the log
             if strict and not isinstance(err, ours):
                 raise
@@ -169,7 +171,7 @@ def run_scenario(
         # one line per tick in a log: where the tree is, and the supervisor's running counts
         bus.publish(TickEvent(root.status.name, tip_name, ctx.tally.clips, ctx.link.passed,
                               ctx.tally.extensions))
-        snapshot = tree_snapshot(root)
+        snapshot = snapshot_of(nodes)
         if snapshot != last_snapshot:  # the viewers replay the tree from these
             last_snapshot = snapshot
             bus.publish(TreeStatusEvent(*snapshot))
@@ -192,6 +194,23 @@ def run_scenario(
         if ctx.steps and ctx.steps[-1].activity == "stop":
             ctx.path = "done"
     return _result(scenario, strategy, seed, ctx, ground, ticks)
+
+
+def _ticker(tree: py_trees.trees.BehaviourTree) -> Callable[[], None]:
+    """One tick of the tree: `tree.tick` without the walk it makes for absent visitors.
+
+    With no visitors or handlers, the walk of every node after the tick does nothing; its
+    generators were 8 % of a paper run (measured).
+    """
+    if tree.visitors or tree.pre_tick_handlers or tree.post_tick_handlers:
+        return tree.tick
+
+    def tick() -> None:
+        for _ in tree.root.tick():
+            pass
+        tree.count += 1
+
+    return tick
 
 
 def watch_beliefs(ground: SimulatedSite, ctx: RunContext) -> None:

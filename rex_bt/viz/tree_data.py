@@ -74,22 +74,23 @@ def tree_shape(root: Behaviour) -> list[TreeNode]:
 
 
 def tree_snapshot(root: Behaviour) -> tuple[str, dict[str, str]]:
-    """Status letters in pre-order, and feedback {index: message} of the nodes not idle.
+    """Status letters in pre-order, and feedback {index: message} of the nodes not idle."""
+    return snapshot_of(preorder_nodes(root))
 
-    Run after every tick, so it walks the tree without `preorder`'s generator and tuples and
-    looks letters up by the status member's identity (an Enum's hash is Python code); the
-    order and the result are preorder's.
+
+def preorder_nodes(root: Behaviour) -> tuple[Behaviour, ...]:
+    """The nodes in pre-order, once: a run's tree keeps its shape, so each tick reuses them."""
+    return tuple(node for node, _ in preorder(root))
+
+
+def snapshot_of(nodes: tuple[Behaviour, ...]) -> tuple[str, dict[str, str]]:
+    """`tree_snapshot` of the tree whose pre-order is `nodes` (`preorder_nodes`).
+
+    Run after every tick, so it looks letters up by the status member's identity (an Enum's
+    hash is Python code) over a kept node list, not a walk.
     """
-    letters: list[str] = []
-    feedback: dict[str, str] = {}
+    letter = _LETTER_BY_ID
     invalid = Status.INVALID
-    stack = [root]
-    while stack:
-        node = stack.pop()
-        status = node.status
-        if status is not invalid and node.feedback_message:
-            feedback[str(len(letters))] = str(node.feedback_message)
-        letters.append(_LETTER_BY_ID[id(status)])
-        if node.children:
-            stack.extend(reversed(node.children))
-    return "".join(letters), feedback
+    feedback = {str(i): str(node.feedback_message) for i, node in enumerate(nodes)
+                if node.status is not invalid and node.feedback_message}
+    return "".join([letter[id(node.status)] for node in nodes]), feedback
