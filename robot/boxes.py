@@ -120,7 +120,12 @@ def soil_boxes(
         start = 0
     for k in range(start, len(free_space)):
         free = free_space[k]
-        pieces = cache.put((site, free_space[: k + 1]), tuple(
-            p for piece in pieces for p in subtract(piece, free) if p.volume_m3 > 1e-12
-        ))
+        cut: list[Box] = []
+        for piece in pieces:
+            parts = subtract(piece, free)
+            if parts and parts[0] is piece:  # untouched: kept (it passed the volume test)
+                cut.append(piece)
+            else:
+                cut.extend(p for p in parts if p.volume_m3 > 1e-12)
+        pieces = cache.put((site, free_space[: k + 1]), tuple(cut))
     return pieces

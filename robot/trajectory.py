@@ -83,9 +83,10 @@ class JointTrajectory:
         seg = np.searchsorted(self.times, t, side="right") - 1
         seg = np.clip(seg, 0, len(self._segments) - 1)
         tau = (t - self.times[seg]).tolist()
-        states = [self._segments[i].at_time(x) for i, x in zip(seg.tolist(), tau, strict=True)]
-        p, v, a = (np.array([s[m] for s in states], dtype=float) for m in range(3))
-        return p, v, a
+        segments = self._segments
+        states = np.array([segments[i].at_time(x) for i, x in zip(seg.tolist(), tau, strict=True)],
+                          dtype=float)  # (N, 3, dof): position, velocity, acceleration
+        return states[:, 0], states[:, 1], states[:, 2]
 
     def time_at_fraction(self, segment: int, s: float) -> float:
         """Return the time [s] at which `segment` has covered fraction s of its straight path."""
