@@ -102,7 +102,10 @@ class SoilGrid:
         sl = self.index_box(box)
         if sl is None:
             return np.zeros(0, dtype=np.int16)
-        ids = np.unique(self._object_id[sl])
+        cells = self._object_id[sl]
+        if not cells.any():  # most passes miss every object: no sort of the whole box
+            return np.zeros(0, dtype=np.int16)
+        ids = np.unique(cells)
         return ids[ids > 0]
 
     def object_cell_bounds(self, box: Cuboid, object_id: int) -> Cuboid | None:
