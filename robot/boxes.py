@@ -52,10 +52,10 @@ class Box:
 
 def subtract(a: Box, b: Box) -> list[Box]:
     """Subtract b from a, giving up to six disjoint boxes (slabs along x, then y, then z)."""
-    alo, ahi = list(a.lo), list(a.hi)
-    blo = [max(alo[i], b.lo[i]) for i in range(3)]
-    bhi = [min(ahi[i], b.hi[i]) for i in range(3)]
-    if any(blo[i] >= bhi[i] for i in range(3)):
+    alo, ahi, cut_lo, cut_hi = a.lo, a.hi, b.lo, b.hi
+    blo = (max(alo[0], cut_lo[0]), max(alo[1], cut_lo[1]), max(alo[2], cut_lo[2]))
+    bhi = (min(ahi[0], cut_hi[0]), min(ahi[1], cut_hi[1]), min(ahi[2], cut_hi[2]))
+    if blo[0] >= bhi[0] or blo[1] >= bhi[1] or blo[2] >= bhi[2]:
         return [a]
     return [Box(lo, hi, a.name) for lo, hi in slabs_around(alo, ahi, blo, bhi)]
 

@@ -20,14 +20,17 @@ GEOMETRY_MARGIN_M = 0.5  # how far collision geometry reaches beyond the tool po
 
 def reach_radii(arm: RexArm, tool: str, qs: Sequence[np.ndarray]) -> np.ndarray:
     """Per joint: how far an arm point can be from that joint's axis [m] (1 for prismatic)."""
-    radii = np.where(arm.revolute, 0.0, 1.0)
     revolute = arm.context.revolute_joints
     if revolute is None:
         revolute = arm.context.revolute_joints = np.nonzero(arm.revolute)[0]
+    radii = np.where(arm.revolute, 0.0, 1.0)
     # max over the configurations, elementwise; every radius is > 0, so max(0, r) = r as before
-    per_q = [_joint_radii(arm, tool, q, revolute) for q in qs]
-    if per_q:
-        radii[revolute] = np.maximum.reduce(per_q) if len(per_q) > 1 else per_q[0]
+    widest: np.ndarray | None = None
+    for q in qs:
+        r = _joint_radii(arm, tool, q, revolute)
+        widest = r if widest is None else np.maximum(widest, r)
+    if widest is not None:
+        radii[revolute] = widest
     return radii
 
 
@@ -56,5 +59,17 @@ def leg_samples(
     """Return configurations along q_a -> q_b; no arm point moves more than step_m between two."""
     bound_m = float(np.abs(q_b - q_a) @ reach_radii(arm, tool, (q_a, q_b)))
     n = max(1, int(np.ceil(bound_m / step_m)))
-    s = np.linspace(0.0, 1.0, n + 1)[:, None]
+    s = unit_steps(n + 1)[:, None]
     return np.asarray(q_a + s * (q_b - q_a))
+
+
+def unit_steps(num: int) -> np.ndarray:
+    """np.linspace(0.0, 1.0, num), bit for bit, without its ~5 us of argument handling.
+
+    linspace computes arange(num) * (1 / (num - 1)) + 0.0 and then sets the last to 1.0.
+    """
+    if num < 2:
+        return np.linspace(0.0, 1.0, num)
+    out = np.arange(num, dtype=float) * (1.0 / (num - 1))
+    out[-1] = 1.0
+    return out
