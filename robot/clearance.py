@@ -40,13 +40,21 @@ class Violation:
     sample: int
 
 
+Approach = tuple[float, tuple[str, str]]  # closest distance to a buried box [m] and its pair
+
+
 @dataclass(frozen=True)
 class ClearanceReport:
-    """Closest approach to any buried box over the checked samples, and the first violation."""
+    """Closest approach to any buried box over the checked samples, and the first violation.
+
+    `at_marks[t]` is the closest approach over the samples before `marks[t]`, when the check
+    was given marks (a path of several legs checked at once, each leg's own answer kept).
+    """
 
     min_clearance_m: float
     closest_pair: tuple[str, str]
     violation: Violation | None
+    at_marks: tuple[Approach, ...] = ()
 
     @property
     def ok(self) -> bool:
@@ -242,14 +250,25 @@ class ClearanceChecker:
         """All rules at one configuration."""
         return self.check_path(np.asarray(q, dtype=float)[None])
 
-    def check_path(self, qs: np.ndarray, stop_at_first: bool = True) -> ClearanceReport:
-        """All rules at every row of qs; the violation (if any) is the first in row order."""
+    def check_path(
+        self, qs: np.ndarray, stop_at_first: bool = True, marks: Sequence[int] = ()
+    ) -> ClearanceReport:
+        """All rules at every row of qs; the violation (if any) is the first in row order.
+
+        With `marks` (ascending row indices), the report also keeps the closest approach over
+        the rows before each mark. Checking legs together gives each leg's answer as checking
+        it alone would: a violation never depends on the closest approach so far (a pair is
+        measured whenever its bound is under its tolerance), and a pair skipped because its
+        bound exceeds the closest approach so far cannot be closer.
+        """
         qs = np.asarray(qs, dtype=float).reshape(-1, self.arm.model.nq)
         best, best_pair = np.inf, ("", "")
         first: Violation | None = None
         n = len(qs)
+        at_marks: list[Approach] = []
         if n == 0:
-            return ClearanceReport(float(best), best_pair, first)
+            return ClearanceReport(float(best), best_pair, first,
+                                   tuple((float(best), best_pair) for _ in marks))
         obs, mov, sm = self.obstacles, self.moving, self._soil_moving
         max_tol = float(obs.tol.max()) if obs.tol.size else 0.0
         glo, ghi = self._aabbs(qs)
@@ -276,7 +295,11 @@ class ClearanceChecker:
             np.all((glo[:, si] <= ghi[:, sj]) & (glo[:, sj] <= ghi[:, si]), axis=2)
         )
         self_any: list[bool] = np.any(touching, axis=1).tolist()
+        next_mark = marks[0] if marks else n + 1
         for k in range(n):
+            while next_mark <= k:
+                at_marks.append((float(best), best_pair))
+                next_mark = marks[len(at_marks)] if len(at_marks) < len(marks) else n + 1
             near_obstacle = gmin_o[k] < max(best, max_tol)
             if not (near_obstacle or soil_any[k] or self_any[k]):
                 continue
@@ -314,4 +337,5 @@ class ClearanceChecker:
                 first = found
                 if stop_at_first:
                     break
-        return ClearanceReport(float(best), best_pair, first)
+        at_marks += [(float(best), best_pair)] * (len(marks) - len(at_marks))
+        return ClearanceReport(float(best), best_pair, first, tuple(at_marks))

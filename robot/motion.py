@@ -21,6 +21,7 @@ leaves the straight leg, so it is sampled and checked again, and where it fails 
 from __future__ import annotations
 
 import math
+from bisect import bisect_right
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Literal
@@ -28,7 +29,7 @@ from typing import Literal
 import numpy as np
 
 from robot.blend import Blended, plan_checked_blend
-from robot.clearance import Box, ClearanceChecker, ClearanceReport
+from robot.clearance import Approach, Box, ClearanceChecker, ClearanceReport
 from robot.ik import ToolIk
 from robot.leg_sampling import leg_samples, reach_radii, unit_steps
 from robot.model import RexArm
@@ -212,6 +213,50 @@ def _reach(
     return _Way(q_next, "", rep, leg_qs, legs)
 
 
+@dataclass(frozen=True, eq=False)
+class _Ahead:
+    """Targets reached in turn by straight legs that keep every rule, checked as one path."""
+
+    ends: list[np.ndarray]  # q at each of them
+    samples: int  # configurations checked on the way
+    approach: Approach  # the closest approach to a buried box over those legs
+
+
+def _straight_ahead(
+    arm: RexArm,
+    tool: str,
+    checker: ClearanceChecker,
+    q: np.ndarray,
+    targets: Sequence[ToolTarget],
+    step_m: float,
+) -> _Ahead:
+    """The leading targets whose straight legs from q keep every rule, found with one check.
+
+    IK runs target by target, each from the last answer, until one fails; their straight legs
+    are checked together and kept up to the first that breaks a rule. Each kept leg has the
+    answer `_reach` gives it alone (`ClearanceChecker.check_path` with marks), so the plan is
+    the one target-by-target planning makes, with one culling pass instead of one per target.
+    """
+    ends: list[np.ndarray] = []
+    legs: list[np.ndarray] = []
+    q_at = q
+    for target in targets:
+        q_next, why = _solve(arm, tool, target, q_at)
+        if why:
+            break
+        legs.append(leg_samples(arm, tool, q_at, q_next, step_m)[1:])
+        ends.append(q_next)
+        q_at = q_next
+    if not ends:
+        return _Ahead([], 0, (np.inf, ("", "")))
+    marks = np.cumsum([len(leg) for leg in legs]).tolist()
+    rep = checker.check_path(np.concatenate(legs), marks=marks)
+    kept = len(ends) if rep.violation is None else bisect_right(marks, rep.violation.sample)
+    if kept == 0:
+        return _Ahead([], 0, (np.inf, ("", "")))
+    return _Ahead(ends[:kept], marks[kept - 1], rep.at_marks[kept - 1])
+
+
 def _variants(arm: RexArm, target: ToolTarget) -> list[ToolTarget]:
     """The target's tilted axes within tolerance, then its slid points (the exact axis kept)."""
     variants = [ToolTarget(target.position_m, axis) for axis in _tilted_axes(arm, target)]
@@ -270,7 +315,21 @@ def plan_motion(
     waypoints, q = [q_start], q_start
     n_samples = 0
     worst = ClearanceReport(np.inf, ("", ""), None)
-    for i, target in enumerate(targets):
+    i = 0
+    while i < len(targets):
+        # Straight legs first, as many targets at once as keep every rule (one check for all);
+        # the first target that does not is then taken alone, with its detour and variants.
+        ahead = _straight_ahead(arm, tool, checker, q, targets[i:], step_m)
+        if ahead.ends:
+            waypoints += ahead.ends
+            n_samples += ahead.samples
+            q = ahead.ends[-1]
+            if ahead.approach[0] < worst.min_clearance_m:
+                worst = ClearanceReport(ahead.approach[0], ahead.approach[1], None)
+            i += len(ahead.ends)
+            if i == len(targets):
+                break
+        target = targets[i]
         way = _reach(arm, tool, checker, q, target, step_m, allow_detour)
         if way.q_next is None:
             return MotionFailure(
@@ -306,6 +365,7 @@ def plan_motion(
         waypoints += legs[1:]
         n_samples += len(leg_qs)
         q = q_next
+        i += 1
     if blend:
         blended, worst, blend_samples = _blend(arm, tool, checker, waypoints, step_m, worst)
         n_samples += blend_samples

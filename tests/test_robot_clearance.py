@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 import pytest
 from robot_fixtures import SITE, arm
@@ -113,6 +115,48 @@ def test_a_path_check_agrees_with_checking_each_sample(arm: RexArm) -> None:
             assert path.ok
             assert path.min_clearance_m == min(r.min_clearance_m for r in singles)
     assert 0 < violations < 12  # both branches were exercised
+
+
+def test_legs_checked_together_answer_as_each_checked_alone(arm: RexArm) -> None:
+    """check_path over several legs with marks: each leg's answer is the one it gets alone.
+
+    The first violation is the first leg's that breaks a rule alone (same sample, pair and
+    distance); the closest approach at each mark is what folding the legs' own reports in
+    order gives (the first strictly closer one wins), pair included.
+    """
+    rng = np.random.default_rng(4)
+    obstacles = [Box((0.0, 0.9, -1.3), (SITE.hi[0], 1.0, -1.2), "pipe", 0.0),
+                 Box((0.7, 0.0, -0.86), (0.8, SITE.hi[1], -0.76), "cable", 0.15),
+                 Box((0.1, 0.1, -0.7), (0.3, 0.3, -0.65), "duct", 0.05)]
+    free = [Box((0.2, 0.2, -0.6), (0.6, 0.6, 0.0), "hole")]
+    checker = ClearanceChecker(arm, "primary", obstacles, free, SITE)
+    q_hole = ToolIk(arm).solve("primary", np.array([0.4, 0.4, -0.3]), DOWN, arm.q_stow).q
+    broken = 0
+    for _ in range(16):
+        ends = [q_hole] + [np.clip(q_hole + rng.normal(0.0, 0.25, 7), arm.q_lower, arm.q_upper)
+                           for _ in range(int(rng.integers(2, 5)))]
+        legs = [a + np.linspace(0.0, 1.0, int(rng.integers(3, 25)))[1:, None] * (b - a)
+                for a, b in itertools.pairwise(ends)]
+        marks = np.cumsum([len(leg) for leg in legs]).tolist()
+        together = checker.check_path(np.concatenate(legs), marks=marks)
+        alone = [checker.check_path(leg) for leg in legs]
+        first_bad = next((t for t, r in enumerate(alone) if not r.ok), None)
+        folded = (np.inf, ("", ""))
+        for t, rep in enumerate(alone[:first_bad]):
+            if rep.min_clearance_m < folded[0]:
+                folded = (rep.min_clearance_m, rep.closest_pair)
+            assert together.at_marks[t] == folded
+        if first_bad is None:
+            assert together.ok
+            assert (together.min_clearance_m, together.closest_pair) == folded
+        else:
+            broken += 1
+            v, w = together.violation, alone[first_bad].violation
+            assert v is not None and w is not None
+            start = marks[first_bad - 1] if first_bad else 0
+            assert (v.sample - start, v.kind, v.pair, v.distance_m) == (
+                w.sample, w.kind, w.pair, w.distance_m)
+    assert 0 < broken < 16  # both branches were exercised
 
 
 def test_soil_boxes_are_the_same_whether_or_not_a_prefix_was_cached() -> None:

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 
 import numpy as np
 import pytest
@@ -95,10 +95,10 @@ def _record_samples(monkeypatch: pytest.MonkeyPatch) -> list[np.ndarray]:
     seen: list[np.ndarray] = []
     original = ClearanceChecker.check_path
 
-    def recording(self: ClearanceChecker, qs: np.ndarray, stop_at_first: bool = True
-                  ) -> ClearanceReport:
+    def recording(self: ClearanceChecker, qs: np.ndarray, stop_at_first: bool = True,
+                  marks: Sequence[int] = ()) -> ClearanceReport:
         seen.append(np.array(qs, dtype=float).reshape(-1, self.arm.model.nq))
-        return original(self, qs, stop_at_first)
+        return original(self, qs, stop_at_first, marks)
 
     monkeypatch.setattr(ClearanceChecker, "check_path", recording)
     return seen
