@@ -153,7 +153,7 @@ class ToolIk:
     ) -> tuple[np.ndarray, bool, int, float, float]:
         arm, model, data = self.arm, self.arm.model, self.arm.data
         lo, hi = arm.q_lower, arm.q_upper
-        lo_pin, hi_pin = lo + 1e-9, hi - 1e-9
+        lo_pin, hi_pin = (lo + 1e-9).tolist(), (hi - 1e-9).tolist()
         e_p = e_a = np.inf
         for it in range(self.max_iterations + 1):  # the last one only checks the last step
             jac = pin.computeFrameJacobian(model, data, q, fid, pin.LOCAL_WORLD_ALIGNED)
@@ -175,12 +175,16 @@ class ToolIk:
                 break
             dq = _dls_step(jac, err)
             # Joints pinned at a limit and pushed outward are frozen, and the rest re-solved.
-            pinned = ((q <= lo_pin) & (dq < 0)) | ((q >= hi_pin) & (dq > 0))
-            if pinned.any():
-                free = ~pinned
+            # (Seven comparisons on floats: cheaper than seven numpy calls, the same answer.)
+            steps = dq.tolist()
+            pinned = [(x <= lo_x and d < 0) or (x >= hi_x and d > 0)
+                      for x, d, lo_x, hi_x in zip(q.tolist(), steps, lo_pin, hi_pin, strict=True)]
+            if any(pinned):
+                free = ~np.array(pinned)
                 dq = np.zeros_like(dq)
                 dq[free] = _dls_step(jac[:, free], err)
-            biggest = float(np.abs(dq).max())
+                steps = dq.tolist()
+            biggest = max(map(abs, steps))
             if biggest > MAX_STEP_RAD:
                 dq *= MAX_STEP_RAD / biggest
             q = np.minimum(np.maximum(q + dq, lo), hi)  # = np.clip, cheaper
