@@ -37,9 +37,10 @@ def timed_motion(tool: ToolName | Literal[""], trajectory: JointTrajectory) -> T
     """
     n = max(2, int(trajectory.duration_s * MOTION_SAMPLES_PER_S) + 1)
     times = np.linspace(0.0, trajectory.duration_s, n)
+    positions = trajectory.sample_states(times)[0].tolist()  # = trajectory.sample(t) at each
     return TimedMotion(
-        tool, trajectory.duration_s, tuple(round(float(t), 4) for t in times),
-        tuple(tuple(round(float(v), 5) for v in trajectory.sample(t)) for t in times),
+        tool, trajectory.duration_s, tuple(round(t, 4) for t in times.tolist()),
+        tuple(tuple(round(v, 5) for v in q) for q in positions),
     )
 
 
