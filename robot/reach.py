@@ -1,8 +1,9 @@
 """Reach: the share of a site each tool can work from the truck, per heading, and where not.
 
-A grid of cell centres is solved by IK with the tool axis along the heading, in serpentine order
-so each solve is seeded by its neighbour's solution (a few iterations each). Kinematic reach
-only: clearance depends on what has been excavated, which motion planning checks later.
+A grid of cell centres is decided with the tool axis along the heading: by the arm's closed-form
+reachability (robot.reach_geometry) where that is certain, else by IK in serpentine order, each
+solve seeded by the last reached cell. Kinematic reach only: clearance depends on what has been
+excavated, which motion planning checks later.
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ import numpy as np
 from robot.clearance import Box
 from robot.ik import ToolIk
 from robot.model import HEADINGS, RexArm
+from robot.reach_geometry import ArmChain, Reach, classify, tool_is_on_roll_axis
 
 
 @dataclass(frozen=True)
@@ -49,33 +51,56 @@ def _cells(lo: float, hi: float, res: float) -> np.ndarray:
     return lo + (np.arange(n) + 0.5) * (hi - lo) / n
 
 
+def _serpentine(xs: np.ndarray, ys: np.ndarray, zs: np.ndarray) -> np.ndarray:
+    """Cell centres (N, 3) in solving order: rows along x, alternating, layers top down."""
+    out = []
+    for kz, z in enumerate(zs):
+        for ky, y in enumerate(ys if kz % 2 == 0 else ys[::-1]):
+            for x in xs if (ky + kz) % 2 == 0 else xs[::-1]:
+                out.append((x, y, z))
+    return np.array(out, dtype=float)
+
+
 def reach_share(arm: RexArm, site: Box, tool: str, heading: str, resolution_m: float = 0.1,
                 ik: ToolIk | None = None,
-                on_row: Callable[[int], None] | None = None) -> ReachShare:
-    """Solve IK at every cell centre of `site` with the tool axis along `heading`.
+                on_row: Callable[[int], None] | None = None,
+                full_ik: bool = False) -> ReachShare:
+    """Decide every cell centre of `site` with the tool axis along `heading`.
 
-    `on_row(cells)` is called after each row of the grid with the number of cells it solved.
+    The closed form (robot.reach_geometry) decides most cells; IK, seeded by the last reached
+    cell in serpentine order, decides the rest. `full_ik` solves IK at every cell instead.
+    `on_row(cells)` is called after each row of the grid with the number of cells it decided.
     """
     solver = ik or ToolIk(arm, max_iterations=40, restarts=1)
     axis = np.array(HEADINGS[heading])
     xs = _cells(site.lo[0], site.hi[0], resolution_m)
     ys = _cells(site.lo[1], site.hi[1], resolution_m)
     zs = _cells(site.lo[2], site.hi[2], resolution_m)[::-1]
+    points = _serpentine(xs, ys, zs)
+    chain = None if full_ik or not tool_is_on_roll_axis(arm, tool) else ArmChain.of_arm(arm)
+    if chain is None:
+        verdict, q_closed = np.full(len(points), Reach.UNDECIDED), np.zeros((len(points), 7))
+    else:
+        verdict, q_closed = classify(arm, chain, tool, points, axis)
     bands = []
     q = arm.q_stow.copy()
     total = 0
+    row = len(xs)
+    layer = row * len(ys)
     for kz, z in enumerate(zs):
         missed = []
-        for ky, y in enumerate(ys if kz % 2 == 0 else ys[::-1]):
-            for x in xs if (ky + kz) % 2 == 0 else xs[::-1]:
-                res = solver.solve(tool, np.array([x, y, z]), axis, q)
-                if res.converged:
+        for start in range(kz * layer, (kz + 1) * layer, row):
+            for k in range(start, start + row):
+                if verdict[k] == Reach.REACHED:
+                    q = q_closed[k]
+                elif verdict[k] == Reach.UNDECIDED and (
+                        res := solver.solve(tool, points[k], axis, q)).converged:
                     q = res.q
                 else:
-                    missed.append((x, y))
+                    missed.append((float(points[k][0]), float(points[k][1])))
             if on_row is not None:
-                on_row(len(xs))
-        n = len(xs) * len(ys)
+                on_row(row)
+        n = layer
         total += n - len(missed)
         half = (site.hi[2] - site.lo[2]) / len(zs) / 2
         bounds = None
