@@ -82,32 +82,38 @@ def reach_share(arm: RexArm, site: Box, tool: str, heading: str, resolution_m: f
         verdict, q_closed = np.full(len(points), Reach.UNDECIDED), np.zeros((len(points), 7))
     else:
         verdict, q_closed = classify(arm, chain, tool, points, axis)
-    bands = []
-    q = arm.q_stow.copy()
-    total = 0
+    reached = verdict == Reach.REACHED
+    # The IK's seed is the last reached cell before it in solving order, as when every cell
+    # was solved: the closed form's configuration or an earlier IK solution, else the stow.
+    last_closed = np.maximum.accumulate(np.where(reached, np.arange(len(points)), -1))
+    undecided = np.flatnonzero(verdict == Reach.UNDECIDED).tolist()
+    last_ik, q_ik = -1, arm.q_stow.copy()
     row = len(xs)
+    next_k = 0
+    for end in range(row, len(points) + 1, row):
+        while next_k < len(undecided) and undecided[next_k] < end:
+            k = undecided[next_k]
+            next_k += 1
+            j = int(last_closed[k])
+            seed = q_ik if last_ik > j or j < 0 else q_closed[j]
+            res = solver.solve(tool, points[k], axis, seed)
+            if res.converged:
+                reached[k], last_ik, q_ik = True, k, res.q
+        if on_row is not None:
+            on_row(row)
+    bands = []
+    total = 0
     layer = row * len(ys)
     for kz, z in enumerate(zs):
-        missed = []
-        for start in range(kz * layer, (kz + 1) * layer, row):
-            for k in range(start, start + row):
-                if verdict[k] == Reach.REACHED:
-                    q = q_closed[k]
-                elif verdict[k] == Reach.UNDECIDED and (
-                        res := solver.solve(tool, points[k], axis, q)).converged:
-                    q = res.q
-                else:
-                    missed.append((float(points[k][0]), float(points[k][1])))
-            if on_row is not None:
-                on_row(row)
+        missed = points[kz * layer:(kz + 1) * layer][~reached[kz * layer:(kz + 1) * layer]]
         n = layer
         total += n - len(missed)
         half = (site.hi[2] - site.lo[2]) / len(zs) / 2
         bounds = None
-        if missed:
-            m = np.array(missed)
-            bounds = Box((float(m[:, 0].min()), float(m[:, 1].min()), float(z - half)),
-                         (float(m[:, 0].max()), float(m[:, 1].max()), float(z + half)), "missed")
+        if len(missed):
+            bounds = Box((float(missed[:, 0].min()), float(missed[:, 1].min()), float(z - half)),
+                         (float(missed[:, 0].max()), float(missed[:, 1].max()), float(z + half)),
+                         "missed")
         bands.append(DepthBand(float(z - half), float(z + half), 1.0 - len(missed) / n, bounds))
     cells = len(xs) * len(ys) * len(zs)
     return ReachShare(tool, heading, total / cells, cells, resolution_m, tuple(bands))

@@ -27,11 +27,12 @@ from robot.model import RexArm
 
 # Margins of the "certainly out of reach" test. The IK's tolerances (0.5 mm, 1 mrad) let it
 # accept a target up to ~2.3 mm of wrist motion (1 mrad over the longest tool) from one it can
-# meet exactly; the margins are ~10x what that moves a joint, except the slew and the wrist yaw,
-# which turn by up to (wrist motion) / (lever) and so get that, three times over, on top.
-WIDEN_RAD = 0.05  # joint angle limits widened by this [rad]
-WIDEN_M = 0.02  # telescope range and the boom-stick triangle widened by this [m]
-LEVER_SAFETY = 3.0  # the slew's and wrist yaw's extra margin, in units of the IK's slack
+# meet exactly. Each limit is widened by a fixed margin plus three times what that motion can
+# turn or move its joint (large for the slew when the wrist is near its axis, and for the wrist
+# when the tool axis is nearly across the slew plane).
+WIDEN_RAD = 0.05  # joint angle limits widened by this [rad], besides the lever terms
+WIDEN_M = 0.02  # telescope range and the boom-stick triangle widened by this [m], besides
+LEVER_SAFETY = 3.0  # the lever terms, in units of what the IK's tolerance can move a joint
 DEGENERATE_M = 0.05  # wrist this close to the slew axis [m], or |cos wrist yaw| this small
 _CHAIN = ("JointModelRZ", "JointModelRevoluteUnaligned", "JointModelRY", "JointModelPX",
           "JointModelRY", "JointModelRZ", "JointModelRX")
@@ -90,7 +91,7 @@ def _wrap(angle: np.ndarray) -> np.ndarray:
     return (angle + np.pi) % (2.0 * np.pi) - np.pi
 
 
-def _within(v: np.ndarray, lo: float, hi: float, widen: float) -> np.ndarray:
+def _within(v: np.ndarray, lo: float, hi: float, widen: float | np.ndarray) -> np.ndarray:
     return (v >= lo - widen) & (v <= hi + widen)
 
 
@@ -102,17 +103,19 @@ def _quadratic_roots(b_half: np.ndarray, c: np.ndarray) -> list[np.ndarray]:
 
 
 def _planar(chain: ArmChain, r: np.ndarray, h: np.ndarray, phi: np.ndarray,
-            widen_rad: float, widen_m: float) -> tuple[np.ndarray, np.ndarray]:
+            widen_rad: np.ndarray, widen_m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Boom, fold, telescope and wrist pitch reaching (r, h) from the shoulder, pitch link at phi.
 
-    Returns (found (N,), q[1:5] (N, 4)); q is meaningful where found.
+    `widen_rad`, `widen_m` (N,): how much each target's limits are widened. Returns
+    (found (N,), q[1:5] (N, 4)); q is meaningful where found.
     """
     lo, hi, boom = chain.q_lower, chain.q_upper, chain.boom_m
     dist = np.hypot(r, h)
     psi = np.arctan2(h, r)
-    l_lo, l_hi = chain.stick_fixed_m + lo[3] - widen_m, chain.stick_fixed_m + hi[3] + widen_m
+    l_lo = chain.stick_fixed_m + lo[3] - widen_m
+    l_hi = chain.stick_fixed_m + hi[3] + widen_m
     b2d2 = boom * boom - dist * dist
-    cands = [np.full_like(r, l_lo), np.full_like(r, l_hi), np.abs(dist - boom), dist + boom]
+    cands = [l_lo, l_hi, np.abs(dist - boom), dist + boom]
     for lim in (lo[1] - widen_rad, hi[1] + widen_rad):  # boom: l^2 = B^2 + D^2 - 2BD cos(q1-psi)
         cands.append(np.sqrt(np.maximum(boom * boom + dist * dist
                                         - 2.0 * boom * dist * np.cos(lim - psi), 0.0)))
@@ -120,19 +123,21 @@ def _planar(chain: ArmChain, r: np.ndarray, h: np.ndarray, phi: np.ndarray,
         cands += _quadratic_roots(boom * np.cos(np.pi - lim), b2d2)
     for lim in (lo[4] - widen_rad, hi[4] + widen_rad):  # pitch: cos(psi-phi-q4) = (D^2+l^2-B^2)/2Dl
         cands += _quadratic_roots(dist * np.cos(psi - phi - lim), -b2d2)
-    knots = np.sort(np.clip(np.nan_to_num(np.stack(cands, axis=1), nan=l_lo), l_lo, l_hi), axis=1)
+    knots = np.stack(cands, axis=1)
+    l_lo_, l_hi_ = l_lo[:, None], l_hi[:, None]
+    knots = np.sort(np.clip(np.where(np.isnan(knots), l_lo_, knots), l_lo_, l_hi_), axis=1)
     # Midpoints first: a configuration strictly inside a feasible interval is the one kept.
     ell = np.concatenate([(knots[:, 1:] + knots[:, :-1]) / 2.0, knots], axis=1)
-    d = dist[:, None]
-    ok = (ell >= np.abs(d - boom) - widen_m) & (ell <= d + boom + widen_m)
+    d, w_m, w_rad = dist[:, None], widen_m[:, None], widen_rad[:, None]
+    ok = (ell >= np.abs(d - boom) - w_m) & (ell <= d + boom + w_m)
     cos_gamma = np.clip((boom * boom + ell * ell - d * d) / (2.0 * boom * ell), -1.0, 1.0)
     cos_alpha = np.clip((boom * boom + d * d - ell * ell) / (2.0 * boom * np.maximum(d, 1e-12)),
                         -1.0, 1.0)
     q2 = np.pi - np.arccos(cos_gamma)
     q1 = _wrap(psi[:, None] + np.arccos(cos_alpha))
     q4 = _wrap(q1 - q2 - phi[:, None])
-    ok &= _within(q1, lo[1], hi[1], widen_rad) & _within(q2, lo[2], hi[2], widen_rad)
-    ok &= _within(q4, lo[4], hi[4], widen_rad)
+    ok &= _within(q1, lo[1], hi[1], w_rad) & _within(q2, lo[2], hi[2], w_rad)
+    ok &= _within(q4, lo[4], hi[4], w_rad)
     pick = np.argmax(ok, axis=1)
     rows = np.arange(len(r))
     q = np.stack([q1[rows, pick], q2[rows, pick], ell[rows, pick] - chain.stick_fixed_m,
@@ -145,9 +150,9 @@ def _solve(chain: ArmChain, wrist_in_slew: np.ndarray, axis_in_slew: np.ndarray,
            ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Try the four (slew plane x wrist yaw) branches; (found, q (N, 7), degenerate).
 
-    `slack_m`: how far the IK may leave the wrist from an exact solution [m]; the slew and the
-    wrist yaw limits are widened by what that turns them, besides `widen_rad`. Each branch only
-    looks at the targets the ones before it left.
+    Every limit is widened by `widen_rad` or `widen_m`, and by what moving the wrist `slack_m`
+    (how far the IK may leave it from an exact solution) could turn or move that joint, times
+    LEVER_SAFETY. Each branch only looks at the targets the ones before it left.
     """
     n = len(wrist_in_slew)
     lo, hi = chain.q_lower, chain.q_upper
@@ -156,21 +161,23 @@ def _solve(chain: ArmChain, wrist_in_slew: np.ndarray, axis_in_slew: np.ndarray,
     horizontal = np.hypot(wrist_in_slew[:, 0], wrist_in_slew[:, 1])
     degenerate = horizontal < DEGENERATE_M
     theta0 = np.arctan2(wrist_in_slew[:, 1], wrist_in_slew[:, 0])
-    widen_slew = widen_rad + LEVER_SAFETY * slack_m / np.maximum(horizontal, DEGENERATE_M)
+    # The slew turns by (wrist motion) / (its lever); the axis then turns by that plus the IK's
+    # axis tolerance, which the wrist yaw and the pitch link's direction see over |cos yaw|.
+    turn = LEVER_SAFETY * slack_m / np.maximum(horizontal, DEGENERATE_M)
+    tilt = turn + (LEVER_SAFETY * AXIS_TOL_RAD if slack_m > 0.0 else 0.0)
     for facing in (1.0, -1.0):
         theta = theta0 if facing > 0 else _wrap(theta0 + np.pi)
         c, s = np.cos(theta), np.sin(theta)
         ay = -s * axis_in_slew[:, 0] + c * axis_in_slew[:, 1]
         across = np.sqrt(np.maximum(1.0 - ay * ay, 0.0))  # |cos wrist yaw|
         degenerate |= across < DEGENERATE_M
+        w_rad = widen_rad + tilt / np.maximum(across, DEGENERATE_M)
+        w_m = widen_m + LEVER_SAFETY * slack_m + chain.wrist_m * (w_rad - widen_rad)
         for sign in (1.0, -1.0):
             yaw = np.arcsin(np.clip(ay, -1.0, 1.0))
             yaw = yaw if sign > 0 else _wrap(np.pi - yaw)
-            # The wrist yaw turns by (slew's turn + the axis tolerance) / |cos yaw|.
-            widen_yaw = widen_rad + (widen_slew - widen_rad + LEVER_SAFETY * AXIS_TOL_RAD * (
-                slack_m > 0.0)) / np.maximum(across, DEGENERATE_M)
-            ok = (_within(theta, lo[0], hi[0], widen_slew)
-                  & _within(yaw, lo[5], hi[5], widen_yaw) & ~found)
+            ok = (_within(theta, lo[0], hi[0], widen_rad + turn)
+                  & _within(yaw, lo[5], hi[5], w_rad) & ~found)
             k = np.flatnonzero(ok)
             if len(k) == 0:
                 continue
@@ -179,7 +186,7 @@ def _solve(chain: ArmChain, wrist_in_slew: np.ndarray, axis_in_slew: np.ndarray,
             link_x, link_z = ax / cos_yaw, axis_in_slew[k, 2] / cos_yaw  # pitch link's x axis
             r = facing * horizontal[k] - chain.wrist_m * link_x - chain.shoulder_x_m
             h = wrist_in_slew[k, 2] - chain.wrist_m * link_z - chain.shoulder_z_m
-            hit, q_planar = _planar(chain, r, h, np.arctan2(link_z, link_x), widen_rad, widen_m)
+            hit, q_planar = _planar(chain, r, h, np.arctan2(link_z, link_x), w_rad[k], w_m[k])
             k = k[hit]
             q_out[k, 0], q_out[k, 1:5], q_out[k, 5] = theta[k], q_planar[hit], yaw[k]
             found[k] = True
