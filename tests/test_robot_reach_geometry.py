@@ -88,3 +88,40 @@ def test_reach_share_matches_the_full_ik_grid_or_reaches_more(
     for f, g in zip(fast.bands, full.bands, strict=True):
         assert (f.z_lo_m, f.z_hi_m) == (g.z_lo_m, g.z_hi_m)
         assert g.share <= f.share <= g.share + 0.05
+
+
+@pytest.mark.parametrize(("tool", "heading"), CASES)
+def test_targets_just_beyond_the_boundary_are_never_called_missed(
+        arm: RexArm, tool: str, heading: str) -> None:
+    """0.2 mm past the reach boundary the IK may still converge: such a target is not MISSED.
+
+    The boundary is found by bisection between a REACHED and a MISSED target of a sample.
+    """
+    chain = ArmChain.of_arm(arm)
+    assert chain is not None
+    axis = np.array(HEADINGS[heading])
+    ik = ToolIk(arm, max_iterations=40, restarts=1)
+
+    def verdict_q(p: np.ndarray) -> tuple[int, np.ndarray]:
+        verdict, qs = classify(arm, chain, tool, p[None], axis)
+        return int(verdict[0]), qs[0]
+
+    points = _sample(400, 4)
+    verdict, _ = classify(arm, chain, tool, points, axis)
+    pairs = zip(points[verdict == Reach.REACHED][:10], points[verdict == Reach.MISSED][:10],
+                strict=False)
+    checked = 0
+    for inside, outside in pairs:
+        lo, hi = 0.0, 1.0  # fractions of the way from inside to outside: lo REACHED, hi not
+        for _ in range(40):
+            mid = (lo + hi) / 2.0
+            if verdict_q(inside + mid * (outside - inside))[0] == Reach.REACHED:
+                lo = mid
+            else:
+                hi = mid
+        edge = inside + lo * (outside - inside)
+        beyond = edge + 2e-4 * (outside - inside) / np.linalg.norm(outside - inside)
+        if ik.solve(tool, beyond, axis, verdict_q(edge)[1]).converged:
+            checked += 1
+            assert verdict_q(beyond)[0] != Reach.MISSED, beyond
+    assert checked >= 3  # the IK does accept targets just past the exact boundary

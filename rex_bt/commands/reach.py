@@ -18,7 +18,9 @@ from robot.model import HEADINGS, RexArm, TruckPlacement
 from robot.reach import ReachShare, reach_share
 
 MIN_RESOLUTION_M = 0.01  # below 1 cm the grid says nothing the arm's own accuracy does not
-MAX_REACH_CELLS = 30_000  # grid points per tool and heading: ~2 min at ~4 ms an IK solve
+# Grid points per tool and heading. The closed form decides most in microseconds, but a grid
+# lying along the reach boundary is IK at each point, ~4 ms when it fails: ~2 min at the limit.
+MAX_REACH_CELLS = 30_000
 PROGRESS_AFTER_S = 1.0  # say how far it got once a table takes longer than this
 
 
@@ -27,7 +29,8 @@ def register(subparsers: Any) -> None:
     p = subparsers.add_parser(
         "reach", help="kinematic reach of each tool over the site",
         description="For each tool and heading, the share of the site's grid points the arm "
-        "reaches from the world's truck placement (inverse kinematics at every point). "
+        "reaches from the world's truck placement (the arm's closed-form reach, inverse "
+        "kinematics where a point lies at its boundary). "
         f"Grids of more than {format_count(MAX_REACH_CELLS)} points per tool and heading are "
         "refused; progress goes to stderr.",
     )
