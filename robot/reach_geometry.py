@@ -102,33 +102,37 @@ def _quadratic_roots(b_half: np.ndarray, c: np.ndarray) -> list[np.ndarray]:
     return [b_half - root, b_half + root]
 
 
-def _planar(chain: ArmChain, r: np.ndarray, h: np.ndarray, phi: np.ndarray,
-            widen_rad: np.ndarray, widen_m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _planar(chain: ArmChain, r: np.ndarray, h: np.ndarray, phi: np.ndarray, widen_rad: float,
+            widen_pitch: np.ndarray, widen_m: np.ndarray, move_m: np.ndarray,
+            ) -> tuple[np.ndarray, np.ndarray]:
     """Boom, fold, telescope and wrist pitch reaching (r, h) from the shoulder, pitch link at phi.
 
-    `widen_rad`, `widen_m` (N,): how much each target's limits are widened. Returns
-    (found (N,), q[1:5] (N, 4)); q is meaningful where found.
+    Limits are widened per target (N,): the wrist pitch by `widen_pitch`, lengths by `widen_m`,
+    boom and fold by `widen_rad` plus the turn of the line to (r, h) when it moves `move_m`.
+    Returns (found (N,), q[1:5] (N, 4)); q is meaningful where found.
     """
     lo, hi, boom = chain.q_lower, chain.q_upper, chain.boom_m
     dist = np.hypot(r, h)
     psi = np.arctan2(h, r)
+    widen_arm = widen_rad + move_m / np.maximum(dist, DEGENERATE_M)
     l_lo = chain.stick_fixed_m + lo[3] - widen_m
     l_hi = chain.stick_fixed_m + hi[3] + widen_m
     b2d2 = boom * boom - dist * dist
     cands = [l_lo, l_hi, np.abs(dist - boom), dist + boom]
-    for lim in (lo[1] - widen_rad, hi[1] + widen_rad):  # boom: l^2 = B^2 + D^2 - 2BD cos(q1-psi)
+    for lim in (lo[1] - widen_arm, hi[1] + widen_arm):  # boom: l^2 = B^2 + D^2 - 2BD cos(q1-psi)
         cands.append(np.sqrt(np.maximum(boom * boom + dist * dist
                                         - 2.0 * boom * dist * np.cos(lim - psi), 0.0)))
-    for lim in (lo[2] - widen_rad, hi[2] + widen_rad):  # fold: cos(pi - q2) = (B^2+l^2-D^2)/2Bl
+    for lim in (lo[2] - widen_arm, hi[2] + widen_arm):  # fold: cos(pi - q2) = (B^2+l^2-D^2)/2Bl
         cands += _quadratic_roots(boom * np.cos(np.pi - lim), b2d2)
-    for lim in (lo[4] - widen_rad, hi[4] + widen_rad):  # pitch: cos(psi-phi-q4) = (D^2+l^2-B^2)/2Dl
+    for lim in (lo[4] - widen_pitch, hi[4] + widen_pitch):  # pitch: cos(psi-phi-q4) = (..)/2Dl
         cands += _quadratic_roots(dist * np.cos(psi - phi - lim), -b2d2)
     knots = np.stack(cands, axis=1)
     l_lo_, l_hi_ = l_lo[:, None], l_hi[:, None]
     knots = np.sort(np.clip(np.where(np.isnan(knots), l_lo_, knots), l_lo_, l_hi_), axis=1)
     # Midpoints first: a configuration strictly inside a feasible interval is the one kept.
     ell = np.concatenate([(knots[:, 1:] + knots[:, :-1]) / 2.0, knots], axis=1)
-    d, w_m, w_rad = dist[:, None], widen_m[:, None], widen_rad[:, None]
+    d, w_m = dist[:, None], widen_m[:, None]
+    w_arm, w_pitch = widen_arm[:, None], widen_pitch[:, None]
     ok = (ell >= np.abs(d - boom) - w_m) & (ell <= d + boom + w_m)
     cos_gamma = np.clip((boom * boom + ell * ell - d * d) / (2.0 * boom * ell), -1.0, 1.0)
     cos_alpha = np.clip((boom * boom + d * d - ell * ell) / (2.0 * boom * np.maximum(d, 1e-12)),
@@ -136,8 +140,8 @@ def _planar(chain: ArmChain, r: np.ndarray, h: np.ndarray, phi: np.ndarray,
     q2 = np.pi - np.arccos(cos_gamma)
     q1 = _wrap(psi[:, None] + np.arccos(cos_alpha))
     q4 = _wrap(q1 - q2 - phi[:, None])
-    ok &= _within(q1, lo[1], hi[1], w_rad) & _within(q2, lo[2], hi[2], w_rad)
-    ok &= _within(q4, lo[4], hi[4], w_rad)
+    ok &= _within(q1, lo[1], hi[1], w_arm) & _within(q2, lo[2], hi[2], w_arm)
+    ok &= _within(q4, lo[4], hi[4], w_pitch)
     pick = np.argmax(ok, axis=1)
     rows = np.arange(len(r))
     q = np.stack([q1[rows, pick], q2[rows, pick], ell[rows, pick] - chain.stick_fixed_m,
@@ -172,12 +176,18 @@ def _solve(chain: ArmChain, wrist_in_slew: np.ndarray, axis_in_slew: np.ndarray,
         across = np.sqrt(np.maximum(1.0 - ay * ay, 0.0))  # |cos wrist yaw|
         degenerate |= across < DEGENERATE_M
         w_rad = widen_rad + tilt / np.maximum(across, DEGENERATE_M)
-        w_m = widen_m + LEVER_SAFETY * slack_m + chain.wrist_m * (w_rad - widen_rad)
+        # The wrist pitch joint moves with the wrist and by its 0.12 m lever as the link turns.
+        move = LEVER_SAFETY * slack_m + chain.wrist_m * (w_rad - widen_rad)
+        w_m = widen_m + move
         for sign in (1.0, -1.0):
             yaw = np.arcsin(np.clip(ay, -1.0, 1.0))
             yaw = yaw if sign > 0 else _wrap(np.pi - yaw)
-            ok = (_within(theta, lo[0], hi[0], widen_rad + turn)
-                  & _within(yaw, lo[5], hi[5], w_rad) & ~found)
+            # The slew and the wrist yaw follow from the wrist and the axis alone, so the bound
+            # on their turn is all their margin; the planar joints get the fixed margin too.
+            loose = slack_m > 0.0
+            ok = (_within(theta, lo[0], hi[0], turn if loose else widen_rad)
+                  & _within(yaw, lo[5], hi[5], w_rad - widen_rad if loose else widen_rad)
+                  & ~found)
             k = np.flatnonzero(ok)
             if len(k) == 0:
                 continue
@@ -186,7 +196,8 @@ def _solve(chain: ArmChain, wrist_in_slew: np.ndarray, axis_in_slew: np.ndarray,
             link_x, link_z = ax / cos_yaw, axis_in_slew[k, 2] / cos_yaw  # pitch link's x axis
             r = facing * horizontal[k] - chain.wrist_m * link_x - chain.shoulder_x_m
             h = wrist_in_slew[k, 2] - chain.wrist_m * link_z - chain.shoulder_z_m
-            hit, q_planar = _planar(chain, r, h, np.arctan2(link_z, link_x), w_rad[k], w_m[k])
+            hit, q_planar = _planar(chain, r, h, np.arctan2(link_z, link_x), widen_rad, w_rad[k],
+                                    w_m[k], move[k])
             k = k[hit]
             q_out[k, 0], q_out[k, 1:5], q_out[k, 5] = theta[k], q_planar[hit], yaw[k]
             found[k] = True
