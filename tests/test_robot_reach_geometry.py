@@ -2,13 +2,15 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
-from robot_fixtures import arm
+from robot_fixtures import PLACEMENT, arm
 
 from robot.clearance import Box
 from robot.ik import AXIS_TOL_RAD, POSITION_TOL_M, ToolIk
-from robot.model import HEADINGS, RexArm
+from robot.model import HEADINGS, URDF_PATH, RexArm
 from robot.reach import reach_share
 from robot.reach_geometry import ArmChain, Reach, classify, tool_is_on_roll_axis
 
@@ -125,3 +127,19 @@ def test_targets_just_beyond_the_boundary_are_never_called_missed(
             checked += 1
             assert verdict_q(beyond)[0] != Reach.MISSED, beyond
     assert checked >= 3  # the IK does accept targets just past the exact boundary
+
+
+def test_another_chain_falls_back_to_ik_at_every_cell(tmp_path: Path) -> None:
+    """With the wrist yaw turned into a second pitch the closed form declines, and reach is IK's."""
+    urdf = URDF_PATH.read_text().replace(
+        '<joint name="wrist_yaw" type="revolute"><parent link="wrist_pitch_link"/><child '
+        'link="wrist_yaw_link"/><origin xyz="0.12 0 0" rpy="0 0 0"/><axis xyz="0 0 1"/>',
+        '<joint name="wrist_yaw" type="revolute"><parent link="wrist_pitch_link"/><child '
+        'link="wrist_yaw_link"/><origin xyz="0.12 0 0" rpy="0 0 0"/><axis xyz="0 1 0"/>')
+    assert urdf != URDF_PATH.read_text()
+    (tmp_path / "other.urdf").write_text(urdf)
+    other = RexArm.load(PLACEMENT, tmp_path / "other.urdf")
+    assert ArmChain.of_arm(other) is None
+    box = Box((0.0, 0.0, -1.5), (1.5, 1.5, 0.0), "coarse")
+    fast = reach_share(other, box, "primary", "+x", resolution_m=0.5)
+    assert fast == reach_share(other, box, "primary", "+x", resolution_m=0.5, full_ik=True)
