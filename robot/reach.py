@@ -53,12 +53,14 @@ def _cells(lo: float, hi: float, res: float) -> np.ndarray:
 
 def _serpentine(xs: np.ndarray, ys: np.ndarray, zs: np.ndarray) -> np.ndarray:
     """Cell centres (N, 3) in solving order: rows along x, alternating, layers top down."""
-    out = []
-    for kz, z in enumerate(zs):
-        for ky, y in enumerate(ys if kz % 2 == 0 else ys[::-1]):
-            for x in xs if (ky + kz) % 2 == 0 else xs[::-1]:
-                out.append((x, y, z))
-    return np.array(out, dtype=float)
+    kz = np.arange(len(zs))[:, None, None]
+    ky = np.arange(len(ys))[None, :, None]
+    kx = np.arange(len(xs))[None, None, :]
+    iy = np.where(kz % 2 == 0, ky, len(ys) - 1 - ky)  # odd layers walk the rows backwards
+    ix = np.where((ky + kz) % 2 == 0, kx, len(xs) - 1 - kx)  # and alternate rows' direction
+    shape = (len(zs), len(ys), len(xs))
+    return np.stack([np.broadcast_to(xs[ix], shape), np.broadcast_to(ys[iy], shape),
+                     np.broadcast_to(zs[kz], shape)], axis=-1).reshape(-1, 3)
 
 
 def reach_share(arm: RexArm, site: Box, tool: str, heading: str, resolution_m: float = 0.1,
