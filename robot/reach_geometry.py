@@ -27,9 +27,10 @@ from robot.model import RexArm
 
 # Margins of the "certainly out of reach" test. The IK's tolerances (0.5 mm, 1 mrad) let it
 # accept a target up to ~2.3 mm of wrist motion (1 mrad over the longest tool) from one it can
-# meet exactly. Each limit is widened by a fixed margin plus three times what that motion can
-# turn or move its joint (large for the slew when the wrist is near its axis, and for the wrist
-# when the tool axis is nearly across the slew plane).
+# meet exactly. The slew and the wrist yaw, which follow from the wrist and the axis alone, are
+# widened by three times the turn that motion bounds (large for the slew when the wrist is near
+# its axis, for the yaw when the tool axis is nearly across the slew plane); the planar joints
+# by a fixed margin besides, for the boom-stick triangle's own sensitivity.
 WIDEN_RAD = 0.05  # joint angle limits widened by this [rad], besides the lever terms
 WIDEN_M = 0.02  # telescope range and the boom-stick triangle widened by this [m], besides
 LEVER_SAFETY = 3.0  # the lever terms, in units of what the IK's tolerance can move a joint
