@@ -1,8 +1,9 @@
 """Reach: the share of a site each tool can work from the truck, per heading, and where not.
 
-A grid of cell centres is solved by IK with the tool axis along the heading, in serpentine order
-so each solve is seeded by its neighbour's solution (a few iterations each). Kinematic reach
-only: clearance depends on what has been excavated, which motion planning checks later.
+A grid of cell centres is decided with the tool axis along the heading: by the arm's closed-form
+reachability (robot.reach_geometry) where that is certain, else by IK in serpentine order, each
+solve seeded by the last reached cell. Kinematic reach only: clearance depends on what has been
+excavated, which motion planning checks later.
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ import numpy as np
 from robot.clearance import Box
 from robot.ik import ToolIk
 from robot.model import HEADINGS, RexArm
+from robot.reach_geometry import ArmChain, Reach, classify, tool_is_on_roll_axis
 
 
 @dataclass(frozen=True)
@@ -49,40 +51,71 @@ def _cells(lo: float, hi: float, res: float) -> np.ndarray:
     return lo + (np.arange(n) + 0.5) * (hi - lo) / n
 
 
+def _serpentine(xs: np.ndarray, ys: np.ndarray, zs: np.ndarray) -> np.ndarray:
+    """Cell centres (N, 3) in solving order: rows along x, alternating, layers top down."""
+    kz = np.arange(len(zs))[:, None, None]
+    ky = np.arange(len(ys))[None, :, None]
+    kx = np.arange(len(xs))[None, None, :]
+    iy = np.where(kz % 2 == 0, ky, len(ys) - 1 - ky)  # odd layers walk the rows backwards
+    ix = np.where((ky + kz) % 2 == 0, kx, len(xs) - 1 - kx)  # and alternate rows' direction
+    shape = (len(zs), len(ys), len(xs))
+    return np.stack([np.broadcast_to(xs[ix], shape), np.broadcast_to(ys[iy], shape),
+                     np.broadcast_to(zs[kz], shape)], axis=-1).reshape(-1, 3)
+
+
 def reach_share(arm: RexArm, site: Box, tool: str, heading: str, resolution_m: float = 0.1,
                 ik: ToolIk | None = None,
-                on_row: Callable[[int], None] | None = None) -> ReachShare:
-    """Solve IK at every cell centre of `site` with the tool axis along `heading`.
+                on_row: Callable[[int], None] | None = None,
+                full_ik: bool = False) -> ReachShare:
+    """Decide every cell centre of `site` with the tool axis along `heading`.
 
-    `on_row(cells)` is called after each row of the grid with the number of cells it solved.
+    The closed form (robot.reach_geometry) decides most cells; IK, seeded by the last reached
+    cell in serpentine order, decides the rest. `full_ik` solves IK at every cell instead.
+    `on_row(cells)` is called after each row of the grid with the number of cells it decided.
     """
     solver = ik or ToolIk(arm, max_iterations=40, restarts=1)
     axis = np.array(HEADINGS[heading])
     xs = _cells(site.lo[0], site.hi[0], resolution_m)
     ys = _cells(site.lo[1], site.hi[1], resolution_m)
     zs = _cells(site.lo[2], site.hi[2], resolution_m)[::-1]
+    points = _serpentine(xs, ys, zs)
+    chain = None if full_ik or not tool_is_on_roll_axis(arm, tool) else ArmChain.of_arm(arm)
+    if chain is None:
+        verdict, q_closed = np.full(len(points), Reach.UNDECIDED), np.zeros((len(points), 7))
+    else:
+        verdict, q_closed = classify(arm, chain, tool, points, axis)
+    reached = verdict == Reach.REACHED
+    # The IK's seed is the last reached cell before it in solving order, as when every cell
+    # was solved: the closed form's configuration or an earlier IK solution, else the stow.
+    last_closed = np.maximum.accumulate(np.where(reached, np.arange(len(points)), -1))
+    undecided = np.flatnonzero(verdict == Reach.UNDECIDED).tolist()
+    last_ik, q_ik = -1, arm.q_stow.copy()
+    row = len(xs)
+    next_k = 0
+    for end in range(row, len(points) + 1, row):
+        while next_k < len(undecided) and undecided[next_k] < end:
+            k = undecided[next_k]
+            next_k += 1
+            j = int(last_closed[k])
+            seed = q_ik if last_ik > j or j < 0 else q_closed[j]
+            res = solver.solve(tool, points[k], axis, seed)
+            if res.converged:
+                reached[k], last_ik, q_ik = True, k, res.q
+        if on_row is not None:
+            on_row(row)
     bands = []
-    q = arm.q_stow.copy()
     total = 0
+    layer = row * len(ys)
     for kz, z in enumerate(zs):
-        missed = []
-        for ky, y in enumerate(ys if kz % 2 == 0 else ys[::-1]):
-            for x in xs if (ky + kz) % 2 == 0 else xs[::-1]:
-                res = solver.solve(tool, np.array([x, y, z]), axis, q)
-                if res.converged:
-                    q = res.q
-                else:
-                    missed.append((x, y))
-            if on_row is not None:
-                on_row(len(xs))
-        n = len(xs) * len(ys)
+        missed = points[kz * layer:(kz + 1) * layer][~reached[kz * layer:(kz + 1) * layer]]
+        n = layer
         total += n - len(missed)
         half = (site.hi[2] - site.lo[2]) / len(zs) / 2
         bounds = None
-        if missed:
-            m = np.array(missed)
-            bounds = Box((float(m[:, 0].min()), float(m[:, 1].min()), float(z - half)),
-                         (float(m[:, 0].max()), float(m[:, 1].max()), float(z + half)), "missed")
+        if len(missed):
+            bounds = Box((float(missed[:, 0].min()), float(missed[:, 1].min()), float(z - half)),
+                         (float(missed[:, 0].max()), float(missed[:, 1].max()), float(z + half)),
+                         "missed")
         bands.append(DepthBand(float(z - half), float(z + half), 1.0 - len(missed) / n, bounds))
     cells = len(xs) * len(ys) * len(zs)
     return ReachShare(tool, heading, total / cells, cells, resolution_m, tuple(bands))
