@@ -73,7 +73,7 @@ def _half_extents(shape: coal.CollisionGeometry) -> np.ndarray:
 def _aabb_gap(glo: np.ndarray, ghi: np.ndarray, blo: np.ndarray, bhi: np.ndarray) -> np.ndarray:
     """Lower bound on the distance between AABBs: (..., G, 3) vs (B, 3) -> (..., G, B)."""
     gap = np.maximum(blo - ghi[..., None, :], glo[..., None, :] - bhi)
-    return np.linalg.norm(np.clip(gap, 0.0, None), axis=-1)
+    return np.linalg.norm(np.maximum(gap, 0.0), axis=-1)  # = np.clip(gap, 0, None), cheaper
 
 
 def _aabb_touch(glo: np.ndarray, ghi: np.ndarray, blo: np.ndarray, bhi: np.ndarray) -> np.ndarray:

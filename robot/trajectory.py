@@ -81,7 +81,7 @@ class JointTrajectory:
             return p, np.zeros_like(p), np.zeros_like(p)
         t = np.minimum(np.maximum(times, 0.0), self.duration_s)
         seg = np.searchsorted(self.times, t, side="right") - 1
-        seg = np.clip(seg, 0, len(self._segments) - 1)
+        seg = np.minimum(np.maximum(seg, 0), len(self._segments) - 1)  # = np.clip, cheaper
         tau = (t - self.times[seg]).tolist()
         segments = self._segments
         states = np.array([segments[i].at_time(x) for i, x in zip(seg.tolist(), tau, strict=True)],
