@@ -16,8 +16,10 @@ that is not faster than rest to rest is replaced by rest to rest.
 
 from __future__ import annotations
 
+from bisect import bisect_right
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Protocol
 
 import numpy as np
 from ruckig import InputParameter, Result, Ruckig, RuckigError, Synchronization, Trajectory
@@ -130,10 +132,43 @@ def _ranked(
     return [(seg, v1) for _, _, seg, v1 in found]
 
 
+class SegmentChecks(Protocol):
+    """A caller's rules for moving segments, with the costly one checked for several at once."""
+
+    def samples(self, k: int, seg: Trajectory) -> np.ndarray | None:
+        """Segment k's configurations to check, or None when a cheap rule refuses it already."""
+
+    def clear(self, pending: list[tuple[int, Trajectory, np.ndarray]]) -> int:
+        """How many of the segments, in order, keep the costly rule; each checked is recorded.
+
+        Each segment's answer must be the one it gets alone (the first refused one decides).
+        """
+
+
+@dataclass(frozen=True, eq=False)
+class _Pending:
+    """A segment chosen before its costly check: where it went and what else was ranked."""
+
+    k: int
+    pos: int  # its index in the segment list
+    ranked: list[tuple[Trajectory, np.ndarray]]
+    index: int  # its place in `ranked`
+    samples: np.ndarray
+
+
 def plan_blended(
-    waypoints: np.ndarray, limits: JointLimits, accept: SegmentCheck | None = None
+    waypoints: np.ndarray,
+    limits: JointLimits,
+    accept: SegmentCheck | None = None,
+    checks: SegmentChecks | None = None,
 ) -> Blended:
-    """Time waypoints passing each via moving where `accept` allows, else stopping there."""
+    """Time waypoints passing each via moving where `accept` allows, else stopping there.
+
+    With `checks` instead, the quickest segment passing its cheap rules is taken on trust and
+    the costly rule checked for the run of such segments at once, before any stop is decided
+    and at the end; from the first refused one, the search goes on as if checked one by one,
+    so the blend is the one `accept` (cheap rules and then the costly one) gives.
+    """
     wps = np.asarray(waypoints, dtype=float)
     rest = plan_segments(wps, limits)
     n = len(wps)
@@ -147,16 +182,52 @@ def plan_blended(
     rest_segments = rest.segments
     cap = V_MARGIN * limits.v_max
     segments: list[Trajectory] = []
+    pending: list[_Pending] = []
+    resume: tuple[list[tuple[Trajectory, np.ndarray]], int] | None = None
     k = 0
-    while k < n - 1:
-        ends = [] if stopped[k + 1] else [np.clip(s * wanted[k + 1], -cap, cap)
-                                          for s in VIA_SCALES]
+
+    def refused_pending() -> _Pending | None:
+        """Check the pending segments; the first refused one (the later ones are dropped)."""
+        if not pending or checks is None:
+            return None
+        kept = checks.clear([(p.k, segments[p.pos], p.samples) for p in pending])
+        refused = pending[kept] if kept < len(pending) else None
+        pending.clear()
+        return refused
+
+    while k < n - 1 or pending:
+        if k == n - 1:  # the end: what was taken on trust is checked now
+            refused = refused_pending()
+            if refused is None:
+                break
+            del segments[refused.pos:]
+            k, resume = refused.k, (refused.ranked, refused.index + 1)
+            continue
+        if resume is not None:
+            ranked, first = resume
+            resume = None
+        else:
+            ends = [] if stopped[k + 1] else [np.clip(s * wanted[k + 1], -cap, cap)
+                                              for s in VIA_SCALES]
+            ranked, first = _ranked(solver, wps, k, used[k], ends, rest_segments), 0
         chosen: tuple[Trajectory, np.ndarray] | None = None
-        for seg, v1 in _ranked(solver, wps, k, used[k], ends, rest_segments):
-            if seg is rest_segments[k] or accept is None or accept(k, seg):
+        for i in range(first, len(ranked)):
+            seg, v1 = ranked[i]
+            if seg is rest_segments[k] or (checks is None and (accept is None or accept(k, seg))):
                 chosen = seg, v1
                 break
+            if checks is not None:
+                qs = checks.samples(k, seg)
+                if qs is not None:
+                    pending.append(_Pending(k, len(segments), ranked, i, qs))
+                    chosen = seg, v1
+                    break
         if chosen is None:  # even a stop at k + 1 fails: the speed through via k is the cause
+            refused = refused_pending()  # a stop is decided on checked segments only
+            if refused is not None:
+                del segments[refused.pos:]
+                k, resume = refused.k, (refused.ranked, refused.index + 1)
+                continue
             stopped[k] = True
             used[k] = 0.0
             segments.pop()
@@ -208,6 +279,50 @@ def deviation_m(qs: np.ndarray, q0: np.ndarray, q1: np.ndarray, radii: np.ndarra
     return float(np.max(np.abs(off) @ radii, initial=0.0))
 
 
+class _Checks:
+    """plan_checked_blend's rules: limits and deviation per segment, clearance for a run of them.
+
+    Each checked segment is recorded with a report whose closest approach is that over the run
+    up to its end (`check_path` marks): folded over a blend's segments in order, as motion
+    planning folds them, it gives what their own reports give.
+    """
+
+    def __init__(self, waypoints: np.ndarray, limits: JointLimits,
+                 checker: ClearanceChecker | None, radii: np.ndarray, step_m: float,
+                 max_deviation_m: float,
+                 checked: list[tuple[Trajectory, ClearanceReport, int]]) -> None:
+        self.waypoints, self.limits, self.checker = waypoints, limits, checker
+        self.radii, self.step_m, self.max_deviation_m = radii, step_m, max_deviation_m
+        self.checked = checked
+
+    def samples(self, k: int, seg: Trajectory) -> np.ndarray | None:
+        """The segment's samples, or None past a position limit or too far off its leg."""
+        qs = segment_samples(seg, self.radii[k], self.limits.a_max, self.step_m)
+        slack = 1e-6  # as check_limits
+        if np.any(qs < self.limits.q_lower - slack) or np.any(qs > self.limits.q_upper + slack):
+            return None  # ruckig Community ignores position limits
+        if deviation_m(qs, self.waypoints[k], self.waypoints[k + 1], self.radii[k]) > \
+                self.max_deviation_m:
+            return None
+        return qs
+
+    def clear(self, pending: list[tuple[int, Trajectory, np.ndarray]]) -> int:
+        """Clearance of the segments as one path; how many keep it before the first refused."""
+        if self.checker is None:
+            for _, seg, qs in pending:
+                self.checked.append((seg, ClearanceReport(np.inf, ("", ""), None), len(qs)))
+            return len(pending)
+        marks = np.cumsum([len(qs) for _, _, qs in pending]).tolist()
+        rep = self.checker.check_path(np.concatenate([qs for _, _, qs in pending]), marks=marks)
+        kept = len(pending) if rep.violation is None else bisect_right(marks, rep.violation.sample)
+        for t, (_, seg, qs) in enumerate(pending[:kept]):
+            best, pair = rep.at_marks[t]
+            self.checked.append((seg, ClearanceReport(best, pair, None), len(qs)))
+        if kept < len(pending):
+            self.checked.append((pending[kept][1], rep, len(pending[kept][2])))
+        return kept
+
+
 def plan_checked_blend(
     waypoints: np.ndarray,
     limits: JointLimits,
@@ -225,19 +340,7 @@ def plan_checked_blend(
     `segment_samples`.
     """
     checked: list[tuple[Trajectory, ClearanceReport, int]] = []
-
-    def accept(k: int, seg: Trajectory) -> bool:
-        qs = segment_samples(seg, radii[k], limits.a_max, step_m)
-        slack = 1e-6  # as check_limits
-        if np.any(qs < limits.q_lower - slack) or np.any(qs > limits.q_upper + slack):
-            return False  # ruckig Community ignores position limits
-        if deviation_m(qs, waypoints[k], waypoints[k + 1], radii[k]) > max_deviation_m:
-            return False
-        rep = (checker.check_path(qs) if checker is not None
-               else ClearanceReport(np.inf, ("", ""), None))
-        checked.append((seg, rep, len(qs)))
-        return rep.ok
-
-    blended = plan_blended(waypoints, limits, accept)
+    blended = plan_blended(waypoints, limits, checks=_Checks(
+        waypoints, limits, checker, radii, step_m, max_deviation_m, checked))
     kept = [(rep, n) for seg in blended.trajectory.segments for s, rep, n in checked if s is seg]
     return blended, kept

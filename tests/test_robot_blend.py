@@ -14,8 +14,16 @@ from rex_bt.knowledge.rulebook import load_rulebook, parse_rulebook, shipped_nam
 from rex_bt.run.config import RunConfig
 from rex_bt.run.runner import PAPER_EXAMPLE, run_scenario
 from rex_bt.world.scenario import load_scenario
-from robot.blend import plan_blended, plan_checked_blend, via_velocities
-from robot.clearance import Box, ClearanceChecker
+from robot.blend import (
+    MAX_DEVIATION_M,
+    Blended,
+    deviation_m,
+    plan_blended,
+    plan_checked_blend,
+    segment_samples,
+    via_velocities,
+)
+from robot.clearance import Box, ClearanceChecker, ClearanceReport
 from robot.leg_sampling import reach_radii
 from robot.model import RexArm
 from robot.motion import MotionPlan, ToolTarget, limits_of, plan_motion
@@ -182,3 +190,85 @@ def test_paper_example_blended_is_quicker_and_still_safe(tmp_path: Path) -> None
     assert result.outcome == "exposed" and result.stats.strikes == 0
     assert result.stats.target_exposed_pct == record["target_exposed_pct"]
     assert result.stats.sim_time_s < record["sim_time_s"] - 60.0
+
+
+def _blend_one_by_one(wps: np.ndarray, limits: JointLimits, checker: ClearanceChecker,
+                      radii: np.ndarray) -> tuple[Blended, list[tuple[ClearanceReport, int]]]:
+    """plan_checked_blend as it was: every segment's clearance checked alone, in turn."""
+    checked: list[tuple[object, ClearanceReport, int]] = []
+
+    def accept(k: int, seg: object) -> bool:
+        qs = segment_samples(seg, radii[k], limits.a_max, 0.05)  # type: ignore[arg-type]
+        if np.any(qs < limits.q_lower - 1e-6) or np.any(qs > limits.q_upper + 1e-6):
+            return False
+        if deviation_m(qs, wps[k], wps[k + 1], radii[k]) > MAX_DEVIATION_M:
+            return False
+        rep = checker.check_path(qs)
+        checked.append((seg, rep, len(qs)))
+        return rep.ok
+
+    blended = plan_blended(wps, limits, accept)
+    return blended, [(rep, n) for seg in blended.trajectory.segments
+                     for s, rep, n in checked if s is seg]
+
+
+def _fold(reports: list[tuple[ClearanceReport, int]]) -> tuple[float, tuple[str, str], int]:
+    """The closest approach over a blend's segments as motion planning folds it, and samples."""
+    best, pair = np.inf, ("", "")
+    for rep, _ in reports:
+        if rep.min_clearance_m < best:
+            best, pair = rep.min_clearance_m, rep.closest_pair
+    return best, pair, sum(n for _, n in reports)
+
+
+@pytest.mark.parametrize("tolerance_m", [0.0, 0.08, POLE_TOLERANCE_M, 0.2, 0.3])
+def test_segments_checked_together_blend_as_checked_one_by_one(arm: RexArm,
+                                                              tolerance_m: float) -> None:
+    """Around the pole, at tolerances from none to refusing most vias: the same blend.
+
+    Same segments (times and states, bit for bit), the same vias passed moving, the same
+    closest approach, pair and sample count as checking each segment's clearance alone.
+    """
+    limits = limits_of(arm)
+    start = plan_motion(arm, "primary", arm.q_stow, [ToolTarget((0.3, 0.3, -0.3), DOWN)], [],
+                        [HOLE], SITE)
+    assert isinstance(start, MotionPlan)
+    rest = plan_motion(arm, "primary", start.q_end, [ToolTarget(p, DOWN) for p in L_PASS], [],
+                       [HOLE], SITE)
+    assert isinstance(rest, MotionPlan)
+    wps = rest.trajectory.waypoints
+    checker = ClearanceChecker(arm, "primary", [Box(*POLE, "pole", tolerance_m)], [HOLE], SITE)
+    radii = np.array([reach_radii(arm, "primary", wps[k:k + 2]) for k in range(len(wps) - 1)])
+    got, got_reports = plan_checked_blend(wps, limits, checker, radii, 0.05)
+    want, want_reports = _blend_one_by_one(wps, limits, checker, radii)
+    assert (got.vias, got.vias_blended) == (want.vias, want.vias_blended)
+    assert got.trajectory.times.tobytes() == want.trajectory.times.tobytes()
+    times = np.linspace(0.0, want.trajectory.duration_s, 200)
+    for a, b in zip(got.trajectory.sample_states(times), want.trajectory.sample_states(times),
+                    strict=True):
+        assert a.tobytes() == b.tobytes()
+    assert _fold(got_reports) == _fold(want_reports)
+
+
+@pytest.mark.parametrize("tolerance_m", [0.05, 0.1, 0.15, 0.2])
+@pytest.mark.parametrize("seed", [1, 7, 13, 14])
+def test_a_chain_blends_past_a_pole_as_checked_one_by_one(arm: RexArm, seed: int,
+                                                          tolerance_m: float) -> None:
+    """Chains with a pole beside the middle via: the same blend as checking one by one.
+
+    Here segments checked together are refused after others were kept; the search must go on
+    from the refused one as if each had been checked alone.
+    """
+    limits = limits_of(arm)
+    wps = _chains(arm, 1, seed)[0]
+    p = arm.tool_position(wps[3], "primary")
+    pole = Box((p[0] + 0.15, p[1] - 0.05, p[2] - 0.05), (p[0] + 0.25, p[1] + 0.05, p[2] + 0.05),
+               "pole", tolerance_m)
+    air = Box((-5.0, -5.0, -5.0), (5.0, 5.0, 0.0), "air")  # no soil: only the pole refuses
+    checker = ClearanceChecker(arm, "primary", [pole], [air], SITE)
+    radii = np.array([reach_radii(arm, "primary", wps[k:k + 2]) for k in range(len(wps) - 1)])
+    got, got_reports = plan_checked_blend(wps, limits, checker, radii, 0.05)
+    want, want_reports = _blend_one_by_one(wps, limits, checker, radii)
+    assert (got.vias, got.vias_blended) == (want.vias, want.vias_blended)
+    assert got.trajectory.times.tobytes() == want.trajectory.times.tobytes()
+    assert _fold(got_reports) == _fold(want_reports)
