@@ -8,6 +8,7 @@ telescope_extend, wrist_pitch, wrist_yaw, tool_roll.
 
 from __future__ import annotations
 
+import threading
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from pathlib import Path
@@ -17,6 +18,7 @@ import numpy as np
 import pinocchio as pin
 
 from robot.arm_context import ArmContext
+from robot.boxes import Lru
 from robot.errors import FrameNotFound, ShapeError, UnknownTool, UrdfError
 
 _HERE = Path(__file__).resolve().parent
@@ -26,6 +28,9 @@ URDF_PATH: Final = next(
      if p.is_file()),
     _HERE.parent / "urdf" / "rex_arm.urdf",
 )
+# RexArm.load's built models by (URDF text, the placement's reprs: what the XML is given)
+_BUILT: Final[Lru[tuple[bytes, str], tuple[pin.Model, pin.GeometryModel]]] = Lru(8)
+_BUILT_LOCK: Final = threading.Lock()  # the console and Dask's threads may load arms at once
 TOOL_NAMES: Final = ("scanner", "primary", "secondary")
 HEADINGS: Final[dict[str, tuple[float, float, float]]] = {
     "down": (0.0, 0.0, -1.0),
@@ -151,11 +156,33 @@ class RexArm:
 
     @classmethod
     def load(cls, placement: TruckPlacement, urdf_path: Path | None = None) -> RexArm:
-        """Parse the URDF with the truck at `placement` in the site frame."""
+        """Parse the URDF with the truck at `placement` in the site frame.
+
+        The built models are kept per (URDF text, placement), so a campaign worker parses and
+        builds them once for all its runs; each arm gets copies, and data and context of its own.
+        """
         path = urdf_path or URDF_PATH
         try:
-            root = ET.parse(path).getroot()
-        except (OSError, ET.ParseError) as err:
+            text = path.read_bytes()
+        except OSError as err:
+            raise UrdfError(f"cannot read URDF {path}: {err}") from err
+        key = (text, repr((placement.x_m, placement.y_m, placement.yaw_rad)))  # -0.0 != 0.0
+        with _BUILT_LOCK:
+            built = _BUILT.get(key)
+        if built is None:
+            built = cls._build(path, text, placement)
+            with _BUILT_LOCK:
+                _BUILT.put(key, built)
+        model, cmodel = built
+        return cls(pin.Model(model), cmodel.copy(), placement)
+
+    @staticmethod
+    def _build(path: Path, text: bytes,
+               placement: TruckPlacement) -> tuple[pin.Model, pin.GeometryModel]:
+        """Build the model and collision model of URDF `text` with `site_to_base` at `placement`."""
+        try:
+            root = ET.fromstring(text)
+        except ET.ParseError as err:
             raise UrdfError(f"cannot read URDF {path}: {err}") from err
         joint = root.find("joint[@name='site_to_base']")
         if joint is None:
@@ -171,7 +198,7 @@ class RexArm:
             cmodel = pin.buildGeomFromUrdfString(model, xml, pin.GeometryType.COLLISION)
         except (RuntimeError, ValueError) as err:
             raise UrdfError(f"{path}: pinocchio could not build the model: {err}") from err
-        return cls(model, cmodel, placement)
+        return model, cmodel
 
     # ---- names --------------------------------------------------------------------------
     def frame_id(self, name: str) -> int:

@@ -13,6 +13,7 @@ from collections.abc import Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import fields
+from multiprocessing import forkserver
 from types import FrameType
 from typing import Any
 
@@ -77,16 +78,30 @@ def run_task(task: Task) -> Row:
     return row
 
 
+# the forkserver imports these before it forks any worker: the guard first, then a run's modules
+FORKSERVER_PRELOAD = ("rex_bt.campaign.forkserver_guard", "rex_bt.campaign.preload")
+
+
+def start_forkserver() -> None:
+    """Start the workers' forkserver now, so that its imports overlap the campaign's planning.
+
+    Idempotent; the environment it sees (REX_PARENT_PID, --strict) is what every worker gets.
+    """
+    os.environ[PARENT_ENV] = str(os.getpid())  # read by the forkserver's preload
+    multiprocessing.set_forkserver_preload(list(FORKSERVER_PRELOAD))
+    forkserver.ensure_running()
+
+
 def _pool(workers: int) -> ProcessPoolExecutor:
     """Forkserver workers that die with the campaign, even on SIGKILL.
 
     A PR_SET_PDEATHSIG chain: the forkserver with this process, each worker with the forkserver
-    (see `forkserver_guard`).
+    (see `forkserver_guard`). The server holds a run's modules already imported (`preload`), so a
+    new worker starts in milliseconds.
     """
-    context = multiprocessing.get_context("forkserver")
-    os.environ[PARENT_ENV] = str(os.getpid())  # read by the forkserver's preload
-    context.set_forkserver_preload(["rex_bt.campaign.forkserver_guard"])
-    return ProcessPoolExecutor(max_workers=workers, mp_context=context)
+    start_forkserver()
+    return ProcessPoolExecutor(max_workers=workers,
+                               mp_context=multiprocessing.get_context("forkserver"))
 
 
 def _kill_workers(pool: ProcessPoolExecutor) -> None:

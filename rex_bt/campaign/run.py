@@ -9,7 +9,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from rex_bt.campaign.execute import ERROR_OUTCOME, Row, run_tasks
+from rex_bt.campaign.execute import ERROR_OUTCOME, Row, run_tasks, start_forkserver
 from rex_bt.campaign.plan import (
     Task,
     build_plan,
@@ -104,6 +104,8 @@ def run_campaign(config: CampaignConfig,
     check_config(config)
     check_output_dir("--out", config.out)  # before any run: a folder it can write
     check_manifest(config.out, _manifest(config), config.resume)
+    if config.scheduler is None:
+        start_forkserver()  # the workers' imports, while the worlds are generated here
     tasks = plan_campaign(config)
     store = RowStore(config.out)
     planned = {t.key for t in tasks}

@@ -1,0 +1,12 @@
+"""Imported by the campaign's forkserver (and Dask workers, if asked): what every run imports.
+
+Workers forked from a server that holds these modules start without importing them, so a
+campaign pays that import once instead of once per worker.
+"""
+
+from __future__ import annotations
+
+import rex_bt.knowledge.rulebook
+import rex_bt.run.config
+import rex_bt.run.runner
+import rex_bt.world.scenario  # noqa: F401
