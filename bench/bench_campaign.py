@@ -16,6 +16,7 @@ before it is timed, as a standing cluster would be.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import ctypes
 import json
 import os
@@ -27,6 +28,8 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
+
+import psutil  # type: ignore[import-untyped]
 
 ROOT = Path(__file__).resolve().parent.parent
 PR_SET_CHILD_SUBREAPER = 36
@@ -52,18 +55,18 @@ def _self_cpu_s() -> float:
     return usage.ru_utime + usage.ru_stime
 
 
-def _reap_orphans() -> None:
-    """Wait for the processes left to this subreaper (a pool campaign's forkserver)."""
-    while True:
-        try:
-            os.waitpid(-1, 0)
-        except ChildProcessError:
-            return
+def _reap_orphans(known: set[int]) -> None:
+    """Wait for the processes left to this subreaper (a pool campaign's forkserver).
+
+    Children this process had before (Dask's resource tracker) are not waited for.
+    """
+    while orphans := [p.pid for p in psutil.Process().children() if p.pid not in known]:
+        for pid in orphans:
+            with contextlib.suppress(ChildProcessError):
+                os.waitpid(pid, 0)
 
 
 def _live_cpu_s(pids: list[int]) -> float:
-    import psutil  # type: ignore[import-untyped]
-
     total = 0.0
     for pid in pids:
         times = psutil.Process(pid).cpu_times()
@@ -76,12 +79,13 @@ def _campaign(tree: Path, out: Path, args: argparse.Namespace, *extra: str) -> T
     cmd = [sys.executable, "-m", "rex_bt.cli", "campaign", "--random", str(args.random),
            "--seed", str(args.seed), "--strategies", args.strategies, "--no-plots",
            "--out", str(out), *extra]
+    known = {p.pid for p in psutil.Process().children()}
     cpu0, start = _children_cpu_s(), time.perf_counter()
     done = subprocess.run(cmd, capture_output=True, text=True, cwd=tree,
                           env={**os.environ, "PYTHONPATH": str(tree)})
     wall = time.perf_counter() - start
     if "--scheduler" not in extra:
-        _reap_orphans()  # the forkserver, and through it the workers' CPU
+        _reap_orphans(known)  # the forkserver, and through it the workers' CPU
     if done.returncode not in (0, 1):  # 1: finished, some runs failed
         sys.exit(f"campaign failed ({done.returncode}): {done.stderr.strip()[-2000:]}")
     rows = [json.loads(line) for line in (out / "runs.jsonl").read_text().splitlines()]
@@ -91,8 +95,6 @@ def _campaign(tree: Path, out: Path, args: argparse.Namespace, *extra: str) -> T
 def _dask_campaign(out: Path, args: argparse.Namespace) -> Timing:
     """The same campaign through a fresh two-worker LocalCluster, warmed before the clock."""
     import distributed
-    import psutil
-
     with distributed.LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True,
                                   host="127.0.0.1", dashboard_address=":0") as cluster, \
             distributed.Client(cluster) as client:
