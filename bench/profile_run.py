@@ -30,7 +30,8 @@ BUCKETS = (
     ("  limits (check_limits)", "check_limits", "robot/trajectory.py"),
     ("ground advance", "advance", "rex_bt/sim/site.py"),
     ("world model (integrate)", "integrate", "rex_bt/world_model.py"),
-    ("tree snapshot per tick", "tree_snapshot", "rex_bt/viz/tree_data.py"),
+    ("tree snapshot per tick", "tree_snapshot", "rex_bt/viz/tree_data.py"),  # before session 4
+    ("tree snapshot per tick", "snapshot_of", "rex_bt/viz/tree_data.py"),  # since
 )
 
 
@@ -77,8 +78,11 @@ def main() -> int:
     print(f"{args.world} --strategy {args.strategy}: exit {code}, {total:.2f} s sampled wall "
           f"({cpu_s:.2f} s CPU with the profiler's overhead)")
     print(f"  {'imports':28} {100 * _import_time(root) / total:5.1f} %")
+    shares: dict[str, float] = {}  # a label may name a function under two names (renamed)
     for label, name, suffix in BUCKETS:
-        print(f"  {label:28} {100 * _inclusive(root, name, suffix) / total:5.1f} %")
+        shares[label] = shares.get(label, 0.0) + _inclusive(root, name, suffix)
+    for label, seconds in shares.items():
+        print(f"  {label:28} {100 * seconds / total:5.1f} %  {seconds:6.2f} s")
     if args.tree:
         args.tree.write_text(profiler.output_text(show_all=False))
     return 0
