@@ -21,6 +21,7 @@ from rex_bt.world.scenario_types import SiteSpec
 from robot.clearance import Box
 from robot.model import RexArm, TruckPlacement
 from robot.motion import MotionFailure, MotionPlan, ToolTarget, limits_of, plan_motion
+from robot.spacing import even_steps
 from robot.tools import primary, scanner, secondary
 from robot.tools.passes import PassPlan
 from robot.trajectory import JointTrajectory, plan_segments
@@ -36,7 +37,7 @@ def timed_motion(tool: ToolName | Literal[""], trajectory: JointTrajectory) -> T
     `MOTION_SAMPLES_PER_S` samples a second; times rounded to 0.1 ms, joints to 1e-5.
     """
     n = max(2, int(trajectory.duration_s * MOTION_SAMPLES_PER_S) + 1)
-    times = np.linspace(0.0, trajectory.duration_s, n)
+    times = even_steps(0.0, trajectory.duration_s, n)
     positions = trajectory.sample_states(times)[0].tolist()  # = trajectory.sample(t) at each
     return TimedMotion(
         tool, trajectory.duration_s, tuple(round(t, 4) for t in times.tolist()),

@@ -25,6 +25,7 @@ import numpy as np
 from ruckig import InputParameter, Result, Ruckig, RuckigError, Synchronization, Trajectory
 
 from robot.clearance import ClearanceChecker, ClearanceReport
+from robot.spacing import even_steps
 from robot.trajectory import JointLimits, JointTrajectory, plan_segments
 
 # A via's heuristic velocity is tried at these multiples, and a stop, quickest first: the mean
@@ -255,13 +256,14 @@ def segment_samples(
     """
     duration = float(seg.duration)
     n = max(2, int(np.ceil(duration / COARSE_DT_S)) + 1)
-    coarse = np.linspace(0.0, duration, n)
+    coarse = even_steps(0.0, duration, n)
     speed = np.abs(np.array([seg.at_time(float(t))[1] for t in coarse], dtype=float))
     dt = duration / (n - 1)
     moved = dt * (0.5 * (speed[:-1] + speed[1:]) + 0.25 * a_max * dt)
     splits = np.maximum(1, np.ceil(moved @ radii / step_m)).astype(int)
+    edges = coarse.tolist()
     times = np.concatenate(
-        [np.linspace(coarse[i], coarse[i + 1], m + 1)[1:] for i, m in enumerate(splits.tolist())]
+        [even_steps(edges[i], edges[i + 1], m + 1)[1:] for i, m in enumerate(splits.tolist())]
     )
     return np.array([seg.at_time(float(t))[0] for t in times], dtype=float)
 

@@ -14,6 +14,7 @@ import numpy as np
 import pinocchio as pin
 
 from robot.model import RexArm
+from robot.spacing import even_steps
 
 GEOMETRY_MARGIN_M = 0.5  # how far collision geometry reaches beyond the tool point [m]
 
@@ -64,12 +65,5 @@ def leg_samples(
 
 
 def unit_steps(num: int) -> np.ndarray:
-    """np.linspace(0.0, 1.0, num), bit for bit, without its ~5 us of argument handling.
-
-    linspace computes arange(num) * (1 / (num - 1)) + 0.0 and then sets the last to 1.0.
-    """
-    if num < 2:
-        return np.linspace(0.0, 1.0, num)
-    out = np.arange(num, dtype=float) * (1.0 / (num - 1))
-    out[-1] = 1.0
-    return out
+    """np.linspace(0.0, 1.0, num), bit for bit (`robot.spacing.even_steps`)."""
+    return even_steps(0.0, 1.0, num)

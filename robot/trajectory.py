@@ -16,6 +16,7 @@ import numpy as np
 from ruckig import InputParameter, Result, Ruckig, Synchronization, Trajectory
 
 from robot.errors import RobotError
+from robot.spacing import even_steps
 
 
 class TrajectoryError(RobotError):
@@ -151,7 +152,7 @@ def check_limits(
     then the lowest joint index.
     """
     n = max(2, int(np.ceil(traj.duration_s / dt_s)) + 1)
-    times = np.linspace(0.0, traj.duration_s, n)
+    times = even_steps(0.0, traj.duration_s, n)
     states = traj.sample_states(times)
     checks = (
         ("position", limits.q_lower, limits.q_upper),
