@@ -1,31 +1,40 @@
-"""The run log's bytes: `rex run --log` writes the paper example's log as before the typed events.
+"""The run log: `rex run --log` writes the paper example's log as the kept record, event for event.
 
-The digests below are of the logs written by the code before issue 11's typed events (commit
-2248560), with the header's package `version` blanked (the one field that may change without the
-run changing). Re-recorded in session 4, when the log stopped writing `-0.0`: the digests of
-2248560 did not hold on a fresh machine (AMD EPYC, the same package versions on the index), even
-at the commit that recorded them; the log carried 1245 wrist rolls of -1e-17 printed `-0.0`,
-whose sign is the BLAS kernels' choice, not the run's. A change here means the log format or
-the run changed: if that is deliberate, print the new digest with
-`python tests/test_log_golden.py` and say why in the commit.
+The record (`tests/golden/paper1985_volume.log.jsonl.gz`) was written in session 4 by the code of
+commit eb3dbaa; its digest (header `version` blanked) is the one the code before issue 11's
+typed events (commit 2248560) writes on that machine once a rounded zero has no sign. The log
+rounds its numbers, but their last digits are a machine's: the wrist rolls of -1e-17 printed
+`-0.0` on one CPU's BLAS kernels and `0.0` on another's, and a digest recorded on one machine
+failed on the next even at the commit that recorded it. So the log is compared with the record
+event by event: every key, string, integer and structure exactly, every float within FLOAT_TOL.
+Any change to the log's format or to the run moves far more than that, or changes a string.
+If a change is deliberate, write a new record with `python tests/test_log_golden.py` and say
+why in the commit.
 """
 
 from __future__ import annotations
 
+import gzip
 import hashlib
 import json
+import math
 import subprocess
 import sys
 from pathlib import Path
+from typing import Any
 
 REPO = Path(__file__).resolve().parents[1]
-# strategy -> sha256 of the paper example's log (header version blanked); element and sequence
-# were recorded too, only volume is run here (each run costs ~10 s)
-LOG_SHA256 = {
-    "element": "50827eea8a1ec967a4c7b9734483c3b65832e7108cc7acb132dcefcadb0c1e15",
-    "sequence": "8045f58a39c783f9337fa9e9f7d773b42c9c6a925db3a9b5d335044372470a8c",
-    "volume": "61bc7a7ef2ea92b23f682862f99b32a8318dee44d59c5581f341dbeacbe56684",
-}
+RECORD = Path(__file__).with_name("golden") / "paper1985_volume.log.jsonl.gz"
+# The sha256 of the record (header version blanked), on the machine that wrote it
+RECORD_SHA256 = "61bc7a7ef2ea92b23f682862f99b32a8318dee44d59c5581f341dbeacbe56684"
+FLOAT_TOL = 1e-4  # machine-dependent last digits of IK and BLAS sums, after the log's rounding
+
+
+def _lines(text: str) -> list[Any]:
+    """The log's records, the header's package version blanked."""
+    records = [json.loads(line) for line in text.splitlines() if line]
+    records[0]["version"] = ""
+    return records
 
 
 def log_digest(path: Path) -> str:
@@ -37,6 +46,29 @@ def log_digest(path: Path) -> str:
     return hashlib.sha256(b"\n".join(lines)).hexdigest()
 
 
+def first_difference(got: Any, want: Any, where: str = "") -> str | None:
+    """Where two JSON values differ beyond FLOAT_TOL (None when they agree)."""
+    if isinstance(want, bool) or isinstance(got, bool) or not (
+            isinstance(want, int | float) and isinstance(got, int | float)):
+        if type(got) is not type(want):
+            return f"{where}: {got!r} is not {want!r}"
+        if isinstance(want, dict):
+            if got.keys() != want.keys():
+                return f"{where}: keys {sorted(got)} are not {sorted(want)}"
+            return next((d for k in want if (d := first_difference(got[k], want[k],
+                                                                   f"{where}.{k}"))), None)
+        if isinstance(want, list):
+            if len(got) != len(want):
+                return f"{where}: {len(got)} items, not {len(want)}"
+            return next((d for i, (a, b) in enumerate(zip(got, want, strict=True))
+                         if (d := first_difference(a, b, f"{where}[{i}]"))), None)
+        return None if got == want else f"{where}: {got!r} is not {want!r}"
+    if isinstance(want, int) and isinstance(got, int):
+        return None if got == want else f"{where}: {got} is not {want}"
+    return None if math.isclose(got, want, rel_tol=0.0, abs_tol=FLOAT_TOL) else (
+        f"{where}: {got!r} is not {want!r} (beyond {FLOAT_TOL:g})")
+
+
 def write_paper_log(path: Path, strategy: str) -> None:
     """Run `rex run worlds/paper_example.yaml --strategy S --log PATH` from the repository."""
     done = subprocess.run(
@@ -46,18 +78,38 @@ def write_paper_log(path: Path, strategy: str) -> None:
     assert done.returncode == 0, done.stderr
 
 
-def test_paper_log_bytes_are_unchanged(tmp_path: Path) -> None:
-    """The volume strategy's paper log is byte for byte the log written before typed events."""
+def test_paper_log_is_the_kept_record(tmp_path: Path) -> None:
+    """The volume strategy's paper log is the record, event for event (floats to FLOAT_TOL)."""
     path = tmp_path / "volume.jsonl"
     write_paper_log(path, "volume")
-    assert log_digest(path) == LOG_SHA256["volume"]
+    if log_digest(path) == RECORD_SHA256:
+        return  # byte for byte, as on the machine that wrote the record
+    got = _lines(path.read_text())
+    want = _lines(gzip.decompress(RECORD.read_bytes()).decode())
+    assert len(got) == len(want), f"{len(got)} log lines, the record has {len(want)}"
+    for n, (a, b) in enumerate(zip(got, want, strict=True)):
+        difference = first_difference(a, b, f"line {n + 1}")
+        assert difference is None, difference
+
+
+def test_the_comparison_sees_a_changed_number_and_a_changed_word() -> None:
+    """A float off by more than FLOAT_TOL, an int, a string or a missing key is a difference."""
+    want = {"t_s": 1.0, "q": [0.5, -0.0], "n": 3, "kind": "motion"}
+    assert first_difference({"t_s": 1.00005, "q": [0.5, 0.0], "n": 3, "kind": "motion"},
+                            want) is None
+    assert first_difference({"t_s": 1.001, "q": [0.5, 0.0], "n": 3, "kind": "motion"}, want)
+    assert first_difference({"t_s": 1.0, "q": [0.5, 0.0], "n": 4, "kind": "motion"}, want)
+    assert first_difference({"t_s": 1.0, "q": [0.5, 0.0], "n": 3, "kind": "step"}, want)
+    assert first_difference({"t_s": 1.0, "q": [0.5], "n": 3, "kind": "motion"}, want)
+    assert first_difference({"t_s": 1.0, "q": [0.5, 0.0], "kind": "motion"}, want)
+    assert first_difference({"t_s": True, "q": [0.5, 0.0], "n": 3, "kind": "motion"}, want)
 
 
 if __name__ == "__main__":
     import tempfile
 
     with tempfile.TemporaryDirectory() as tmp:
-        for name in LOG_SHA256:
-            out = Path(tmp) / f"{name}.jsonl"
-            write_paper_log(out, name)
-            print(name, log_digest(out))
+        out = Path(tmp) / "volume.jsonl"
+        write_paper_log(out, "volume")
+        RECORD.write_bytes(gzip.compress(out.read_bytes(), mtime=0))
+        print("record written:", RECORD, "sha256 (version blanked)", log_digest(out))
