@@ -34,4 +34,3 @@ class ArmContext:
         self.soil_arrays: Lru[tuple[Box, tuple[Box, ...]], Boxes] = Lru(SOIL_ARRAYS)
         # tool point's distance from each revolute joint, by (tool, q bytes): robot.motion
         self.joint_radii: Lru[tuple[str, bytes], np.ndarray] = Lru(JOINT_RADII)
-        self.revolute_joints: np.ndarray | None = None  # indices of the revolute joints in q

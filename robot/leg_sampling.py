@@ -21,9 +21,7 @@ GEOMETRY_MARGIN_M = 0.5  # how far collision geometry reaches beyond the tool po
 
 def reach_radii(arm: RexArm, tool: str, qs: Sequence[np.ndarray]) -> np.ndarray:
     """Per joint: how far an arm point can be from that joint's axis [m] (1 for prismatic)."""
-    revolute = arm.context.revolute_joints
-    if revolute is None:
-        revolute = arm.context.revolute_joints = np.nonzero(arm.revolute)[0]
+    revolute = arm.revolute_joints
     radii = np.where(arm.revolute, 0.0, 1.0)
     # max over the configurations, elementwise; every radius is > 0, so max(0, r) = r as before
     widest: np.ndarray | None = None
@@ -60,10 +58,5 @@ def leg_samples(
     """Return configurations along q_a -> q_b; no arm point moves more than step_m between two."""
     bound_m = float(np.abs(q_b - q_a) @ reach_radii(arm, tool, (q_a, q_b)))
     n = max(1, int(np.ceil(bound_m / step_m)))
-    s = unit_steps(n + 1)[:, None]
+    s = even_steps(0.0, 1.0, n + 1)[:, None]
     return np.asarray(q_a + s * (q_b - q_a))
-
-
-def unit_steps(num: int) -> np.ndarray:
-    """np.linspace(0.0, 1.0, num), bit for bit (`robot.spacing.even_steps`)."""
-    return even_steps(0.0, 1.0, num)

@@ -146,6 +146,7 @@ class RexArm:
         self.j_max: np.ndarray = self.a_max * JERK_PER_ACCEL
         self.joint_names: tuple[str, ...] = tuple(model.names[1:])
         self.revolute: np.ndarray = np.array(["telescope" not in n for n in self.joint_names])
+        self.revolute_joints: np.ndarray = np.nonzero(self.revolute)[0]  # their indices in q
         self._frames = {f.name: i for i, f in enumerate(model.frames)}
         # Boom up, stick folded back: the tool hangs 1.1 m above ground at the front bumper.
         self.q_stow: np.ndarray = np.array([0.0, 1.35, 2.9, 0.0, 0.02, 0.0, 0.0])

@@ -31,8 +31,9 @@ import numpy as np
 from robot.blend import Blended, plan_checked_blend
 from robot.clearance import Approach, Box, ClearanceChecker, ClearanceReport
 from robot.ik import ToolIk
-from robot.leg_sampling import leg_samples, reach_radii, unit_steps
+from robot.leg_sampling import leg_samples, reach_radii
 from robot.model import RexArm
+from robot.spacing import even_steps
 from robot.trajectory import JointLimits, JointTrajectory, check_limits, plan_segments
 
 Vec3 = tuple[float, float, float]
@@ -421,7 +422,7 @@ def _check_legs(
     samples: list[np.ndarray] = []
     for k in range(len(legs) - 1):
         qs = leg_samples(arm, tool, legs[k], legs[k + 1], step_m)
-        fracs = unit_steps(len(qs))
+        fracs = even_steps(0.0, 1.0, len(qs))
         tags += [(k, f) for f in fracs[1:].tolist()]
         samples.append(qs[1:])
     rep = checker.check_path(np.concatenate(samples))

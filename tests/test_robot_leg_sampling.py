@@ -7,17 +7,18 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from robot_fixtures import arm
 
-from robot.leg_sampling import leg_samples, reach_radii, unit_steps
+from robot.leg_sampling import leg_samples, reach_radii
 from robot.model import RexArm
+from robot.spacing import even_steps
 
 __all__ = ["arm"]
 
 
 @given(st.integers(min_value=0, max_value=20_000))
-def test_unit_steps_is_linspace_bit_for_bit(num: int) -> None:
-    """unit_steps(n) is np.linspace(0, 1, n): same dtype, shape and bytes."""
+def test_unit_steps_are_linspace_bit_for_bit(num: int) -> None:
+    """even_steps(0, 1, n), a leg's fractions, is np.linspace(0, 1, n): dtype, shape, bytes."""
     want = np.linspace(0.0, 1.0, num)
-    got = unit_steps(num)
+    got = even_steps(0.0, 1.0, num)
     assert got.dtype == want.dtype and got.shape == want.shape
     assert got.tobytes() == want.tobytes()
 
