@@ -16,7 +16,6 @@ that is not faster than rest to rest is replaced by rest to rest.
 
 from __future__ import annotations
 
-from bisect import bisect_right
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Protocol
@@ -314,9 +313,7 @@ class _Checks:
             for _, seg, qs in pending:
                 self.checked.append((seg, ClearanceReport(np.inf, ("", ""), None), len(qs)))
             return len(pending)
-        marks = np.cumsum([len(qs) for _, _, qs in pending]).tolist()
-        rep = self.checker.check_path(np.concatenate([qs for _, _, qs in pending]), marks=marks)
-        kept = len(pending) if rep.violation is None else bisect_right(marks, rep.violation.sample)
+        kept, rep = self.checker.check_in_turn([qs for _, _, qs in pending])
         for t, (_, seg, qs) in enumerate(pending[:kept]):
             best, pair = rep.at_marks[t]
             self.checked.append((seg, ClearanceReport(best, pair, None), len(qs)))

@@ -9,6 +9,7 @@ bound culls pairs before the exact coal query, so a path of many samples stays c
 
 from __future__ import annotations
 
+from bisect import bisect_right
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any, Literal
@@ -249,6 +250,17 @@ class ClearanceChecker:
     def check(self, q: np.ndarray) -> ClearanceReport:
         """All rules at one configuration."""
         return self.check_path(np.asarray(q, dtype=float)[None])
+
+    def check_in_turn(self, legs: Sequence[np.ndarray]) -> tuple[int, ClearanceReport]:
+        """Legs (each its samples) checked as one path: how many keep every rule, in turn.
+
+        The count stops before the first leg that breaks a rule; `at_marks[t]` of the report is
+        the closest approach over legs 0..t, each leg's answer being the one it gets alone.
+        """
+        marks = np.cumsum([len(leg) for leg in legs]).tolist()
+        rep = self.check_path(np.concatenate(legs), marks=marks)
+        kept = len(legs) if rep.violation is None else bisect_right(marks, rep.violation.sample)
+        return kept, rep
 
     def check_path(
         self, qs: np.ndarray, stop_at_first: bool = True, marks: Sequence[int] = ()

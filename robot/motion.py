@@ -21,7 +21,6 @@ leaves the straight leg, so it is sampled and checked again, and where it fails 
 from __future__ import annotations
 
 import math
-from bisect import bisect_right
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Literal
@@ -235,7 +234,7 @@ def _straight_ahead(
 
     IK runs target by target, each from the last answer, until one fails; their straight legs
     are checked together and kept up to the first that breaks a rule. Each kept leg has the
-    answer `_reach` gives it alone (`ClearanceChecker.check_path` with marks), so the plan is
+    answer `_reach` gives it alone (`ClearanceChecker.check_in_turn`), so the plan is
     the one target-by-target planning makes, with one culling pass instead of one per target.
     """
     ends: list[np.ndarray] = []
@@ -250,12 +249,10 @@ def _straight_ahead(
         q_at = q_next
     if not ends:
         return _Ahead([], 0, (np.inf, ("", "")))
-    marks = np.cumsum([len(leg) for leg in legs]).tolist()
-    rep = checker.check_path(np.concatenate(legs), marks=marks)
-    kept = len(ends) if rep.violation is None else bisect_right(marks, rep.violation.sample)
+    kept, rep = checker.check_in_turn(legs)
     if kept == 0:
         return _Ahead([], 0, (np.inf, ("", "")))
-    return _Ahead(ends[:kept], marks[kept - 1], rep.at_marks[kept - 1])
+    return _Ahead(ends[:kept], sum(len(leg) for leg in legs[:kept]), rep.at_marks[kept - 1])
 
 
 def _variants(arm: RexArm, target: ToolTarget) -> list[ToolTarget]:
