@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from operator import gt, lt
 from typing import Literal
 
 import numpy as np
@@ -43,13 +44,6 @@ class IkResult:
     attempts: int = field(default=1)
 
 
-def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """np.cross for two 3-vectors, bit for bit, without its axis handling (~10x faster)."""
-    a0, a1, a2 = a.tolist()
-    b0, b1, b2 = b.tolist()
-    return np.array([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0])
-
-
 def _norm(v: np.ndarray) -> float:
     """np.linalg.norm of a 1-d array, bit for bit (it is sqrt(v.dot(v))), without its checks."""
     return math.sqrt(v.dot(v))
@@ -65,20 +59,33 @@ except ImportError:  # pragma: no cover - a numpy without the private module
     _solve = np.linalg.solve
 
 
-_EYE3 = np.eye(3)
+try:  # np.clip's own ufunc, without its ~1.5 us of Python wrappers (fromnumeric, _methods)
+    from numpy._core.umath import clip as _clip  # type: ignore[attr-defined]
+except ImportError:  # pragma: no cover - a numpy without the private module
+    _clip = np.clip
+
 _DAMP6 = DAMPING * np.eye(6)  # adding 0.0 off the diagonal changes nothing
 
 
-def _axis_error(axis_now: np.ndarray, axis_goal: np.ndarray) -> np.ndarray:
-    """Angular velocity (site frame) that turns axis_now onto axis_goal, magnitude = the angle."""
-    cross = _cross(axis_now, axis_goal)
-    s, c = _norm(cross), float(axis_now @ axis_goal)
+def _axis_error(
+    nx: float, ny: float, nz: float, gx: float, gy: float, gz: float
+) -> tuple[float, float, float]:
+    """Angular velocity (site frame) that turns axis (nx, ny, nz) onto (gx, gy, gz) [rad].
+
+    On floats: numpy's operations on 3-vectors in the same order (np.cross's six products, a
+    3-term dot summed left to right, np.arctan2 = libm's atan2), so the same bits at a quarter
+    of the cost; tests/test_robot_ik_exact.py holds it to the numpy form.
+    """
+    cx, cy, cz = ny * gz - nz * gy, nz * gx - nx * gz, nx * gy - ny * gx
+    s, c = math.sqrt(cx * cx + cy * cy + cz * cz), nx * gx + ny * gy + nz * gz
     if s < 1e-12:
         if c > 0:
-            return np.zeros(3)
-        perp = np.cross(axis_now, [1.0, 0.0, 0.0] if abs(axis_now[0]) < 0.9 else [0.0, 1.0, 0.0])
-        return np.pi * perp / np.linalg.norm(perp)
-    return cross / s * np.arctan2(s, c)
+            return 0.0, 0.0, 0.0
+        perp = np.cross([nx, ny, nz], [1.0, 0.0, 0.0] if abs(nx) < 0.9 else [0.0, 1.0, 0.0])
+        px, py, pz = (np.pi * perp / np.linalg.norm(perp)).tolist()
+        return px, py, pz
+    angle = math.atan2(s, c)
+    return cx / s * angle, cy / s * angle, cz / s * angle
 
 
 class ToolIk:
@@ -95,6 +102,9 @@ class ToolIk:
         self.max_iterations = max_iterations
         self.restarts = restarts
         self.seed = seed
+        self._tcp: dict[str, int] = {}  # tool -> tcp frame id, asked on every solve
+        # Within 1e-9 of a limit a joint counts as at it (the arm's limits are fixed at load).
+        self._pin_bounds = ((arm.q_lower + 1e-9).tolist(), (arm.q_upper - 1e-9).tolist())
 
     def solve(
         self,
@@ -109,7 +119,9 @@ class ToolIk:
         With `rotation_in_site` (3x3, the tcp frame's full orientation) the roll is fixed too.
         """
         arm = self.arm
-        fid = arm.tcp_frame(tool)
+        fid = self._tcp.get(tool)
+        if fid is None:
+            fid = self._tcp[tool] = arm.tcp_frame(tool)
         p_goal = np.asarray(position_in_site, dtype=float)
         if rotation_in_site is not None:
             r_goal = np.asarray(rotation_in_site, dtype=float)
@@ -117,7 +129,7 @@ class ToolIk:
         else:
             r_goal = None
             a_goal = np.asarray(axis_in_site, dtype=float)
-            a_goal = a_goal / np.linalg.norm(a_goal)
+            a_goal = a_goal / _norm(a_goal)
         q0 = arm.check_q(q_seed)
         if not arm.within_envelope(p_goal, a_goal, tool):
             return IkResult(q0.copy(), False, "out_of_reach", float(np.inf), float(np.inf), 0, 0)
@@ -126,7 +138,7 @@ class ToolIk:
         rng: np.random.Generator | None = None
         for attempt in range(self.restarts + 2):
             if attempt == 0:
-                q = np.clip(q0, arm.q_lower, arm.q_upper)
+                q = _clip(q0, arm.q_lower, arm.q_upper)
             elif attempt == 1:
                 q = analytic_seed(arm, tool, p_goal, a_goal)
             else:
@@ -153,32 +165,43 @@ class ToolIk:
     ) -> tuple[np.ndarray, bool, int, float, float]:
         arm, model, data = self.arm, self.arm.model, self.arm.data
         lo, hi = arm.q_lower, arm.q_upper
-        lo_pin, hi_pin = (lo + 1e-9).tolist(), (hi - 1e-9).tolist()
+        lo_pin, hi_pin = self._pin_bounds
+        # The 3-vector arithmetic is on floats: numpy's elementwise operations and 3-term dots
+        # in the same order give the same bits (tests/test_robot_ik_exact.py), and each numpy
+        # call on three numbers costs a microsecond. Products of matrices stay numpy's (BLAS).
+        px, py, pz = p_goal.tolist()
+        gx, gy, gz = a_goal.tolist()
         e_p = e_a = np.inf
         for it in range(self.max_iterations + 1):  # the last one only checks the last step
             jac = pin.computeFrameJacobian(model, data, q, fid, pin.LOCAL_WORLD_ALIGNED)
             pose = pin.updateFramePlacement(model, data, fid)
-            err = np.empty(6)
-            err[:3] = p_goal - pose.translation
-            axis_now = pose.rotation[:, 2]
+            (_, _, nx, tx), (_, _, ny, ty), (_, _, nz, tz), _ = pose.homogeneous.tolist()
+            ex, ey, ez = px - tx, py - ty, pz - tz
             if r_goal is None:
-                err[3:] = _axis_error(axis_now, a_goal)
+                wx, wy, wz = _axis_error(nx, ny, nz, gx, gy, gz)
                 # Roll about the tool axis is free: drop that direction from the angular rows.
-                proj = _EYE3 - axis_now[:, None] * axis_now[None, :]  # = np.outer, cheaper
+                proj = np.array([[1.0 - nx * nx, 0.0 - nx * ny, 0.0 - nx * nz],  # I - n n^T
+                                 [0.0 - ny * nx, 1.0 - ny * ny, 0.0 - ny * nz],
+                                 [0.0 - nz * nx, 0.0 - nz * ny, 1.0 - nz * nz]])
                 jac[3:] = proj @ jac[3:]  # in place: = np.vstack([jac[:3], proj @ jac[3:]])
             else:
-                err[3:] = pin.log3(r_goal @ pose.rotation.T)
-            e_p, e_a = _norm(err[:3]), _norm(err[3:])
+                wx, wy, wz = pin.log3(r_goal @ pose.rotation.T).tolist()
+            e_p = math.sqrt(ex * ex + ey * ey + ez * ez)  # = _norm(err[:3])
+            e_a = math.sqrt(wx * wx + wy * wy + wz * wz)
             if e_p < POSITION_TOL_M and e_a < AXIS_TOL_RAD:
                 return q, True, it, e_p, e_a
             if it >= self.max_iterations:
                 break
+            err = np.array([ex, ey, ez, wx, wy, wz])
             dq = _dls_step(jac, err)
             # Joints pinned at a limit and pushed outward are frozen, and the rest re-solved.
-            # (Seven comparisons on floats: cheaper than seven numpy calls, the same answer.)
-            steps = dq.tolist()
-            pinned = [(x <= lo_x and d < 0) or (x >= hi_x and d > 0)
-                      for x, d, lo_x, hi_x in zip(q.tolist(), steps, lo_pin, hi_pin, strict=True)]
+            # (Comparisons on floats: cheaper than numpy calls on seven numbers, the same answer.)
+            # The common case, every joint clear of its limits, is two C-level passes.
+            steps, q_now = dq.tolist(), q.tolist()
+            clear = all(map(gt, q_now, lo_pin)) and all(map(lt, q_now, hi_pin))
+            pinned = [] if clear else [
+                (x <= lo_x and d < 0) or (x >= hi_x and d > 0)
+                for x, d, lo_x, hi_x in zip(q_now, steps, lo_pin, hi_pin, strict=True)]
             if any(pinned):
                 free = ~np.array(pinned)
                 dq = np.zeros_like(dq)
