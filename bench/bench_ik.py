@@ -6,12 +6,16 @@ position, axis, seed, rotation, the solver's settings); then the calls are repla
 tree's `robot.ik` and, with `--before`, through DIR's `robot/ik.py` loaded as a separate module,
 alternated, min of `--repeat` CPU times (time.process_time). Every replayed result is compared
 with the recorded one: q byte for byte, and converged, reason, errors, iterations, attempts.
+With `--before` and `--rounds N` the whole run is timed too: N rounds of one child process per
+tree, alternated, each timing `run_scenario` in-process three times (min).
 """
 
 from __future__ import annotations
 
 import argparse
 import importlib.util
+import os
+import subprocess
 import sys
 import time
 from pathlib import Path
@@ -84,6 +88,29 @@ def replay(module: ModuleType, calls: list[Call]) -> tuple[float, int]:
     return cpu, bad
 
 
+RUN_CPU = """
+import sys, time
+from rex_bt.run.config import RunConfig
+from rex_bt.run.runner import run_scenario
+from rex_bt.world.scenario import load_scenario
+world, strategy, rules = sys.argv[1:4]
+best = float("inf")
+for _ in range(3):
+    t0 = time.process_time()
+    run_scenario(load_scenario(world), RunConfig(strategy=strategy, rules=rules))
+    best = min(best, time.process_time() - t0)
+print(best)
+"""
+
+
+def run_cpu(tree: Path, world: str, strategy: str, rules: str) -> float:
+    """The least CPU time [s] of three in-process runs of `tree`'s run_scenario, in a child."""
+    out = subprocess.run([sys.executable, "-c", RUN_CPU, str(Path(world).resolve()), strategy,
+                          rules], cwd=tree, env={**os.environ, "PYTHONPATH": str(tree)},
+                         capture_output=True, text=True, check=True)
+    return float(out.stdout.split()[-1])
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("world", nargs="?", default="/tmp/w96.yaml")
@@ -91,11 +118,12 @@ def main() -> int:
     parser.add_argument("--rules", default="paper1985")
     parser.add_argument("--before", type=Path, help="an earlier source tree to replay against")
     parser.add_argument("--repeat", type=int, default=5)
+    parser.add_argument("--rounds", type=int, default=0, help="whole runs: rounds per tree")
     args = parser.parse_args()
-    calls, run_cpu = record(Path(args.world), args.strategy, args.rules)
+    calls, recorded_cpu = record(Path(args.world), args.strategy, args.rules)
     its = sum(c[3].iterations for c in calls)
     print(f"{args.world} {args.strategy} {args.rules}: {len(calls)} solves, {its} iterations "
-          f"recorded; the run took {run_cpu:.2f} s CPU")
+          f"recorded; the run took {recorded_cpu:.2f} s CPU")
     modules = {"now": ik_now}
     if args.before:
         modules["before"] = load_ik(args.before)
@@ -111,6 +139,15 @@ def main() -> int:
               f"solve (min of {args.repeat})")
     if "before" in best:
         print(f"  now / before: {best['now'] / best['before']:.3f}")
+    if args.before and args.rounds:
+        runs: dict[str, list[float]] = {"now": [], "before": []}
+        for _ in range(args.rounds):
+            for name, tree in (("before", args.before), ("now", ROOT)):
+                runs[name].append(run_cpu(tree, args.world, args.strategy, args.rules))
+        for name, times in runs.items():
+            print(f"  run_scenario {name:6}: {min(times):.3f} s CPU (min of {3 * args.rounds}; "
+                  f"each round's min: {', '.join(f'{t:.3f}' for t in times)})")
+        print(f"  run now / before: {min(runs['now']) / min(runs['before']):.3f}")
     return 0
 
 

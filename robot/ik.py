@@ -179,11 +179,6 @@ class ToolIk:
             ex, ey, ez = px - tx, py - ty, pz - tz
             if r_goal is None:
                 wx, wy, wz = _axis_error(nx, ny, nz, gx, gy, gz)
-                # Roll about the tool axis is free: drop that direction from the angular rows.
-                proj = np.array([[1.0 - nx * nx, 0.0 - nx * ny, 0.0 - nx * nz],  # I - n n^T
-                                 [0.0 - ny * nx, 1.0 - ny * ny, 0.0 - ny * nz],
-                                 [0.0 - nz * nx, 0.0 - nz * ny, 1.0 - nz * nz]])
-                jac[3:] = proj @ jac[3:]  # in place: = np.vstack([jac[:3], proj @ jac[3:]])
             else:
                 wx, wy, wz = pin.log3(r_goal @ pose.rotation.T).tolist()
             e_p = math.sqrt(ex * ex + ey * ey + ez * ez)  # = _norm(err[:3])
@@ -192,6 +187,12 @@ class ToolIk:
                 return q, True, it, e_p, e_a
             if it >= self.max_iterations:
                 break
+            if r_goal is None:
+                # Roll about the tool axis is free: drop that direction from the angular rows.
+                proj = np.array([[1.0 - nx * nx, 0.0 - nx * ny, 0.0 - nx * nz],  # I - n n^T
+                                 [0.0 - ny * nx, 1.0 - ny * ny, 0.0 - ny * nz],
+                                 [0.0 - nz * nx, 0.0 - nz * ny, 1.0 - nz * nz]])
+                jac[3:] = proj @ jac[3:]  # in place: = np.vstack([jac[:3], proj @ jac[3:]])
             err = np.array([ex, ey, ez, wx, wy, wz])
             dq = _dls_step(jac, err)
             # Joints pinned at a limit and pushed outward are frozen, and the rest re-solved.
@@ -204,7 +205,7 @@ class ToolIk:
                 for x, d, lo_x, hi_x in zip(q_now, steps, lo_pin, hi_pin, strict=True)]
             if any(pinned):
                 free = ~np.array(pinned)
-                dq = np.zeros_like(dq)
+                dq = np.zeros(len(steps))  # = np.zeros_like(dq), without its wrapper
                 dq[free] = _dls_step(jac[:, free], err)
                 steps = dq.tolist()
             biggest = max(map(abs, steps))
