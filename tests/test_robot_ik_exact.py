@@ -36,12 +36,20 @@ def test_tool_reach_is_the_same_every_call() -> None:
 
 
 def test_three_term_dots_on_floats_are_numpy_dots() -> None:
-    """The float IK's premise: numpy's dot of two 3-vectors sums left to right, unfused."""
+    """The float IK's premise: numpy's dot of two 3-vectors sums left to right, unfused.
+
+    Contiguous or a column of a 3x3 (as the session-start solver read a tcp's axis), by
+    ndarray.dot or by @.
+    """
     rng = np.random.default_rng(4)
     scales = rng.choice([1e-9, 1e-3, 1.0, 30.0], size=(20_000, 1))
     for v, w in zip((rng.normal(size=(20_000, 3)) * scales).tolist(),
                     rng.normal(size=(20_000, 3)).tolist(), strict=True):
-        assert np.array(v).dot(np.array(w)) == v[0] * w[0] + v[1] * w[1] + v[2] * w[2]
+        floats = v[0] * w[0] + v[1] * w[1] + v[2] * w[2]
+        column = np.array([[0.0, 0.0, v[0]], [0.0, 0.0, v[1]], [0.0, 0.0, v[2]]])[:, 2]
+        assert np.array(v).dot(np.array(w)) == floats
+        assert float(column @ np.array(w)) == floats
+        assert column.dot(column) == v[0] * v[0] + v[1] * v[1] + v[2] * v[2]
 
 
 def test_axis_error_on_floats_is_the_numpy_form() -> None:
