@@ -8,6 +8,7 @@ telescope_extend, wrist_pitch, wrist_yaw, tool_roll.
 
 from __future__ import annotations
 
+import math
 import threading
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
@@ -324,8 +325,14 @@ class RexArm:
     def within_envelope(
         self, position_in_site: np.ndarray, axis_in_site: np.ndarray, tool: str
     ) -> bool:
-        """Return False when the target is certainly out of reach (wrist beyond the envelope)."""
-        wrist = position_in_site - self.tool_reach_from_wrist_m(tool) * axis_in_site
-        return bool(
-            np.linalg.norm(wrist - self.envelope.slew_centre_in_site) <= self.envelope.max_radius_m
-        )
+        """Return False when the target is certainly out of reach (wrist beyond the envelope).
+
+        On floats (IK asks on every solve): numpy's elementwise steps and a 3-term dot summed
+        left to right, the same bits as norm(position - reach * axis - centre) in numpy.
+        """
+        reach = self.tool_reach_from_wrist_m(tool)
+        px, py, pz = np.asarray(position_in_site, dtype=float).tolist()
+        ax, ay, az = np.asarray(axis_in_site, dtype=float).tolist()
+        cx, cy, cz = self.envelope.slew_centre_in_site.tolist()
+        dx, dy, dz = px - reach * ax - cx, py - reach * ay - cy, pz - reach * az - cz
+        return math.sqrt(dx * dx + dy * dy + dz * dz) <= self.envelope.max_radius_m

@@ -95,6 +95,24 @@ def test_clip_is_numpy_clip(arm: RexArm) -> None:
         assert _clip(q, lo, hi).tobytes() == np.clip(q, lo, hi).tobytes()
 
 
+def test_the_envelope_test_is_the_numpy_form_at_its_boundary(arm: RexArm) -> None:
+    """Targets whose wrist is within a few ulps of the envelope's sphere: the same verdicts."""
+    rng = np.random.default_rng(9)
+    env = arm.envelope
+    verdicts = set()
+    for k in range(6_000):
+        tool = arm.tool_names[k % 3]
+        u, axis = rng.normal(size=3), rng.normal(size=3)
+        u, axis = u / np.linalg.norm(u), axis / np.linalg.norm(axis)
+        radius = env.max_radius_m * (1.0 + (k % 7 - 3) * np.finfo(float).eps)
+        position = env.slew_centre_in_site + radius * u + arm.tool_reach_from_wrist_m(tool) * axis
+        wrist = position - arm.tool_reach_from_wrist_m(tool) * axis
+        want = bool(np.linalg.norm(wrist - env.slew_centre_in_site) <= env.max_radius_m)
+        assert arm.within_envelope(position, axis, tool) is want
+        verdicts.add(want)
+    assert verdicts == {True, False}
+
+
 def _cases(arm: RexArm, n: int, seed: int) -> list[tuple[str, np.ndarray, np.ndarray, np.ndarray,
                                                          np.ndarray | None]]:
     """Make `n` IK problems (tool, position, axis, seed q, rotation or None) like a run's.
