@@ -3,7 +3,8 @@
 Run by hand: `python bench/bench_ik.py [WORLD] [--strategy S] [--rules R] [--before DIR]`.
 The run is made once in this process with `ToolIk.solve` wrapped to record every call (tool,
 position, axis, seed, rotation, the solver's settings); then the calls are replayed through this
-tree's `robot.ik` and, with `--before`, through DIR's `robot/ik.py` loaded as a separate module,
+tree's `robot.ik` and, with `--before`, through DIR's `robot/ik.py` loaded as a separate module
+(on this tree's robot.model, so only ik.py differs),
 alternated, min of `--repeat` CPU times (time.process_time). Every replayed result is compared
 with the recorded one: q byte for byte, and converged, reason, errors, iterations, attempts.
 With `--before` and `--rounds N` the whole run is timed too: N rounds of one child process per
