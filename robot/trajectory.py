@@ -76,18 +76,22 @@ class JointTrajectory:
 
     def sample_states(self, times_s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Positions, velocities and accelerations (each (N, dof)) at many times (clamped)."""
+        states = self.sample_states_stacked(times_s)
+        return states[:, 0], states[:, 1], states[:, 2]
+
+    def sample_states_stacked(self, times_s: np.ndarray) -> np.ndarray:
+        """`sample_states` as one (N, 3, dof) array: position, velocity, acceleration."""
         times = np.asarray(times_s, dtype=float)
         if not self._segments:
-            p = np.repeat(self.waypoints[:1], len(times), axis=0)
-            return p, np.zeros_like(p), np.zeros_like(p)
+            p = np.repeat(self.waypoints[None, :1], len(times), axis=0)
+            return np.concatenate([p, np.zeros_like(p), np.zeros_like(p)], axis=1)
         t = np.minimum(np.maximum(times, 0.0), self.duration_s)
         seg = np.searchsorted(self.times, t, side="right") - 1
         seg = np.minimum(np.maximum(seg, 0), len(self._segments) - 1)  # = np.clip, cheaper
         tau = (t - self.times[seg]).tolist()
         segments = self._segments
-        states = np.array([segments[i].at_time(x) for i, x in zip(seg.tolist(), tau, strict=True)],
-                          dtype=float)  # (N, 3, dof): position, velocity, acceleration
-        return states[:, 0], states[:, 1], states[:, 2]
+        return np.array([segments[i].at_time(x) for i, x in zip(seg.tolist(), tau, strict=True)],
+                        dtype=float)
 
     def time_at_fraction(self, segment: int, s: float) -> float:
         """Return the time [s] at which `segment` has covered fraction s of its straight path."""
@@ -153,23 +157,25 @@ def check_limits(
     """
     n = max(2, int(np.ceil(traj.duration_s / dt_s)) + 1)
     times = even_steps(0.0, traj.duration_s, n)
-    states = traj.sample_states(times)
-    checks = (
-        ("position", limits.q_lower, limits.q_upper),
-        ("velocity", -limits.v_max, limits.v_max),
-        ("acceleration", -limits.a_max, limits.a_max),
-    )
-    bad = [(value < lo - slack) | (value > hi + slack)
-           for value, (_, lo, hi) in zip(states, checks, strict=True)]
-    rows = np.nonzero(np.any(bad[0] | bad[1] | bad[2], axis=1))[0]
+    states = traj.sample_states_stacked(times)  # (N, 3, dof): position, velocity, acceleration
+    lo, hi = _bounds(limits)
+    # One comparison over all three quantities (the same floats as three), then the first row.
+    bad = (states < lo - slack) | (states > hi + slack)
+    rows = np.nonzero(bad.reshape(len(states), -1).any(axis=1))[0]
     if rows.size == 0:
         return None
     k = int(rows[0])
-    for value, flags, (name, lo, hi) in zip(states, bad, checks, strict=True):
-        joints = np.nonzero(flags[k])[0]
-        if joints.size:
-            j = int(joints[0])
-            v = value[k]
-            bound = float(lo[j] if v[j] < lo[j] else hi[j])
-            return LimitViolation(j, name, float(times[k]), float(v[j]), bound)
-    raise AssertionError("unreachable: a flagged row has a flagged quantity")
+    quantity, j = divmod(int(np.flatnonzero(bad[k])[0]), states.shape[2])  # row-major: q, v, a
+    value = float(states[k, quantity, j])
+    bound = float(lo[quantity, j] if value < lo[quantity, j] else hi[quantity, j])
+    return LimitViolation(j, _QUANTITIES[quantity], float(times[k]), value, bound)
+
+
+_QUANTITIES = ("position", "velocity", "acceleration")
+
+
+def _bounds(limits: JointLimits) -> tuple[np.ndarray, np.ndarray]:
+    """(3, dof) lower and upper bounds of position, velocity and acceleration."""
+    lo = np.stack([limits.q_lower, -limits.v_max, -limits.a_max])
+    hi = np.stack([limits.q_upper, limits.v_max, limits.a_max])
+    return lo, hi

@@ -43,3 +43,45 @@ def test_check_limits_finds_a_breach() -> None:
     tight = JointLimits(loose.q_lower, loose.q_upper, np.full(1, 0.5), np.ones(1), np.ones(1))
     breach = check_limits(traj, tight)
     assert breach is not None and breach.quantity == "velocity" and breach.joint == 0
+
+
+def _first_breach_by_quantity(traj, limits, dt_s, slack=1e-6):  # type: ignore[no-untyped-def]
+    """The reference: each quantity compared on its own, the first row, then q, v, a, joint."""
+    n = max(2, int(np.ceil(traj.duration_s / dt_s)) + 1)
+    times = np.linspace(0.0, traj.duration_s, n)
+    states = traj.sample_states(times)
+    checks = (("position", limits.q_lower, limits.q_upper),
+              ("velocity", -limits.v_max, limits.v_max),
+              ("acceleration", -limits.a_max, limits.a_max))
+    for k in range(n):
+        for value, (name, lo, hi) in zip(states, checks, strict=True):
+            v = value[k]
+            for j in range(len(v)):
+                if v[j] < lo[j] - slack or v[j] > hi[j] + slack:
+                    bound = lo[j] if v[j] < lo[j] else hi[j]
+                    return j, name, float(times[k]), float(v[j]), float(bound)
+    return None
+
+
+def test_check_limits_reports_the_first_breach_as_each_quantity_checked_alone(arm: RexArm) -> None:
+    """The fused check names the same breach as a row-by-row, quantity-by-quantity scan."""
+    rng = np.random.default_rng(21)
+    limits = limits_of(arm)
+    found = 0
+    for _ in range(40):
+        wps = rng.uniform(arm.q_lower, arm.q_upper, size=(3, 7))
+        traj = plan_segments(wps, limits)
+        scale = rng.uniform(0.3, 1.05, size=(3, 7))
+        span = arm.q_upper - arm.q_lower
+        tight = JointLimits(arm.q_lower + span * (1 - scale[0]) / 2,
+                            arm.q_upper - span * (1 - scale[0]) / 2,
+                            limits.v_max * scale[1], limits.a_max * scale[2], limits.j_max)
+        got = check_limits(traj, tight, dt_s=0.05)
+        want = _first_breach_by_quantity(traj, tight, 0.05)
+        if want is None:
+            assert got is None
+            continue
+        found += 1
+        assert got is not None
+        assert (got.joint, got.quantity, got.t_s, got.value, got.bound) == want
+    assert found > 20  # the draw does tighten limits below the plans
