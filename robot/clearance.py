@@ -79,7 +79,7 @@ def _aabb_gap(glo: np.ndarray, ghi: np.ndarray, blo: np.ndarray, bhi: np.ndarray
 
 def _aabb_touch(glo: np.ndarray, ghi: np.ndarray, blo: np.ndarray, bhi: np.ndarray) -> np.ndarray:
     """AABBs overlap or touch: (..., G, 3) vs (B, 3) -> (..., G, B) bool (= a zero gap)."""
-    return np.asarray(np.all((blo <= ghi[..., None, :]) & (glo[..., None, :] <= bhi), axis=-1))
+    return np.asarray(((blo <= ghi[..., None, :]) & (glo[..., None, :] <= bhi)).all(axis=-1))
 
 
 class Boxes:
@@ -136,9 +136,9 @@ class ToolGeometry:
     gids: list[int]
     shapes: list[coal.CollisionGeometry]
     half_local: np.ndarray  # (G, 3) half extents in each geometry's frame
+    half4: np.ndarray  # (G, 4, 1) the same, homogeneous (a 0 below them)
     parent: np.ndarray  # (G,) parent joint
-    rot: np.ndarray  # (G, 3, 3) placement in the parent joint
-    trans: np.ndarray  # (G, 3)
+    place: np.ndarray  # (G, 4, 4) placement in the parent joint
     moving: np.ndarray
     in_soil_rule: np.ndarray
     soil_moving: np.ndarray
@@ -164,12 +164,12 @@ def _tool_geometry(arm: RexArm, tool: str) -> ToolGeometry:
     idx = {name: i for i, name in enumerate(links)}
     self_pairs = [(idx[t], idx[o]) for t in shank + cutter for o in SELF_TOOL_LINKS + TRUCK_LINKS]
     self_pairs += [(idx[a], idx[t]) for a in SELF_TRUCK_LINKS for t in TRUCK_LINKS]
+    half_local = np.array([_half_extents(s) for s in shapes])
     geometry = per_tool[tool] = ToolGeometry(
-        links, gids, shapes,
-        np.array([_half_extents(s) for s in shapes]),
+        links, gids, shapes, half_local,
+        np.concatenate([half_local, np.zeros((len(gids), 1))], axis=1)[:, :, None],
         np.array([geoms[g].parentJoint for g in gids]),
-        np.array([geoms[g].placement.rotation for g in gids]),
-        np.array([geoms[g].placement.translation for g in gids]),
+        np.array([geoms[g].placement.homogeneous for g in gids]),
         moving, in_soil_rule, moving[in_soil_rule], self_pairs,
         np.array([i for i, _ in self_pairs]), np.array([j for _, j in self_pairs]),
     )
@@ -199,8 +199,8 @@ class ClearanceChecker:
         self.arm = arm
         g = _tool_geometry(arm, tool)
         self.links, self.gids, self.shapes = g.links, g.gids, g.shapes
-        self.half_local, self._parent, self._g_rot, self._g_trans = (
-            g.half_local, g.parent, g.rot, g.trans
+        self.half_local, self._half4, self._parent, self._place = (
+            g.half_local, g.half4, g.parent, g.place
         )
         self.moving, self.in_soil_rule, self._soil_moving = g.moving, g.in_soil_rule, g.soil_moving
         self.self_pairs, self._self_i, self._self_j = g.self_pairs, g.self_i, g.self_j
@@ -219,12 +219,14 @@ class ClearanceChecker:
         return _Poses(self.arm.collision_data.oMg, self.gids)
 
     def _aabbs(self, qs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """World AABBs of every geometry at every sample: (N, G, 3) lo and hi, slightly grown."""
-        rots, trans = self.arm.joint_placements_batch(qs)
-        r_joint, t_joint = rots[:, self._parent], trans[:, self._parent]
-        centres = np.einsum("ngij,gj->ngi", r_joint, self._g_trans) + t_joint
-        r_geom = r_joint @ self._g_rot
-        half = np.einsum("ngij,gj->ngi", np.abs(r_geom), self.half_local) + AABB_MARGIN_M
+        """World AABBs of every geometry at every sample: (G, N, 3) lo and hi, slightly grown."""
+        joints = self.arm.joint_transforms_batch(qs)[self._parent]
+        g, n = joints.shape[:2]
+        # one (4N x 4) @ (4 x 4) product per geometry, not N small ones
+        place = (joints.reshape(g, 4 * n, 4) @ self._place).reshape(g, n, 4, 4)
+        half = (np.abs(place).reshape(g, 4 * n, 4) @ self._half4).reshape(g, n, 4)[..., :3]
+        half += AABB_MARGIN_M
+        centres = place[..., :3, 3]
         return centres - half, centres + half
 
     def _distance(
@@ -281,32 +283,35 @@ class ClearanceChecker:
         if n == 0:
             return ClearanceReport(float(best), best_pair, first,
                                    tuple((float(best), best_pair) for _ in marks))
-        obs, mov, sm = self.obstacles, self.moving, self._soil_moving
+        obs, sm = self.obstacles, self._soil_moving
         max_tol = float(obs.tol.max()) if obs.tol.size else 0.0
-        glo, ghi = self._aabbs(qs)
+        glo, ghi = self._aabbs(qs)  # (G, N, 3)
         # Obstacles: the smallest AABB gap of each sample decides whether it needs exact work.
-        gap_o = np.empty((n, 0, 0))
+        gap_o = np.empty((0, n, 0))  # (moving G, N, B)
         gmin_o: list[float] = [np.inf] * n
         if obs.boxes:
-            gap_o = _aabb_gap(glo[:, mov], ghi[:, mov], obs.lo, obs.hi)
-            gmin_o = gap_o.reshape(n, -1).min(axis=1).tolist()
-        # Soil: only boxes touching the whole path's bounding box can touch any sample.
-        soil_j = np.empty(0, dtype=int)
-        soil_touch = np.zeros((n, len(sm), 0), dtype=bool)
-        if self.soil.boxes:
-            path_lo, path_hi = glo[:, sm].min(axis=(0, 1)), ghi[:, sm].max(axis=(0, 1))
-            soil_j = np.nonzero(
-                np.all((self.soil.lo <= path_hi) & (path_lo <= self.soil.hi), axis=1)
-            )[0]
-            soil_touch = _aabb_touch(
-                glo[:, sm], ghi[:, sm], self.soil.lo[soil_j], self.soil.hi[soil_j]
-            )
-        soil_any: list[bool] = np.any(soil_touch, axis=(1, 2)).tolist()
+            nm = len(self.moving)  # the moving geometries lead the links
+            gap_o = _aabb_gap(glo[:nm], ghi[:nm], obs.lo, obs.hi)
+            gmin_o = gap_o.min(axis=(0, 2)).tolist()
+        # Soil and self: a pair can touch at a sample only if its boxes over the path touch.
+        plo, phi = glo.min(axis=1), ghi.max(axis=1)  # (G, 3): each geometry over the path
+        soil = self.soil
+        soil_a, soil_b = np.nonzero(_aabb_touch(plo[sm], phi[sm], soil.lo, soil.hi))
+        soil_touch: np.ndarray = np.zeros((0, n), dtype=bool)  # (candidate pairs, N)
+        soil_any: list[bool] = [False] * n
+        if soil_a.size:
+            soil_a = sm[soil_a]
+            soil_touch = np.asarray(((soil.lo[soil_b, None] <= ghi[soil_a])
+                                     & (glo[soil_a] <= soil.hi[soil_b, None])).all(axis=2))
+            soil_any = np.asarray(soil_touch.any(axis=0)).tolist()
         si, sj = self._self_i, self._self_j
-        touching = np.asarray(
-            np.all((glo[:, si] <= ghi[:, sj]) & (glo[:, sj] <= ghi[:, si]), axis=2)
-        )
-        self_any: list[bool] = np.any(touching, axis=1).tolist()
+        self_p = np.nonzero(((plo[si] <= phi[sj]) & (plo[sj] <= phi[si])).all(axis=1))[0]
+        self_touch: np.ndarray = np.zeros((0, n), dtype=bool)
+        self_any: list[bool] = [False] * n
+        if self_p.size:
+            si, sj = si[self_p], sj[self_p]
+            self_touch = np.asarray(((glo[si] <= ghi[sj]) & (glo[sj] <= ghi[si])).all(axis=2))
+            self_any = np.asarray(self_touch.any(axis=0)).tolist()
         next_mark = marks[0] if marks else n + 1
         for k in range(n):
             while next_mark <= k:
@@ -318,7 +323,7 @@ class ClearanceChecker:
             poses = self._exact_poses(qs[k])
             found: Violation | None = None
             if near_obstacle:
-                gap = gap_o[k]
+                gap = gap_o[:, k]
                 for flat in np.argsort(gap, axis=None):
                     i, j = divmod(int(flat), len(obs.boxes))
                     if gap[i, j] >= max(best, max_tol):
@@ -332,14 +337,14 @@ class ClearanceChecker:
                     if d < obs.tol[j] and found is None:
                         found = Violation("obstacle", pair, d, float(obs.tol[j]), k)
             if found is None and soil_any[k]:
-                for a, jj in zip(*np.nonzero(soil_touch[k]), strict=True):
-                    i = int(sm[a])
-                    d = self._distance(i, poses[i], *self.soil.coal(int(soil_j[jj])))
+                for c in np.nonzero(soil_touch[:, k])[0]:  # by geometry, then box, as ever
+                    i = int(soil_a[c])
+                    d = self._distance(i, poses[i], *soil.coal(int(soil_b[c])))
                     if d < -self._slack[i]:
                         found = Violation("soil", (self.links[i], "soil"), d, -self._slack[i], k)
                         break
             if found is None and self_any[k]:
-                for p in np.nonzero(touching[k])[0]:
+                for p in self_p[np.nonzero(self_touch[:, k])[0]]:
                     i, j = self.self_pairs[p]
                     d = self._distance(i, poses[i], self.shapes[j], poses[j])
                     if d < 0.0:

@@ -84,27 +84,26 @@ class ReachEnvelope:
 
 
 @dataclass(frozen=True, eq=False)
-class _ChainLink:
-    """One 1-dof joint for batched FK: placement in its parent, axis, cross-product matrices."""
+class _BatchFk:
+    """Batched FK's constant parts: a joint's 4x4 in its parent is sum_k coef_k(q) * basis_k.
 
-    index: int
-    parent: int
-    iq: int
-    rotation: np.ndarray | None  # None for the identity
-    translation: np.ndarray
-    axis: np.ndarray
-    revolute: bool
-    aligned: int | None  # 0/1/2 for an x/y/z axis, else None
-    k: np.ndarray  # [axis]x
-    k2: np.ndarray  # [axis]x^2
+    coef = (1, cos q, sin q, q): the placement M times a revolute joint's Rodrigues
+    I + s [k]x + (1 - c) [k]x^2 = (I + [k]x^2) + c (-[k]x^2) + s [k]x, or a prismatic joint's
+    I + q [axis as translation]; each M-times-basis product is made once, here.
+    """
+
+    iq: np.ndarray | None  # (J,) index in q of joints 1..J (J = njoints - 1); None: 0..J-1
+    parents: tuple[int, ...]  # each joint's parent (0 = universe)
+    basis: np.ndarray  # (J, 4, 16): coef -> the joint's 4x4 in its parent, flattened
 
 
+_EYE4: Final = np.eye(4)
 _AXES: Final = {"X": (1.0, 0.0, 0.0), "Y": (0.0, 1.0, 0.0), "Z": (0.0, 0.0, 1.0)}
 
 
-def _joint_chain(model: pin.Model) -> tuple[_ChainLink, ...]:
-    """The model's joints as _ChainLinks (RX/RY/RZ, revolute unaligned, PX/PY/PZ only)."""
-    out = []
+def _batch_fk(model: pin.Model) -> _BatchFk:
+    """The model's joints as _BatchFk parts (RX/RY/RZ, revolute unaligned, PX/PY/PZ only)."""
+    basis = np.zeros((model.njoints - 1, 4, 4, 4))
     for i in range(1, model.njoints):
         joint = model.joints[i]
         name = joint.shortname()
@@ -114,16 +113,23 @@ def _joint_chain(model: pin.Model) -> tuple[_ChainLink, ...]:
             axis, revolute = np.array(_AXES[name[-1]]), name[-2] == "R"
         else:
             raise UrdfError(f"joint {model.names[i]}: {name} is not supported by batched FK")
-        k = np.array([[0.0, -axis[2], axis[1]], [axis[2], 0.0, -axis[0]],
-                      [-axis[1], axis[0], 0.0]])
-        placement = model.jointPlacements[i]
-        rotation = placement.rotation.copy()
-        unit = [a for a in range(3) if np.array_equal(axis, np.eye(3)[a])]
-        out.append(_ChainLink(i, int(model.parents[i]), int(model.idx_qs[i]),
-                              None if np.array_equal(rotation, np.eye(3)) else rotation,
-                              placement.translation.copy(), axis, revolute,
-                              unit[0] if unit else None, k, k @ k))
-    return tuple(out)
+        placement = model.jointPlacements[i].homogeneous
+        parts = np.zeros((4, 4, 4))  # [1, c, s, q] -> the joint's motion
+        if revolute:
+            k = np.zeros((4, 4))
+            k[:3, :3] = [[0.0, -axis[2], axis[1]], [axis[2], 0.0, -axis[0]],
+                         [-axis[1], axis[0], 0.0]]
+            parts[0] = np.eye(4) + k @ k
+            parts[1] = -(k @ k)
+            parts[2] = k
+        else:
+            parts[0] = np.eye(4)
+            parts[3, :3, 3] = axis
+        basis[i - 1] = placement @ parts
+    iq = [int(model.idx_qs[i]) for i in range(1, model.njoints)]
+    return _BatchFk(None if iq == list(range(model.nq)) else np.array(iq),
+                    tuple(int(model.parents[i]) for i in range(1, model.njoints)),
+                    basis.reshape(model.njoints - 1, 4, 16))
 
 
 class RexArm:
@@ -151,7 +157,7 @@ class RexArm:
         # Boom up, stick folded back: the tool hangs 1.1 m above ground at the front bumper.
         self.q_stow: np.ndarray = np.array([0.0, 1.35, 2.9, 0.0, 0.02, 0.0, 0.0])
         self.envelope = self._envelope()
-        self._chain = _joint_chain(model)
+        self._fk = _batch_fk(model)
         self.context = ArmContext()  # planning's memoised state for this arm
         self._tool_reach: dict[str, float] = {}
 
@@ -256,40 +262,41 @@ class RexArm:
             self.model, self.data, self.collision_model, self.collision_data
         )
 
-    def joint_placements_batch(self, qs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Forward kinematics for many configurations at once, in numpy.
+    def joint_transforms_batch(self, qs: np.ndarray) -> np.ndarray:
+        """Forward kinematics for many configurations at once, in numpy, as 4x4 products.
 
-        qs (N, nq) -> rotations (N, njoints, 3, 3) and translations (N, njoints, 3) of every
-        joint frame in the site frame (index 0 = universe). Agrees with pinocchio's oMi to
-        rounding (~1e-15); use pinocchio where bit-exact placements matter.
+        qs (N, nq) -> (njoints, N, 4, 4): the homogeneous placement of every joint frame in the
+        site frame (index 0 = universe), joint-major (each joint's N products are one call).
+        Agrees with pinocchio's oMi to rounding (~1e-14); use pinocchio where bit-exact
+        placements matter.
         """
-        qs = np.asarray(qs, dtype=float).reshape(-1, self.model.nq)
-        n = len(qs)
-        rots = np.empty((n, self.model.njoints, 3, 3))
-        trans = np.empty((n, self.model.njoints, 3))
-        rots[:, 0] = np.eye(3)
-        trans[:, 0] = 0.0
-        for link in self._chain:
-            r_p, t_p = rots[:, link.parent], trans[:, link.parent]
-            r_j = r_p if link.rotation is None else r_p @ link.rotation  # parent * placement
-            t_j = r_p @ link.translation + t_p
-            x = qs[:, link.iq]
-            if not link.revolute:
-                rots[:, link.index] = r_j
-                trans[:, link.index] = t_j + (r_j @ link.axis) * x[:, None]
-                continue
-            trans[:, link.index] = t_j
-            s, c = np.sin(x)[:, None], np.cos(x)[:, None]
-            out = rots[:, link.index]
-            if link.aligned is None:  # Rodrigues
-                out[:] = r_j @ (np.eye(3) + s[..., None] * link.k + (1.0 - c)[..., None] * link.k2)
-            else:  # about column a of r_j: the other two columns turn in their plane
-                a = link.aligned
-                u, v = (a + 1) % 3, (a + 2) % 3
-                out[:, :, a] = r_j[:, :, a]
-                out[:, :, u] = c * r_j[:, :, u] + s * r_j[:, :, v]
-                out[:, :, v] = c * r_j[:, :, v] - s * r_j[:, :, u]
-        return rots, trans
+        fk = self._fk
+        x = np.asarray(qs, dtype=float).reshape(-1, self.model.nq).T
+        if fk.iq is not None:
+            x = x[fk.iq]
+        nj, n = x.shape
+        coef = np.empty((nj, n, 1, 4))
+        coef[..., 0, 0] = 1.0
+        np.cos(x, out=coef[..., 0, 1])
+        np.sin(x, out=coef[..., 0, 2])
+        coef[..., 0, 3] = x
+        local = (coef.reshape(nj, n, 4) @ fk.basis).reshape(nj, n, 4, 4)  # each in its parent
+        out = np.empty((nj + 1, n, 4, 4))
+        out[0] = _EYE4
+        for i, parent in enumerate(fk.parents, start=1):
+            if parent == 0:
+                out[i] = local[i - 1]
+            else:
+                np.matmul(out[parent], local[i - 1], out=out[i])
+        return out
+
+    def joint_placements_batch(self, qs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Batched FK as rotations (N, njoints, 3, 3) and translations (N, njoints, 3).
+
+        The sample-major view of `joint_transforms_batch`, to the same rounding.
+        """
+        placements = self.joint_transforms_batch(qs).swapaxes(0, 1)
+        return placements[..., :3, :3], placements[..., :3, 3]
 
     def geometry_ids(self, links: tuple[str, ...]) -> list[int]:
         """Collision geometry indices of the given links, in the given order."""

@@ -3,14 +3,23 @@
 from __future__ import annotations
 
 import itertools
+from typing import Any
 
+import coal
 import numpy as np
 import pytest
 from robot_fixtures import SITE, arm
 
-from robot.clearance import Box, ClearanceChecker, soil_boxes, subtract
+from robot.clearance import (
+    SHANK_SOIL_SLACK_M,
+    SOIL_SLACK_M,
+    Box,
+    ClearanceChecker,
+    soil_boxes,
+    subtract,
+)
 from robot.ik import ToolIk
-from robot.model import RexArm
+from robot.model import TOOL_LINKS, RexArm
 
 __all__ = ["arm"]
 DOWN = np.array([0.0, 0.0, -1.0])
@@ -168,3 +177,94 @@ def test_soil_boxes_are_the_same_whether_or_not_a_prefix_was_cached() -> None:
     for f in free:
         pieces = [p for piece in pieces for p in subtract(piece, f)]
     assert warm[-1] == tuple(p for p in pieces if p.volume_m3 > 1e-12)
+
+
+Row = dict[str, Any]  # one sample's exact distances by rule
+
+
+def _unculled(checker: ClearanceChecker, qs: np.ndarray, shank: tuple[str, ...]) -> list[Row]:
+    """Every pair's exact distance at every sample, no bound consulted, in the rules' order."""
+    arm, links, out = checker.arm, checker.links, []
+    soil_geoms = [int(i) for i in checker.moving if checker.in_soil_rule[i]]
+    slack = {i: max(SOIL_SLACK_M, SHANK_SOIL_SLACK_M) if links[i] in shank else SOIL_SLACK_M
+             for i in soil_geoms}
+
+    def pose(i: int) -> coal.Transform3s:
+        p = arm.collision_data.oMg[checker.gids[i]]
+        return coal.Transform3s(p.rotation, p.translation)
+
+    def dist(i: int, shape: coal.CollisionGeometry, at: coal.Transform3s) -> float:
+        return float(coal.distance(checker.shapes[i], pose(i), shape, at,
+                                   coal.DistanceRequest(), coal.DistanceResult()))
+
+    obstacles = list(enumerate(checker.obstacles.boxes))
+    for q in qs:
+        arm.update_geometry(q)
+        out.append({
+            "obstacle": {(links[i], b.name): (dist(i, *checker.obstacles.coal(j)), b.tolerance_m)
+                         for i in map(int, checker.moving) for j, b in obstacles},
+            "soil": [(links[i], dist(i, *checker.soil.coal(j)), -slack[i])
+                     for i in soil_geoms for j in range(len(checker.soil.boxes))],
+            "self": [((links[i], links[j]), dist(i, checker.shapes[j], pose(j)))
+                     for i, j in checker.self_pairs],
+        })
+    return out
+
+
+def _expected(rows: list[Row], stop: bool) -> tuple[float, tuple[str, str], Any]:
+    """Closest approach, its pair and the first broken rule (sample, kind, what broke it)."""
+    best, best_pair, first = np.inf, ("", ""), None
+    for k, row in enumerate(rows):
+        for pair, (d, _) in row["obstacle"].items():
+            if d < best:
+                best, best_pair = d, pair
+        broken = {p: d for p, (d, tol) in row["obstacle"].items() if d < tol}
+        soil = [(link, d, req) for link, d, req in row["soil"] if d < req]
+        own = [(pair, d) for pair, d in row["self"] if d < 0.0]
+        if first is None and (broken or soil or own):
+            first = ((k, "obstacle", broken) if broken
+                     else (k, "soil", soil[0]) if soil else (k, "self", own[0]))
+            if stop:
+                break
+    return best, best_pair, first
+
+
+@pytest.mark.parametrize("tool", ["primary", "scanner"])
+def test_culling_skips_only_pairs_that_cannot_change_the_answer(arm: RexArm, tool: str) -> None:
+    """check_path's answers are those of measuring every pair at every sample exactly.
+
+    Paths through the hole, the soil around it, three buried boxes and the truck: the first
+    breaking sample and rule, the soil and self pair in the rules' order (the obstacle pair is
+    one that breaks its tolerance there), and the closest approach up to it, pair included.
+    """
+    rng = np.random.default_rng(15)
+    obstacles = [Box((0.0, 0.9, -1.3), (SITE.hi[0], 1.0, -1.2), "pipe", 0.0),
+                 Box((0.7, 0.0, -0.86), (0.8, SITE.hi[1], -0.76), "cable", 0.15),
+                 Box((0.1, 0.1, -0.7), (0.3, 0.3, -0.65), "duct", 0.05)]
+    free = [Box((0.2, 0.2, -0.6), (0.6, 0.6, 0.0), "hole")]
+    checker = ClearanceChecker(arm, tool, obstacles, free, SITE)
+    q_hole = ToolIk(arm).solve(tool, np.array([0.4, 0.4, -0.3]), DOWN, arm.q_stow).q
+    kinds: set[str] = set()
+    for trial in range(40):
+        spread = 0.3 if trial % 4 else 1.5  # now and then far: into the soil and the truck
+        q_a, q_b = (np.clip(q_hole + rng.normal(0.0, spread, 7), arm.q_lower, arm.q_upper)
+                    for _ in range(2))
+        qs = q_a + np.linspace(0.0, 1.0, int(rng.integers(1, 40)))[:, None] * (q_b - q_a)
+        rows = _unculled(checker, qs, TOOL_LINKS[tool][0])
+        for stop in (True, False):
+            report = checker.check_path(qs, stop_at_first=stop)
+            best, best_pair, first = _expected(rows, stop)
+            assert (report.min_clearance_m, report.closest_pair) == (best, best_pair)
+            v = report.violation
+            if first is None:
+                assert v is None
+                continue
+            assert v is not None and (v.sample, v.kind) == first[:2]
+            kinds.add(v.kind)
+            if v.kind == "obstacle":
+                assert first[2][v.pair] == v.distance_m
+            elif v.kind == "soil":
+                assert (v.pair[0], v.distance_m, v.required_m) == first[2]
+            else:
+                assert (v.pair, v.distance_m) == first[2]
+    assert kinds == {"obstacle", "soil", "self"}  # every rule's branch was exercised

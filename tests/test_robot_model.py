@@ -76,12 +76,28 @@ def test_errors_name_the_valid_choices(arm: RexArm) -> None:
         RexArm.load(TruckPlacement(0, 0, 0), urdf_path=__import__("pathlib").Path("/nope.urdf"))
 
 
-def test_batched_fk_matches_pinocchio(arm: RexArm) -> None:
-    """joint_placements_batch gives pinocchio's oMi for every joint, to rounding."""
-    qs = np.random.default_rng(5).uniform(arm.q_lower, arm.q_upper, size=(40, 7))
-    rots, trans = arm.joint_placements_batch(qs)
+@pytest.mark.parametrize("placement", [TruckPlacement(-0.9, 0.762, 0.0),
+                                       TruckPlacement(37.5, -12.25, 2.6)])
+def test_batched_fk_matches_pinocchio(placement: TruckPlacement) -> None:
+    """Batched FK gives pinocchio's oMi for every joint, far inside the culling margin.
+
+    Clearance culls with AABBs grown by 1e-9 m from these placements, so their error must stay
+    orders of magnitude below that, over the joint range and beyond it, far from the origin.
+    """
+    arm = RexArm.load(placement)
+    rng = np.random.default_rng(5)
+    qs = rng.uniform(arm.q_lower - 1.0, arm.q_upper + 1.0, size=(600, 7))
+    placements = arm.joint_transforms_batch(qs)
+    rots, trans = arm.joint_placements_batch(qs[:40])
+    assert placements.shape == (arm.model.njoints, 600, 4, 4)
     for k, q in enumerate(qs):
         pin.forwardKinematics(arm.model, arm.data, q)
         for i in range(arm.model.njoints):
-            np.testing.assert_allclose(rots[k, i], arm.data.oMi[i].rotation, atol=1e-12)
-            np.testing.assert_allclose(trans[k, i], arm.data.oMi[i].translation, atol=1e-12)
+            exact = arm.data.oMi[i].homogeneous
+            np.testing.assert_allclose(placements[i, k], exact, rtol=0, atol=1e-12)
+            if k < 40:
+                np.testing.assert_array_equal(rots[k, i], placements[i, k, :3, :3])
+                np.testing.assert_array_equal(trans[k, i], placements[i, k, :3, 3])
+    assert arm.joint_transforms_batch(qs[:0]).shape == (arm.model.njoints, 0, 4, 4)
+
+
