@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from functools import lru_cache
 
 import numpy as np
 import pinocchio as pin
@@ -21,20 +22,16 @@ GEOMETRY_MARGIN_M = 0.5  # how far collision geometry reaches beyond the tool po
 
 def reach_radii(arm: RexArm, tool: str, qs: Sequence[np.ndarray]) -> np.ndarray:
     """Per joint: how far an arm point can be from that joint's axis [m] (1 for prismatic)."""
-    revolute = arm.revolute_joints
-    radii = np.where(arm.revolute, 0.0, 1.0)
-    # max over the configurations, elementwise; every radius is > 0, so max(0, r) = r as before
+    # max over the configurations, elementwise (the prismatic joints' 1 is every q's)
     widest: np.ndarray | None = None
     for q in qs:
-        r = _joint_radii(arm, tool, q, revolute)
+        r = _joint_radii(arm, tool, q)
         widest = r if widest is None else np.maximum(widest, r)
-    if widest is not None:
-        radii[revolute] = widest
-    return radii
+    return np.where(arm.revolute, 0.0, 1.0) if widest is None else widest
 
 
-def _joint_radii(arm: RexArm, tool: str, q: np.ndarray, revolute: np.ndarray) -> np.ndarray:
-    """Tool point's distance from each revolute joint at q, plus the geometry margin [m].
+def _joint_radii(arm: RexArm, tool: str, q: np.ndarray) -> np.ndarray:
+    """Per joint at q: tool point to revolute joint plus the geometry margin [m]; 1 if prismatic.
 
     Kept on the arm's context per (tool, q): a leg's end is the next leg's start.
     """
@@ -45,11 +42,22 @@ def _joint_radii(arm: RexArm, tool: str, q: np.ndarray, revolute: np.ndarray) ->
     pin.forwardKinematics(arm.model, arm.data, q)
     tip = pin.updateFramePlacement(arm.model, arm.data, arm.tcp_frame(tool)).translation
     joints_in_site = arm.data.oMi
+    radii = np.where(arm.revolute, 0.0, 1.0)
     out = []
-    for j in revolute.tolist():
+    for j in arm.revolute_joints.tolist():
         v = tip - joints_in_site[j + 1].translation
         out.append(math.sqrt(v.dot(v)) + GEOMETRY_MARGIN_M)  # = np.linalg.norm(v), cheaper
-    return arm.context.joint_radii.put(key, np.array(out))
+    radii[arm.revolute_joints] = out
+    radii.flags.writeable = False  # shared by every leg that ends at q
+    return arm.context.joint_radii.put(key, radii)
+
+
+@lru_cache(maxsize=256)
+def _fractions(n: int) -> np.ndarray:
+    """even_steps(0, 1, n + 1) as a read-only column: a leg of n steps (kept per n)."""
+    s = even_steps(0.0, 1.0, n + 1)[:, None]
+    s.flags.writeable = False
+    return s
 
 
 def leg_samples(
@@ -58,5 +66,4 @@ def leg_samples(
     """Return configurations along q_a -> q_b; no arm point moves more than step_m between two."""
     bound_m = float(np.abs(q_b - q_a) @ reach_radii(arm, tool, (q_a, q_b)))
     n = max(1, int(np.ceil(bound_m / step_m)))
-    s = even_steps(0.0, 1.0, n + 1)[:, None]
-    return np.asarray(q_a + s * (q_b - q_a))
+    return np.asarray(q_a + _fractions(n) * (q_b - q_a))

@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
+import pinocchio as pin
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from robot_fixtures import arm
 
-from robot.leg_sampling import leg_samples, reach_radii
+from robot.leg_sampling import GEOMETRY_MARGIN_M, leg_samples, reach_radii
 from robot.model import RexArm
 from robot.spacing import even_steps
 
@@ -45,3 +48,31 @@ def test_no_arm_point_moves_more_than_a_step_between_samples(arm: RexArm) -> Non
     tips = np.array([arm.tool_position(q, "primary") for q in qs])
     assert len(qs) > 2
     assert float(np.max(np.linalg.norm(np.diff(tips, axis=0), axis=1))) <= 0.05
+
+
+def test_leg_samples_are_their_definition_bit_for_bit(arm: RexArm) -> None:
+    """Samples (cached radii and fractions or not) are q_a + linspace(0, 1, n + 1) (q_b - q_a).
+
+    n is the ceil of the bound |q_b - q_a| . radii over the step, the radii measured afresh
+    from pinocchio's placements at both ends; asked again (from the caches), the same bytes.
+    """
+    rng = np.random.default_rng(21)
+    tcp = arm.tcp_frame("primary")
+    for _ in range(25):
+        q_a, q_b = (rng.uniform(arm.q_lower, arm.q_upper) for _ in range(2))
+        ends = []
+        for q in (q_a, q_b):
+            pin.forwardKinematics(arm.model, arm.data, q)
+            tip = pin.updateFramePlacement(arm.model, arm.data, tcp).translation
+            r = np.ones(arm.model.nq)
+            for j in np.flatnonzero(arm.revolute):
+                v = tip - arm.data.oMi[int(j) + 1].translation
+                r[j] = math.sqrt(v.dot(v)) + GEOMETRY_MARGIN_M
+            ends.append(r)
+        step = float(rng.uniform(0.01, 0.2))
+        n = max(1, int(np.ceil(float(np.abs(q_b - q_a) @ np.maximum(*ends)) / step)))
+        want = q_a + np.linspace(0.0, 1.0, n + 1)[:, None] * (q_b - q_a)
+        for _ in range(2):
+            got = leg_samples(arm, "primary", q_a, q_b, step)
+            assert got.shape == want.shape and got.tobytes() == want.tobytes()
+    assert not reach_radii(arm, "primary", (q_a,)).flags.writeable  # the cache is shared
