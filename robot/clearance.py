@@ -112,20 +112,22 @@ def _soil(arm: RexArm, site: Box, free_space: tuple[Box, ...]) -> Boxes:
     )
 
 
+Pose = Any  # a pinocchio SE3 (untyped), or a coal Transform3s
+
+
 class _Poses:
-    """coal transforms of one sample's placements, built only for the geometries queried."""
+    """One sample's pinocchio placements by geometry index (each read when queried).
+
+    coal takes a pinocchio SE3 where it wants a Transform3s (pinocchio registers the implicit
+    conversion, a copy of rotation and translation), so no transform is built in Python.
+    """
 
     def __init__(self, omg: Any, gids: Sequence[int]):  # pinocchio's oMg (untyped)
         self._omg = omg
         self._gids = gids
-        self._cache: dict[int, coal.Transform3s] = {}
 
-    def __getitem__(self, i: int) -> coal.Transform3s:
-        pose = self._cache.get(i)
-        if pose is None:
-            p = self._omg[self._gids[i]]
-            pose = self._cache[i] = coal.Transform3s(p.rotation, p.translation)
-        return pose
+    def __getitem__(self, i: int) -> Pose:
+        return self._omg[self._gids[i]]
 
 
 @dataclass(frozen=True, eq=False)
@@ -232,9 +234,9 @@ class ClearanceChecker:
     def _distance(
         self,
         i: int,
-        pose_i: coal.Transform3s,
+        pose_i: Pose,
         shape_j: coal.CollisionGeometry,
-        pose_j: coal.Transform3s,
+        pose_j: Pose,
     ) -> float:
         self._res.clear()  # a reused DistanceResult silently keeps stale values otherwise
         return float(coal.distance(self.shapes[i], pose_i, shape_j, pose_j, self._req, self._res))
@@ -284,7 +286,8 @@ class ClearanceChecker:
             return ClearanceReport(float(best), best_pair, first,
                                    tuple((float(best), best_pair) for _ in marks))
         obs, sm = self.obstacles, self._soil_moving
-        max_tol = float(obs.tol.max()) if obs.tol.size else 0.0
+        tol: list[float] = obs.tol.tolist()
+        max_tol, n_boxes = max(tol, default=0.0), len(tol)
         glo, ghi = self._aabbs(qs)  # (G, N, 3)
         # Obstacles: the smallest AABB gap of each sample decides whether it needs exact work.
         gap_o = np.empty((0, n, 0))  # (moving G, N, B)
@@ -323,19 +326,20 @@ class ClearanceChecker:
             poses = self._exact_poses(qs[k])
             found: Violation | None = None
             if near_obstacle:
-                gap = gap_o[:, k]
-                for flat in np.argsort(gap, axis=None):
-                    i, j = divmod(int(flat), len(obs.boxes))
-                    if gap[i, j] >= max(best, max_tol):
+                gap = gap_o[:, k].ravel()  # (geometry, box) flattened, as argsort(axis=None) does
+                gaps = gap.tolist()
+                for flat in np.argsort(gap).tolist():
+                    if gaps[flat] >= max(best, max_tol):
                         break
-                    if gap[i, j] >= max(best, obs.tol[j]):
+                    i, j = divmod(flat, n_boxes)
+                    if gaps[flat] >= max(best, tol[j]):
                         continue
                     d = self._distance(i, poses[i], *obs.coal(j))
                     pair = (self.links[i], obs.boxes[j].name)
                     if d < best:
                         best, best_pair = d, pair
-                    if d < obs.tol[j] and found is None:
-                        found = Violation("obstacle", pair, d, float(obs.tol[j]), k)
+                    if d < tol[j] and found is None:
+                        found = Violation("obstacle", pair, d, tol[j], k)
             if found is None and soil_any[k]:
                 for c in np.nonzero(soil_touch[:, k])[0]:  # by geometry, then box, as ever
                     i = int(soil_a[c])
