@@ -41,7 +41,7 @@ def _joint_radii(arm: RexArm, tool: str, q: np.ndarray) -> np.ndarray:
         return cached
     pin.forwardKinematics(arm.model, arm.data, q)
     tip = pin.updateFramePlacement(arm.model, arm.data, arm.tcp_frame(tool)).translation
-    joints_in_site = arm.data.oMi
+    joints_in_site = arm.data.oMi.tolist()  # one call (indexing oMi wraps each item anew)
     radii = np.where(arm.revolute, 0.0, 1.0)
     out = []
     for j in arm.revolute_joints.tolist():
