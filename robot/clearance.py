@@ -289,13 +289,16 @@ class ClearanceChecker:
         tol: list[float] = obs.tol.tolist()
         max_tol, n_boxes = max(tol, default=0.0), len(tol)
         glo, ghi = self._aabbs(qs)  # (G, N, 3)
-        # Obstacles: the smallest AABB gap of each sample decides whether it needs exact work.
-        gap_o = np.empty((0, n, 0))  # (moving G, N, B)
+        # Obstacles: the smallest AABB gap of each sample decides whether it needs exact work;
+        # its pairs are measured in the order of their gaps (all rows sorted in one call).
         gmin_o: list[float] = [np.inf] * n
+        gaps: list[list[float]] = []  # per sample, (moving geometry, box) flattened
+        orders: list[list[int]] = []
         if obs.boxes:
             nm = len(self.moving)  # the moving geometries lead the links
-            gap_o = _aabb_gap(glo[:nm], ghi[:nm], obs.lo, obs.hi)
-            gmin_o = gap_o.min(axis=(0, 2)).tolist()
+            rows = _aabb_gap(glo[:nm], ghi[:nm], obs.lo, obs.hi).transpose(1, 0, 2).reshape(n, -1)
+            gmin_o, gaps = rows.min(axis=1).tolist(), rows.tolist()
+            orders = np.argsort(rows, axis=1).tolist()  # = each row's argsort(axis=None)
         # Soil and self: a pair can touch at a sample only if its boxes over the path touch.
         plo, phi = glo.min(axis=1), ghi.max(axis=1)  # (G, 3): each geometry over the path
         soil = self.soil
@@ -326,13 +329,12 @@ class ClearanceChecker:
             poses = self._exact_poses(qs[k])
             found: Violation | None = None
             if near_obstacle:
-                gap = gap_o[:, k].ravel()  # (geometry, box) flattened, as argsort(axis=None) does
-                gaps = gap.tolist()
-                for flat in np.argsort(gap).tolist():
-                    if gaps[flat] >= max(best, max_tol):
+                gap = gaps[k]
+                for flat in orders[k]:
+                    if gap[flat] >= max(best, max_tol):
                         break
                     i, j = divmod(flat, n_boxes)
-                    if gaps[flat] >= max(best, tol[j]):
+                    if gap[flat] >= max(best, tol[j]):
                         continue
                     d = self._distance(i, poses[i], *obs.coal(j))
                     pair = (self.links[i], obs.boxes[j].name)
