@@ -226,8 +226,9 @@ class ClearanceChecker:
         g, n = joints.shape[:2]
         # one (4N x 4) @ (4 x 4) product per geometry, not N small ones
         place = (joints.reshape(g, 4 * n, 4) @ self._place).reshape(g, n, 4, 4)
-        half = (np.abs(place).reshape(g, 4 * n, 4) @ self._half4).reshape(g, n, 4)[..., :3]
-        half += AABB_MARGIN_M
+        half = (np.abs(place).reshape(g, 4 * n, 4) @ self._half4).reshape(g, n, 4)
+        half += AABB_MARGIN_M  # on the whole (contiguous) block; the 4th column is dropped
+        half = half[..., :3]
         centres = place[..., :3, 3]
         return centres - half, centres + half
 
@@ -318,6 +319,9 @@ class ClearanceChecker:
             si, sj = si[self_p], sj[self_p]
             self_touch = np.asarray(((glo[si] <= ghi[sj]) & (glo[sj] <= ghi[si])).all(axis=2))
             self_any = np.asarray(self_touch.any(axis=0)).tolist()
+        if not (obs.boxes or soil_a.size or self_p.size):  # nothing can be near: no exact work
+            return ClearanceReport(float(best), best_pair, None,
+                                   tuple((float(best), best_pair) for _ in marks))
         next_mark = marks[0] if marks else n + 1
         for k in range(n):
             while next_mark <= k:
