@@ -16,6 +16,8 @@ tool stands within that slack): tried after the tilts, the exact axis kept.
 
 Asked to blend, the checked waypoints are then passed moving (`robot.blend`): each moving segment
 leaves the straight leg, so it is sampled and checked again, and where it fails the arm stops.
+A blend the plan's sampled limit check still refuses (a joint braking onto a via at its limit
+can pass it between the blend's samples) gives way to stopping at every via.
 """
 
 from __future__ import annotations
@@ -364,6 +366,7 @@ def plan_motion(
         n_samples += len(leg_qs)
         q = q_next
         i += 1
+    legs_worst = worst
     if blend:
         blended, worst, blend_samples = _blend(arm, tool, checker, waypoints, step_m, worst)
         n_samples += blend_samples
@@ -371,6 +374,13 @@ def plan_motion(
         blended = Blended(plan_segments(np.array(waypoints), limits_of(arm)), 0, 0)
     traj = blended.trajectory
     breach = check_limits(traj, limits_of(arm), dt_s=limit_dt_s)
+    if breach is not None and blended.vias_blended:
+        # A moving segment overshot a position limit between the blend's own samples (a joint
+        # braking onto a via at its limit). Stopping at every via cannot: a rest-to-rest segment
+        # stays on the straight, checked leg between two in-limit waypoints.
+        blended = Blended(plan_segments(np.array(waypoints), limits_of(arm)), blended.vias, 0)
+        traj, worst = blended.trajectory, legs_worst
+        breach = check_limits(traj, limits_of(arm), dt_s=limit_dt_s)
     if breach is not None:
         return MotionFailure(
             "limit",
