@@ -91,3 +91,28 @@ def test_ik_is_deterministic(arm: RexArm) -> None:
     r1, r2 = (ToolIk(arm, restarts=2).solve("primary", far, down, arm.q_stow) for _ in range(2))
     assert r1.attempts == r2.attempts == 4 and not r1.converged
     assert r1.q.tobytes() == r2.q.tobytes()
+
+
+def test_an_axis_target_leaves_the_tool_roll_where_it_was(arm: RexArm) -> None:
+    """Roll about the tool axis is free: the step never turns the roll joint, on oblique axes too.
+
+    The DLS removes the axis direction from the angular rows (I - n n^T); the roll joint turns
+    about n, so its column vanishes and q[roll] stays the seed's. Axes with nx * ny != 0 catch
+    a projection that is not that one.
+    """
+    ik = ToolIk(arm, restarts=0)
+    rng = np.random.default_rng(17)
+    moved = 0
+    for _ in range(60):
+        q_seed = rng.uniform(arm.q_lower, arm.q_upper)
+        q_seed[6] = rng.uniform(-1.0, 1.0)
+        q_goal = q_seed + rng.normal(0.0, 0.05, 7)
+        q_goal[6] = q_seed[6]
+        tool = "secondary"
+        p, axis = arm.tool_position(q_goal, tool), arm.tool_axis(q_goal, tool)
+        res = ik.solve(tool, p, axis, q_seed)
+        if not res.converged or res.iterations == 0 or res.attempts > 1:
+            continue  # (the analytic seed, attempt 2, starts the roll at 0)
+        moved += 1
+        assert abs(res.q[6] - q_seed[6]) < 1e-9, (axis, res.q[6] - q_seed[6])
+    assert moved > 30
