@@ -174,8 +174,9 @@ def run_group(
     status = _statuses(where)
     got = {n: status[n] for n in chosen}
     equivalent = {n: why for n, why in equivalent_mutants().items() if n in got}
-    # A timeout is a mutant that made the tests hang: caught, as mutmut itself counts it.
-    killed = sorted(n for n, s in got.items() if s in ("killed", "timeout"))
+    # A timeout is a mutant that made the tests hang, a segfault one that crashed them (coal
+    # given no shape): both caught, as mutmut itself counts a timeout.
+    killed = sorted(n for n, s in got.items() if s in ("killed", "timeout", "segfault"))
     survivors = sorted(n for n, s in got.items() if n not in killed and n not in equivalent)
     scored = len(chosen) - len([n for n in equivalent if n not in killed])
     return {
