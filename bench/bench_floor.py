@@ -83,7 +83,8 @@ def main() -> int:
             planning += spent[0]
     outside = total - planning
     n = len(worlds)
-    print(f"{n} of issue 15's worlds (seed {args.seed}, every {args.every}th), "
+    which = "all" if args.every == 1 else f"every {args.every}th"
+    print(f"{n} of issue 15's worlds (seed {args.seed}, {which}), "
           f"{args.strategy}, paper1985, in-process CPU:")
     print(f"  a run: {total / n:.3f} s, of which planning {planning / n:.3f} s "
           f"({100 * planning / total:.0f} %) and the rest {outside / n:.3f} s")
