@@ -27,7 +27,7 @@ from rex_bt.world.units import m_to_in
 from rex_bt.world_model import WorldModel
 
 MIN_PIECE_M = 0.01  # air-knife pieces thinner than this are left (they hold no shell cell) [m]
-SCAN_WALL_MARGIN_M = 0.15  # the scanner housing's clearance from the trench walls [m]
+SCAN_TRENCH_WALL_MARGIN_M = 0.15  # the scanner housing's clearance from the trench walls [m]
 FACE_SNAP_M = 0.05  # a target ending this close to a site face runs through it [m]
 PROBE_EDGE_M = 0.03  # a target face this close to the probe's wall may go on beyond it [m]
 
@@ -257,7 +257,7 @@ class KeyholePlanner(Planner):
             if self._primary is None or self._no_deeper:
                 return None
             head = self.tools.scanner_head_m
-            self._rescan, why = unseen.deeper_rescan(model, head, SCAN_WALL_MARGIN_M,
+            self._rescan, why = unseen.deeper_rescan(model, head, SCAN_TRENCH_WALL_MARGIN_M,
                                               self.rules.keyhole_rescan_step_m)
             if why:
                 self._no_deeper = True  # the trench only narrows going down
@@ -274,8 +274,8 @@ class KeyholePlanner(Planner):
             return None
         floor = min(floors, key=lambda r: (r.lo[2], -r.volume))
         head_x, head_y = self.tools.scanner_head_m
-        fits = (floor.size[0] >= head_x + 2 * SCAN_WALL_MARGIN_M
-                and floor.size[1] >= head_y + 2 * SCAN_WALL_MARGIN_M)
+        fits = (floor.size[0] >= head_x + 2 * SCAN_TRENCH_WALL_MARGIN_M
+                and floor.size[1] >= head_y + 2 * SCAN_TRENCH_WALL_MARGIN_M)
         range_m = floor.lo[2] + self.tools.scanner_standoff_m - target.bounds.hi[2]
         expected = 3.0 * self.tools.sensor_accuracy_per_m * max(range_m, 0.05)
         gain = target.uncertainty_m - expected
@@ -287,7 +287,7 @@ class KeyholePlanner(Planner):
             self.note = (f"no rescan: from the trench floor the target would be known to "
                          f"{_in(expected)}, not {_in(self.rules.keyhole_rescan_gain_m)} better")
             return None
-        domain = floor.inflated(-SCAN_WALL_MARGIN_M).with_face(2, 0, floor.lo[2] - 0.001)
+        domain = floor.inflated(-SCAN_TRENCH_WALL_MARGIN_M).with_face(2, 0, floor.lo[2] - 0.001)
         domain = domain.with_face(2, 1, floor.lo[2])
         self._rescan = Decision(
             "scan", "trench floor", "keyhole::rescan",
