@@ -19,6 +19,8 @@ from rex_bt.run.event_kinds import MotionEvent, StepEvent, WorldModelEvent, box
 from rex_bt.run.events import EventBus
 from rex_bt.run.results import Outcome, Step
 from rex_bt.run.tally import Tally
+from rex_bt.safety.interrupted import Interrupted
+from rex_bt.safety.monitor import SafetyMonitor
 from rex_bt.strategies import Piece, Strategy
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world.scenario_types import SiteSpec
@@ -52,8 +54,8 @@ class RunContext:
     outcome: Outcome | None = None
     reason: str = ""
     min_planned_clearance_m: float = float("inf")
-    safety: Any = None  # rex_bt.safety.monitor.SafetyMonitor: sensor readings, faults, halts
-    interrupted: Any = None  # rex_bt.safety.interrupted.Interrupted: work a halt left undone
+    safety: SafetyMonitor | None = None  # sensor readings, faults, halts (None: no guards)
+    interrupted: Interrupted | None = None  # work a halt left undone
     tool_override: dict[ActivityName, ToolName] = field(default_factory=dict)  # health rules
     halt_overhead_s: float | None = None  # simulated time halts cost (None: never halted) [s]
     halt_q: tuple[float, ...] | None = None  # the arm where a halt stowed it from
