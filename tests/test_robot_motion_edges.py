@@ -10,7 +10,15 @@ from robot_fixtures import DOWN, SITE, arm
 from robot.clearance import Box
 from robot.ik import AXIS_TOL_RAD, POSITION_TOL_M
 from robot.model import RexArm
-from robot.motion import MAX_STEP_M, MotionFailure, MotionPlan, ToolTarget, plan_motion
+from robot.motion import (
+    MAX_STEP_M,
+    TILT_STEP_RAD,
+    MotionFailure,
+    MotionPlan,
+    ToolTarget,
+    _tilted_axes,
+    plan_motion,
+)
 
 __all__ = ["arm"]
 # A rock under (0.3, 0.3) whose 0.305 m tolerance reaches 0.205 m above the ground.
@@ -46,6 +54,9 @@ def test_a_blocked_target_plans_within_its_slide_slack(arm: RexArm) -> None:
     tip = arm.tool_position(plan.q_end, "primary")
     assert np.linalg.norm(tip - (0.3, 0.3, 0.22)) < POSITION_TOL_M
     assert plan.min_clearance_m >= ROCK.tolerance_m
+    # the trajectory goes where the plan says it ends: the slid target is its last waypoint
+    np.testing.assert_array_equal(plan.trajectory.waypoints[-1], plan.q_end)
+    np.testing.assert_allclose(plan.trajectory.sample(plan.duration_s), plan.q_end, atol=1e-9)
 
 
 def _leaning_in_the_hole(arm: RexArm) -> MotionPlan:
@@ -98,4 +109,28 @@ def test_a_one_degree_axis_tolerance_is_one_tilt_step(arm: RexArm) -> None:
     tilt = math.degrees(math.acos(-float(arm.tool_axis(plan.q_end, "primary")[2])))
     assert abs(tilt - 1.0) < math.degrees(AXIS_TOL_RAD)
     assert plan.min_clearance_m == math.inf and plan.closest_pair == ("", "")
-    assert plan.vias_blended == 0
+    assert plan.vias == plan.vias_blended == 0  # vias are counted when blending is asked for
+
+
+def test_tilted_axes_turn_the_axis_by_whole_steps_first_in_the_arm_plane(arm: RexArm) -> None:
+    """Each variant is a unit axis whole steps off the target's, plumb or oblique.
+
+    When the target's axis lies in the vertical plane through the slew axis and the target, the
+    first two tilts stay in that plane (they move the wrist toward or away from the truck).
+    """
+    slew = arm.model.jointPlacements[1].translation
+    for axis in (DOWN, LEAN, (0.5, 0.5, -0.7071067811865476), (0.0, 1.0, 0.0)):
+        target = ToolTarget((0.9, 0.4, -0.3), axis, math.radians(3.0))
+        a = np.asarray(axis) / np.linalg.norm(axis)
+        tilted = _tilted_axes(arm, target)
+        assert len(tilted) == 3 * 4
+        for k, t in enumerate(tilted):
+            tv = np.asarray(t)
+            assert abs(np.linalg.norm(tv) - 1.0) < 1e-12
+            angle = math.acos(min(1.0, float(tv @ a)))
+            assert abs(angle - (k // 4 + 1) * TILT_STEP_RAD) < 1e-9, (axis, k)
+        radial = np.asarray(target.position_m) - slew
+        plane_normal = np.cross(radial * (1.0, 1.0, 0.0), (0.0, 0.0, 1.0))
+        if abs(a @ plane_normal) < 1e-9 * np.linalg.norm(plane_normal):  # a in that plane
+            for t in tilted[:2]:
+                assert abs(np.asarray(t) @ plane_normal) < 1e-9 * np.linalg.norm(plane_normal)
