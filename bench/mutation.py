@@ -67,7 +67,8 @@ GROUPS: dict[str, tuple[list[str], list[str]]] = {
     "motion": (
         ["robot/motion.py"],
         ["test_robot_motion.py", "test_robot_tolerances.py", "test_robot_approach.py",
-         "test_robot_blend.py", "test_robot_posture.py", "test_robot_motion_edges.py"],
+         "test_robot_blend.py", "test_robot_posture.py", "test_robot_motion_edges.py",
+         "test_robot_motion_limits.py"],
     ),
     "ik": (
         ["robot/ik.py"],
