@@ -6,7 +6,7 @@ rest from the ground's reports. It never reads the truth. Paper section 3.2.1.
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, replace
 from typing import Literal
 
@@ -74,6 +74,10 @@ class ModelChange:
 class WorldModel:
     """The supervisor's database of the site (one instance per run, updated by evaluate leaves)."""
 
+    # Commands a plan completed before it failed: excavated, though its domain never completes
+    # (an alternative takes over only what it left). A class default for models saved before it.
+    worked: tuple[Cuboid, ...] = ()
+
     def __init__(self, site: Cuboid, target_name: str, map_search_m: float = 0.0) -> None:
         self.site = site
         # How far from a mapped record a scan may find it displaced (0: only where the map says)
@@ -125,8 +129,12 @@ class WorldModel:
         return any(d.name == name and d.status == "completed" for d in self.domains)
 
     def working_regions(self) -> list[Cuboid]:
-        """Excavated space the tools may move in (completed excavation domains)."""
-        return [d.region for d in self.completed() if d.activity != "scan"]
+        """Excavated space the tools may move in.
+
+        The completed excavation domains, then the commands of plans that failed part-way
+        (`keep_worked`).
+        """
+        return [*(d.region for d in self.completed() if d.activity != "scan"), *self.worked]
 
     def floor_z_m(self) -> float:
         """Bottom of the completed top slice, or the surface."""
@@ -138,6 +146,16 @@ class WorldModel:
         """Make `domain` the current operating domain."""
         self.operating = replace(domain, status="active")
         return ModelChange("domain_active", domain.name, {"region": domain.region.as_dict()})
+
+    def keep_worked(self, name: str, volumes: Sequence[Cuboid]) -> list[ModelChange]:
+        """Volumes of domain `name` its failed plan excavated: free space from now on.
+
+        Without them, an alternative that works only what the plan left (`fallbacks`) would
+        complete a domain that leaves them out, and the tools would take them for soil.
+        """
+        new = [v for v in volumes if v not in self.worked]
+        self.worked = (*self.worked, *new)
+        return [ModelChange("worked_kept", name, {"region": v.as_dict()}) for v in new]
 
     def complete_operating(self) -> ModelChange | None:
         """The operating domain becomes a completed working domain (paper 2.2)."""

@@ -218,3 +218,25 @@ def test_a_saved_run_keeps_its_failure_attempts_and_alternatives(tmp_path: Path)
     back = load_state(tmp_path / "run.state").ctx
     assert back.failure == attempt.failure and back.attempts == (attempt,)
     assert Blackboard.get(f"{back.blackboard_ns}/alternatives") == (CORNER,)
+
+
+def test_an_alternative_that_takes_the_rest_of_a_slice_keeps_what_the_auger_dug() -> None:
+    """A site where the auger digs most of the top slice, then hands the rest to the air knife.
+
+    The air knife's domain is only the rest; the auger's half stays free space, so the scan of
+    the slice floor plans over it and the run exposes the target (it ended unreachable when the
+    half was forgotten: the scanner head met "soil" where the auger had dug).
+    """
+    from rex_bt.run.event_kinds import WorldModelEvent
+    from rex_bt.world.scenario import load_scenario_text
+    from rex_bt.world.worldgen import generate_world_text
+
+    scenario = load_scenario_text(generate_world_text(9124, obstructions=3), "world_09124.yaml")
+    kept: list[WorldModelEvent] = []
+    result = run_scenario(
+        scenario, RunConfig(strategy="element", rules="modern_18in", seed=9100),
+        listeners=[lambda e: kept.append(e.payload) if isinstance(e.payload, WorldModelEvent)
+                   and e.payload.change == "worked_kept" else None])
+    assert any(s.rule == "fallback::primary_to_secondary" for s in result.steps)
+    assert kept and all(e.name == "top slice" and e.region is not None for e in kept)
+    assert result.outcome == "exposed", result.reason

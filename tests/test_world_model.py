@@ -110,3 +110,25 @@ def test_a_close_up_of_a_pipe_keeps_its_axis() -> None:
     target = model.objects["gas_main"]
     assert target.bounds.lo[0] == pytest.approx(0.0) and target.bounds.hi[0] == pytest.approx(1.524)
     assert target.bounds.lo[1] == pytest.approx(0.861)
+
+
+def test_what_a_failed_plan_dug_stays_free_space_when_an_alternative_takes_the_rest() -> None:
+    """The worked commands of a plan that failed part-way are working regions, once each.
+
+    The alternative's domain is only the undone rest, so when it completes it leaves them out;
+    without `keep_worked` the tools would take the dug half for soil (found on an unseen site:
+    the scanner refused the floor of a top slice the auger had half dug).
+    """
+    model = _model()
+    top = Cuboid((0.0, 0.0, -0.14), (1.524, 1.524, 0.0))
+    model.activate(Domain("top slice", "primary", top, "down", "active", "prim_ex_plan::top"))
+    dug = Cuboid((0.0, 0.0, -0.14), (1.524, 0.9, 0.0))
+    changes = model.keep_worked("top slice", [dug])
+    assert [(c.change, c.name) for c in changes] == [("worked_kept", "top slice")]
+    assert model.keep_worked("top slice", [dug]) == []  # kept once
+    rest = Cuboid((0.0, 0.9, -0.14), (1.524, 1.524, 0.0))
+    model.activate(Domain("top slice", "secondary", rest, "down", "active",
+                          "fallback::primary_to_secondary"))
+    model.complete_operating()
+    assert model.working_regions() == [rest, dug]
+    assert [d.region for d in model.completed()] == [rest]  # no domain completed twice

@@ -117,6 +117,10 @@ class Operate(ActivityLeaf):
                     decision = self.board.decision
                     assert decision is not None
                     undone = (piece.volume, *(p.volume for p in self._queue))
+                    if self.tool != "scanner":  # what it dug stays dug: an alternative
+                        # takes over only the undone rest, so its domain will leave this out
+                        worked = [p.volume for p in self.board.pieces if p.volume not in undone]
+                        ctx.publish_changes(ctx.model.keep_worked(decision.region, worked))
                     self.fail(Attempt(self.activity, decision.rule, failure, decision, undone))
                     return Status.FAILURE
                 continue

@@ -101,8 +101,9 @@ class WorldModelEvent(Payload):
     """A change of the supervisor's beliefs (`ModelChange`): an object, a domain, a disagreement.
 
     Object changes (object_added, object_updated, target_identified, object_extended) carry
-    role, status, bounds, uncertainty_m; domain changes (domain_active, domain_completed) carry
-    region; map_disagreed carries the map's and the scan's boxes and their offset.
+    role, status, bounds, uncertainty_m; domain changes (domain_active, domain_completed) and
+    worked_kept (a command a failed plan completed, free space from then on) carry region;
+    map_disagreed carries the map's and the scan's boxes and their offset.
     """
 
     KIND: ClassVar[str] = "world_model"
