@@ -9,6 +9,9 @@ alternated, min of `--repeat` CPU times (time.process_time). Every replayed resu
 with the recorded one: q byte for byte, and converged, reason, errors, iterations, attempts.
 With `--before` and `--rounds N` the whole run is timed too: N rounds of one child process per
 tree, alternated, each timing `run_scenario` in-process three times (min).
+
+The notes' "world 96" (the slowest of issue 15's campaign, 2,536 ticks) is
+`rex new-world --seed 96 --obstructions 2 --out w96.yaml`.
 """
 
 from __future__ import annotations
@@ -114,7 +117,7 @@ def run_cpu(tree: Path, world: str, strategy: str, rules: str) -> float:
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("world", nargs="?", default="/tmp/w96.yaml")
+    parser.add_argument("world", nargs="?", default="worlds/paper_example.yaml")
     parser.add_argument("--strategy", default="volume")
     parser.add_argument("--rules", default="paper1985")
     parser.add_argument("--before", type=Path, help="an earlier source tree to replay against")
