@@ -16,8 +16,6 @@ run with (a subprocess each, in this session): its run with planning taken out, 
 from __future__ import annotations
 
 import argparse
-import resource
-import subprocess
 import sys
 import tempfile
 import time
@@ -25,8 +23,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-ROOT = Path(__file__).resolve().parent.parent
-IMPORTS_ONLY = "import rex_bt.cli, pinocchio, coal, ruckig, py_trees, numpy, yaml"
+from bench_run import ISSUE_BASELINE, ROOT, cpu_s  # the issue's imports-only command
 
 
 def _counting(fn: Callable[..., Any], spent: list[float]) -> Callable[..., Any]:
@@ -44,14 +41,6 @@ def _counting(fn: Callable[..., Any], spent: list[float]) -> Callable[..., Any]:
                 spent[0] += time.process_time() - t0
 
     return wrapped
-
-
-def _children_cpu_s(cmd: list[str]) -> float:
-    """CPU (user + sys) of one subprocess running `cmd`."""
-    before = resource.getrusage(resource.RUSAGE_CHILDREN)
-    subprocess.run(cmd, check=True, cwd=ROOT, stdout=subprocess.DEVNULL)
-    after = resource.getrusage(resource.RUSAGE_CHILDREN)
-    return (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
 
 
 def main() -> int:
@@ -92,7 +81,7 @@ def main() -> int:
           f"{n / outside:.2f} (issue 15's target: 4)")
 
     paper = [sys.executable, "-m", "rex_bt.cli", "run", "worlds/paper_example.yaml", "--json"]
-    imports = [sys.executable, "-c", IMPORTS_ONLY]
+    imports = [sys.executable, "-c", ISSUE_BASELINE]
     scenario = load_scenario(ROOT / "worlds" / "paper_example.yaml")
     spent[0] = 0.0
     t0 = time.process_time()
@@ -100,8 +89,8 @@ def main() -> int:
     paper_run, paper_planning = time.process_time() - t0, spent[0]
     runs, bare = [], []
     for _ in range(args.repeat):  # alternated, the minimum of each
-        runs.append(_children_cpu_s(paper))
-        bare.append(_children_cpu_s(imports))
+        runs.append(cpu_s(paper)[0])
+        bare.append(cpu_s(imports)[0])
     whole, floor = min(runs), min(bare)
     print(f"paper example (volume), CPU: `rex run` {whole:.2f} s, imports-only {floor:.2f} s "
           f"({whole / floor:.2f}x); planning in it {paper_planning:.2f} s of a "

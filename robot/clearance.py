@@ -137,8 +137,7 @@ class ToolGeometry:
     links: tuple[str, ...]
     gids: list[int]
     shapes: list[coal.CollisionGeometry]
-    half_local: np.ndarray  # (G, 3) half extents in each geometry's frame
-    half4: np.ndarray  # (G, 4, 1) the same, homogeneous (a 0 below them)
+    half4: np.ndarray  # (G, 4, 1) half extents in each geometry's frame, homogeneous (a 0 below)
     parent: np.ndarray  # (G,) parent joint
     place: np.ndarray  # (G, 4, 4) placement in the parent joint
     moving: np.ndarray
@@ -168,7 +167,7 @@ def _tool_geometry(arm: RexArm, tool: str) -> ToolGeometry:
     self_pairs += [(idx[a], idx[t]) for a in SELF_TRUCK_LINKS for t in TRUCK_LINKS]
     half_local = np.array([_half_extents(s) for s in shapes])
     geometry = per_tool[tool] = ToolGeometry(
-        links, gids, shapes, half_local,
+        links, gids, shapes,
         np.concatenate([half_local, np.zeros((len(gids), 1))], axis=1)[:, :, None],
         np.array([geoms[g].parentJoint for g in gids]),
         np.array([geoms[g].placement.homogeneous for g in gids]),
@@ -201,9 +200,7 @@ class ClearanceChecker:
         self.arm = arm
         g = _tool_geometry(arm, tool)
         self.links, self.gids, self.shapes = g.links, g.gids, g.shapes
-        self.half_local, self._half4, self._parent, self._place = (
-            g.half_local, g.half4, g.parent, g.place
-        )
+        self._half4, self._parent, self._place = g.half4, g.parent, g.place
         self.moving, self.in_soil_rule, self._soil_moving = g.moving, g.in_soil_rule, g.soil_moving
         self.self_pairs, self._self_i, self._self_j = g.self_pairs, g.self_i, g.self_j
         self.obstacles = Boxes(obstacles)
