@@ -20,8 +20,8 @@ from typing import Any
 
 import rex_bt.machine as machine_module
 from rex_bt.knowledge.rulebook import SHIPPED
+from rex_bt.record.events import Event
 from rex_bt.run.config import RunConfig
-from rex_bt.run.events import Event
 from rex_bt.run.runner import run_scenario
 from rex_bt.world.scenario import load_scenario
 from robot.motion import MotionPlan

@@ -42,7 +42,7 @@ GROUPS: dict[str, tuple[list[str], list[str]]] = {
          "test_knowledge_inactive.py"],
     ),
     "world_model": (
-        ["rex_bt/world_model.py"],
+        ["rex_bt/world_model/model.py"],
         ["test_world_model.py", "test_world_model_merging.py", "test_world_model_map.py",
          "test_knowledge_planning.py", "test_knowledge_margins.py", "test_knowledge_selp.py",
          "test_world_model_views.py"],

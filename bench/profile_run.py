@@ -29,9 +29,9 @@ BUCKETS = (
     ("  timing (plan_segments)", "plan_segments", "robot/trajectory.py"),
     ("  limits (check_limits)", "check_limits", "robot/trajectory.py"),
     ("ground advance", "advance", "rex_bt/sim/site.py"),
-    ("world model (integrate)", "integrate", "rex_bt/world_model.py"),
-    ("tree snapshot per tick", "tree_snapshot", "rex_bt/viz/tree_data.py"),  # before session 4
-    ("tree snapshot per tick", "snapshot_of", "rex_bt/viz/tree_data.py"),  # since
+    ("world model (integrate)", "integrate", "rex_bt/world_model/model.py"),
+    ("tree snapshot per tick", "tree_snapshot", "rex_bt/record/tree_data.py"),  # before session 4
+    ("tree snapshot per tick", "snapshot_of", "rex_bt/record/tree_data.py"),  # since
 )
 
 

@@ -10,17 +10,15 @@ the same answers, only slower.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from collections.abc import Callable
+from typing import TypeVar
 
 import numpy as np
 
-from robot.boxes import SOIL_PREFIXES, Box, Lru, SoilCache
+from robot.boxes import SOIL_PREFIXES, Lru, SoilCache
 
-if TYPE_CHECKING:
-    from robot.clearance import Boxes, ToolGeometry
-    from robot.ik import ToolIk
+T = TypeVar("T")
 
-SOIL_ARRAYS = 64  # soil piece sets kept as culling arrays (least recently used dropped)
 JOINT_RADII = 512  # configurations whose joint radii are kept (legs share their ends)
 
 
@@ -28,9 +26,24 @@ class ArmContext:
     """Per-arm planning state; one per RexArm (`arm.context`), not thread-safe like the arm."""
 
     def __init__(self) -> None:
-        self.ik: ToolIk | None = None  # made by robot.motion.ik_for on first use
-        self.tool_geometry: dict[str, ToolGeometry] = {}  # by tool, made by robot.clearance
         self.soil: SoilCache = SoilCache(SOIL_PREFIXES)
-        self.soil_arrays: Lru[tuple[Box, tuple[Box, ...]], Boxes] = Lru(SOIL_ARRAYS)
+        # the IK solver, the tools' geometry, the soil's culling arrays: one of each kind, made
+        # by the module that owns the kind (this one names none of them: no import cycle)
+        self._made: dict[type, object] = {}
         # tool point's distance from each revolute joint, by (tool, q bytes): robot.motion
         self.joint_radii: Lru[tuple[str, bytes], np.ndarray] = Lru(JOINT_RADII)
+
+    def made(self, kind: type[T], make: Callable[[], T]) -> T:
+        """The arm's one object of `kind`, made by `make` on first use.
+
+        Args:
+            kind: the class of the object (its key here).
+            make: builds it.
+
+        Returns:
+            The object, the same on every later call.
+        """
+        found = self._made.get(kind)
+        if not isinstance(found, kind):
+            found = self._made[kind] = make()
+        return found

@@ -17,7 +17,7 @@ from typing import Any, Literal
 import coal
 import numpy as np
 
-from robot.boxes import SOIL_APRON_M, Box, soil_boxes, subtract
+from robot.boxes import SOIL_APRON_M, Box, Lru, soil_boxes, subtract
 from robot.model import ARM_LINKS, TOOL_LINKS, TRUCK_LINKS, RexArm
 
 __all__ = ["SOIL_APRON_M", "Box", "ClearanceChecker", "ClearanceReport", "Violation",
@@ -104,10 +104,22 @@ class Boxes:
         return shape_pose
 
 
+SOIL_ARRAYS = 64  # soil piece sets kept as culling arrays (least recently used dropped)
+
+
+class _SoilArrays(Lru[tuple[Box, tuple[Box, ...]], "Boxes"]):
+    """The soil's culling arrays per (site, free space), least recently used dropped."""
+
+
+class _ToolGeometries(dict[str, "ToolGeometry"]):
+    """Each tool's geometry arrays, by tool."""
+
+
 def _soil(arm: RexArm, site: Box, free_space: tuple[Box, ...]) -> Boxes:
     """The soil's culling arrays, kept on the arm's context per (site, free space)."""
     ctx = arm.context
-    return ctx.soil_arrays.get_or_make(
+    arrays = ctx.made(_SoilArrays, lambda: _SoilArrays(SOIL_ARRAYS))
+    return arrays.get_or_make(
         (site, free_space), lambda: Boxes(soil_boxes(site, free_space, ctx.soil))
     )
 
@@ -150,7 +162,7 @@ class ToolGeometry:
 
 def _tool_geometry(arm: RexArm, tool: str) -> ToolGeometry:
     """The tool's geometry arrays, made once per arm and tool (kept on the arm's context)."""
-    per_tool = arm.context.tool_geometry
+    per_tool = arm.context.made(_ToolGeometries, _ToolGeometries)
     cached = per_tool.get(tool)
     if cached is not None:
         return cached

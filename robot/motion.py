@@ -87,10 +87,7 @@ def limits_of(arm: RexArm) -> JointLimits:
 
 def ik_for(arm: RexArm) -> ToolIk:
     """Return the arm's IK solver (one per arm, kept on its context; deterministic)."""
-    solver = arm.context.ik
-    if solver is None:
-        solver = arm.context.ik = ToolIk(arm)
-    return solver
+    return arm.context.made(ToolIk, lambda: ToolIk(arm))
 
 
 def _solve(

@@ -202,8 +202,8 @@ def base_log() -> str:
     from test_log import emit_paper_run
     from test_report import paper_result
 
-    from rex_bt.run.events import EventBus
-    from rex_bt.run.log import LogWriter, make_header
+    from rex_bt.record.events import EventBus
+    from rex_bt.record.log import LogWriter, make_header
 
     with tempfile.TemporaryDirectory() as folder:
         path = Path(folder) / "base.jsonl"

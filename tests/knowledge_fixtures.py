@@ -10,11 +10,13 @@ from rex_bt.knowledge.decisions import Decision
 from rex_bt.knowledge.evaluation import Knowledge, Transition
 from rex_bt.knowledge.planning import Planner, ToolSizes
 from rex_bt.knowledge.rulebook import Rulebook, load_rulebook
-from rex_bt.run.tally import Tally
+from rex_bt.record.tally import Tally
 from rex_bt.sim.site import SimulatedSite
 from rex_bt.world.scenario import load_scenario
 from rex_bt.world.scenario_types import Scenario
-from rex_bt.world_model import Domain, WorldModel
+from rex_bt.world_model.model import WorldModel
+from rex_bt.world_model.objects import Domain
+from rex_bt.world_model.preplan import from_preplan
 
 WORLDS = Path(__file__).resolve().parent.parent / "worlds"
 # The paper's section 3.3, steps 3 to 12: (activity, operating domain)
@@ -56,7 +58,7 @@ def dry_run(
     """
     scenario = load_scenario(WORLDS / world)
     site = SimulatedSite(scenario, seed)
-    model = WorldModel.from_preplan(scenario.spec)
+    model = from_preplan(scenario.spec)
     knowledge = Knowledge(Planner(rules or load_rulebook(), sizes_of(scenario), Tally()))
     steps: list[tuple[str, str]] = []
     transition = knowledge.after_preplan()

@@ -11,9 +11,9 @@ from typing import Any
 import numpy as np
 
 from rex_bt.behaviours.context import RunContext
+from rex_bt.record.events import Event
+from rex_bt.record.results import RunResult
 from rex_bt.run.config import RunConfig
-from rex_bt.run.events import Event
-from rex_bt.run.results import RunResult
 from rex_bt.run.runner import run_scenario
 from rex_bt.safety.faults import with_faults
 from rex_bt.safety.operator import Operator

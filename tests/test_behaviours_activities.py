@@ -10,10 +10,10 @@ import pytest
 
 from rex_bt.behaviours.activities import ACTIVITIES, element_for, element_of
 from rex_bt.knowledge.decisions import Decision
-from rex_bt.knowledge.vocabulary import TOOL_OF
+from rex_bt.record.events import EventBus
+from rex_bt.run.build import build_context
 from rex_bt.run.config import RunConfig
-from rex_bt.run.events import EventBus
-from rex_bt.run.runner import build_context
+from rex_bt.vocabulary import TOOL_OF
 from rex_bt.world.geometry import Cuboid
 from tests.safety_fixtures import paper, run_with
 
@@ -46,9 +46,9 @@ def test_the_leaves_never_switch_on_the_activity_name(leaf: str) -> None:
 def test_only_the_primary_keeps_tolerance_zones() -> None:
     """The primary's commands keep out of every known object's zone; scan and secondary none."""
     ctx, _ = build_context(paper(), RunConfig(), EventBus())
-    from rex_bt.world_model import WorldModel
+    from rex_bt.world_model.preplan import from_preplan
 
-    ctx.model = WorldModel.from_preplan(ctx.scenario, ctx.knowledge.rules.map_search_m)
+    ctx.model = from_preplan(ctx.scenario, ctx.knowledge.rules.map_search_m)
     width = ctx.knowledge.rules.tolerance_zone_m
     assert ACTIVITIES["primary"].zones(ctx) == {n: width for n in ctx.model.objects}
     assert ctx.model.objects and not ACTIVITIES["scan"].zones(ctx)

@@ -16,7 +16,7 @@ from rex_bt.campaign.run import CampaignConfig, run_campaign
 from rex_bt.campaign.summary import summarize, summary_markdown
 from rex_bt.cli import main
 from rex_bt.errors import RexError
-from rex_bt.run.log import LOG_VERSION, LogWriter, make_header
+from rex_bt.record.log import LOG_VERSION, LogWriter, make_header
 
 REPO = Path(__file__).resolve().parents[1]
 PAPER = REPO / "worlds" / "paper_example.yaml"

@@ -21,9 +21,9 @@ from test_report import paper_result
 
 from rex_bt.cli import main
 from rex_bt.errors import RulebookError
+from rex_bt.record.events import EventBus, Listener
+from rex_bt.record.results import RunResult
 from rex_bt.run.config import RunConfig
-from rex_bt.run.events import EventBus, Listener
-from rex_bt.run.results import RunResult
 
 REPO = Path(__file__).resolve().parents[1]
 PAPER_WORLD = REPO / "worlds" / "paper_example.yaml"

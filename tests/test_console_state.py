@@ -9,7 +9,7 @@ import pytest
 
 from rex_bt.console.app import ConsoleRun
 from rex_bt.console.state import ConsoleState
-from rex_bt.run.events import Event
+from rex_bt.record.events import Event
 from tests.safety_fixtures import paper
 
 

@@ -9,9 +9,9 @@ from pathlib import Path
 import pytest
 
 from rex_bt.interface import TimedMotion, WorkCommand, WorkPass
-from rex_bt.run import event_kinds as ek
-from rex_bt.run.event_json import EventDataError
-from rex_bt.run.events import Event
+from rex_bt.record import event_kinds as ek
+from rex_bt.record.event_json import EventDataError
+from rex_bt.record.events import Event
 from rex_bt.world.geometry import Cuboid
 
 BOX = ek.box(Cuboid((0.1, 0.2, -0.5), (0.4, 0.5, -0.1234567891)))

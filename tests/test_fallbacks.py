@@ -24,13 +24,15 @@ from rex_bt.knowledge.fallbacks import (
     secondary_lance,
     secondary_trench,
 )
+from rex_bt.record.events import EventBus
+from rex_bt.run.build import build_context
 from rex_bt.run.config import RunConfig
-from rex_bt.run.events import EventBus
-from rex_bt.run.runner import build_context, run_scenario
-from rex_bt.run.state import STATE_VERSION, SavedRun, load_state, save_state
+from rex_bt.run.runner import run_scenario
+from rex_bt.run.saved import SavedRun
+from rex_bt.run.state import STATE_VERSION, load_state, save_state
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world.scenario import load_scenario, load_scenario_text
-from rex_bt.world_model import WorldModel
+from rex_bt.world_model.preplan import from_preplan
 from robot.model import RexArm, TruckPlacement
 from robot.reach import parking_advice
 
@@ -43,7 +45,7 @@ SELP = Decision("secondary", "origin corner / SELP box 1", "sec_ex_plan::selp", 
 def _view(identified: bool = True) -> FallbackView:
     scenario = load_scenario(WORLDS / "paper_example.yaml")
     ctx, _ = build_context(scenario, RunConfig(), EventBus())
-    model = WorldModel.from_preplan(scenario.spec)
+    model = from_preplan(scenario.spec)
     model.target_identified = identified
     return FallbackView(model, ctx.knowledge.planner, 0.1, (-0.9, 2.5))
 
@@ -227,7 +229,7 @@ def test_an_alternative_that_takes_the_rest_of_a_slice_keeps_what_the_auger_dug(
     the slice floor plans over it and the run exposes the target (it ended unreachable when the
     half was forgotten: the scanner head met "soil" where the auger had dug).
     """
-    from rex_bt.run.event_kinds import WorldModelEvent
+    from rex_bt.record.event_kinds import WorldModelEvent
     from rex_bt.world.scenario import load_scenario_text
     from rex_bt.world.worldgen import generate_world_text
 

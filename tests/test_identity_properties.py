@@ -15,9 +15,9 @@ from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
 from rex_bt.behaviours.context import RunContext
+from rex_bt.record.events import Event
+from rex_bt.record.results import RunResult
 from rex_bt.run.config import RunConfig
-from rex_bt.run.events import Event
-from rex_bt.run.results import RunResult
 from rex_bt.run.runner import run_scenario
 from rex_bt.world.scenario import load_scenario_text
 from rex_bt.world.worldgen import generate_world_text

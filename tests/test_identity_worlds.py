@@ -15,10 +15,10 @@ import pytest
 
 from rex_bt.behaviours.context import RunContext
 from rex_bt.cli import main
+from rex_bt.record.events import Event
+from rex_bt.record.results import RunResult
 from rex_bt.report.listing import format_outcome
 from rex_bt.run.config import RunConfig
-from rex_bt.run.events import Event
-from rex_bt.run.results import RunResult
 from rex_bt.run.runner import run_world
 from rex_bt.sim.realistic import detection_probability
 from rex_bt.sim.sensors import range_m

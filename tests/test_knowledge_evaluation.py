@@ -10,11 +10,12 @@ from knowledge_fixtures import dry_run
 from rex_bt.knowledge.evaluation import Transition
 from rex_bt.knowledge.planning import Planner, ToolSizes
 from rex_bt.knowledge.rulebook import load_rulebook
-from rex_bt.run.tally import Tally
+from rex_bt.record.tally import Tally
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world.units import IN_M
 from rex_bt.world.worldgen import generate_world_text
-from rex_bt.world_model import Domain, WorldModel
+from rex_bt.world_model.model import WorldModel
+from rex_bt.world_model.objects import Domain
 
 
 def _transitions(world: str) -> list[Transition]:

@@ -7,10 +7,11 @@ import pytest
 from rex_bt.knowledge.decisions import Decision
 from rex_bt.knowledge.planning import Planner, ToolSizes
 from rex_bt.knowledge.rulebook import load_rulebook
-from rex_bt.run.tally import Tally
+from rex_bt.record.tally import Tally
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world.units import IN_M
-from rex_bt.world_model import Domain, KnownObject, WorldModel
+from rex_bt.world_model.model import WorldModel
+from rex_bt.world_model.objects import Domain, KnownObject
 
 SITE = Cuboid((0.0, 0.0, -60 * IN_M), (60 * IN_M, 60 * IN_M, 0.0))
 # The target 4 in square along x, 28 to 32 in across, its top 26 in down.

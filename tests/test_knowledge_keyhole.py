@@ -8,8 +8,8 @@ from pathlib import Path
 import pytest
 
 from rex_bt.knowledge.rulebook import load_rulebook
+from rex_bt.record.results import RunResult
 from rex_bt.run.config import RunConfig
-from rex_bt.run.results import RunResult
 from rex_bt.run.runner import run_scenario, run_world
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world.scenario import load_scenario_text

@@ -8,10 +8,11 @@ from knowledge_fixtures import dry_run
 from rex_bt.knowledge.decisions import Decision
 from rex_bt.knowledge.planning import Planner, ToolSizes
 from rex_bt.knowledge.rulebook import load_rulebook
-from rex_bt.run.tally import Tally
+from rex_bt.record.tally import Tally
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world.units import IN_M
-from rex_bt.world_model import KnownObject, WorldModel
+from rex_bt.world_model.model import WorldModel
+from rex_bt.world_model.objects import KnownObject
 
 SITE = Cuboid((0.0, 0.0, -60 * IN_M), (60 * IN_M, 60 * IN_M, 0.0))
 SIZES = ToolSizes((0.3, 0.3, 0.3), (0.15, 0.15, 0.15), 6 * IN_M)

@@ -41,9 +41,9 @@ def test_the_obstruction_is_unknown_until_the_first_scan() -> None:
     from knowledge_fixtures import WORLDS
 
     from rex_bt.world.scenario import load_scenario
-    from rex_bt.world_model import WorldModel
+    from rex_bt.world_model.preplan import from_preplan
 
-    model = WorldModel.from_preplan(load_scenario(WORLDS / "paper_example.yaml").spec)
+    model = from_preplan(load_scenario(WORLDS / "paper_example.yaml").spec)
     assert sorted(model.objects) == ["gas_main"]
     assert model.objects["gas_main"].status == "suspected"
     assert model.target is None

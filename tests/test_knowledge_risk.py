@@ -7,10 +7,11 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from rex_bt.errors import RulebookError
-from rex_bt.knowledge.risk import Look, StrikeRisk
+from rex_bt.knowledge.risk import StrikeRisk
 from rex_bt.knowledge.rulebook import load_rulebook, parse_rulebook
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world.scenario import DEFAULT_SENSORS
+from rex_bt.world_model.looks import Look
 
 SITE = Cuboid((0.0, 0.0, -1.524), (1.524, 1.524, 0.0))
 SENSORS = tuple(DEFAULT_SENSORS.values())

@@ -8,10 +8,11 @@ from rex_bt.knowledge.planning import Planner, ToolSizes
 from rex_bt.knowledge.rulebook import load_rulebook
 from rex_bt.knowledge.selp import BoundingExcavation, plan_secondary
 from rex_bt.knowledge.site_frame import TargetFrame
-from rex_bt.run.tally import Tally
+from rex_bt.record.tally import Tally
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world.units import IN_M
-from rex_bt.world_model import Domain, KnownObject, WorldModel
+from rex_bt.world_model.model import WorldModel
+from rex_bt.world_model.objects import Domain, KnownObject
 
 SITE = Cuboid((0.0, 0.0, -60 * IN_M), (60 * IN_M, 60 * IN_M, 0.0))
 # The target runs along x, 34-38 in across; the working domain is the origin side up to 28 in.

@@ -18,7 +18,9 @@ from rex_bt.run.config import RunConfig
 from rex_bt.run.runner import run_world
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world.scenario import load_scenario
-from rex_bt.world_model import Domain, WorldModel
+from rex_bt.world_model.model import WorldModel
+from rex_bt.world_model.objects import Domain
+from rex_bt.world_model.preplan import from_preplan
 
 WORLDS = Path(__file__).resolve().parent.parent / "worlds"
 FT, IN = 0.3048, 0.0254
@@ -26,7 +28,7 @@ FT, IN = 0.3048, 0.0254
 
 def _phantom_model() -> WorldModel:
     """phantom_and_plastic's preplan with the target confirmed where the map draws it."""
-    model = WorldModel.from_preplan(load_scenario(WORLDS / "phantom_and_plastic.yaml").spec)
+    model = from_preplan(load_scenario(WORLDS / "phantom_and_plastic.yaml").spec)
     target = model.objects["gas_main"]
     model.integrate([Detection(target.bounds, 0.02, "radar", True, model.site)])
     assert model.target is not None

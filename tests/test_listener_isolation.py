@@ -7,9 +7,9 @@ from typing import Any
 
 import pytest
 
+from rex_bt.record.event_kinds import CommandEvent, ListenerFailedEvent, TreeEvent
+from rex_bt.record.events import AttachingListener, Event, EventBus
 from rex_bt.run.config import RunConfig
-from rex_bt.run.event_kinds import CommandEvent, ListenerFailedEvent, TreeEvent
-from rex_bt.run.events import AttachingListener, Event, EventBus
 from rex_bt.run.runner import PAPER_EXAMPLE, run_world
 
 

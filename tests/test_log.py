@@ -9,8 +9,7 @@ import numpy as np
 import pytest
 from test_report import paper_result
 
-from rex_bt.report import format_report, result_from_events, result_from_log, site_of_log
-from rex_bt.run.event_kinds import (
+from rex_bt.record.event_kinds import (
     BlackboardEvent,
     CommandEvent,
     OutcomeEvent,
@@ -20,9 +19,10 @@ from rex_bt.run.event_kinds import (
     TreeEvent,
     WorldModelEvent,
 )
-from rex_bt.run.events import Event, EventBus
-from rex_bt.run.log import LogError, LogWriter, make_header, read_log
-from rex_bt.run.results import RunResult
+from rex_bt.record.events import Event, EventBus
+from rex_bt.record.log import LogError, LogWriter, make_header, read_log
+from rex_bt.record.results import RunResult
+from rex_bt.report import format_report, result_from_events, result_from_log, site_of_log
 from rex_bt.world.geometry import Cuboid
 
 SITE = {"length_x_m": 1.524, "width_y_m": 1.524, "depth_m": 1.524}

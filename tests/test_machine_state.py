@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 from rex_bt.machine import MOTION_SAMPLES_PER_S, Machine, Prepared
+from rex_bt.record.events import EventBus
+from rex_bt.run.build import build_context
 from rex_bt.run.config import RunConfig
-from rex_bt.run.events import EventBus
-from rex_bt.run.runner import build_context
 from rex_bt.world.geometry import Cuboid
 from tests.safety_fixtures import paper
 

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 from rex_bt.run.runner import model_disagreement
 from rex_bt.world.geometry import Cuboid
-from rex_bt.world_model import KnownObject, WorldModel
+from rex_bt.world_model.model import WorldModel
+from rex_bt.world_model.objects import KnownObject
 
 FT, IN = 0.3048, 0.0254
 SITE = Cuboid((0.0, 0.0, -5 * FT), (5 * FT, 5 * FT, 0.0))

@@ -8,8 +8,8 @@ from typing import Any
 import numpy as np
 import pytest
 
+from rex_bt.record.events import Event
 from rex_bt.run.config import RunConfig
-from rex_bt.run.events import Event
 from rex_bt.run.runner import run_scenario
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world.scenario import load_scenario_text

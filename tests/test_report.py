@@ -6,6 +6,7 @@ from dataclasses import replace
 
 import pytest
 
+from rex_bt.record.results import RunResult, RunStats, Step
 from rex_bt.report import (
     PAPER_FIGURE_3_1,
     check_claims,
@@ -19,7 +20,6 @@ from rex_bt.report import (
     format_stats,
     result_from_json,
 )
-from rex_bt.run.results import RunResult, RunStats, Step
 from rex_bt.world.scenario_types import Site
 from rex_bt.world.units import FT_M
 

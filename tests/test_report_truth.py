@@ -8,10 +8,10 @@ from pathlib import Path
 import pytest
 
 from rex_bt.cli import main
+from rex_bt.record.results import Outcome, RunResult, RunStats
 from rex_bt.report import format_compare, format_stats
 from rex_bt.report.listing import format_outcome
 from rex_bt.run.config import RunConfig
-from rex_bt.run.results import Outcome, RunResult, RunStats
 from rex_bt.run.runner import run_world
 
 WORLDS = Path(__file__).resolve().parent.parent / "worlds"

@@ -8,8 +8,8 @@ from pathlib import Path
 
 import pytest
 
+from rex_bt.record.results import RunResult
 from rex_bt.run.config import RunConfig
-from rex_bt.run.results import RunResult
 from rex_bt.run.runner import run_scenario
 from rex_bt.run.state import load_state
 from rex_bt.safety.faults import with_faults

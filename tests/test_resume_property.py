@@ -16,8 +16,8 @@ import pytest
 from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 
+from rex_bt.record.results import RunResult
 from rex_bt.run.config import RunConfig
-from rex_bt.run.results import RunResult
 from rex_bt.run.runner import run_scenario
 from rex_bt.run.state import load_state
 from rex_bt.safety.faults import with_faults

@@ -26,7 +26,8 @@ def test_caches_are_per_arm() -> None:
     a, b = RexArm.load(PLACEMENT), RexArm.load(PLACEMENT)
     assert ik_for(a) is ik_for(a) and ik_for(a) is not ik_for(b)
     ClearanceChecker(a, "primary", [], [], SITE)
-    assert set(a.context.tool_geometry) == {"primary"} and not b.context.tool_geometry
+    made = {arm: {type(v).__name__ for v in arm.context._made.values()} for arm in (a, b)}
+    assert "_ToolGeometries" in made[a] and "_ToolGeometries" not in made[b]
     assert (SITE, ()) in a.context.soil and (SITE, ()) not in b.context.soil
 
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 from hypothesis import given
 from hypothesis import strategies as st
 
-from rex_bt.run.tally import Tally
+from rex_bt.record.tally import Tally
 from rex_bt.strategies import _subtract
 from rex_bt.world.geometry import Cuboid
 from robot.box_slabs import slabs_around

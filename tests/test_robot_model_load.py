@@ -62,7 +62,7 @@ def test_each_load_is_an_arm_of_its_own() -> None:
     assert second.model is not first.model and second.data is not first.data
     assert second.model.lowerPositionLimit[0] != -99.0
     assert second.collision_model.geometryObjects[0].placement != pin.SE3.Identity()
-    assert second.context.ik is None and not second.context.tool_geometry
+    assert not second.context._made
 
 
 def test_the_cache_is_keyed_by_the_urdf_text_and_the_placement(

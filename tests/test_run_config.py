@@ -8,7 +8,8 @@ from types import SimpleNamespace
 import pytest
 
 from rex_bt.errors import RexError
-from rex_bt.run.config import MAX_TICK_S, STRATEGY_NAMES, RunConfig, check_strategy
+from rex_bt.record.bounds import MAX_TICK_S
+from rex_bt.run.config import STRATEGY_NAMES, RunConfig, check_strategy
 
 
 def test_defaults_are_the_paper_run() -> None:

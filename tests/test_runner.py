@@ -9,8 +9,8 @@ import pytest
 from knowledge_fixtures import PAPER_STEPS
 
 from rex_bt.knowledge.rulebook import load_rulebook
+from rex_bt.record.results import RunResult
 from rex_bt.run.config import STRATEGY_NAMES, RunConfig
-from rex_bt.run.results import RunResult
 from rex_bt.run.runner import run_world
 
 WORLDS = Path(__file__).resolve().parent.parent / "worlds"

@@ -7,8 +7,8 @@ from pathlib import Path
 import pytest
 
 from rex_bt.machine import Machine
+from rex_bt.record.log import LogWriter, make_header, read_log
 from rex_bt.run.config import RunConfig
-from rex_bt.run.log import LogWriter, make_header, read_log
 from rex_bt.run.runner import run_world
 from robot.errors import RobotError
 

@@ -10,9 +10,9 @@ from py_trees.common import Status
 
 from rex_bt.interface import SiteSensors
 from rex_bt.machine import Machine
+from rex_bt.record.events import EventBus
+from rex_bt.run.build import build_context
 from rex_bt.run.config import RunConfig
-from rex_bt.run.events import EventBus
-from rex_bt.run.runner import build_context
 from rex_bt.safety.guards import ToolHealth
 from rex_bt.safety.operator import Operator
 from tests.safety_fixtures import commanded_q, paper, run_with, stats_without_time, unbroken

@@ -9,18 +9,18 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from rex_bt.errors import RexError
-from rex_bt.knowledge.rulebook import load_rulebook
-from rex_bt.run.config import RunConfig
-from rex_bt.run.events import EventBus
-from rex_bt.run.results import RunResult
-from rex_bt.run.runner import build_context
-from rex_bt.safety.cli_options import (
+from rex_bt.commands.safety_options import (
     add_safety_arguments,
     apply_safety_arguments,
     check_resume_agrees,
 )
-from rex_bt.safety.halting import return_to_work
+from rex_bt.errors import RexError
+from rex_bt.knowledge.rulebook import load_rulebook
+from rex_bt.record.events import EventBus
+from rex_bt.record.results import RunResult
+from rex_bt.run.build import build_context
+from rex_bt.run.config import RunConfig
+from rex_bt.run.halting import return_to_work
 from rex_bt.safety.operator import Operator
 from rex_bt.world.scenario import load_scenario
 from tests.safety_fixtures import WORLD, Recorder, paper, run_with, stats_without_time, unbroken

@@ -8,8 +8,8 @@ import pytest
 
 import rex_bt.strategies
 from rex_bt.knowledge.rulebook import load_rulebook
+from rex_bt.record.events import Event
 from rex_bt.run.config import RunConfig
-from rex_bt.run.events import Event
 from rex_bt.run.runner import run_scenario
 from rex_bt.safety.interrupted import zone_violation
 from rex_bt.world.geometry import Cuboid

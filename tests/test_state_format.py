@@ -99,8 +99,8 @@ def _tamper(saved: dict[str, Any], old: str, new: str) -> dict[str, Any]:
 @pytest.mark.parametrize(("old", "new", "says"), [
     ('"format":"rex-state"', '"format":"other"', "not a REX state file"),
     (f'"version":{STATE_VERSION}', '"version":99', "version 99"),
-    ('"$obj":"rex_bt.run.tally.Tally"', '"$obj":"os.system"', "a REX state class"),
-    ('"$obj":"rex_bt.run.tally.Tally"', '"$obj":"subprocess.Popen"', "a REX state class"),
+    ('"$obj":"rex_bt.record.tally.Tally"', '"$obj":"os.system"', "a REX state class"),
+    ('"$obj":"rex_bt.record.tally.Tally"', '"$obj":"subprocess.Popen"', "a REX state class"),
     ('"$nd":"<f8"', '"$nd":"|O"', "numpy dtype"),
     ('"$nd":"<f8","shape":[', '"$nd":"<f8","shape":[7777,', "bytes of"),
     ('"$ref":', '"$ref":-5,"x":', "reference"),

@@ -16,7 +16,8 @@ import pytest
 
 from rex_bt.knowledge.rulebook import load_rulebook
 from rex_bt.run.config import RunConfig
-from rex_bt.run.state import SavedRun, StateError, load_state, save_state
+from rex_bt.run.saved import SavedRun
+from rex_bt.run.state import StateError, load_state, save_state
 from rex_bt.run.state_attrs import ATTRIBUTE_TYPES
 from rex_bt.run.state_classes import allowed
 from rex_bt.run.state_values import checked_rules, checked_world
@@ -152,7 +153,7 @@ def test_resuming_a_nan_gas_alarm_is_exit_2_in_one_line(real_state: Path,
                                                          detail="2000"))
         _set_world(saved, faults=faults)
         saved.ctx.scenario = saved.ground.scenario.spec
-        saved.ctx.link._ground.schedule.faults = faults  # type: ignore[attr-defined]
+        saved.ctx.safety.schedule.faults = faults  # type: ignore[union-attr]
 
     state = _tampered(real_state, tmp_path, change)
     done = subprocess.run([sys.executable, "-m", "rex_bt.cli", "run", "--resume", str(state),
@@ -248,7 +249,7 @@ _ODD_VALUES: list[Any] = [
     None, True, 0, -1, 2**70, 1.5, -1e300, 1e-9, "", "laser", [], {}, {"$float": "inf"},
     {"$float": "-inf"}, {"$tuple": []}, {"$tuple": [1, 2]}, {"$list": [], "id": 10**9},
     {"$dict": [], "id": 10**9 + 1}, {"$ref": [0]}, {"$nd": ["<f8"], "shape": [1], "b64": ""},
-    {"$obj": "rex_bt.run.tally.Tally", "id": 10**9 + 2, "attrs": {"clips": 0, "extensions": 0}},
+    {"$obj": "rex_bt.record.tally.Tally", "id": 10**9 + 2, "attrs": {"clips": 0, "extensions": 0}},
 ]
 
 

@@ -4,10 +4,11 @@ from __future__ import annotations
 
 import pytest
 
-from rex_bt.run.tally import Tally
+from rex_bt.record.tally import Tally
 from rex_bt.strategies import STRATEGIES, make_strategy
 from rex_bt.world.geometry import Cuboid, union_volume
-from rex_bt.world_model import KnownObject, WorldModel
+from rex_bt.world_model.model import WorldModel
+from rex_bt.world_model.objects import KnownObject
 
 SITE = Cuboid((0.0, 0.0, -1.524), (1.524, 1.524, 0.0))
 DOMAIN = Cuboid((0.0, 0.0, -1.4), (0.53, 0.66, -0.49))

@@ -4,10 +4,11 @@ from __future__ import annotations
 
 import pytest
 
-from rex_bt.run.tally import Tally
+from rex_bt.record.tally import Tally
 from rex_bt.strategies import Piece, make_strategy
 from rex_bt.world.geometry import Cuboid
-from rex_bt.world_model import KnownObject, WorldModel
+from rex_bt.world_model.model import WorldModel
+from rex_bt.world_model.objects import KnownObject
 
 SITE = Cuboid((0.0, 0.0, -1.524), (1.524, 1.524, 0.0))
 # 0.95 x 0.65 x 0.35 m: 3 x 2 x 2 elements of the reach below (none narrower than the reach).

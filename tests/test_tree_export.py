@@ -8,7 +8,7 @@ import xml.etree.ElementTree as ET
 from pathlib import Path
 
 from rex_bt.commands.tree import ticked_tree
-from rex_bt.viz.tree_data import kind_of, preorder, tree_shape
+from rex_bt.record.tree_data import kind_of, preorder, tree_shape
 from rex_bt.viz.tree_export import BTCPP_DECORATORS, btcpp_xml, dot_text
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -5,9 +5,9 @@ from __future__ import annotations
 import py_trees
 from py_trees.blackboard import Blackboard
 
+from rex_bt.record.events import EventBus
+from rex_bt.run.build import build_context
 from rex_bt.run.config import RunConfig
-from rex_bt.run.events import EventBus
-from rex_bt.run.runner import build_context
 from rex_bt.run.trees import blackboard_access, create_rex_tree
 from tests.safety_fixtures import paper
 

@@ -9,11 +9,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from rex_bt.commands.viz_options import ResultHolder, add_viz_arguments, viz_session
+from rex_bt.record.events import Event
 from rex_bt.run.config import RunConfig
-from rex_bt.run.events import Event
 from rex_bt.run.runner import PAPER_EXAMPLE, run_scenario
 from rex_bt.viz.chromium import INSTALL_HINT, chromium_path, screenshot
-from rex_bt.viz.cli_options import ResultHolder, add_viz_arguments, viz_session
 from rex_bt.viz.recorder import Recorder
 from rex_bt.world.scenario import load_scenario
 

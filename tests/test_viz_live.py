@@ -16,7 +16,7 @@ from rex_bt.viz.live import check_server, start_local_server
 
 SCRIPT = """
 import argparse, time
-from rex_bt.viz.cli_options import add_viz_arguments, viz_session
+from rex_bt.commands.viz_options import add_viz_arguments, viz_session
 p = argparse.ArgumentParser(); add_viz_arguments(p)
 with viz_session(p.parse_args(["--viz"])) as listeners:
     time.sleep(60)

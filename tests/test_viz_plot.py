@@ -10,8 +10,8 @@ from types import SimpleNamespace
 import pytest
 
 from rex_bt.interface import TimedMotion
-from rex_bt.run.event_kinds import MotionEvent, ReportEvent
-from rex_bt.run.events import Event
+from rex_bt.record.event_kinds import MotionEvent, ReportEvent
+from rex_bt.record.events import Event
 from rex_bt.viz.plot import PlotListener, write_plot
 from rex_bt.world.geometry import Cuboid
 
@@ -52,7 +52,7 @@ def test_plot_keeps_tools_volume_and_clearance_and_writes_a_png(tmp_path: Path) 
 
 def test_matplotlib_is_imported_only_to_draw() -> None:
     """Loading the run command and the plot module does not import matplotlib."""
-    code = ("import sys, rex_bt.commands.run, rex_bt.viz.plot, rex_bt.viz.cli_options; "
+    code = ("import sys, rex_bt.commands.run, rex_bt.viz.plot, rex_bt.commands.viz_options; "
             "print('matplotlib' in sys.modules)")
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                           cwd=ROOT, env={"PYTHONPATH": str(ROOT)}, check=True, timeout=60)

@@ -9,10 +9,10 @@ from typing import Any
 import numpy as np
 import pytest
 
+from rex_bt.record.tree_data import tree_shape
 from rex_bt.run.trees import create_rex_tree
 from rex_bt.safety.guards import create_guards
 from rex_bt.viz.chromium import chromium_path
-from rex_bt.viz.tree_data import tree_shape
 from tests.test_viz_browser import EVENTS, recording  # noqa: F401  (the shared fixture)
 
 playwright_sync = pytest.importorskip("playwright.sync_api")

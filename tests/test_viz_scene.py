@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from rex_bt.machine import Machine
+from rex_bt.record.events import Event
 from rex_bt.run.config import RunConfig
-from rex_bt.run.events import Event
 from rex_bt.run.runner import PAPER_EXAMPLE, run_scenario
 from rex_bt.sim.site import SimulatedSite
 from rex_bt.viz.recorder import Recorder

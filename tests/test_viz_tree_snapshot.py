@@ -5,7 +5,7 @@ from __future__ import annotations
 import py_trees
 from py_trees.common import Status
 
-from rex_bt.viz.tree_data import STATUS_LETTER, preorder, tree_snapshot
+from rex_bt.record.tree_data import STATUS_LETTER, preorder, tree_snapshot
 
 
 def _reference(root: py_trees.behaviour.Behaviour) -> tuple[str, dict[str, str]]:

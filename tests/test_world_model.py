@@ -6,7 +6,8 @@ import pytest
 
 from rex_bt.interface import Detection
 from rex_bt.world.geometry import Cuboid
-from rex_bt.world_model import Domain, KnownObject, WorldModel
+from rex_bt.world_model.model import WorldModel
+from rex_bt.world_model.objects import Domain, KnownObject
 
 SITE = Cuboid((0.0, 0.0, -1.524), (1.524, 1.524, 0.0))
 MAP_TARGET = Cuboid((0.0, 0.85, -1.27), (1.524, 0.95, -1.17))

@@ -11,7 +11,8 @@ from pathlib import Path
 from rex_bt.interface import Detection, Observation
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world.scenario import load_scenario
-from rex_bt.world_model import WorldModel
+from rex_bt.world_model.model import WorldModel
+from rex_bt.world_model.preplan import from_preplan
 
 WORLDS = Path(__file__).resolve().parent.parent / "worlds"
 FT, IN = 0.3048, 0.0254
@@ -21,7 +22,7 @@ SIGMA_M, CONFUSION = 0.00635, 0.1  # a realistic close view's figures
 def _model() -> WorldModel:
     """The preplan as keyhole makes it: a scan or a close view may find the target 4 ft off."""
     spec = load_scenario(WORLDS / "decoy_at_drawn_line.yaml").spec
-    return WorldModel.from_preplan(spec, map_search_m=48 * IN, min_confidence=0.9,
+    return from_preplan(spec, map_search_m=48 * IN, min_confidence=0.9,
                                    search_reach_m=48 * IN)
 
 

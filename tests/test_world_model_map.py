@@ -8,7 +8,10 @@ from pathlib import Path
 from rex_bt.interface import Detection
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world.scenario import load_scenario
-from rex_bt.world_model import AS_MAPPED, WorldModel, displaced_from_map
+from rex_bt.world_model.matching import displaced_from_map
+from rex_bt.world_model.model import WorldModel
+from rex_bt.world_model.objects import AS_MAPPED
+from rex_bt.world_model.preplan import from_preplan
 
 WORLDS = Path(__file__).resolve().parent.parent / "worlds"
 FT, IN = 0.3048, 0.0254
@@ -16,7 +19,7 @@ FT, IN = 0.3048, 0.0254
 
 def _model(search_m: float) -> WorldModel:
     """The map-off world's preplan: the target drawn 1 ft off its line, claiming 3 in."""
-    return WorldModel.from_preplan(load_scenario(WORLDS / "map_off_target.yaml").spec, search_m)
+    return from_preplan(load_scenario(WORLDS / "map_off_target.yaml").spec, search_m)
 
 
 def _true_target() -> Cuboid:
@@ -75,7 +78,7 @@ def test_a_different_kind_of_thing_is_not_the_record() -> None:
 
 def test_map_only_records_are_believed_possible() -> None:
     """A phantom record enters the preplan as a suspected obstruction like any mapped one."""
-    model = WorldModel.from_preplan(load_scenario(WORLDS / "phantom_and_plastic.yaml").spec)
+    model = from_preplan(load_scenario(WORLDS / "phantom_and_plastic.yaml").spec)
     assert model.objects["old_drain"].status == "suspected"
     assert model.objects["old_drain"].role == "obstruction"
 

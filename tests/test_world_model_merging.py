@@ -6,7 +6,8 @@ import pytest
 
 from rex_bt.interface import Detection
 from rex_bt.world.geometry import Cuboid
-from rex_bt.world_model import KnownObject, WorldModel
+from rex_bt.world_model.model import WorldModel
+from rex_bt.world_model.objects import KnownObject
 
 SITE = Cuboid((0.0, 0.0, -1.524), (1.524, 1.524, 0.0))
 PIPE_LEFT = Cuboid((0.0, 0.70, -0.80), (0.70, 0.80, -0.70))  # a pipe seen over x 0..0.7 m

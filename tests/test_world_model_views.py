@@ -4,7 +4,8 @@ from __future__ import annotations
 
 from rex_bt.interface import Detection
 from rex_bt.world.geometry import Cuboid
-from rex_bt.world_model import KnownObject, WorldModel
+from rex_bt.world_model.model import WorldModel
+from rex_bt.world_model.objects import KnownObject
 
 SITE = Cuboid((0.0, 0.0, -2.0), (2.0, 2.0, 0.0))
 # A pipe along x, 0.25 m square, known from one radar sweep (values exact in binary).

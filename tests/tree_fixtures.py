@@ -8,9 +8,9 @@ from pathlib import Path
 import py_trees
 
 from rex_bt.behaviours.context import RunContext
+from rex_bt.record.events import EventBus
+from rex_bt.run.build import build_context
 from rex_bt.run.config import RunConfig
-from rex_bt.run.events import EventBus
-from rex_bt.run.runner import build_context
 from rex_bt.run.trees import create_rex_tree
 from rex_bt.world.scenario import load_scenario_text
 

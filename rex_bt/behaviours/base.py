@@ -10,8 +10,8 @@ from py_trees.common import Access
 from rex_bt.behaviours.activities import ACTIVITIES
 from rex_bt.behaviours.context import RunContext
 from rex_bt.knowledge.fallbacks import Attempt
-from rex_bt.knowledge.vocabulary import ActivityName, PathName
-from rex_bt.run.event_kinds import BlackboardEvent
+from rex_bt.record.event_kinds import BlackboardEvent
+from rex_bt.vocabulary import ActivityName, PathName
 
 
 class RexBehaviour(py_trees.behaviour.Behaviour):

@@ -7,7 +7,7 @@ from typing import ClassVar
 from py_trees.common import Access, Status
 
 from rex_bt.behaviours.base import RexBehaviour
-from rex_bt.knowledge.vocabulary import ActivityName, PathName
+from rex_bt.vocabulary import ActivityName, PathName
 
 
 class PathEnabled(RexBehaviour):

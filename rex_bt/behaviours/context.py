@@ -13,20 +13,21 @@ from rex_bt.knowledge.decisions import Decision
 from rex_bt.knowledge.evaluation import Knowledge
 from rex_bt.knowledge.fallbacks import Attempt
 from rex_bt.knowledge.risk import StrikeRisk
-from rex_bt.knowledge.vocabulary import ActivityName, PathName
 from rex_bt.machine import Machine, TimedMotion
-from rex_bt.run.config import MAX_TICK_S
-from rex_bt.run.event_kinds import MotionEvent, StepEvent, WorldModelEvent, box
-from rex_bt.run.events import EventBus
-from rex_bt.run.results import Outcome, Step, Strike
-from rex_bt.run.tally import Tally
+from rex_bt.record.bounds import MAX_TICK_S
+from rex_bt.record.event_kinds import MotionEvent, StepEvent, WorldModelEvent, box
+from rex_bt.record.events import EventBus
+from rex_bt.record.results import Outcome, Step, Strike
+from rex_bt.record.tally import Tally
 from rex_bt.safety.interrupted import Interrupted
 from rex_bt.safety.monitor import SafetyMonitor
 from rex_bt.strategies import Piece, Strategy
+from rex_bt.vocabulary import ActivityName, PathName
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world.scenario_types import SiteSpec
 from rex_bt.world.units import format_ft_in
-from rex_bt.world_model import ModelChange, WorldModel
+from rex_bt.world_model.model import WorldModel
+from rex_bt.world_model.objects import ModelChange
 
 _RUN_IDS = itertools.count()  # each run's blackboard keys live in a namespace of their own
 
@@ -62,6 +63,8 @@ class RunContext:
     halt_overhead_s: float | None = None  # simulated time halts cost (None: never halted) [s]
     halt_q: tuple[float, ...] | None = None  # the arm where a halt stowed it from
     strike: Strike | None = None  # the first strike: the run ends `struck` (issue 28)
+    # soil the reports say each tool removed [m^3]: the statistics a ground with no truth leaves
+    removed_m3_by_tool: dict[str, float] = field(default_factory=dict)
     risk: StrikeRisk | None = None  # the strike risk believed, command by command (issue 29)
     blackboard_ns: str = field(default_factory=lambda: f"/rex/run_{next(_RUN_IDS)}")
 

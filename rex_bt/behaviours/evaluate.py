@@ -8,8 +8,8 @@ from py_trees.common import Access, Status
 
 from rex_bt.behaviours.base import ActivityLeaf
 from rex_bt.knowledge.fallbacks import FALLBACK, Attempt
-from rex_bt.knowledge.vocabulary import ActivityName
-from rex_bt.run.event_kinds import TransitionEvent
+from rex_bt.record.event_kinds import TransitionEvent
+from rex_bt.vocabulary import ActivityName
 
 # An evaluation that gives up hands the verdict to the fallbacks of this activity first.
 GIVE_UP: dict[str, ActivityName] = {"unreachable": "secondary", "not_found": "scan"}

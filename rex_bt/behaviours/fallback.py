@@ -17,8 +17,8 @@ from rex_bt.knowledge.fallbacks import (
     episode,
     give_up_reason,
 )
-from rex_bt.knowledge.vocabulary import ActivityName
-from rex_bt.world_model import Domain
+from rex_bt.vocabulary import ActivityName
+from rex_bt.world_model.objects import Domain
 from robot.reach import parking_advice
 
 

@@ -7,8 +7,8 @@ from typing import ClassVar
 from py_trees.common import Access, Status
 
 from rex_bt.behaviours.base import RexBehaviour
-from rex_bt.run.event_kinds import OutcomeEvent, WorldModelEvent
-from rex_bt.world_model import WorldModel
+from rex_bt.record.event_kinds import OutcomeEvent, WorldModelEvent
+from rex_bt.world_model.preplan import from_preplan
 
 
 class Start(RexBehaviour):
@@ -39,7 +39,7 @@ class Preplan(RexBehaviour):
         """Build the world model from the map (inflated by its uncertainty), never the truth."""
         ctx = self.ctx
         rules = ctx.knowledge.rules
-        ctx.model = WorldModel.from_preplan(
+        ctx.model = from_preplan(
             ctx.scenario, rules.map_search_m, rules.identity_min_confidence,
             max(rules.map_search_m, rules.identity_search_band_m) if rules.identity_search
             else 0.0)

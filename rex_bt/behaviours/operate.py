@@ -26,17 +26,15 @@ from rex_bt.interface import (
     WorkReport,
 )
 from rex_bt.knowledge.fallbacks import Attempt
-from rex_bt.knowledge.risk import Look
-from rex_bt.knowledge.vocabulary import ActivityName
 from rex_bt.machine import Prepared, Unworkable
-from rex_bt.run.event_kinds import (
+from rex_bt.record.event_kinds import (
     CommandEvent,
     GuardEvent,
     HaltEvent,
     ReportEvent,
     ToolChangeEvent,
 )
-from rex_bt.run.results import Strike
+from rex_bt.record.results import Strike
 from rex_bt.safety.interrupted import (
     Interrupted,
     Resend,
@@ -46,7 +44,9 @@ from rex_bt.safety.interrupted import (
     zone_violation,
 )
 from rex_bt.strategies import Piece
+from rex_bt.vocabulary import ActivityName
 from rex_bt.world.geometry import Cuboid
+from rex_bt.world_model.looks import Look
 
 EPS_S = 1e-9
 NON_DESTRUCTIVE: ToolName = "secondary"  # the tool a command over the risk budget goes to
@@ -347,6 +347,8 @@ class Operate(ActivityLeaf):
             if strikes and ctx.strike is None:  # what was believed there before this report
                 ctx.strike = self._strike(strikes[0].region)
             changes = ctx.model.integrate(report.exposed, exposed=True)
+            removed = ctx.removed_m3_by_tool
+            removed[self.tool] = removed.get(self.tool, 0.0) + report.removed_m3
             ctx.bus.publish(ReportEvent("work", tuple(report.faults),
                                         removed_m3=round(report.removed_m3, 6),
                                         contacts=len(report.contacts), strikes=len(strikes),

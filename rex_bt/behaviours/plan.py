@@ -9,8 +9,8 @@ from py_trees.common import Access, Status
 from rex_bt.behaviours.base import ActivityLeaf
 from rex_bt.knowledge.decisions import Decision
 from rex_bt.knowledge.fallbacks import Attempt
-from rex_bt.knowledge.vocabulary import ActivityName
-from rex_bt.world_model import Domain
+from rex_bt.vocabulary import ActivityName
+from rex_bt.world_model.objects import Domain
 
 
 class Plan(ActivityLeaf):

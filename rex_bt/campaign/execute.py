@@ -21,8 +21,8 @@ from typing import Any
 from rex_bt.campaign.limits import RunLimitError, RunLimits, run_limited
 from rex_bt.campaign.plan import Task
 from rex_bt.errors import RexError, project_errors, strict_mode
+from rex_bt.record.results import RunStats
 from rex_bt.run.lifetime import PARENT_ENV
-from rex_bt.run.results import RunStats
 
 Row = dict[str, Any]
 # a campaign's runs are never resumed, so halt_overhead_s is no column of theirs

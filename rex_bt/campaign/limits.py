@@ -28,11 +28,11 @@ from types import FrameType
 from typing import TYPE_CHECKING, Any
 
 from rex_bt.errors import RexError
-from rex_bt.run.config import MAX_TICKS
+from rex_bt.record.bounds import MAX_TICKS
 
 if TYPE_CHECKING:
+    from rex_bt.record.results import RunResult
     from rex_bt.run.config import RunConfig
-    from rex_bt.run.results import RunResult
     from rex_bt.world.scenario_types import Scenario
 
 DEFAULT_RUN_TICKS = MAX_TICKS  # a run's own tick limit: the paper's run takes about 630

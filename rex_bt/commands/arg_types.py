@@ -6,6 +6,8 @@ import argparse
 import math
 from collections.abc import Callable
 
+from rex_bt.record.bounds import MAX_SEED
+
 
 def _number(text: str, want: str) -> float:
     try:  # ASCII only: float() and int() also read Arabic-Indic and other digits ('٥')
@@ -54,7 +56,7 @@ def positive(lo: float = 0.0, hi: float | None = None, unit: str = "") -> Callab
     return parse
 
 
-SEED = whole(0, 2**32 - 1, "a seed, a whole number")  # numpy's default_rng takes 0 .. 2^32-1 here
+SEED = whole(0, MAX_SEED, "a seed, a whole number")
 PORT = whole(0, 65535, "a TCP port")  # 0: the system picks a free one
 
 

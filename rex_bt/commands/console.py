@@ -13,8 +13,8 @@ DEFAULT_PORT = 8765
 def register(subparsers: Any) -> None:
     """Add `rex console`."""
     from rex_bt.commands.arg_types import PORT, SEED, positive, rules_help
+    from rex_bt.commands.safety_options import add_safety_arguments
     from rex_bt.console.pacing import SPEED_MAX_X, SPEED_MIN_X
-    from rex_bt.safety.cli_options import add_safety_arguments
 
     parser = subparsers.add_parser("console", help="serve the operator console on 127.0.0.1",
                                    description=__doc__)
@@ -39,10 +39,10 @@ def register(subparsers: Any) -> None:
 def console(args: argparse.Namespace) -> int:
     """Start meshcat, the run and the page; serve until Ctrl-C (every input checked first)."""
     from rex_bt.commands.run import check_run_outputs, resolve_world
+    from rex_bt.commands.safety_options import apply_safety_arguments
     from rex_bt.console.app import ConsoleRun
     from rex_bt.knowledge.rulebook import load_rulebook
     from rex_bt.run.config import DEFAULT_STRATEGY, check_strategy
-    from rex_bt.safety.cli_options import apply_safety_arguments
     from rex_bt.world.scenario import load_scenario
 
     check_strategy(args.strategy or DEFAULT_STRATEGY)  # before the port and the world

@@ -8,8 +8,8 @@ import sys
 from typing import Any
 
 from rex_bt.errors import RexError, printable
+from rex_bt.record.log import LogError, read_log
 from rex_bt.report import format_report, result_from_events, result_from_json, site_of_log
-from rex_bt.run.log import LogError, read_log
 
 NAME = "report"
 

@@ -14,13 +14,13 @@ from typing import Any, TextIO
 
 from rex_bt.commands import replay
 from rex_bt.commands.arg_types import SEED, rules_help
+from rex_bt.commands.safety_options import add_safety_arguments, apply_safety_arguments
+from rex_bt.commands.viz_options import ResultHolder, add_viz_arguments, viz_session
 from rex_bt.errors import WorldFileError
+from rex_bt.record.log import LogWriter, make_header
+from rex_bt.record.results import RunResult
 from rex_bt.report import format_report, result_from_json
 from rex_bt.run.config import DEFAULT_STRATEGY, check_strategy
-from rex_bt.run.log import LogWriter, make_header
-from rex_bt.run.results import RunResult
-from rex_bt.safety.cli_options import add_safety_arguments, apply_safety_arguments
-from rex_bt.viz.cli_options import ResultHolder, add_viz_arguments, viz_session
 
 DEFAULT_RULEBOOK = "paper1985"
 

@@ -19,9 +19,9 @@ from rex_bt.console.pacing import Pacer, check_speed
 from rex_bt.console.record import RunRecord
 from rex_bt.console.state import ConsoleState
 from rex_bt.knowledge.rulebook import SHIPPED
+from rex_bt.record.events import Event, Listener
+from rex_bt.record.results import RunResult
 from rex_bt.run.config import RunConfig
-from rex_bt.run.events import Event, Listener
-from rex_bt.run.results import RunResult
 from rex_bt.safety.operator import Operator
 from rex_bt.viz.loopback import HOST, loopback_hosts
 from rex_bt.world.scenario_types import Scenario

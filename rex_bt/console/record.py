@@ -12,9 +12,9 @@ from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
-from rex_bt.run.events import Event
-from rex_bt.run.log import LogWriter, make_header
-from rex_bt.run.results import RunResult
+from rex_bt.record.events import Event
+from rex_bt.record.log import LogWriter, make_header
+from rex_bt.record.results import RunResult
 from rex_bt.world.scenario_types import Scenario
 
 

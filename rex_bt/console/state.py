@@ -5,7 +5,7 @@ from __future__ import annotations
 import threading
 from typing import Any
 
-from rex_bt.run.event_kinds import (
+from rex_bt.record.event_kinds import (
     GuardEvent,
     HaltEvent,
     OutcomeEvent,
@@ -15,7 +15,7 @@ from rex_bt.run.event_kinds import (
     TreeShapeEvent,
     TreeStatusEvent,
 )
-from rex_bt.run.events import Event
+from rex_bt.record.events import Event
 
 # outcomes that leave the next move to a person, and what the page says of each (issue 28)
 DECIDE = {

@@ -19,7 +19,7 @@ import meshcat.geometry as g
 import numpy as np
 import numpy.typing as npt
 
-from rex_bt.run.event_kinds import MotionEvent
+from rex_bt.record.event_kinds import MotionEvent
 from rex_bt.viz.listener import SceneListener
 from rex_bt.viz.live import FRAME_S, LiveSink
 

@@ -6,8 +6,8 @@ from rex_bt.knowledge.evaluation import Knowledge, Transition
 from rex_bt.knowledge.keyhole import KeyholePlanner
 from rex_bt.knowledge.planning import Planner, ToolSizes
 from rex_bt.knowledge.rulebook import Rulebook
-from rex_bt.run.tally import Tally
-from rex_bt.world_model import WorldModel
+from rex_bt.record.tally import Tally
+from rex_bt.world_model.model import WorldModel
 
 
 class KeyholeKnowledge(Knowledge):

@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from rex_bt.interface import Heading
-from rex_bt.knowledge.vocabulary import DecisionActivity
+from rex_bt.vocabulary import DecisionActivity
 from rex_bt.world.geometry import Cuboid
 
 SLIT_RULE = "keyhole::slit"  # the air-knife slit before the auger: it exposes nothing of the target

@@ -9,14 +9,15 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from rex_bt.knowledge.decisions import SLIT_RULE, Decision
-from rex_bt.knowledge.identity import describe_view
 from rex_bt.knowledge.planning import Planner
 from rex_bt.knowledge.site_frame import uncovered_spans
 from rex_bt.knowledge.verification import look_at, rivals
-from rex_bt.knowledge.vocabulary import ActivityName, PathName, TransitionOutcome
+from rex_bt.vocabulary import ActivityName, PathName, TransitionOutcome
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world.units import format_ft_in
-from rex_bt.world_model import ModelChange, WorldModel
+from rex_bt.world_model.identity import describe_view
+from rex_bt.world_model.model import WorldModel
+from rex_bt.world_model.objects import ModelChange
 
 BARE_SLACK_FRACTION = 0.02  # of the target's length the close view may leave unseen bare
 BELOW_BOTTOM_M = 0.0254  # a clear-up reaches this far below the target's bottom [m]

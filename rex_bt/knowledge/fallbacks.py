@@ -17,10 +17,11 @@ from rex_bt.interface import Heading
 from rex_bt.knowledge.decisions import SLIT_RULE, Decision
 from rex_bt.knowledge.planning import Planner
 from rex_bt.knowledge.site_frame import uncovered_spans
-from rex_bt.knowledge.vocabulary import ActivityName, DecisionActivity, TransitionOutcome
+from rex_bt.vocabulary import ActivityName, DecisionActivity, TransitionOutcome
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world.units import m_to_in
-from rex_bt.world_model import LOCATE_SIGMAS, WorldModel
+from rex_bt.world_model.model import WorldModel
+from rex_bt.world_model.objects import LOCATE_SIGMAS
 
 FALLBACK = "fallback::"
 SCAN_CLOSE_STANDOFF_M = 0.02  # the closest the array may sweep over the soil [m]

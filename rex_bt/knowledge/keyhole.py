@@ -20,11 +20,11 @@ from rex_bt.knowledge.rulebook import Rulebook
 from rex_bt.knowledge.selp import _merge_and_number
 from rex_bt.knowledge.site_frame import TargetFrame, lance_wide, merge_along
 from rex_bt.knowledge.trench import AugerBlock, Span, Station, Zone, auger_blocks
-from rex_bt.run.tally import Tally
+from rex_bt.record.tally import Tally
 from rex_bt.strategies import _subtract
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world.units import m_to_in
-from rex_bt.world_model import WorldModel
+from rex_bt.world_model.model import WorldModel
 
 MIN_PIECE_M = 0.01  # air-knife pieces thinner than this are left (they hold no shell cell) [m]
 SCAN_TRENCH_WALL_MARGIN_M = 0.15  # the scanner housing's clearance from the trench walls [m]

@@ -8,10 +8,10 @@ from rex_bt.knowledge.decisions import Decision
 from rex_bt.knowledge.rulebook import Rulebook
 from rex_bt.knowledge.selp import plan_secondary
 from rex_bt.knowledge.site_frame import TargetFrame, uncovered_spans
-from rex_bt.run.tally import Tally
+from rex_bt.record.tally import Tally
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world.units import m_to_in
-from rex_bt.world_model import WorldModel
+from rex_bt.world_model.model import WorldModel
 
 
 @dataclass(frozen=True)

@@ -34,6 +34,7 @@ import numpy.typing as npt
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world.scenario_types import SensorSpec
 from rex_bt.world.sensor_sheet import detection_probability, ideal_sees
+from rex_bt.world_model.looks import Look
 
 IN_M = 0.0254
 GRID_STEP_M = IN_M  # the prior's lines are placed on a 1 in grid, across and in depth [m]
@@ -43,15 +44,6 @@ PRIOR_SECTIONS_M = (2 * IN_M, 4 * IN_M, 6 * IN_M, 8 * IN_M)
 PRIOR_KINDS: tuple[tuple[str, float], ...] = tuple(
     (m, s) for m in PRIOR_MATERIALS for s in PRIOR_SECTIONS_M)
 TOP_CONTRIBUTORS = 3  # how many of the largest contributions the listing names
-
-
-@dataclass(frozen=True)
-class Look:
-    """One scan as it was made: its footprint, the array's height and the sensors that worked."""
-
-    footprint: Cuboid
-    sensor_z_m: float
-    sensors: tuple[str, ...]
 
 
 @dataclass(frozen=True)

@@ -10,7 +10,7 @@ from dataclasses import dataclass
 
 from rex_bt.interface import Heading
 from rex_bt.knowledge.site_frame import TargetFrame
-from rex_bt.run.tally import Tally
+from rex_bt.record.tally import Tally
 from rex_bt.world.geometry import Cuboid
 
 

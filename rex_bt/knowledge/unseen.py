@@ -20,7 +20,8 @@ from rex_bt.knowledge.rulebook import Rulebook
 from rex_bt.knowledge.site_frame import TargetFrame
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world.units import m_to_in
-from rex_bt.world_model import AS_MAPPED, WorldModel
+from rex_bt.world_model.model import WorldModel
+from rex_bt.world_model.objects import AS_MAPPED
 
 __all__ = ["SLIT_RULE", "LookRules", "count_last_scan", "deeper_rescan", "empty_looks",
            "extend_crossings", "slit_decision"]

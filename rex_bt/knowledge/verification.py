@@ -17,12 +17,13 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 
 from rex_bt.knowledge.decisions import Decision
-from rex_bt.knowledge.identity import long_axis
 from rex_bt.knowledge.rulebook import Rulebook
 from rex_bt.knowledge.site_frame import TargetFrame
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world.units import m_to_in
-from rex_bt.world_model import AS_MAPPED, KnownObject, WorldModel
+from rex_bt.world_model.identity import long_axis
+from rex_bt.world_model.model import WorldModel
+from rex_bt.world_model.objects import AS_MAPPED, KnownObject
 
 BEYOND_BELIEVED = 2.5  # rivals are looked for this many times as far off as the believed line
 UNSEEN_CHANCE = 0.3  # that sensors which may miss missed the target where the map draws it

@@ -6,8 +6,8 @@ import itertools
 from collections.abc import Sequence
 from typing import Any, NamedTuple
 
+from rex_bt.record.results import RunResult
 from rex_bt.report.text import format_duration
-from rex_bt.run.results import RunResult
 
 STRATEGY_ORDER = ("element", "sequence", "volume")
 AGREEMENT_POINTS = 0.5  # excavated % and primary % must agree within this across strategies

@@ -5,8 +5,8 @@ from __future__ import annotations
 import math
 import textwrap
 
+from rex_bt.record.results import RunResult, Step
 from rex_bt.report.text import format_duration, format_length, format_pct
-from rex_bt.run.results import RunResult, Step
 from rex_bt.world.scenario_types import Site
 from rex_bt.world.units import FT_M
 
@@ -144,7 +144,8 @@ def format_stats(result: RunResult, site: Site | None = None) -> str:
          f"misplaced, {s.strikes_planner} planner"),
         ("min clearance", format_length(s.min_clearance_m)
          + ("" if s.min_clearance_m is not None else " (the primary never worked)")),
-        ("target exposed", format_pct(s.target_exposed_pct)),
+        ("target exposed", format_pct(s.target_exposed_pct) if s.target_exposed_pct is not None
+         else "unknown (the ground tells no truth)"),
         ("truly exposed", "yes" if s.true_exposed else "no"),
         ("strike risk", _risk(result)),
         ("simulated time", format_duration(s.sim_time_s)),

@@ -8,7 +8,7 @@ from pathlib import Path
 from typing import Any, cast, get_args
 
 from rex_bt.errors import RexError
-from rex_bt.run.event_kinds import (
+from rex_bt.record.event_kinds import (
     CommandEvent,
     OutcomeEvent,
     ReportEvent,
@@ -16,9 +16,9 @@ from rex_bt.run.event_kinds import (
     ToolChangeEvent,
     WorldModelEvent,
 )
-from rex_bt.run.events import Event
-from rex_bt.run.log import LogError, RunLog, read_log
-from rex_bt.run.results import (
+from rex_bt.record.events import Event
+from rex_bt.record.log import LogError, RunLog, read_log
+from rex_bt.record.results import (
     STRIKE_CAUSE_KEYS,
     TRULY_EXPOSED_PCT,
     Outcome,

@@ -7,16 +7,27 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from rex_bt.errors import RexError
+from rex_bt.record.bounds import MAX_SEED, MAX_TICK_S, MAX_TICKS
 from rex_bt.strategies import STRATEGIES
 
 if TYPE_CHECKING:
+    from collections.abc import Callable
+
+    from rex_bt.interface import MonitoredGround
     from rex_bt.knowledge.rulebook import Rulebook
-    from rex_bt.run.state import SavedRun
+    from rex_bt.run.saved import SavedRun
+    from rex_bt.world.scenario_types import Scenario
 
 STRATEGY_NAMES = tuple(STRATEGIES)
 DEFAULT_STRATEGY = "volume"
-MAX_TICKS = 200_000  # a run with no outcome after this many ticks ends halted
-MAX_TICK_S = 5.0  # a tick never advances the simulated clock by more than this [s]
+
+
+def check_seed(seed: object, where: str = "seed") -> int:
+    """Return the seed, or raise a one-line RexError: a whole number from 0 to MAX_SEED."""
+    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed <= MAX_SEED:
+        raise RexError(f"{where}: expected a seed, a whole number from 0 to {MAX_SEED}, "
+                       f"found {seed!r}")
+    return seed
 
 
 def check_strategy(name: str) -> str:
@@ -51,6 +62,8 @@ class RunConfig:
         guards: with the safety guards (operator stop, gas, tool health, danger zone).
         state_path: where a halt saves the run (None: not saved).
         resume: a saved, halted run to carry on (its strategy and seed must be these).
+        ground: the ground factory, `(scenario, seed) -> MonitoredGround`; None is the
+            simulator (`rex_bt.run.build.simulated_ground`).
         strict: let a bug (not a REX error) in a leaf propagate instead of halting the run;
             None reads the REX_STRICT environment variable.
     """
@@ -64,6 +77,7 @@ class RunConfig:
     state_path: str | Path | None = None
     resume: SavedRun | None = None
     strict: bool | None = None
+    ground: Callable[[Scenario, int], MonitoredGround] | None = None
 
     def __post_init__(self) -> None:
         check_strategy(self.strategy)

@@ -15,15 +15,10 @@ from py_trees.common import Status
 
 from rex_bt.behaviours.context import RunContext
 from rex_bt.errors import project_errors, strict_mode
-from rex_bt.interface import CountingLink
-from rex_bt.knowledge.choose import make_knowledge
-from rex_bt.knowledge.identity import describe_view, match
-from rex_bt.knowledge.planning import ToolSizes
+from rex_bt.interface import DESTRUCTIVE_TOOLS, MonitoredGround
 from rex_bt.knowledge.risk import StrikeRisk
-from rex_bt.knowledge.rulebook import Rulebook, load_rulebook
-from rex_bt.machine import Machine
-from rex_bt.run.config import RunConfig
-from rex_bt.run.event_kinds import (
+from rex_bt.oracle import TruthOracle, oracle_of
+from rex_bt.record.event_kinds import (
     ExceptionEvent,
     HaltEvent,
     OutcomeEvent,
@@ -32,24 +27,23 @@ from rex_bt.run.event_kinds import (
     TreeShapeEvent,
     TreeStatusEvent,
 )
-from rex_bt.run.events import EventBus, Listener
-from rex_bt.run.results import TRULY_EXPOSED_PCT, RunResult, RunStats
-from rex_bt.run.state import STATE_VERSION, SavedRun, resume_context, save_state
-from rex_bt.run.tally import Tally
+from rex_bt.record.events import EventBus, Listener
+from rex_bt.record.results import TRULY_EXPOSED_PCT, RunResult, RunStats
+from rex_bt.record.tree_data import preorder_nodes, snapshot_of, tree_shape
+from rex_bt.run.build import build_context, watch_beliefs
+from rex_bt.run.config import RunConfig
+from rex_bt.run.halting import guard_halted, halt_reason, handle_halt, safe_state
+from rex_bt.run.resume import resume_context
+from rex_bt.run.saved import SavedRun
+from rex_bt.run.state import STATE_VERSION, save_state
 from rex_bt.run.trees import create_rex_tree
-from rex_bt.safety.faults import FaultSchedule
 from rex_bt.safety.guards import create_guards
-from rex_bt.safety.halting import guard_halted, halt_reason, handle_halt, safe_state
-from rex_bt.safety.monitor import SafetyMonitor
 from rex_bt.safety.operator import Operator
-from rex_bt.safety.sensed_site import SensedSite
-from rex_bt.sim.site import SimulatedSite
-from rex_bt.strategies import make_strategy
-from rex_bt.viz.tree_data import preorder_nodes, snapshot_of, tree_shape
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world.scenario import load_scenario
 from rex_bt.world.scenario_types import Scenario
-from rex_bt.world_model import WorldModel
+from rex_bt.world_model.identity import describe_view, match
+from rex_bt.world_model.model import WorldModel
 
 _HERE = Path(__file__).resolve().parent.parent  # the rex_bt package
 # the repository's worlds/ (a checkout or an editable install), else the copy a wheel carries
@@ -59,44 +53,6 @@ PAPER_EXAMPLE = next(
                  _HERE / "worlds" / "paper_example.yaml") if p.is_file()),
     _HERE.parent / "worlds" / "paper_example.yaml",
 )
-def build_context(
-    scenario: Scenario, config: RunConfig, bus: EventBus
-) -> tuple[RunContext, SimulatedSite]:
-    """Everything a run needs; the ground is returned apart, for the report's truth metrics."""
-    # a campaign's worker is handed the parsed rulebook (its file need not exist there)
-    rules = config.rules
-    rulebook = rules if isinstance(rules, Rulebook) else load_rulebook(rules)
-    ground = SimulatedSite(scenario, config.seed)
-    spec = scenario.spec  # all the supervisor may know; the truth stays with the ground
-    schedule = FaultSchedule.of(scenario)  # `stop` and `person`; the ground honours the rest
-    tally = Tally()
-    t = spec.tools
-    sizes = ToolSizes(
-        (t.primary.reach_x_m, t.primary.reach_y_m, t.primary.reach_z_m),
-        (t.secondary.reach_x_m, t.secondary.reach_y_m, t.secondary.reach_z_m),
-        t.primary.tolerance_m,
-        (t.scanner.head_x_m, t.scanner.head_y_m),
-        t.scanner.standoff_m,
-        min(s.accuracy_m for s in t.scanner.sensors),
-        spec.sensors_may_miss,
-    )
-    ctx = RunContext(
-        scenario=spec,
-        knowledge=make_knowledge(rulebook, sizes, tally),
-        strategy=make_strategy(config.strategy),
-        machine=Machine(spec, blend_waypoints=rulebook.blend_waypoints),
-        link=CountingLink(SensedSite(ground, schedule)),
-        safety=SafetyMonitor(schedule),
-        bus=bus,
-        tally=tally,
-        model=WorldModel(spec.site.bounds, spec.target_name),
-        max_tick_s=config.max_tick_s,
-        risk=StrikeRisk(spec.site.bounds, spec.tools.scanner.sensors, spec.sensors_may_miss,
-                        spec.surveyed_attenuation_db_per_m, rulebook.risk_lines_per_m2),
-    )
-    return ctx, ground
-
-
 def run_scenario(
     scenario: Scenario,
     config: RunConfig = DEFAULT_CONFIG,
@@ -238,14 +194,6 @@ def _ticker(tree: py_trees.trees.BehaviourTree) -> Callable[[], None]:
     return tick
 
 
-def watch_beliefs(ground: SimulatedSite, ctx: RunContext) -> None:
-    """Let the ground tell a planner's strike from a sensing one: what the supervisor believes."""
-    zone_m = ctx.knowledge.rules.tolerance_zone_m
-    ground.watch_beliefs(
-        lambda: tuple(o.envelope.inflated(zone_m) for o in ctx.model.objects.values())
-    )
-
-
 def run_world(
     world: str | Path,
     config: RunConfig = DEFAULT_CONFIG,
@@ -273,36 +221,15 @@ def run_world(
 
 
 def _result(
-    scenario: Scenario, strategy: str, seed: int, ctx: RunContext, ground: SimulatedSite,
+    scenario: Scenario, strategy: str, seed: int, ctx: RunContext, ground: MonitoredGround,
     ticks: int,
 ) -> RunResult:
-    metrics = ground.metrics()
-    clearance = metrics.min_primary_clearance_m
-    stats = RunStats(
-        clips=ctx.tally.clips,
-        passed=ctx.link.passed,
-        extensions=ctx.tally.extensions,
-        excavated_pct=metrics.excavated_pct,
-        primary_pct=metrics.primary_pct,
-        strikes=metrics.strikes,
-        min_clearance_m=clearance if math.isfinite(clearance) else None,
-        target_exposed_pct=metrics.target_exposed_pct,
-        sim_time_s=ctx.clock_s,
-        tool_changes=ctx.machine.tool_changes,
-        ticks=ticks,
-        model_disagreement_m=model_disagreement(ctx.model, ground.true_object_bounds()),
-        floor_pct=metrics.floor.pct if metrics.floor is not None else None,
-        time_floor_s=metrics.floor.time_s if metrics.floor is not None else None,
-        halt_overhead_s=ctx.halt_overhead_s,
-        strikes_undetected=metrics.strikes_by_cause.get("undetected", 0),
-        strikes_misplaced=metrics.strikes_by_cause.get("misplaced", 0),
-        strikes_planner=metrics.strikes_by_cause.get("planner", 0),
-        true_exposed=metrics.target_exposed_pct >= TRULY_EXPOSED_PCT,
-        predicted_strike_risk=ctx.risk.probability if ctx.risk is not None else 0.0,
-    )
+    truth = oracle_of(ground)
+    stats = _stats(ctx, ticks, truth)
     strike = ctx.strike
-    if strike is not None and metrics.first_strike is not None:
-        strike = replace(strike, true_object=metrics.first_strike.name)
+    first = truth.metrics().first_strike if truth is not None else None
+    if strike is not None and first is not None:
+        strike = replace(strike, true_object=first.name)
     return RunResult(
         world=scenario.source,
         strategy=strategy,
@@ -315,6 +242,51 @@ def _result(
         exposure_evidence=exposure_evidence(ctx.model),
         strike=strike,
         strike_risk=strike_risk(ctx.risk),
+    )
+
+
+def _stats(ctx: RunContext, ticks: int, truth: TruthOracle | None) -> RunStats:
+    """The statistics: the supervisor's own counts, and the truth's where the ground has one."""
+    known = RunStats(
+        clips=ctx.tally.clips,
+        passed=ctx.link.passed,
+        extensions=ctx.tally.extensions,
+        excavated_pct=0.0,
+        primary_pct=0.0,
+        strikes=0,
+        min_clearance_m=None,
+        target_exposed_pct=None,
+        sim_time_s=ctx.clock_s,
+        tool_changes=ctx.machine.tool_changes,
+        ticks=ticks,
+        model_disagreement_m=None,
+        halt_overhead_s=ctx.halt_overhead_s,
+        true_exposed=None,
+        predicted_strike_risk=ctx.risk.probability if ctx.risk is not None else 0.0,
+    )
+    if truth is None:  # what the supervisor's reports say it removed and struck
+        removed = ctx.removed_m3_by_tool
+        total = sum(removed.values())
+        destructive = sum(v for tool, v in removed.items() if tool in DESTRUCTIVE_TOOLS)
+        return replace(known, excavated_pct=100.0 * total / ctx.scenario.site.bounds.volume,
+                       primary_pct=100.0 * destructive / total if total > 0 else 0.0,
+                       strikes=int(ctx.strike is not None))
+    metrics = truth.metrics()
+    clearance = metrics.min_primary_clearance_m
+    return replace(
+        known,
+        excavated_pct=metrics.excavated_pct,
+        primary_pct=metrics.primary_pct,
+        strikes=metrics.strikes,
+        min_clearance_m=clearance if math.isfinite(clearance) else None,
+        target_exposed_pct=metrics.target_exposed_pct,
+        model_disagreement_m=model_disagreement(ctx.model, truth.true_object_bounds()),
+        floor_pct=metrics.floor.pct if metrics.floor is not None else None,
+        time_floor_s=metrics.floor.time_s if metrics.floor is not None else None,
+        strikes_undetected=metrics.strikes_by_cause.get("undetected", 0),
+        strikes_misplaced=metrics.strikes_by_cause.get("misplaced", 0),
+        strikes_planner=metrics.strikes_by_cause.get("planner", 0),
+        true_exposed=metrics.target_exposed_pct >= TRULY_EXPOSED_PCT,
     )
 
 

@@ -22,19 +22,18 @@ import json
 import os
 import stat
 import tempfile
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, BinaryIO
 
-from rex_bt.behaviours.context import RunContext
-from rex_bt.run.event_kinds import ResumeEvent
-from rex_bt.run.events import EventBus
+from rex_bt.record.events import EventBus
+from rex_bt.run.saved import SavedRun
 from rex_bt.run.state_codec import StateError, build_graph, check_graph, encode_graph
 from rex_bt.run.state_values import check_saved
 from rex_bt.sim.site import SimulatedSite
 
 STATE_FORMAT = "rex-state"
-STATE_VERSION = 3  # 2: events hold typed payloads; 3: a re-sent rest keeps its passes and motions
+STATE_VERSION = 4  # 2: typed event payloads; 3: a re-sent rest keeps its passes and motions;
+# 4: the run's record in rex_bt.record, the ground's own monitoring sensors (issue 23)
 MAX_STATE_BYTES = 256 * 2**20  # a saved paper run is about 1 MB
 # JSON nodes: a saved paper run has 50k-100k, a run paused to the tick limit about 5 M (some 25 a
 # tick in its log). Decoded, a node costs 50-200 bytes where the file spends 2 ("0,"), so bytes
@@ -42,25 +41,15 @@ MAX_STATE_BYTES = 256 * 2**20  # a saved paper run is about 1 MB
 MAX_STATE_NODES = 6_000_000
 _READ_CHUNK = 8 * 2**20
 _SEPARATORS = (b",", b":", b"[", b"{")  # every JSON node but the first follows one of these
-__all__ = ["STATE_FORMAT", "STATE_VERSION", "SavedRun", "StateError", "load_state",
-           "resume_context", "save_state"]
-
-
-@dataclass
-class SavedRun:
-    """A halted run: the supervisor's context, the ground, and how far the loop had come."""
-
-    version: int
-    ctx: RunContext
-    ground: SimulatedSite
-    ticks: int
-    strategy: str
-    seed: int
+__all__ = ["STATE_FORMAT", "STATE_VERSION", "StateError", "load_state", "save_state"]
 
 
 def save_state(path: str | Path, saved: SavedRun) -> Path:
     """Write `saved` atomically (temp file + os.replace); listeners and the arm stay out."""
     target = Path(path)
+    if not isinstance(saved.ground, SimulatedSite):
+        raise StateError(f"{path}: a run on a {type(saved.ground).__name__} cannot be saved "
+                         "(only the simulated ground is data)")
     bus, machine = saved.ctx.bus, saved.ctx.machine
     arm = machine.arm
     machine.arm = None  # type: ignore[assignment]
@@ -143,8 +132,8 @@ def load_state(path: str | Path) -> SavedRun:
     body = doc.get("run")
     try:
         check_graph(body)
-        if not (isinstance(body, dict) and body.get("$obj") == "rex_bt.run.state.SavedRun"):
-            raise StateError("run: expected a saved run (rex_bt.run.state.SavedRun)")
+        if not (isinstance(body, dict) and body.get("$obj") == "rex_bt.run.saved.SavedRun"):
+            raise StateError("run: expected a saved run (rex_bt.run.saved.SavedRun)")
         saved = build_graph(body)
     except StateError as err:
         raise StateError(f"{path}: not a valid REX state: {err}") from err
@@ -157,22 +146,3 @@ def load_state(path: str | Path) -> SavedRun:
     except StateError as err:
         raise StateError(f"{path}: not a valid REX state: {err}") from err
     return saved
-
-
-def resume_context(saved: SavedRun, bus: EventBus) -> tuple[RunContext, SimulatedSite, int]:
-    """The saved run's context on a new event bus: its log so far replayed to the new listeners."""
-    from rex_bt.safety.monitor import SafetyMonitor
-
-    ctx = saved.ctx
-    bus.replay(ctx.bus.events)
-    bus.t_s, bus.tick = ctx.clock_s, saved.ticks
-    ctx.bus = bus
-    if ctx.outcome == "halted":  # a fault's halt; an outcome the evaluation chose stays
-        ctx.outcome, ctx.reason = None, ""
-    if isinstance(ctx.safety, SafetyMonitor):
-        ctx.safety.clear_halt()
-    bus.publish(ResumeEvent("resumed from a saved state", saved.ticks))
-    from rex_bt.safety.halting import return_to_work
-
-    return_to_work(ctx)
-    return ctx, saved.ground, saved.ticks

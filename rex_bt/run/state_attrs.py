@@ -20,29 +20,27 @@ import numpy as np
 from rex_bt.interface import Locate, ScanReport, ToolName, WorkReport
 from rex_bt.knowledge.decisions import Decision
 from rex_bt.knowledge.fallbacks import Attempt
-from rex_bt.knowledge.identity import TargetRecord
 from rex_bt.knowledge.keyhole import KeyholePlanner
 from rex_bt.knowledge.planning import Planner, ToolSizes
-from rex_bt.knowledge.risk import Look
 from rex_bt.knowledge.rulebook import Rulebook
-from rex_bt.knowledge.vocabulary import PathName
-from rex_bt.run.events import Event
+from rex_bt.record.events import Event
+from rex_bt.record.tally import Tally
 from rex_bt.run.state_classes import (  # the field checks' own type tests
     StateError,
     _conforms,
 )
-from rex_bt.run.tally import Tally
-from rex_bt.safety.faults import FaultSchedule
-from rex_bt.safety.sensed_site import SensedSite
 from rex_bt.sim.floor import Floor
 from rex_bt.sim.metrics import ExposureShell, FirstStrike, GasModel
 from rex_bt.sim.site import SimulatedSite
 from rex_bt.sim.soil import SoilGrid
 from rex_bt.sim.truth import TrueObjects
 from rex_bt.strategies import Piece
+from rex_bt.vocabulary import PathName
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world.scenario_types import BuriedObject, GroundPhysics, Scenario
-from rex_bt.world_model import Domain, KnownObject, ModelChange, Rejected
+from rex_bt.world_model.identity import TargetRecord
+from rex_bt.world_model.looks import Look
+from rex_bt.world_model.objects import Domain, KnownObject, ModelChange, Rejected
 from robot.boxes import Box
 
 _PLANNER: dict[str, Any] = {
@@ -56,8 +54,7 @@ _KNOWLEDGE: dict[str, Any] = {"planner": Planner, "rules": Rulebook, "scans_done
 _STRATEGY: dict[str, Any] = {"_extended": dict[tuple[str, str], Cuboid]}
 
 ATTRIBUTE_TYPES: dict[str, dict[str, Any]] = {
-    "rex_bt.interface.CountingLink": {"_ground": SensedSite, "sent": int, "received": int},
-    "rex_bt.safety.sensed_site.SensedSite": {"site": SimulatedSite, "schedule": FaultSchedule},
+    "rex_bt.interface.CountingLink": {"_ground": SimulatedSite, "sent": int, "received": int},
     "rex_bt.knowledge.evaluation.Knowledge": _KNOWLEDGE,
     "rex_bt.knowledge.choose.KeyholeKnowledge": {**_KNOWLEDGE, "planner": KeyholePlanner},
     "rex_bt.knowledge.planning.Planner": _PLANNER,
@@ -72,7 +69,7 @@ ATTRIBUTE_TYPES: dict[str, dict[str, Any]] = {
         "rates": dict[str, float], "q": np.ndarray, "blend_waypoints": bool,
         "tool": ToolName | None, "tool_changes": int, "free_space": list[Box],
         "_no_fit": set[tuple[str, str, tuple[Cuboid, ...]]]},
-    "rex_bt.run.events.EventBus": {"_listeners": list, "events": list[Event],
+    "rex_bt.record.events.EventBus": {"_listeners": list, "events": list[Event],
                                    "_record": bool, "t_s": float, "tick": int},
     "rex_bt.sim.metrics.ExposureShell": {"cells": tuple[np.ndarray, ...], "count": int},
     "rex_bt.sim.metrics.GasModel": {"_leaks_at_s": list[float], "_peaks_ppm": list[float]},
@@ -92,7 +89,7 @@ ATTRIBUTE_TYPES: dict[str, dict[str, Any]] = {
     "rex_bt.strategies.ElementControl": _STRATEGY,
     "rex_bt.strategies.SequenceControl": _STRATEGY,
     "rex_bt.strategies.VolumeControl": _STRATEGY,
-    "rex_bt.world_model.WorldModel": {
+    "rex_bt.world_model.model.WorldModel": {
         "site": Cuboid, "map_search_m": float, "objects": dict[str, KnownObject],
         "target_name": str, "target_identified": bool, "domains": list[Domain],
         "operating": Domain | None, "_found": int, "worked": tuple[Cuboid, ...],

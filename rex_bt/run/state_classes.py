@@ -18,14 +18,14 @@ from typing import Any, cast
 import numpy as np
 
 from rex_bt.errors import RexError
-from rex_bt.run.event_kinds import KINDS
+from rex_bt.record.event_kinds import KINDS
 
 # module -> class names a state file may contain (everything a halted run's context and ground
 # hold; the pinocchio arm and the event listeners are left out and rebuilt on load)
 ALLOWED_NAMES: dict[str, tuple[str, ...]] = {
     "rex_bt.behaviours.context": ("RunContext",),
-    "rex_bt.run.events": ("Event", "EventBus"),
-    "rex_bt.run.event_kinds": tuple(sorted(cls.__name__ for cls in KINDS.values())),
+    "rex_bt.record.events": ("Event", "EventBus"),
+    "rex_bt.record.event_kinds": tuple(sorted(cls.__name__ for cls in KINDS.values())),
     "rex_bt.world.geometry": ("Cuboid", "TwoPoint"),
     "rex_bt.interface": ("CountingLink", "SiteSensors", "ScanCommand", "WorkCommand", "WorkPass",
                          "Detection", "Contact", "ScanReport", "WorkReport", "TimedMotion",
@@ -41,13 +41,12 @@ ALLOWED_NAMES: dict[str, tuple[str, ...]] = {
     "rex_bt.knowledge.site_frame": ("TargetFrame",),
     "rex_bt.knowledge.rulebook": ("Rulebook",),
     "rex_bt.machine": ("Machine",),
-    "rex_bt.run.results": ("Step", "Strike"),
-    "rex_bt.knowledge.identity": ("TargetRecord",),
-    "rex_bt.knowledge.risk": ("Contribution", "Look", "StrikeRisk"),
+    "rex_bt.record.results": ("Step", "Strike"),
+    "rex_bt.world_model.identity": ("TargetRecord",),
+    "rex_bt.knowledge.risk": ("Contribution", "StrikeRisk"),
     "rex_bt.safety.faults": ("FaultSchedule",),
     "rex_bt.safety.interrupted": ("Interrupted", "Resend"),
     "rex_bt.safety.monitor": ("GuardState", "SafetyMonitor"),
-    "rex_bt.safety.sensed_site": ("SensedSite",),
     "rex_bt.world.scenario_types": ("BuriedObject", "ExcavatorSpec", "Fault", "GroundPhysics",
                               "GroundTruth", "LocatorSpec", "MapRecord", "ScannerSpec", "Scenario",
                               "SensorSpec", "Site", "SiteSpec", "Tools", "Truck", "UtilityMap"),
@@ -56,10 +55,12 @@ ALLOWED_NAMES: dict[str, tuple[str, ...]] = {
     "rex_bt.sim.site": ("SimulatedSite",),
     "rex_bt.sim.soil": ("SoilGrid",),
     "rex_bt.sim.truth": ("TrueObjects",),
-    "rex_bt.run.state": ("SavedRun",),
+    "rex_bt.run.saved": ("SavedRun",),
     "rex_bt.strategies": ("ElementControl", "Piece", "SequenceControl", "VolumeControl"),
-    "rex_bt.run.tally": ("Tally",),
-    "rex_bt.world_model": ("Domain", "KnownObject", "Rejected", "WorldModel"),
+    "rex_bt.record.tally": ("Tally",),
+    "rex_bt.world_model.model": ("WorldModel",),
+    "rex_bt.world_model.objects": ("Domain", "KnownObject", "Rejected"),
+    "rex_bt.world_model.looks": ("Look",),
     "robot.boxes": ("Box",),
 }
 # classes whose own __getstate__ says what is state: the blackboard keys (RunContext), and the

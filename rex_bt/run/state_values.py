@@ -20,7 +20,6 @@ Any mismatch is a StateError naming the field and what was expected.
 
 from __future__ import annotations
 
-import argparse
 import math
 import re
 from dataclasses import replace
@@ -31,15 +30,17 @@ import yaml
 
 from rex_bt.errors import RexError, RulebookError, WorldFileError
 from rex_bt.knowledge.rulebook import Rulebook, parse_rulebook, rulebook_document
-from rex_bt.run.config import MAX_TICKS, RunConfig, check_strategy, check_tick_budget
+from rex_bt.record.bounds import MAX_TICKS
+from rex_bt.run.config import RunConfig, check_seed, check_strategy, check_tick_budget
 from rex_bt.run.state_classes import StateError
 from rex_bt.run.state_world import scenario_document
+from rex_bt.sim.site import SimulatedSite
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world.scenario import load_scenario_text
 from rex_bt.world.scenario_types import Scenario
 
 if TYPE_CHECKING:
-    from rex_bt.run.state import SavedRun
+    from rex_bt.run.saved import SavedRun
 
 _LINE = re.compile(r"^[^:]*:\d+: ")  # "source:line: " of a loader's message (our own document)
 BOUNDS_TOLERANCE_M = 1e-9  # a two-point object's faces, rounded on the way back
@@ -142,16 +143,14 @@ def _number(where: str, value: float, lo: float, hi: float) -> None:
 
 def check_header(saved: SavedRun) -> None:
     """The strategy, seed and ticks, with the checks `--strategy` and `--seed` have."""
-    from rex_bt.commands.arg_types import SEED
-
     try:
         check_strategy(saved.strategy)
     except RexError as err:
         raise StateError(f"run.strategy: {err}") from None
     try:
-        SEED(str(saved.seed))
-    except argparse.ArgumentTypeError as err:
-        raise StateError(f"run.seed: {err}") from None
+        check_seed(saved.seed, "run.seed")
+    except RexError as err:
+        raise StateError(str(err)) from None
     if not 0 <= saved.ticks <= MAX_TICKS:
         raise StateError(f"run.ticks: expected a whole number from 0 to {MAX_TICKS}, "
                          f"found {saved.ticks}")
@@ -159,11 +158,14 @@ def check_header(saved: SavedRun) -> None:
 
 def check_saved(saved: SavedRun) -> None:
     """Refuse (StateError, one line) a saved run whose values its inputs' checks would refuse."""
-    from rex_bt.run.events import EventBus
-    from rex_bt.run.runner import build_context
+    from rex_bt.record.events import EventBus
+    from rex_bt.run.build import build_context
 
     check_header(saved)
     ctx, ground = saved.ctx, saved.ground
+    if not isinstance(ground, SimulatedSite):  # the attribute types admit no other ground
+        raise StateError(f"run.ground: expected the simulated ground, "
+                         f"found {type(ground).__name__}")
     scenario = checked_world(ground.scenario)
     rules = checked_rules(ctx.knowledge.rules, "run.ctx.knowledge.rules")
     if ctx.knowledge.planner.rules is not rules:
@@ -188,7 +190,7 @@ def check_saved(saved: SavedRun) -> None:
     # what a run builds from its world and rulebook, built again from the checked ones
     fresh, site = build_context(scenario, RunConfig(strategy=saved.strategy, rules=rules,
                                                     seed=saved.seed), EventBus())
-    _check_ground(saved, site)
+    _check_ground(saved, ground, site)
     machine, new = ctx.machine, fresh.machine
     for name in ("site_box", "tool_change_s", "sweep_speed_m_s", "rates", "blend_waypoints"):
         _same(getattr(new, name), getattr(machine, name), f"run.ctx.machine.{name}")
@@ -242,7 +244,7 @@ def _planned_volume(obj: object) -> Cuboid | None:
     from rex_bt.interface import ScanCommand, WorkCommand
     from rex_bt.knowledge.decisions import Decision
     from rex_bt.strategies import Piece
-    from rex_bt.world_model import Domain
+    from rex_bt.world_model.objects import Domain
 
     if isinstance(obj, Piece | WorkCommand):
         return obj.volume
@@ -269,9 +271,8 @@ def _inside(volume: Cuboid, site: Cuboid) -> bool:
                                              strict=True))
 
 
-def _check_ground(saved: SavedRun, site: Any) -> None:
+def _check_ground(saved: SavedRun, ground: SimulatedSite, site: Any) -> None:
     """The saved ground's world-made parts equal a new ground's; its progress fits its grid."""
-    ground = saved.ground
     if ground._seed != saved.seed:
         raise StateError(f"run.ground._seed: expected the run's seed {saved.seed}, "
                          f"found {ground._seed}")
@@ -291,3 +292,7 @@ def _check_ground(saved: SavedRun, site: Any) -> None:
         raise StateError(f"run.ground.soil._removed_by: expected a {new._removed_by.dtype} "
                          f"array {list(new._removed_by.shape)} of 0, 1 and 2, found "
                          f"{_short(removed)}")
+    counts = {code: int(np.count_nonzero(removed == code)) for code in (1, 2)}
+    if soil._removed_cells != counts:  # the grid's own tally of what each tool removed
+        raise StateError(f"run.ground.soil._removed_cells: expected {counts} (the grid's "
+                         f"removed cells by tool), found {_short(soil._removed_cells)}")

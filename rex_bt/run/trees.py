@@ -36,7 +36,7 @@ from rex_bt.behaviours.oneshot import Preplan, Start, StopActivity
 from rex_bt.behaviours.operate import Operate
 from rex_bt.behaviours.plan import Plan
 from rex_bt.knowledge.fallbacks import ALTERNATIVES, MAX_TRIES
-from rex_bt.knowledge.vocabulary import ActivityName
+from rex_bt.vocabulary import ActivityName
 
 LABELS = {  # how each alternative reads in `rex tree`
     "primary_lean": "leaning",

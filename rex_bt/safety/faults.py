@@ -1,8 +1,8 @@
 """The fault schedule: injected events at simulated times, deterministic (world file or `--fault`).
 
-`gas`, `primary_fault`, `secondary_fault` and `scanner_fault` are honoured by the ground itself;
-`stop` (an operator pressing Stop) and `person` (someone entering the danger zone) are events of
-the world around the machine, so this schedule produces them.
+The ground honours every kind but `stop` (its gas detector, perimeter sensor and the tools'
+self-tests read them: `sim/monitoring.py`); `stop`, an operator pressing Stop, is an event of the
+world around the machine, so this schedule produces it.
 """
 
 from __future__ import annotations
@@ -10,10 +10,7 @@ from __future__ import annotations
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field, replace
 
-from rex_bt.interface import FAULT_OF_TOOL
 from rex_bt.world.scenario_types import Fault, Scenario
-
-TOOL_FAULT_KINDS = {kind: tool for tool, kind in FAULT_OF_TOOL.items()}  # fault kind -> tool
 
 
 def parse_fault(text: str, scenario: Scenario) -> Fault:
@@ -51,10 +48,6 @@ class FaultSchedule:
         """Return the schedule of a scenario's faults."""
         return cls(tuple(scenario.faults))
 
-    def person_in_zone(self, now_s: float) -> bool:
-        """Tell whether a `person` fault puts someone in the danger zone now."""
-        return any(f.kind == "person" and active(f, now_s) for f in self.faults)
-
     def stop_due(self, now_s: float) -> Fault | None:
         """Fire the first `stop` event whose time has come and that has not fired yet."""
         for i, f in enumerate(self.faults):
@@ -63,16 +56,6 @@ class FaultSchedule:
                 return f
         return None
 
-    def tool_faults(self, now_s: float) -> tuple[str, ...]:
-        """Return the tools (or `scanner:<sensor>`) whose self-test reports a fault at `now_s`."""
-        out: list[str] = []
-        for f in self.faults:
-            tool = TOOL_FAULT_KINDS.get(f.kind)
-            if tool is not None and active(f, now_s):
-                name = f"{tool}:{f.detail}" if f.detail else tool
-                if name not in out:
-                    out.append(name)
-        return tuple(out)
 
 
 def describe(faults: Sequence[Fault]) -> list[str]:

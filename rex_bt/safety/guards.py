@@ -12,11 +12,11 @@ from typing import Any
 from py_trees.behaviour import Behaviour
 from py_trees.common import Status
 
-from rex_bt.knowledge.vocabulary import TOOL_OF, is_activity
-from rex_bt.run.event_kinds import GuardEvent
+from rex_bt.record.event_kinds import GuardEvent
 from rex_bt.safety.monitor import GuardState, SafetyMonitor
 from rex_bt.safety.operator import Operator
 from rex_bt.safety.run_view import GuardedRun
+from rex_bt.vocabulary import TOOL_OF, is_activity
 
 
 class Guard(Behaviour):

@@ -24,11 +24,11 @@ from rex_bt.interface import (
     WorkPass,
     WorkReport,
 )
-from rex_bt.knowledge.vocabulary import ActivityName
 from rex_bt.machine import Machine, Prepared, TimedMotion
 from rex_bt.strategies import Piece
+from rex_bt.vocabulary import ActivityName
 from rex_bt.world.geometry import Cuboid
-from rex_bt.world_model import WorldModel
+from rex_bt.world_model.model import WorldModel
 
 
 @dataclass(frozen=True)

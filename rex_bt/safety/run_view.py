@@ -10,10 +10,10 @@ from typing import Any, Protocol
 
 from rex_bt.interface import CountingLink, ToolName
 from rex_bt.knowledge.evaluation import Knowledge
-from rex_bt.knowledge.vocabulary import ActivityName, PathName
 from rex_bt.machine import Machine, TimedMotion
-from rex_bt.run.events import EventBus
-from rex_bt.run.results import Step
+from rex_bt.record.events import EventBus
+from rex_bt.record.results import Step
+from rex_bt.vocabulary import ActivityName, PathName
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world.scenario_types import SiteSpec
 

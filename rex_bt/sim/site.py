@@ -15,6 +15,7 @@ from rex_bt.interface import (
     Report,
     ScanCommand,
     ScanReport,
+    SiteSensors,
     WorkCommand,
     WorkReport,
 )
@@ -23,6 +24,7 @@ from rex_bt.sim.errors import SimulationError
 from rex_bt.sim.floor import exposure_floor
 from rex_bt.sim.locator import locate
 from rex_bt.sim.metrics import GAS_PEAK_PPM, ExposureShell, FirstStrike, GasModel, GroundMetrics
+from rex_bt.sim.monitoring import person_in_zone, tool_faults
 from rex_bt.sim.realistic import clutter_field, world_seed
 from rex_bt.sim.sensors import detect_named
 from rex_bt.sim.soil import SoilGrid
@@ -313,6 +315,12 @@ class SimulatedSite:
     def gas_ppm(self, at_s: float | None = None) -> float:
         """What a gas detector at the site reads [ppm] (a strike on a gas line raises it)."""
         return self._gas.ppm(self._now_s if at_s is None else at_s)
+
+    def sensors(self) -> SiteSensors:
+        """Read the gas detector, the perimeter sensor and the tools' self-tests now."""
+        now, faults = self._now_s, self.scenario.faults
+        return SiteSensors(self._gas.ppm(now), person_in_zone(faults, now),
+                           tool_faults(faults, now))
 
     def metrics(self) -> GroundMetrics:
         """Return the truth metrics so far."""

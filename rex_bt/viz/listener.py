@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 
 from rex_bt.interface import DESTRUCTIVE_TOOLS
-from rex_bt.run.event_kinds import (
+from rex_bt.record.event_kinds import (
     MotionEvent,
     OutcomeEvent,
     ReportEvent,
@@ -22,7 +22,7 @@ from rex_bt.run.event_kinds import (
     TreeEvent,
     WorldModelEvent,
 )
-from rex_bt.run.events import Event
+from rex_bt.record.events import Event
 from rex_bt.viz.camera import camera_presets, set_camera
 from rex_bt.viz.markers import Markers
 from rex_bt.viz.robot_view import RobotView

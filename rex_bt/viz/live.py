@@ -28,7 +28,7 @@ import numpy.typing as npt
 import zmq
 
 from rex_bt.errors import RexError
-from rex_bt.run.event_kinds import MotionEvent
+from rex_bt.record.event_kinds import MotionEvent
 from rex_bt.viz.listener import SceneListener
 
 FRAME_S = 1.0 / 30.0  # wall-clock period of arm updates while a trajectory plays

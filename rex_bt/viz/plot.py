@@ -14,9 +14,9 @@ from pathlib import Path
 from typing import Any
 
 from rex_bt.interface import DESTRUCTIVE_TOOLS
+from rex_bt.record.event_kinds import MotionEvent, ReportEvent, StepEvent
+from rex_bt.record.events import Event
 from rex_bt.report.text import format_duration
-from rex_bt.run.event_kinds import MotionEvent, ReportEvent, StepEvent
-from rex_bt.run.events import Event
 from rex_bt.world.geometry import Cuboid
 
 TOOL_ROWS = ("scanner", "primary", "secondary")

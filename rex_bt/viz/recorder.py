@@ -5,9 +5,9 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from rex_bt.run.event_kinds import MotionEvent
-from rex_bt.run.events import Event
-from rex_bt.run.results import RunResult
+from rex_bt.record.event_kinds import MotionEvent
+from rex_bt.record.events import Event
+from rex_bt.record.results import RunResult
 from rex_bt.viz.listener import SceneListener
 from rex_bt.viz.page import Panel, render_page
 from rex_bt.viz.record_sink import RecordSink

@@ -10,7 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-from rex_bt.run.event_kinds import (
+from rex_bt.record.event_kinds import (
     BlackboardEvent,
     CommandEvent,
     GuardEvent,
@@ -23,7 +23,7 @@ from rex_bt.run.event_kinds import (
     TreeStatusEvent,
     WorldModelEvent,
 )
-from rex_bt.run.events import Event
+from rex_bt.record.events import Event
 from rex_bt.viz.timeline import TimeMap
 from rex_bt.world.geometry import Cuboid
 

@@ -16,6 +16,7 @@ import meshcat.geometry as g
 import numpy as np
 import numpy.typing as npt
 
+from rex_bt.oracle import SoilView
 from rex_bt.viz import palette
 from rex_bt.viz.camera import camera_presets, set_camera
 from rex_bt.viz.robot_view import RobotView
@@ -27,22 +28,6 @@ CHUNK_CELLS = 12  # soil is meshed in columns of 12 x 12 cells, so a cut re-send
 ENVELOPE_OPACITY = 0.22
 DOMAIN_OPACITY = 0.12
 _MIN_SIZE_M = 1e-4
-
-
-class SoilView(Protocol):
-    """What the view reads of the soil (a grid of cells), so viz never depends on the simulator."""
-
-    shape: tuple[int, ...]  # cells along x, y, z
-    origin_m: tuple[float, float, float]  # the grid's lowest corner, site frame [m]
-    resolution_m: float  # cell edge [m]
-
-    @property
-    def removed_by(self) -> npt.NDArray[np.uint8]:
-        """Per cell: 0 where the soil (or object) is still in place, else the removing tool."""
-
-    @property
-    def object_id(self) -> npt.NDArray[np.int16]:
-        """Per cell: 0 for soil, else the object's id."""
 
 
 class Sink(Protocol):

@@ -13,7 +13,7 @@ import xml.etree.ElementTree as ET
 
 from py_trees.behaviour import Behaviour
 
-from rex_bt.viz.tree_data import TreeNode, tree_shape
+from rex_bt.record.tree_data import TreeNode, tree_shape
 
 TREE_ID = "REX"
 _STYLE = {  # kind -> (shape, fill, the word shown under the name)

@@ -7,7 +7,7 @@ from typing import Final
 from rex_bt.behaviours.activities.base import Activity, element_for, element_of
 from rex_bt.behaviours.activities.scan import Scan
 from rex_bt.behaviours.activities.work import Primary, Secondary
-from rex_bt.knowledge.vocabulary import ActivityName
+from rex_bt.vocabulary import ActivityName
 
 ACTIVITIES: Final[dict[ActivityName, Activity]] = {
     "scan": Scan(), "primary": Primary(), "secondary": Secondary()}

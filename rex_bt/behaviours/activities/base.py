@@ -16,9 +16,9 @@ from rex_bt.interface import Command, ToolName
 from rex_bt.knowledge.decisions import Decision
 from rex_bt.knowledge.evaluation import Transition
 from rex_bt.knowledge.fallbacks import element_depth_factor
-from rex_bt.knowledge.vocabulary import TOOL_OF, ActivityName
 from rex_bt.machine import Prepared, Unworkable
 from rex_bt.strategies import Piece
+from rex_bt.vocabulary import TOOL_OF, ActivityName
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world.scenario_types import Tools
 

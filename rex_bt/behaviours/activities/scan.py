@@ -10,9 +10,9 @@ from rex_bt.interface import Command, ScanCommand, ToolName
 from rex_bt.knowledge.decisions import Decision
 from rex_bt.knowledge.evaluation import Transition
 from rex_bt.knowledge.fallbacks import standoff_of
-from rex_bt.knowledge.vocabulary import ActivityName
 from rex_bt.machine import Prepared, Unworkable
 from rex_bt.strategies import Piece
+from rex_bt.vocabulary import ActivityName
 from rex_bt.world.geometry import Cuboid
 
 SCAN_WALL_MARGIN_M = 0.10  # the scanner housing's clearance from excavation walls [m]

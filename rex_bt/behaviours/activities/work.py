@@ -14,9 +14,9 @@ from rex_bt.interface import Command, ToolName, WorkCommand
 from rex_bt.knowledge.decisions import Decision
 from rex_bt.knowledge.evaluation import Transition
 from rex_bt.knowledge.fallbacks import lean_axis
-from rex_bt.knowledge.vocabulary import ActivityName
 from rex_bt.machine import Prepared, Unworkable
 from rex_bt.strategies import Piece
+from rex_bt.vocabulary import ActivityName
 from rex_bt.world.geometry import Cuboid
 
 

@@ -38,6 +38,7 @@ def apply_safety_arguments(
     from rex_bt.errors import RexError
     from rex_bt.run.config import DEFAULT_STRATEGY, RunConfig
     from rex_bt.run.state import load_state
+    from rex_bt.sim.site import SimulatedSite
 
     state_path = args.state or None
     if args.resume:
@@ -45,7 +46,8 @@ def apply_safety_arguments(
         if args.fault:
             raise RexError("--fault cannot change a resumed run: its faults were saved with it")
         check_resume_agrees(args, saved, scenario)
-        # the whole world lives with the saved ground
+        # the whole world lives with the saved ground (load_state admits the simulator's only)
+        assert isinstance(saved.ground, SimulatedSite)
         return saved.ground.scenario, RunConfig.resuming(saved, state_path)
     if scenario is None:
         raise RexError("a world file is needed unless --resume is given")

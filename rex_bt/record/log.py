@@ -8,7 +8,7 @@ up to its last complete line. The reader skips (and counts) malformed lines and 
 Line shapes (each a JSON object with a `type`):
   header  format, log_version, version, world, strategy, rulebook, rules, seed, site (or null)
   tick    tick, t_s, events: [{t_s, kind, data}]; `data` is the payload's `to_json()`
-          (`rex_bt.run.event_kinds`), read back with the kind's `from_json`
+          (`rex_bt.record.event_kinds`), read back with the kind's `from_json`
   result  result (`RunResult.as_json()`)
 """
 
@@ -21,11 +21,11 @@ from pathlib import Path
 from types import TracebackType
 from typing import IO, Any
 
-from rex_bt import __version__
 from rex_bt.errors import RexError
-from rex_bt.run.event_kinds import EventDataError
-from rex_bt.run.events import Event
-from rex_bt.run.results import RunResult
+from rex_bt.record.event_kinds import EventDataError
+from rex_bt.record.events import Event
+from rex_bt.record.results import RunResult
+from rex_bt.version import __version__
 from rex_bt.world.input_files import MAX_LOG_BYTES, InputFileError, read_input_bytes
 
 LOG_FORMAT = "rex-log"

@@ -7,8 +7,9 @@ from pathlib import Path
 import numpy as np
 
 from rex_bt.machine import TimedMotion
-from rex_bt.run.event_kinds import HaltEvent, ResumeEvent, SafeStateEvent
-from rex_bt.run.state import SavedRun, save_state
+from rex_bt.record.event_kinds import HaltEvent, ResumeEvent, SafeStateEvent
+from rex_bt.run.saved import SavedRun
+from rex_bt.run.state import save_state
 from rex_bt.safety.monitor import SafetyMonitor
 from rex_bt.safety.operator import Operator
 from rex_bt.safety.run_view import GuardedRun

@@ -1,4 +1,4 @@
-"""The event kinds: one frozen dataclass per kind (its JSON form: `rex_bt.run.event_json`).
+"""The event kinds: one frozen dataclass per kind (its JSON form: `rex_bt.record.event_json`).
 
 Each class's docstring says what the event means; `KINDS` maps a kind's name to its class.
 """
@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 from typing import Any, ClassVar, Literal, Self
 
 from rex_bt.interface import Command, ScanCommand, TimedMotion
-from rex_bt.run.event_json import (
+from rex_bt.record.event_json import (
     JSON,
     WHEN_SET,
     EventDataError,

@@ -5,9 +5,9 @@ from __future__ import annotations
 from dataclasses import replace
 
 from rex_bt.interface import Observation
-from rex_bt.knowledge.identity import TargetRecord, describe_view, long_axis, match
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world.scenario_types import MapRecord
+from rex_bt.world_model.identity import TargetRecord, describe_view, long_axis, match
 
 IN = 0.0254
 FT = 0.3048

@@ -48,7 +48,7 @@ class RunStats:
     primary_pct: float
     strikes: int
     min_clearance_m: float | None  # None when the primary never worked
-    target_exposed_pct: float
+    target_exposed_pct: float | None  # None: the ground tells no truth (rex_bt.oracle)
     sim_time_s: float
     tool_changes: int
     ticks: int
@@ -64,7 +64,7 @@ class RunStats:
     strikes_misplaced: int = 0
     strikes_planner: int = 0
     # issue 28: the truth's verdict beside the claimed outcome (target_exposed_pct >= 95)
-    true_exposed: bool = False
+    true_exposed: bool | None = False  # None: the truth is unknown
     # issue 29: the chance of at least one strike the supervisor predicted over its commands
     predicted_strike_risk: float = 0.0
 

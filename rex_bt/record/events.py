@@ -1,8 +1,8 @@
 """The run's event stream: everything a listener (report, log, viewer, console) may know.
 
 Listeners never drive the run. Every event carries the simulated time and the tick it happened
-in, and one typed payload (`rex_bt.run.event_kinds`: one frozen dataclass per kind), whose JSON is
-what the log writes, so a log is enough to rebuild the listing and the statistics.
+in, and one typed payload (`rex_bt.record.event_kinds`: one frozen dataclass per kind), whose
+JSON is what the log writes, so a log is enough to rebuild the listing and the statistics.
 
 Isolation: a listener that raises is detached at once, a `listener_failed` event and a line on
 stderr name it, and the run goes on without it (a viewer's bug never halts the excavation).
@@ -16,7 +16,7 @@ from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import Any, Protocol, runtime_checkable
 
-from rex_bt.run.event_kinds import JSON, ListenerFailedEvent, Payload, payload_of
+from rex_bt.record.event_kinds import JSON, ListenerFailedEvent, Payload, payload_of
 
 __all__ = ["JSON", "AttachingListener", "Event", "EventBus", "Listener", "listener_name"]
 

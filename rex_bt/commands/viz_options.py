@@ -18,8 +18,8 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from rex_bt.errors import RexError
-from rex_bt.run.events import Listener
-from rex_bt.run.results import RunResult
+from rex_bt.record.events import Listener
+from rex_bt.record.results import RunResult
 
 if TYPE_CHECKING:  # meshcat costs a quarter second to import: only when a viewer is asked for
     from rex_bt.viz.recorder import Recorder
