@@ -8,7 +8,7 @@ gives a result whose truth is unknown.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from typing import Protocol, runtime_checkable
 
 import numpy as np
@@ -119,13 +119,30 @@ class BeliefWatcher(Protocol):
         """Read `zones()` at each strike: the believed objects, grown by the tool's tolerance."""
 
 
+def _chain(ground: object) -> Iterator[object]:
+    """The ground, then the ground each wrapper passes on to (its `inner`); never a loop."""
+    for _ in range(8):
+        if ground is None:
+            return
+        yield ground
+        ground = getattr(ground, "inner", None)
+
+
 def oracle_of(ground: object) -> TruthOracle | None:
     """The ground's truth when it has one (the simulator); None for any other ground.
+
+    A wrapper that passes everything on to an `inner` ground (a transcript recorder) tells its
+    inner ground's truth.
 
     Args:
         ground: a `Ground` implementation.
 
     Returns:
-        The ground itself, typed as its oracle, or None when it tells no truth.
+        The ground (or the one it wraps), typed as its oracle, or None when it tells no truth.
     """
-    return ground if isinstance(ground, TruthOracle) else None
+    return next((g for g in _chain(ground) if isinstance(g, TruthOracle)), None)
+
+
+def belief_watcher_of(ground: object) -> BeliefWatcher | None:
+    """The ground (or the one it wraps) that counts strikes by cause, if any."""
+    return next((g for g in _chain(ground) if isinstance(g, BeliefWatcher)), None)

@@ -47,7 +47,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("rex_bt.world",),
     ("rex_bt.interface", "rex_bt.vocabulary", "rex_bt.oracle"),
     ("rex_bt.record",),  # the run's record: events, kinds, tally, results, the log, ticks
-    ("rex_bt.sim",),  # the ground
+    ("rex_bt.sim", "rex_bt.grounds"),  # the grounds: the simulator, a replay of a recording
     ("rex_bt.machine",),
     ("rex_bt.world_model",),
     ("rex_bt.strategies",),

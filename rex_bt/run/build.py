@@ -16,7 +16,7 @@ from rex_bt.knowledge.planning import ToolSizes
 from rex_bt.knowledge.risk import StrikeRisk
 from rex_bt.knowledge.rulebook import Rulebook, load_rulebook
 from rex_bt.machine import Machine
-from rex_bt.oracle import BeliefWatcher
+from rex_bt.oracle import belief_watcher_of
 from rex_bt.record.events import EventBus
 from rex_bt.record.tally import Tally
 from rex_bt.run.config import RunConfig
@@ -103,9 +103,10 @@ def watch_beliefs(ground: MonitoredGround, ctx: RunContext) -> None:
         ground: the run's ground; one that is no `BeliefWatcher` is left alone.
         ctx: the run's context, whose world model is read at each strike.
     """
-    if not isinstance(ground, BeliefWatcher):
+    watcher = belief_watcher_of(ground)
+    if watcher is None:
         return
     zone_m = ctx.knowledge.rules.tolerance_zone_m
-    ground.watch_beliefs(
+    watcher.watch_beliefs(
         lambda: tuple(o.envelope.inflated(zone_m) for o in ctx.model.objects.values())
     )

@@ -1,0 +1,1 @@
+"""Grounds other than the simulator: a recorded run's exchanges, played back (`replay.py`)."""

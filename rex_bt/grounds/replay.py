@@ -1,0 +1,101 @@
+"""A ground that plays a recorded run's exchanges back: the seam proved without the simulator.
+
+The supervisor drives it as it drives any `MonitoredGround`. Each command must be the one the
+recording sent next (else `ReplayError`: the run is no longer the recorded one); each report
+comes back when the clock reaches the time it came back then; the monitoring sensors read what
+they read then. It knows no truth (no `TruthOracle`), so its run's result says the truth is
+unknown, as a real site's would.
+"""
+
+from __future__ import annotations
+
+from rex_bt.errors import RexError
+from rex_bt.grounds.transcript import Exchange, Transcript, command_tool
+from rex_bt.interface import Command, Report, SiteSensors
+
+
+class ReplayError(RexError):
+    """The supervisor sent what the recording did not: the replay cannot go on."""
+
+
+class ReplayGround:
+    """A `MonitoredGround` playing back a `Transcript`."""
+
+    def __init__(self, transcript: Transcript) -> None:
+        self.transcript = transcript
+        self._now_s = 0.0
+        self._next = 0  # the next exchange not yet played
+        self._due: Exchange | None = None  # the report of the command under way
+        self._held = False  # that report came back after a halt: not before the halt is sent
+        self._sensors = SiteSensors(0.0, False)
+
+    def _play_readings(self) -> None:
+        """Take up every sensors reading recorded at or before now, in order."""
+        ex = self.transcript.exchanges
+        while self._next < len(ex) and ex[self._next].kind == "sensors" and \
+                ex[self._next].t_s <= self._now_s:
+            reading = ex[self._next].sensors
+            assert reading is not None
+            self._sensors = reading
+            self._next += 1
+
+    def _expect(self, kind: str, what: str = "") -> Exchange:
+        self._play_readings()
+        ex = self.transcript.exchanges
+        found = ex[self._next] if self._next < len(ex) else None
+        if found is None or found.kind != kind or found.what != what:
+            was = f"{found.kind} {found.what}".strip() if found is not None else "the end"
+            raise ReplayError(f"at {self._now_s:.1f} s the run asked {kind} {what}".rstrip()
+                                 + f"; the recording has {was} next")
+        self._next += 1
+        return found
+
+    def send(self, command: Command) -> None:
+        """Take the command the recording sent next; its report falls due as it did."""
+        self._expect("send", command_tool(command))
+        self._due, self._held = None, False
+        ex = self.transcript.exchanges
+        for i in range(self._next, len(ex)):  # its report, past readings and a halt before it
+            if ex[i].kind == "report":
+                self._due = ex[i]
+                break
+            self._held = self._held or ex[i].kind == "halt"
+
+    def advance(self, dt_s: float) -> None:
+        """Let `dt_s` seconds pass."""
+        self._now_s += dt_s
+
+    def poll(self) -> Report | None:
+        """The report of the command under way, once the clock reaches its recorded time."""
+        self._play_readings()
+        due = self._due
+        if due is None or self._held or self._now_s < due.t_s:
+            return None
+        ex = self.transcript.exchanges
+        if self._next >= len(ex) or ex[self._next] is not due:
+            was = ex[self._next].kind if self._next < len(ex) else "the end"
+            raise ReplayError(f"at {self._now_s:.1f} s the run polled a report; the "
+                                 f"recording has {was} next")
+        self._next += 1
+        self._due = None
+        return due.report
+
+    def halt(self) -> None:
+        """Halt as the recording did (the halted command's report was recorded after it)."""
+        self._expect("halt")
+        self._held = False
+
+    @property
+    def now_s(self) -> float:
+        """The replay's clock [s]."""
+        return self._now_s
+
+    def gas_ppm(self, at_s: float | None = None) -> float:
+        """The gas reading recorded last [ppm]."""
+        self._play_readings()
+        return self._sensors.gas_ppm
+
+    def sensors(self) -> SiteSensors:
+        """The monitoring sensors as recorded at this time."""
+        self._play_readings()
+        return self._sensors

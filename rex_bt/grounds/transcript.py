@@ -1,0 +1,90 @@
+"""What crossed a ground's interface in one run, in order and with the ground's clock.
+
+`TranscriptRecorder` wraps any `MonitoredGround` and keeps every command sent, every report
+polled, every halt and every reading of the monitoring sensors that differs from the last; a
+`ReplayGround` (`replay.py`) plays the transcript back to a supervisor without the ground.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Literal
+
+from rex_bt.interface import Command, MonitoredGround, Report, ScanCommand, SiteSensors
+
+ExchangeKind = Literal["send", "report", "halt", "sensors"]
+
+
+@dataclass(frozen=True)
+class Exchange:
+    """One message or reading at the ground's clock [s]."""
+
+    kind: ExchangeKind
+    t_s: float
+    what: str = ""  # a command's tool ("scanner" for a scan)
+    report: Report | None = None
+    sensors: SiteSensors | None = None
+
+
+@dataclass
+class Transcript:
+    """A run's exchanges with its ground, in the order they happened."""
+
+    world: str
+    seed: int
+    exchanges: list[Exchange] = field(default_factory=list)
+
+
+def command_tool(command: Command) -> str:
+    """The tool a command works (a scan's is the scanner)."""
+    return "scanner" if isinstance(command, ScanCommand) else command.tool
+
+
+class TranscriptRecorder:
+    """A `MonitoredGround` that passes everything on to its inner ground and writes it down."""
+
+    def __init__(self, ground: MonitoredGround, transcript: Transcript) -> None:
+        self.inner = ground  # `oracle_of` finds the inner ground's truth through this
+        self.transcript = transcript
+        self._last_sensors: SiteSensors | None = None
+
+    def _note(self, exchange: Exchange) -> None:
+        self.transcript.exchanges.append(exchange)
+
+    def send(self, command: Command) -> None:
+        """Send `command` on, noting its tool."""
+        self._note(Exchange("send", self.inner.now_s, command_tool(command)))
+        self.inner.send(command)
+
+    def advance(self, dt_s: float) -> None:
+        """Let time pass at the ground."""
+        self.inner.advance(dt_s)
+
+    def poll(self) -> Report | None:
+        """The ground's reply, noted when there is one."""
+        report = self.inner.poll()
+        if report is not None:
+            self._note(Exchange("report", self.inner.now_s, report=report))
+        return report
+
+    def halt(self) -> None:
+        """Halt the ground's command, noted."""
+        self._note(Exchange("halt", self.inner.now_s))
+        self.inner.halt()
+
+    @property
+    def now_s(self) -> float:
+        """The ground's clock [s]."""
+        return self.inner.now_s
+
+    def gas_ppm(self, at_s: float | None = None) -> float:
+        """The ground's gas reading, noted as a sensors reading when it changed."""
+        return self.sensors().gas_ppm if at_s is None else self.inner.gas_ppm(at_s)
+
+    def sensors(self) -> SiteSensors:
+        """The ground's monitoring sensors, noted when they differ from the last reading."""
+        reading = self.inner.sensors()
+        if reading != self._last_sensors:
+            self._last_sensors = reading
+            self._note(Exchange("sensors", self.inner.now_s, sensors=reading))
+        return reading

@@ -1,0 +1,98 @@
+"""A second ground behind the seam: a recorded run played back gives the same listing.
+
+The recording run uses the default ground (the simulator, through `rex_bt.run.build`); the
+replay runs on `ReplayGround` alone. This module imports nothing from `rex_bt.sim`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from pathlib import Path
+
+import pytest
+
+from rex_bt.grounds.replay import ReplayError, ReplayGround
+from rex_bt.grounds.transcript import Transcript, TranscriptRecorder
+from rex_bt.interface import MonitoredGround
+from rex_bt.record.results import RunResult
+from rex_bt.report.listing import format_listing
+from rex_bt.run.build import simulated_ground
+from rex_bt.run.config import RunConfig
+from rex_bt.run.runner import run_scenario
+from rex_bt.safety.faults import with_faults
+from rex_bt.world.scenario import load_scenario
+from rex_bt.world.scenario_types import Scenario
+
+ROOT = Path(__file__).resolve().parent.parent
+CASES = [  # world, rulebook, strategy, injected faults
+    ("paper_example.yaml", "paper1985", "volume", ()),
+    ("paper_example.yaml", "paper1985", "element", ("person@300s-400s", "primary_fault@900s")),
+    ("twin_lines_locator.yaml", "keyhole", "volume", ()),
+]
+
+
+def _record(scenario: Scenario, config: RunConfig) -> tuple[RunResult, Transcript]:
+    transcript = Transcript(scenario.source, config.seed)
+
+    def recording(world: Scenario, seed: int) -> MonitoredGround:
+        return TranscriptRecorder(simulated_ground(world, seed), transcript)
+
+    return run_scenario(scenario, replace(config, ground=recording)), transcript
+
+
+def _replay(scenario: Scenario, config: RunConfig, transcript: Transcript) -> RunResult:
+    return run_scenario(scenario, replace(config, ground=lambda *_: ReplayGround(transcript)))
+
+
+@pytest.mark.parametrize(("world", "rules", "strategy", "faults"), CASES,
+                         ids=[f"{w}-{s}-{len(f)}faults" for w, _, s, f in CASES])
+def test_a_replayed_run_lists_the_same_steps(world: str, rules: str, strategy: str,
+                                             faults: tuple[str, ...]) -> None:
+    """Played back from its transcript, a run takes the same steps, counts and outcome."""
+    scenario = with_faults(load_scenario(ROOT / "worlds" / world), faults)
+    config = RunConfig(strategy=strategy, rules=rules, seed=3)
+    recorded, transcript = _record(scenario, config)
+    replayed = _replay(scenario, config, transcript)
+    assert format_listing(replayed) == format_listing(recorded)
+    assert (replayed.outcome, replayed.reason) == (recorded.outcome, recorded.reason)
+    mine, theirs = replayed.stats, recorded.stats
+    for name in ("clips", "passed", "extensions", "sim_time_s", "tool_changes", "ticks"):
+        assert getattr(mine, name) == getattr(theirs, name), name
+    # what the supervisor's reports say it removed, against the soil grid's own count
+    assert mine.excavated_pct == pytest.approx(theirs.excavated_pct, abs=1e-9)
+    assert mine.primary_pct == pytest.approx(theirs.primary_pct, abs=1e-9)
+
+
+def test_a_replay_knows_no_truth() -> None:
+    """A ground with no oracle gives a result whose truth is unknown, and says so."""
+    scenario = load_scenario(ROOT / "worlds" / "paper_example.yaml")
+    config = RunConfig(rules="paper1985")
+    recorded, transcript = _record(scenario, config)
+    replayed = _replay(scenario, config, transcript)
+    assert recorded.stats.target_exposed_pct is not None
+    assert replayed.stats.target_exposed_pct is None and replayed.stats.true_exposed is None
+    assert replayed.stats.min_clearance_m is None and replayed.stats.floor_pct is None
+    assert replayed.as_json()["stats"]["target_exposed_pct"] is None
+
+
+def test_a_run_that_departs_from_the_recording_is_refused() -> None:
+    """A run that asks what the recording did not (a halt where a report came) is stopped."""
+    scenario = load_scenario(ROOT / "worlds" / "paper_example.yaml")
+    _, transcript = _record(scenario, RunConfig(strategy="volume", rules="paper1985"))
+    ground = ReplayGround(transcript)
+    ground.send(_first_scan(scenario))
+    with pytest.raises(ReplayError, match="asked halt; the recording has report next"):
+        ground.halt()
+
+
+def _first_scan(scenario: Scenario):  # type: ignore[no-untyped-def]
+    from rex_bt.interface import ScanCommand
+
+    return ScanCommand(scenario.site.bounds, (), 0.0, 1.0)
+
+
+def test_this_module_imports_no_simulator() -> None:
+    """The seam's proof leans on no part of rex_bt.sim."""
+    from test_layers import imported_modules
+
+    assert not [m for m in imported_modules(Path(__file__)) if m.startswith("rex_bt.sim")]
