@@ -59,6 +59,10 @@ class GeometryError(RexError, ValueError):
     """A cuboid or conversion was given impossible values."""
 
 
+class GroundError(RexError):
+    """The ground disagrees with the supervisor (the arm is not where it was commanded)."""
+
+
 def project_errors() -> tuple[type[Exception], ...]:
     """The failures a run may end `halted` on: ours and the robot model's (else: a bug)."""
     from robot.errors import RobotError

@@ -22,6 +22,29 @@ DESTRUCTIVE_TOOLS: frozenset[str] = frozenset({"primary"})  # tools that damage 
 
 
 @dataclass(frozen=True)
+class TimedMotion:
+    """A recorded arm motion, for the event stream: joint samples at simulated times."""
+
+    tool: str
+    duration_s: float
+    times_s: tuple[float, ...]  # from the motion's start [s]
+    q: tuple[tuple[float, ...], ...]  # one joint vector per time [rad, m]
+
+
+@dataclass(frozen=True)
+class WorkPass:
+    """One pass of a tool: the volume its cutting zone sweeps, how long it takes, the arm's way.
+
+    `motion` is the joint trajectory that carries the pass out (the arm then rests at its end
+    while the tool cuts for the rest of `duration_s`); None where no arm moves (a test's ground).
+    """
+
+    swept: Cuboid
+    duration_s: float
+    motion: TimedMotion | None = None
+
+
+@dataclass(frozen=True)
 class ScanCommand:
     """Sweep the scanner over `domain`'s top face with these sensors."""
 
@@ -29,14 +52,7 @@ class ScanCommand:
     sensors: tuple[str, ...]
     sensor_z_m: float  # height of the sensor array in the site frame while sweeping [m]
     duration_s: float  # from the timed sweep trajectory
-
-
-@dataclass(frozen=True)
-class WorkPass:
-    """One pass of a tool: the volume its cutting zone sweeps, and how long the pass takes."""
-
-    swept: Cuboid
-    duration_s: float
+    passes: tuple[WorkPass, ...] = ()  # the sweep's lanes, each with its joint trajectory
 
 
 @dataclass(frozen=True)
@@ -50,16 +66,6 @@ class WorkCommand:
 
 
 Command = ScanCommand | WorkCommand
-
-
-@dataclass(frozen=True)
-class TimedMotion:
-    """A recorded arm motion, for the event stream: joint samples at simulated times."""
-
-    tool: str
-    duration_s: float
-    times_s: tuple[float, ...]  # from the motion's start [s]
-    q: tuple[tuple[float, ...], ...]  # one joint vector per time [rad, m]
 
 
 @dataclass(frozen=True)
@@ -139,6 +145,14 @@ Report = ScanReport | WorkReport
 
 
 @dataclass(frozen=True)
+class JointState:
+    """Where the ground says the arm's joints are, at the ground's clock."""
+
+    t_s: float
+    q: tuple[float, ...]  # one value per joint [rad, m]
+
+
+@dataclass(frozen=True)
 class SiteSensors:
     """The site's monitoring sensors (paper 2.3.2): gas detector, perimeter, tool self-health."""
 
@@ -179,6 +193,9 @@ class MonitoredGround(Ground, Protocol):
     def sensors(self) -> SiteSensors:
         """Read the monitoring sensors now (not a command: it does not count as a message)."""
 
+    def joint_state(self) -> JointState | None:
+        """Where the arm's joints are now, as the ground measures them (None: it cannot tell)."""
+
 
 class CountingLink:
     """Wraps a `Ground` and counts messages: each command sent and each report received is one."""
@@ -217,3 +234,7 @@ class CountingLink:
     def sensors(self) -> SiteSensors:
         """Read the monitoring sensors; status monitoring, not counted in `passed`."""
         return self._ground.sensors()
+
+    def joint_state(self) -> JointState | None:
+        """Read the arm's joint state; status monitoring, not counted in `passed`."""
+        return self._ground.joint_state()

@@ -16,6 +16,7 @@ from typing import Literal
 import numpy as np
 
 from rex_bt.interface import HEADING_AXIS, Heading, TimedMotion, ToolName, WorkPass
+from rex_bt.trajectory import sample, then
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world.scenario_types import SiteSpec
 from robot.clearance import Box
@@ -45,20 +46,6 @@ def timed_motion(tool: ToolName | Literal[""], trajectory: JointTrajectory) -> T
     )
 
 
-def _sample(motion: TimedMotion, t_s: float) -> np.ndarray:
-    """Linear interpolation of a recorded motion (the arm rests at its end while cutting)."""
-    times = np.asarray(motion.times_s)
-    q = np.asarray(motion.q)
-    return np.array([np.interp(t_s, times, q[:, j]) for j in range(q.shape[1])])
-
-
-def _then(first: TimedMotion, second: TimedMotion) -> TimedMotion:
-    """One motion after the other, as one recorded motion."""
-    times = (*first.times_s, *(first.duration_s + t for t in second.times_s))
-    return TimedMotion(second.tool, first.duration_s + second.duration_s, times,
-                       (*first.q, *second.q))
-
-
 @dataclass(frozen=True)
 class Prepared:
     """A command made executable: its timed passes and the motions that carry them out."""
@@ -75,7 +62,7 @@ class Prepared:
         start = 0.0
         for motion, work_pass in zip(self.motions, self.passes, strict=True):
             if elapsed_s < start + work_pass.duration_s:
-                return _sample(motion, elapsed_s - start)
+                return sample(motion, elapsed_s - start)
             start += work_pass.duration_s
         return np.array(self.motions[-1].q[-1]) if self.motions else np.array(self.q_end)
 
@@ -221,7 +208,8 @@ class Machine:
         hold = TimedMotion(tool, 0.0, (0.0,), (tuple(float(v) for v in q_start),))
         motions = list(rest) if len(rest) == len(passes) else [hold] * len(passes)
         if back is not None and motions:
-            motions[0] = _then(back, motions[0])
+            motions[0] = then(back, motions[0])
+        passes = [replace(p, motion=m) for p, m in zip(passes, motions, strict=True)]
         return Prepared(tuple(passes), tuple(motions), sum(p.duration_s for p in passes),
                         float("inf"), "down", np.array(q_end, dtype=float))
 
@@ -247,8 +235,9 @@ class Machine:
                 duration = max(result.duration_s, max(swept.size[:2]) / self.sweep_speed_m_s)
             else:  # the arm places the tool, then the tool cuts at its rate
                 duration = result.duration_s + (swept.volume / rate if rate else 0.0)
-            passes.append(WorkPass(swept, duration))
-            motions.append(timed_motion(tool, result.trajectory))
+            motion = timed_motion(tool, result.trajectory)
+            passes.append(WorkPass(swept, duration, motion))
+            motions.append(motion)
             min_clear = min(min_clear, result.min_clearance_m)
             total += duration
             q = result.q_end

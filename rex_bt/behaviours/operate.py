@@ -14,6 +14,7 @@ import numpy as np
 from py_trees.common import Access, Status
 
 from rex_bt.behaviours.base import ActivityLeaf
+from rex_bt.errors import GroundError
 from rex_bt.interface import (
     DESTRUCTIVE_TOOLS,
     Command,
@@ -72,6 +73,9 @@ def swept_hull(passes: tuple[WorkPass, ...]) -> Cuboid | None:
     lo = [min(p.swept.lo[k] for p in passes) for k in range(3)]
     hi = [max(p.swept.hi[k] for p in passes) for k in range(3)]
     return Cuboid((lo[0], lo[1], lo[2]), (hi[0], hi[1], hi[2]))
+
+
+JOINT_AGREEMENT = 1e-3  # the ground's joints may differ this much from the commanded [rad, m]
 
 
 class Operate(ActivityLeaf):
@@ -159,6 +163,7 @@ class Operate(ActivityLeaf):
                 self._stop_machine(self._job, halted)
                 self._receive(report)
                 self._job = None
+                self._check_joints()  # after the report is kept: a fault keeps the model
                 if halted:  # hold
                     self._hold(report)
                     self.feedback_message = f"holding: {', '.join(report.faults)}"
@@ -271,6 +276,22 @@ class Operate(ActivityLeaf):
             self.ctx.machine.halt_at(job.timeline, job.elapsed_s())
         else:
             self.ctx.machine.execute(job.timeline)
+
+    def _check_joints(self) -> None:
+        """The arm must be where the supervisor believes it: the ground's joint state agrees.
+
+        A ground that cannot tell (None) is taken at its word; a disagreement is a fault, and
+        the run halts with the world model and the log kept.
+        """
+        reported = self.ctx.link.joint_state()
+        if reported is None:
+            return
+        believed = self.ctx.machine.q
+        off = float(np.max(np.abs(np.asarray(reported.q) - believed))) if len(
+            reported.q) == believed.size else math.inf
+        if off > JOINT_AGREEMENT:
+            raise GroundError(f"the arm is not where it was commanded: the ground's joints are "
+                              f"{off:.4g} off the supervisor's at {reported.t_s:.1f} s")
 
     def _hold(self, report: Report) -> None:
         """Keep what the halted command left undone, to send again."""

@@ -11,7 +11,8 @@ from __future__ import annotations
 
 from rex_bt.errors import RexError
 from rex_bt.grounds.transcript import Exchange, Transcript, command_tool
-from rex_bt.interface import Command, Report, SiteSensors
+from rex_bt.interface import Command, JointState, Report, SiteSensors, WorkPass
+from rex_bt.trajectory import pose_along
 
 
 class ReplayError(RexError):
@@ -28,6 +29,8 @@ class ReplayGround:
         self._due: Exchange | None = None  # the report of the command under way
         self._held = False  # that report came back after a halt: not before the halt is sent
         self._sensors = SiteSensors(0.0, False)
+        self._arm: tuple[tuple[WorkPass, ...], float] = ((), 0.0)  # passes, when they began
+        self._arm_stopped_s: float | None = None  # a halt stops the joints where they are
 
     def _play_readings(self) -> None:
         """Take up every sensors reading recorded at or before now, in order."""
@@ -53,6 +56,7 @@ class ReplayGround:
     def send(self, command: Command) -> None:
         """Take the command the recording sent next; its report falls due as it did."""
         self._expect("send", command_tool(command))
+        self._arm, self._arm_stopped_s = (command.passes, self._now_s), None
         self._due, self._held = None, False
         ex = self.transcript.exchanges
         for i in range(self._next, len(ex)):  # its report, past readings and a halt before it
@@ -84,6 +88,7 @@ class ReplayGround:
         """Halt as the recording did (the halted command's report was recorded after it)."""
         self._expect("halt")
         self._held = False
+        self._arm_stopped_s = self._now_s
 
     @property
     def now_s(self) -> float:
@@ -94,6 +99,13 @@ class ReplayGround:
         """The gas reading recorded last [ppm]."""
         self._play_readings()
         return self._sensors.gas_ppm
+
+    def joint_state(self) -> JointState | None:
+        """The joints along the last command's trajectory, as a driven arm would follow it."""
+        passes, started_s = self._arm
+        until_s = self._now_s if self._arm_stopped_s is None else self._arm_stopped_s
+        q = pose_along(passes, until_s - started_s) if passes else None
+        return JointState(self._now_s, tuple(float(v) for v in q)) if q is not None else None
 
     def sensors(self) -> SiteSensors:
         """The monitoring sensors as recorded at this time."""

@@ -10,7 +10,14 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Literal
 
-from rex_bt.interface import Command, MonitoredGround, Report, ScanCommand, SiteSensors
+from rex_bt.interface import (
+    Command,
+    JointState,
+    MonitoredGround,
+    Report,
+    ScanCommand,
+    SiteSensors,
+)
 
 ExchangeKind = Literal["send", "report", "halt", "sensors"]
 
@@ -80,6 +87,10 @@ class TranscriptRecorder:
     def gas_ppm(self, at_s: float | None = None) -> float:
         """The ground's gas reading, noted as a sensors reading when it changed."""
         return self.sensors().gas_ppm if at_s is None else self.inner.gas_ppm(at_s)
+
+    def joint_state(self) -> JointState | None:
+        """The ground's joint state (not noted: a replay follows the commands' trajectories)."""
+        return self.inner.joint_state()
 
     def sensors(self) -> SiteSensors:
         """The ground's monitoring sensors, noted when they differ from the last reading."""

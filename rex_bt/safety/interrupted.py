@@ -26,6 +26,7 @@ from rex_bt.interface import (
 )
 from rex_bt.machine import Machine, Prepared, TimedMotion
 from rex_bt.strategies import Piece
+from rex_bt.trajectory import then
 from rex_bt.vocabulary import ActivityName
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world_model.model import WorldModel
@@ -126,9 +127,9 @@ def resume_command(machine: Machine, resend: Resend) -> tuple[Command, TimedMoti
     command = resend.command
     if isinstance(command, ScanCommand):
         return ScanCommand(command.domain, command.sensors, command.sensor_z_m,
-                           command.duration_s + extra), back
+                           command.duration_s + extra, _after(command.passes, extra, back)), back
     return WorkCommand(command.tool, command.heading, command.volume,
-                       _after(command.passes, extra)), back
+                       _after(command.passes, extra, back)), back
 
 
 def resent_passes(resend: Resend, back_s: float) -> tuple[WorkPass, ...]:
@@ -136,9 +137,16 @@ def resent_passes(resend: Resend, back_s: float) -> tuple[WorkPass, ...]:
     return _after(resend.passes, back_s)
 
 
-def _after(passes: tuple[WorkPass, ...], back_s: float) -> tuple[WorkPass, ...]:
-    first = WorkPass(passes[0].swept, passes[0].duration_s + back_s)
-    return (first, *passes[1:])
+def _after(passes: tuple[WorkPass, ...], back_s: float,
+           back: TimedMotion | None = None) -> tuple[WorkPass, ...]:
+    """The passes with the way back before the first: its time, and its motion when known."""
+    if not passes:
+        return passes
+    head = passes[0]
+    motion = head.motion
+    if back is not None and motion is not None:
+        motion = then(back, motion)
+    return (WorkPass(head.swept, head.duration_s + back_s, motion), *passes[1:])
 
 
 def zone_violation(volume: Cuboid, model: WorldModel, width_m: float) -> str | None:

@@ -11,12 +11,14 @@ from rex_bt.interface import (
     FAULT_OF_TOOL,
     Command,
     Contact,
+    JointState,
     Observation,
     Report,
     ScanCommand,
     ScanReport,
     SiteSensors,
     WorkCommand,
+    WorkPass,
     WorkReport,
 )
 from rex_bt.sim.close_view import observe
@@ -30,6 +32,7 @@ from rex_bt.sim.sensors import detect_named
 from rex_bt.sim.soil import SoilGrid
 from rex_bt.sim.truth import TrueObjects
 from rex_bt.sim.work import DESTRUCTIVE_TOOLS, ExposureLog, execute_pass
+from rex_bt.trajectory import pose_along
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world.scenario_types import BuriedObject, Scenario
 
@@ -88,6 +91,9 @@ class SimulatedSite:
         self.clutter = (clutter_field(self._seed, scenario.site.bounds, scenario.physics)
                         if scenario.physics.sensing == "realistic" else ())
         self._min_primary_clearance_m = float("inf")
+        # the arm's way through the last command and how far along it the joints are
+        self._arm_passes: tuple[WorkPass, ...] = ()
+        self._arm_elapsed_s = 0.0
         self.first_strike: FirstStrike | None = None  # the truth of the run's first strike
         self._gas = GasModel()
         for fault in scenario.faults:
@@ -135,6 +141,8 @@ class SimulatedSite:
             job.elapsed_s += dt_s
             if job.command.duration_s <= job.elapsed_s + _TIME_EPS_S:
                 self._finish_scan(job)
+        if job is not None:  # the joints follow the command's trajectory (stopped at its end)
+            self._arm_passes, self._arm_elapsed_s = job.command.passes, job.elapsed_s
         self._now_s += dt_s
 
     def poll(self) -> Report | None:
@@ -321,6 +329,11 @@ class SimulatedSite:
         now, faults = self._now_s, self.scenario.faults
         return SiteSensors(self._gas.ppm(now), person_in_zone(faults, now),
                            tool_faults(faults, now))
+
+    def joint_state(self) -> JointState | None:
+        """Where the joints are along the last command's trajectory (None before any)."""
+        q = pose_along(self._arm_passes, self._arm_elapsed_s) if self._arm_passes else None
+        return JointState(self._now_s, tuple(float(v) for v in q)) if q is not None else None
 
     def metrics(self) -> GroundMetrics:
         """Return the truth metrics so far."""

@@ -67,7 +67,7 @@ class Scan(Activity):
         standoff = standoff_of(decision, scanner.standoff_m)
         sensors = tuple(s.kind for s in scanner.sensors)
         return ScanCommand(piece.volume, sensors, piece.volume.hi[2] + standoff,
-                           prepared.duration_s)
+                           prepared.duration_s, prepared.passes)
 
     def work_to_reach(self, ctx: RunContext, undone: tuple[Cuboid, ...], what: str,
                       ) -> tuple[list[Cuboid], str, float] | None:
