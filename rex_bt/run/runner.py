@@ -83,26 +83,14 @@ def run_scenario(
     strict = strict_mode(config.strict)
     strategy, seed, state_path = config.strategy, config.seed, config.state_path
     ours = project_errors()
-    bus = EventBus()
-    for listener in listeners:
-        bus.subscribe(listener)
-    ticks = 0
-    if config.resume is None:
-        ctx, ground = build_context(scenario, config, bus)
-    else:
-        ctx, ground, ticks = resume_context(config.resume, bus)
-    watch_beliefs(ground, ctx)
-    # viewers (`AttachingListener`s) get read-only access to the soil and the arm model
-    bus.attach(scenario=scenario, ground=ground, arm=ctx.machine.arm)
+    ctx, ground, ticks = _start(scenario, config, listeners)
+    bus = ctx.bus
     root = create_rex_tree(create_guards() if config.guards else ())
     tree = py_trees.trees.BehaviourTree(root)
     tree.setup(context=ctx, operator=operator)
     tick = _ticker(tree)
-    nodes = preorder_nodes(root)
-    last_tip = ""
+    watch = _TreeWatch(root, bus, trace)
     bus.tick = ticks
-    bus.publish(TreeShapeEvent(tuple(node.as_json() for node in tree_shape(root))))
-    last_snapshot: tuple[str, dict[str, str]] | None = None
     while ctx.outcome is None or ctx.path != "done":
         if ticks >= config.max_ticks:
             root.stop(Status.INVALID)
@@ -114,36 +102,14 @@ def run_scenario(
         except Exception as err:  # a fault in a leaf: halt the arm, keep the model and the log
             if strict and not isinstance(err, ours):
                 raise
-            if not isinstance(err, ours):
-                bus.publish(ExceptionEvent(type(err).__name__, str(err), traceback.format_exc()))
-            tip = root.tip()
-            root.stop(Status.INVALID)  # terminate(INVALID) halts the command under way
-            ctx.outcome = "halted"
-            ctx.reason = (f"fault in {tip.name if tip is not None else 'the tree'}: "
-                          f"{type(err).__name__}: {err}")
-            with contextlib.suppress(Exception):  # stow if the machine still can
-                safe_state(ctx)
+            _halt_on_fault(err, root, ctx, ours)
             if state_path is not None:
                 save_state(state_path, SavedRun(STATE_VERSION, ctx, ground, ticks, strategy, seed))
-            bus.publish(OutcomeEvent(ctx.outcome, ctx.reason))
+            bus.publish(OutcomeEvent(ctx.outcome or "halted", ctx.reason))
             ticks += 1
             break
         ticks += 1
-        tip = root.tip()
-        tip_name = tip.name if tip is not None else ""
-        # one line per tick in a log: where the tree is, and the supervisor's running counts
-        bus.publish(TickEvent(root.status.name, tip_name, ctx.tally.clips, ctx.link.passed,
-                              ctx.tally.extensions))
-        snapshot = snapshot_of(nodes)
-        if snapshot != last_snapshot:  # the viewers replay the tree from these
-            last_snapshot = snapshot
-            bus.publish(TreeStatusEvent(*snapshot))
-        if tip_name != last_tip:
-            last_tip = tip_name
-            text = py_trees.display.unicode_tree(root, show_status=True)
-            bus.publish(TreeEvent(tip_name, text))
-            if trace is not None:
-                trace(text)
+        watch.after_tick(ctx)
         if on_tick is not None:
             on_tick(ctx)
         if ctx.strike is not None and ctx.outcome in (None, "exposed"):
@@ -160,6 +126,67 @@ def run_scenario(
         if ctx.steps and ctx.steps[-1].activity == "stop":
             ctx.path = "done"
     return _result(scenario, strategy, seed, ctx, ground, ticks)
+
+
+def _start(scenario: Scenario, config: RunConfig, listeners: Sequence[Listener],
+           ) -> tuple[RunContext, MonitoredGround, int]:
+    """The run's context and ground on a new event bus (a resumed run's own), ticks so far."""
+    bus = EventBus()
+    for listener in listeners:
+        bus.subscribe(listener)
+    ticks = 0
+    if config.resume is None:
+        ctx, ground = build_context(scenario, config, bus)
+    else:
+        ctx, ground, ticks = resume_context(config.resume, bus)
+    watch_beliefs(ground, ctx)
+    # viewers (`AttachingListener`s) get read-only access to the soil and the arm model
+    bus.attach(scenario=scenario, ground=ground, arm=ctx.machine.arm)
+    return ctx, ground, ticks
+
+
+class _TreeWatch:
+    """What the tree shows after each tick, published: the tick line, statuses, the tree drawn."""
+
+    def __init__(self, root: py_trees.behaviour.Behaviour, bus: EventBus,
+                 trace: Callable[[str], None] | None) -> None:
+        self.root, self.bus, self.trace = root, bus, trace
+        self.nodes = preorder_nodes(root)
+        self.last_tip = ""
+        self.last_snapshot: tuple[str, dict[str, str]] | None = None
+        bus.publish(TreeShapeEvent(tuple(node.as_json() for node in tree_shape(root))))
+
+    def after_tick(self, ctx: RunContext) -> None:
+        """One line per tick in a log (where the tree is, the running counts), and changes."""
+        root, bus = self.root, self.bus
+        tip = root.tip()
+        tip_name = tip.name if tip is not None else ""
+        bus.publish(TickEvent(root.status.name, tip_name, ctx.tally.clips, ctx.link.passed,
+                              ctx.tally.extensions))
+        snapshot = snapshot_of(self.nodes)
+        if snapshot != self.last_snapshot:  # the viewers replay the tree from these
+            self.last_snapshot = snapshot
+            bus.publish(TreeStatusEvent(*snapshot))
+        if tip_name != self.last_tip:
+            self.last_tip = tip_name
+            text = py_trees.display.unicode_tree(root, show_status=True)
+            bus.publish(TreeEvent(tip_name, text))
+            if self.trace is not None:
+                self.trace(text)
+
+
+def _halt_on_fault(err: Exception, root: py_trees.behaviour.Behaviour, ctx: RunContext,
+                   ours: tuple[type[Exception], ...]) -> None:
+    """A fault in a leaf: stop the tree (halting the command under way), stow, say why."""
+    if not isinstance(err, ours):  # a bug, kept whole in the log
+        ctx.bus.publish(ExceptionEvent(type(err).__name__, str(err), traceback.format_exc()))
+    tip = root.tip()
+    root.stop(Status.INVALID)  # terminate(INVALID) halts the command under way
+    ctx.outcome = "halted"
+    ctx.reason = (f"fault in {tip.name if tip is not None else 'the tree'}: "
+                  f"{type(err).__name__}: {err}")
+    with contextlib.suppress(Exception):  # stow if the machine still can
+        safe_state(ctx)
 
 
 def _end_on_strike(root: py_trees.behaviour.Behaviour, ctx: RunContext) -> None:
