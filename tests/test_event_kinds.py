@@ -101,6 +101,8 @@ def test_command_event_is_built_from_the_command() -> None:
 def test_the_architecture_table_lists_exactly_the_kinds() -> None:
     """docs/ARCHITECTURE.md's event table has one row per registered kind, and no `soil`."""
     doc = (Path(__file__).resolve().parents[1] / "docs" / "ARCHITECTURE.md").read_text()
-    rows = [line.split("|")[1].strip().strip("`") for line in doc.splitlines()
+    table = doc[doc.index("| kind | fields |"):]
+    table = table[:table.index("\n\n")]
+    rows = [line.split("|")[1].strip().strip("`") for line in table.splitlines()
             if line.startswith("| `")]
     assert sorted(rows) == sorted(ek.KINDS) and "soil" not in rows
