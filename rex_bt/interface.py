@@ -168,13 +168,25 @@ class Ground(Protocol):
     """
 
     def send(self, command: Command) -> None:
-        """Start executing `command` (one at a time)."""
+        """Start executing `command` (one at a time).
+
+        Args:
+            command: a `ScanCommand` or `WorkCommand`, its passes carrying their trajectories.
+        """
 
     def advance(self, dt_s: float) -> None:
-        """Let `dt_s` seconds of simulated time pass for the command under way."""
+        """Let `dt_s` seconds of simulated time pass for the command under way.
+
+        Args:
+            dt_s: how long the command under way runs on [s], at least 0.
+        """
 
     def poll(self) -> Report | None:
-        """The report of the finished (or halted) command, once; None while it runs."""
+        """The report of the finished (or halted) command, once; None while it runs.
+
+        Returns:
+            The `ScanReport` or `WorkReport`, the first time it is asked for; else None.
+        """
 
     def halt(self) -> None:
         """Stop the command under way where it is; its report says `halted`."""
@@ -184,17 +196,32 @@ class Ground(Protocol):
         """The site's clock: simulated or wall time since the run began [s]."""
 
     def gas_ppm(self, at_s: float | None = None) -> float:
-        """What the site's gas detector reads at `at_s` (default now) [ppm]."""
+        """What the site's gas detector reads at `at_s` (default now) [ppm].
+
+        Args:
+            at_s: the ground's time to read at [s]; None: now.
+
+        Returns:
+            The gas concentration [ppm].
+        """
 
 
 class MonitoredGround(Ground, Protocol):
     """A `Ground` with the site's monitoring sensors read together (paper 2.3.2)."""
 
     def sensors(self) -> SiteSensors:
-        """Read the monitoring sensors now (not a command: it does not count as a message)."""
+        """Read the monitoring sensors now (not a command: it does not count as a message).
+
+        Returns:
+            The gas reading, whether a person is in the danger zone, the tools' faults.
+        """
 
     def joint_state(self) -> JointState | None:
-        """Where the arm's joints are now, as the ground measures them (None: it cannot tell)."""
+        """Where the arm's joints are now, as the ground measures them (None: it cannot tell).
+
+        Returns:
+            The joints and the time they were read at, or None.
+        """
 
 
 class CountingLink:
@@ -211,16 +238,28 @@ class CountingLink:
         return self.sent + self.received
 
     def send(self, command: Command) -> None:
-        """Send one command."""
+        """Send one command.
+
+        Args:
+            command: the command, passed on to the ground.
+        """
         self.sent += 1
         self._ground.send(command)
 
     def advance(self, dt_s: float) -> None:
-        """Time passes; no message."""
+        """Time passes; no message.
+
+        Args:
+            dt_s: how long the ground's command runs on [s].
+        """
         self._ground.advance(dt_s)
 
     def poll(self) -> Report | None:
-        """Read the reply, counting it when there is one."""
+        """Read the reply, counting it when there is one.
+
+        Returns:
+            The ground's report, or None while its command runs.
+        """
         report = self._ground.poll()
         if report is not None:
             self.received += 1
@@ -232,9 +271,17 @@ class CountingLink:
         self._ground.halt()
 
     def sensors(self) -> SiteSensors:
-        """Read the monitoring sensors; status monitoring, not counted in `passed`."""
+        """Read the monitoring sensors; status monitoring, not counted in `passed`.
+
+        Returns:
+            The ground's `SiteSensors` reading.
+        """
         return self._ground.sensors()
 
     def joint_state(self) -> JointState | None:
-        """Read the arm's joint state; status monitoring, not counted in `passed`."""
+        """Read the arm's joint state; status monitoring, not counted in `passed`.
+
+        Returns:
+            The ground's `JointState`, or None when it cannot tell.
+        """
         return self._ground.joint_state()

@@ -98,10 +98,18 @@ class TruthOracle(Protocol):
     """A ground that knows its own truth (the simulator): metrics, true objects, soil."""
 
     def metrics(self) -> TruthMetrics:
-        """What really happened so far."""
+        """What really happened so far.
+
+        Returns:
+            The truth's statistics (`TruthMetrics`).
+        """
 
     def true_object_bounds(self) -> dict[str, Cuboid]:
-        """Every buried object's true box, by name."""
+        """Every buried object's true box, by name.
+
+        Returns:
+            Object name -> its true box in the site frame [m].
+        """
 
     @property
     def soil(self) -> SoilView:
@@ -116,7 +124,11 @@ class BeliefWatcher(Protocol):
     """A ground that tells a planner's strike from a sensing one by what the supervisor believed."""
 
     def watch_beliefs(self, zones: BeliefZones | None) -> None:
-        """Read `zones()` at each strike: the believed objects, grown by the tool's tolerance."""
+        """Read `zones()` at each strike: the believed objects, grown by the tool's tolerance.
+
+        Args:
+            zones: returns the believed zones when called; None stops the watching.
+        """
 
 
 def _chain(ground: object) -> Iterator[object]:
@@ -144,5 +156,12 @@ def oracle_of(ground: object) -> TruthOracle | None:
 
 
 def belief_watcher_of(ground: object) -> BeliefWatcher | None:
-    """The ground (or the one it wraps) that counts strikes by cause, if any."""
+    """The ground (or the one it wraps) that counts strikes by cause, if any.
+
+    Args:
+        ground: a `Ground` implementation.
+
+    Returns:
+        The watcher, or None when no ground in the chain counts causes.
+    """
     return next((g for g in _chain(ground) if isinstance(g, BeliefWatcher)), None)

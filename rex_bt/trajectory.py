@@ -30,7 +30,15 @@ def sample(motion: TimedMotion, t_s: float) -> np.ndarray:
 
 
 def then(first: TimedMotion, second: TimedMotion) -> TimedMotion:
-    """One motion after the other, as one recorded motion (the second's tool)."""
+    """One motion after the other, as one recorded motion (the second's tool).
+
+    Args:
+        first: the motion run first.
+        second: the motion run after it.
+
+    Returns:
+        One `TimedMotion` lasting both durations.
+    """
     times = (*first.times_s, *(first.duration_s + t for t in second.times_s))
     return TimedMotion(second.tool, first.duration_s + second.duration_s, times,
                        (*first.q, *second.q))

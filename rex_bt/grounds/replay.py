@@ -54,7 +54,14 @@ class ReplayGround:
         return found
 
     def send(self, command: Command) -> None:
-        """Take the command the recording sent next; its report falls due as it did."""
+        """Take the command the recording sent next; its report falls due as it did.
+
+        Args:
+            command: the command; its tool must be the recording's next.
+
+        Raises:
+            ReplayError: the recording sent another tool's command next.
+        """
         self._expect("send", command_tool(command))
         self._arm, self._arm_stopped_s = (command.passes, self._now_s), None
         self._due, self._held = None, False
@@ -66,11 +73,22 @@ class ReplayGround:
             self._held = self._held or ex[i].kind == "halt"
 
     def advance(self, dt_s: float) -> None:
-        """Let `dt_s` seconds pass."""
+        """Let `dt_s` seconds pass.
+
+        Args:
+            dt_s: how long the replay's clock runs on [s].
+        """
         self._now_s += dt_s
 
     def poll(self) -> Report | None:
-        """The report of the command under way, once the clock reaches its recorded time."""
+        """The report of the command under way, once the clock reaches its recorded time.
+
+        Returns:
+            The recorded report once its time has come, else None.
+
+        Raises:
+            ReplayError: the recording has something else before that report.
+        """
         self._play_readings()
         due = self._due
         if due is None or self._held or self._now_s < due.t_s:
@@ -85,7 +103,11 @@ class ReplayGround:
         return due.report
 
     def halt(self) -> None:
-        """Halt as the recording did (the halted command's report was recorded after it)."""
+        """Halt as the recording did (the halted command's report was recorded after it).
+
+        Raises:
+            ReplayError: the recording did not halt here.
+        """
         self._expect("halt")
         self._held = False
         self._arm_stopped_s = self._now_s
@@ -96,18 +118,33 @@ class ReplayGround:
         return self._now_s
 
     def gas_ppm(self, at_s: float | None = None) -> float:
-        """The gas reading recorded last [ppm]."""
+        """The gas reading recorded last [ppm].
+
+        Args:
+            at_s: ignored: the last recorded reading is the one there is.
+
+        Returns:
+            The gas concentration [ppm].
+        """
         self._play_readings()
         return self._sensors.gas_ppm
 
     def joint_state(self) -> JointState | None:
-        """The joints along the last command's trajectory, as a driven arm would follow it."""
+        """The joints along the last command's trajectory, as a driven arm would follow it.
+
+        Returns:
+            The joints along the trajectory, or None before any command.
+        """
         passes, started_s = self._arm
         until_s = self._now_s if self._arm_stopped_s is None else self._arm_stopped_s
         q = pose_along(passes, until_s - started_s) if passes else None
         return JointState(self._now_s, tuple(float(v) for v in q)) if q is not None else None
 
     def sensors(self) -> SiteSensors:
-        """The monitoring sensors as recorded at this time."""
+        """The monitoring sensors as recorded at this time.
+
+        Returns:
+            The `SiteSensors` recorded last at or before now.
+        """
         self._play_readings()
         return self._sensors

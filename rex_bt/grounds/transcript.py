@@ -43,7 +43,14 @@ class Transcript:
 
 
 def command_tool(command: Command) -> str:
-    """The tool a command works (a scan's is the scanner)."""
+    """The tool a command works (a scan's is the scanner).
+
+    Args:
+        command: a scan or work command.
+
+    Returns:
+        The tool's name.
+    """
     return "scanner" if isinstance(command, ScanCommand) else command.tool
 
 
@@ -59,16 +66,28 @@ class TranscriptRecorder:
         self.transcript.exchanges.append(exchange)
 
     def send(self, command: Command) -> None:
-        """Send `command` on, noting its tool."""
+        """Send `command` on, noting its tool.
+
+        Args:
+            command: the command, passed on.
+        """
         self._note(Exchange("send", self.inner.now_s, command_tool(command)))
         self.inner.send(command)
 
     def advance(self, dt_s: float) -> None:
-        """Let time pass at the ground."""
+        """Let time pass at the ground.
+
+        Args:
+            dt_s: how long the ground's command runs on [s].
+        """
         self.inner.advance(dt_s)
 
     def poll(self) -> Report | None:
-        """The ground's reply, noted when there is one."""
+        """The ground's reply, noted when there is one.
+
+        Returns:
+            The ground's report, or None while its command runs.
+        """
         report = self.inner.poll()
         if report is not None:
             self._note(Exchange("report", self.inner.now_s, report=report))
@@ -85,15 +104,30 @@ class TranscriptRecorder:
         return self.inner.now_s
 
     def gas_ppm(self, at_s: float | None = None) -> float:
-        """The ground's gas reading, noted as a sensors reading when it changed."""
+        """The ground's gas reading, noted as a sensors reading when it changed.
+
+        Args:
+            at_s: the ground's time to read at [s]; None: now (then noted).
+
+        Returns:
+            The gas concentration [ppm].
+        """
         return self.sensors().gas_ppm if at_s is None else self.inner.gas_ppm(at_s)
 
     def joint_state(self) -> JointState | None:
-        """The ground's joint state (not noted: a replay follows the commands' trajectories)."""
+        """The ground's joint state (not noted: a replay follows the commands' trajectories).
+
+        Returns:
+            The inner ground's `JointState`, or None.
+        """
         return self.inner.joint_state()
 
     def sensors(self) -> SiteSensors:
-        """The ground's monitoring sensors, noted when they differ from the last reading."""
+        """The ground's monitoring sensors, noted when they differ from the last reading.
+
+        Returns:
+            The inner ground's `SiteSensors`.
+        """
         reading = self.inner.sensors()
         if reading != self._last_sensors:
             self._last_sensors = reading

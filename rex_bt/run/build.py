@@ -44,7 +44,14 @@ def simulated_ground(scenario: Scenario, seed: int) -> MonitoredGround:
 
 
 def tool_sizes(spec: SiteSpec) -> ToolSizes:
-    """The tools' sizes as the planners need them, from the supervisor's spec."""
+    """The tools' sizes as the planners need them, from the supervisor's spec.
+
+    Args:
+        spec: the supervisor's part of the world.
+
+    Returns:
+        The `ToolSizes` the planners use.
+    """
     t = spec.tools
     return ToolSizes(
         (t.primary.reach_x_m, t.primary.reach_y_m, t.primary.reach_z_m),

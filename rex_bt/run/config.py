@@ -23,7 +23,18 @@ DEFAULT_STRATEGY = "volume"
 
 
 def check_seed(seed: object, where: str = "seed") -> int:
-    """Return the seed, or raise a one-line RexError: a whole number from 0 to MAX_SEED."""
+    """Return the seed, or raise a one-line RexError: a whole number from 0 to MAX_SEED.
+
+    Args:
+        seed: the value to check.
+        where: what to name in the message.
+
+    Returns:
+        The seed.
+
+    Raises:
+        RexError: not a whole number from 0 to MAX_SEED.
+    """
     if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed <= MAX_SEED:
         raise RexError(f"{where}: expected a seed, a whole number from 0 to {MAX_SEED}, "
                        f"found {seed!r}")
@@ -31,7 +42,17 @@ def check_seed(seed: object, where: str = "seed") -> int:
 
 
 def check_strategy(name: str) -> str:
-    """Return the strategy name, or raise a one-line RexError naming the valid ones."""
+    """Return the strategy name, or raise a one-line RexError naming the valid ones.
+
+    Args:
+        name: a strategy's name.
+
+    Returns:
+        The name.
+
+    Raises:
+        RexError: not one of STRATEGIES (the message lists them).
+    """
     if name not in STRATEGIES:
         raise RexError(f"unknown strategy {name!r}: expected one of {', '.join(STRATEGIES)}")
     return name
@@ -41,6 +62,16 @@ def check_tick_budget(max_tick_s: float, where: str = "max_tick_s") -> float:
     """Return the tick budget [s], or raise a one-line RexError: above 0, at most MAX_TICK_S.
 
     0, a negative or a NaN budget spends nothing a tick, and the run spins to its tick limit.
+
+    Args:
+        max_tick_s: the budget [s].
+        where: what to name in the message.
+
+    Returns:
+        The budget [s].
+
+    Raises:
+        RexError: not a finite number above 0 and at most MAX_TICK_S.
     """
     if not (isinstance(max_tick_s, int | float) and 0.0 < max_tick_s <= MAX_TICK_S):
         raise RexError(f"{where}: expected a finite number above 0 and at most {MAX_TICK_S:g} s, "
@@ -90,6 +121,14 @@ class RunConfig:
 
     @classmethod
     def resuming(cls, saved: SavedRun, state_path: str | Path | None = None) -> RunConfig:
-        """The configuration that carries `saved` on: its strategy and seed."""
+        """The configuration that carries `saved` on: its strategy and seed.
+
+        Args:
+            saved: the halted run to carry on.
+            state_path: where a further halt saves it (None: not saved).
+
+        Returns:
+            A `RunConfig` with the saved run's strategy and seed.
+        """
         return cls(strategy=saved.strategy, seed=saved.seed, state_path=state_path,
                    resume=saved)

@@ -16,7 +16,11 @@ from rex_bt.safety.run_view import GuardedRun
 
 
 def safe_state(ctx: GuardedRun) -> None:
-    """Motion stopped (done by the halt), tool off, then stow where stowing is safe."""
+    """Motion stopped (done by the halt), tool off, then stow where stowing is safe.
+
+    Args:
+        ctx: the halted run's context (its machine, link and bus).
+    """
     monitor = ctx.safety
     person = isinstance(monitor, SafetyMonitor) and monitor.reading.person_in_zone
     ctx.bus.publish(SafeStateEvent(tool_off=True, stowed=not person))
@@ -44,6 +48,9 @@ def return_to_work(ctx: GuardedRun) -> None:
     A command broken off mid-way moves back to its first undone pass itself (`resume_command`),
     so then the arm stays put; otherwise the run carries on from the very pose it left, as the
     unbroken run would, and the move is counted in `halt_overhead_s`.
+
+    Args:
+        ctx: the resumed run's context; its `halt_q` says where the halt was.
     """
     q_to, ctx.halt_q = ctx.halt_q, None
     held = ctx.interrupted
@@ -56,7 +63,14 @@ def return_to_work(ctx: GuardedRun) -> None:
 
 
 def halt_reason(ctx: GuardedRun) -> str:
-    """Why the tree failed: the guard's reason, else the activity's."""
+    """Why the tree failed: the guard's reason, else the activity's.
+
+    Args:
+        ctx: the halted run's context.
+
+    Returns:
+        One sentence for the listing and the outcome event.
+    """
     monitor = ctx.safety
     if isinstance(monitor, SafetyMonitor) and monitor.halt_kind is not None:
         return monitor.halt_reason
@@ -68,20 +82,42 @@ def guard_halted(ctx: GuardedRun) -> bool:
 
     A stop between the last evaluation and the Stop leaf halts a run whose outcome is chosen
     but not yet reached: it is a halt like any other, not a failure to tick past.
+
+    Args:
+        ctx: the run's context.
+
+    Returns:
+        True when a guard's halt is in force.
     """
     monitor = ctx.safety
     return isinstance(monitor, SafetyMonitor) and monitor.halt_kind is not None
 
 
 def resumable(ctx: GuardedRun) -> bool:
-    """Only an operator stop waits for Resume; gas and failed tools end the run."""
+    """Only an operator stop waits for Resume; gas and failed tools end the run.
+
+    Args:
+        ctx: the halted run's context.
+
+    Returns:
+        True when the halt was an operator stop.
+    """
     monitor = ctx.safety
     return isinstance(monitor, SafetyMonitor) and monitor.halt_kind == "stop"
 
 
 def handle_halt(saved: SavedRun, operator: Operator | None,
                 state_path: str | Path | None) -> bool:
-    """After the tree halted: safe state, state to disk; True when the operator resumes."""
+    """After the tree halted: safe state, state to disk; True when the operator resumes.
+
+    Args:
+        saved: the halted run, as it would be saved.
+        operator: the console's Stop/Resume (None: unattended).
+        state_path: where to save the run (None: not saved).
+
+    Returns:
+        True when the operator resumed and the tick loop goes on.
+    """
     ctx = saved.ctx
     ctx.bus.publish(HaltEvent(halt_reason(ctx)))
     safe_state(ctx)

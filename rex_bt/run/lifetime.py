@@ -21,6 +21,12 @@ def die_with_parent(expected_parent: int | None = None) -> bool:
 
     True when the kernel took the request. Note: "parent" is the thread that forked us, so
     children must be started from a thread that lives as long as the parent process.
+
+    Args:
+        expected_parent: the parent's pid; None: whoever it is now.
+
+    Returns:
+        True when the kernel will kill this process with its parent.
     """
     if not sys.platform.startswith("linux"):
         return False

@@ -29,7 +29,18 @@ def _same_file(a: Path, b: Path) -> bool:
 
 
 def check_output_file(option: str, path: PathArg) -> Path | None:
-    """`path` as a Path when it can be written as a regular file; else OutputPathError."""
+    """`path` as a Path when it can be written as a regular file; else OutputPathError.
+
+    Args:
+        option: the option's name, for the message.
+        path: the path given (None or empty: no output).
+
+    Returns:
+        The path, or None when none was given.
+
+    Raises:
+        OutputPathError: a folder, an unwritable place, or a special file.
+    """
     if path is None:
         return None
     target = Path(path)
@@ -58,7 +69,15 @@ def check_output_file(option: str, path: PathArg) -> Path | None:
 
 
 def check_output_dir(option: str, path: PathArg) -> None:
-    """A folder to write into: an existing writable directory, or a new one a writable one holds."""
+    """A folder to write into: an existing writable directory, or a new one a writable one holds.
+
+    Args:
+        option: the option's name, for the message.
+        path: the folder given.
+
+    Raises:
+        OutputPathError: not a folder that can be written into or made.
+    """
     if path is None:
         return
     target = Path(path)
@@ -77,7 +96,15 @@ def check_output_dir(option: str, path: PathArg) -> None:
 
 
 def check_outputs(outputs: Mapping[str, PathArg], inputs: Mapping[str, PathArg]) -> None:
-    """Every output writable and distinct, and none the same file as an input (OutputPathError)."""
+    """Every output writable and distinct, and none the same file as an input (OutputPathError).
+
+    Args:
+        outputs: option -> path of each output.
+        inputs: the input files the run reads.
+
+    Raises:
+        OutputPathError: an output unwritable, two the same, or one an input.
+    """
     checked: dict[str, Path] = {}
     for option, path in outputs.items():
         target = check_output_file(option, path)

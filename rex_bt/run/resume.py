@@ -12,7 +12,15 @@ from rex_bt.safety.monitor import SafetyMonitor
 
 
 def resume_context(saved: SavedRun, bus: EventBus) -> tuple[RunContext, MonitoredGround, int]:
-    """The saved run's context on a new event bus: its log so far replayed to the new listeners."""
+    """The saved run's context on a new event bus: its log so far replayed to the new listeners.
+
+    Args:
+        saved: the loaded, checked halted run.
+        bus: the resumed run's event bus (its listeners).
+
+    Returns:
+        The context, the ground and the ticks run so far.
+    """
     ctx = saved.ctx
     bus.replay(ctx.bus.events)
     bus.t_s, bus.tick = ctx.clock_s, saved.ticks

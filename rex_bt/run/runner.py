@@ -79,6 +79,10 @@ def run_scenario(
 
     Returns:
         The run's `RunResult`: outcome, reason, the listing's steps and the statistics.
+
+    Raises:
+        Exception: a bug in a leaf, with `config.strict` (else the run ends halted).
+        StateError: a halt's state cannot be saved (`config.state_path`).
     """
     strict = strict_mode(config.strict)
     strategy, seed, state_path = config.strategy, config.seed, config.state_path
@@ -318,7 +322,14 @@ def _stats(ctx: RunContext, ticks: int, truth: TruthOracle | None) -> RunStats:
 
 
 def strike_risk(risk: StrikeRisk | None) -> dict[str, Any] | None:
-    """The strike risk believed: its rate, its chance and the largest contributors (issue 29)."""
+    """The strike risk believed: its rate, its chance and the largest contributors (issue 29).
+
+    Args:
+        risk: the run's strike-risk ledger (None: not kept).
+
+    Returns:
+        The JSON's `strike_risk` object, or None.
+    """
     if risk is None:
         return None
     return {"rate": round(risk.rate, 6), "probability": round(risk.probability, 6),
@@ -327,7 +338,14 @@ def strike_risk(risk: StrikeRisk | None) -> dict[str, Any] | None:
 
 
 def exposure_evidence(model: WorldModel) -> dict[str, Any] | None:
-    """What the close views showed of the believed target and what they ruled out (issue 28)."""
+    """What the close views showed of the believed target and what they ruled out (issue 28).
+
+    Args:
+        model: the run's world model at its end.
+
+    Returns:
+        The JSON's `exposure_evidence` object, or None without a record.
+    """
     record = model.record
     if record is None:
         return None
@@ -350,6 +368,13 @@ def model_disagreement(model: WorldModel, truth: dict[str, Cuboid]) -> float | N
 
     The true target is set against the target as the supervisor believes it (not against
     whatever exposed object lies nearest it: the wrong pipe uncovered then reads as its error).
+
+    Args:
+        model: the run's world model at its end.
+        truth: object name -> true box (the oracle's).
+
+    Returns:
+        The largest error [m], or None when nothing exposed can be compared.
     """
     worst: float | None = None
     for name, true_bounds in truth.items():

@@ -45,7 +45,18 @@ __all__ = ["STATE_FORMAT", "STATE_VERSION", "StateError", "load_state", "save_st
 
 
 def save_state(path: str | Path, saved: SavedRun) -> Path:
-    """Write `saved` atomically (temp file + os.replace); listeners and the arm stay out."""
+    """Write `saved` atomically (temp file + os.replace); listeners and the arm stay out.
+
+    Args:
+        path: the state file to write.
+        saved: the halted run (its ground must be the simulator).
+
+    Returns:
+        The path written.
+
+    Raises:
+        StateError: the ground is not the simulator's, or the run is not plain data.
+    """
     target = Path(path)
     if not isinstance(saved.ground, SimulatedSite):
         raise StateError(f"{path}: a run on a {type(saved.ground).__name__} cannot be saved "
@@ -127,7 +138,17 @@ def _no_constant(name: str) -> float:
 
 
 def load_state(path: str | Path) -> SavedRun:
-    """Read a state file (checked whole before anything is built) and reload its arm model."""
+    """Read a state file (checked whole before anything is built) and reload its arm model.
+
+    Args:
+        path: a state file `save_state` wrote.
+
+    Returns:
+        The `SavedRun`, its values checked as their loaders check them.
+
+    Raises:
+        StateError: not a REX state of this version, or a value no input gives.
+    """
     doc = _read_document(path)
     body = doc.get("run")
     try:

@@ -113,7 +113,17 @@ EXTRA_ATTRIBUTES: dict[str, frozenset[str]] = {
 
 
 def check_names(cls: type, name: str, attrs: dict[str, Any], where: str) -> None:
-    """Refuse attributes a saved object of `cls` cannot have, or a listed one it lacks."""
+    """Refuse attributes a saved object of `cls` cannot have, or a listed one it lacks.
+
+    Args:
+        cls: the class of the object being built.
+        name: the class's `module.Class`.
+        attrs: the attribute names the file gives.
+        where: the path in the document, for the message.
+
+    Raises:
+        StateError: an attribute too many or missing.
+    """
     if dataclasses.is_dataclass(cls):
         known = {f.name for f in dataclasses.fields(cls)} | EXTRA_ATTRIBUTES.get(name, set())
         required: set[str] = set()
@@ -132,7 +142,15 @@ def check_names(cls: type, name: str, attrs: dict[str, Any], where: str) -> None
 
 
 def check_attribute_types(obj: object, name: str) -> None:
-    """Refuse a built object of a listed class whose attribute does not fit its type."""
+    """Refuse a built object of a listed class whose attribute does not fit its type.
+
+    Args:
+        obj: the object built from the file.
+        name: its class's `module.Class`.
+
+    Raises:
+        StateError: an attribute of the wrong type.
+    """
     hints = ATTRIBUTE_TYPES.get(name)
     if hints is None:
         return
@@ -143,7 +161,15 @@ def check_attribute_types(obj: object, name: str) -> None:
 
 
 def check_blackboard(keys: object, path: object) -> None:
-    """Refuse a saved blackboard with a key the run does not use, or a value of the wrong type."""
+    """Refuse a saved blackboard with a key the run does not use, or a value of the wrong type.
+
+    Args:
+        keys: the saved blackboard's keys and values.
+        path: the path in the document, for the message.
+
+    Raises:
+        StateError: an unknown key or a value of the wrong type.
+    """
     if not _conforms(path, PathName):
         raise StateError(f"RunContext._blackboard_path: expected {_described(PathName)}, "
                          f"found {path!r}"[:160])

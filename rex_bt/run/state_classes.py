@@ -74,7 +74,11 @@ class StateError(RexError):
 
 @cache
 def allowed() -> dict[str, type]:
-    """`module.Class` -> class, for every class a state file may name (imported by us)."""
+    """`module.Class` -> class, for every class a state file may name (imported by us).
+
+    Returns:
+        `module.Class` -> class, for every allow-listed class.
+    """
     table: dict[str, type] = {}
     for module_name, names in ALLOWED_NAMES.items():
         module = importlib.import_module(module_name)
@@ -90,7 +94,11 @@ def _class_name(cls: type) -> str:
 
 
 def class_name(cls: type) -> str:
-    """`module.Class`, as a state file names a class."""
+    """`module.Class`, as a state file names a class.
+
+    Returns:
+        The class's `module.Class`.
+    """
     return f"{cls.__module__}.{cls.__qualname__}"
 
 
@@ -144,7 +152,15 @@ def _conforms(value: Any, hint: Any, depth: int = 0) -> bool:
 
 
 def check_fields(obj: Any, name: str) -> None:
-    """Refuse (StateError) a built dataclass whose field does not fit its annotation."""
+    """Refuse (StateError) a built dataclass whose field does not fit its annotation.
+
+    Args:
+        obj: the dataclass built from the file.
+        name: its class's `module.Class`.
+
+    Raises:
+        StateError: a field that does not fit its annotation.
+    """
     if not dataclasses.is_dataclass(obj) or isinstance(obj, type):
         return
     hints = _hints(type(obj))

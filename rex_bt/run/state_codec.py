@@ -106,7 +106,14 @@ class _Encoder:
 
 
 def encode_graph(obj: object) -> Any:
-    """`obj` as JSON-ready data (StateError for anything that is not plain data)."""
+    """`obj` as JSON-ready data (StateError for anything that is not plain data).
+
+    Args:
+        obj: the saved run (or any graph of allowed classes).
+
+    Returns:
+        JSON-ready data: objects, shared references and arrays encoded.
+    """
     return _Encoder().encode(obj)
 
 
@@ -225,7 +232,12 @@ class _Checker:
 
 
 def check_graph(node: Any, where: str = "run") -> None:
-    """Refuse (StateError) any document that is not a well-formed graph of allowed classes."""
+    """Refuse (StateError) any document that is not a well-formed graph of allowed classes.
+
+    Args:
+        node: the decoded JSON document's body.
+        where: its path, for the message.
+    """
     _Checker().check(node, where)
 
 
@@ -289,7 +301,17 @@ class _Builder:
 
 
 def build_graph(node: Any) -> Any:
-    """The objects a checked document describes (StateError when a field has the wrong type)."""
+    """The objects a checked document describes (StateError when a field has the wrong type).
+
+    Args:
+        node: a document `check_graph` accepted.
+
+    Returns:
+        The objects it describes.
+
+    Raises:
+        StateError: a field or attribute of the wrong type.
+    """
     try:
         return _Builder().build(node)
     except StateError:

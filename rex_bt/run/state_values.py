@@ -56,7 +56,17 @@ def _dump(doc: dict[str, Any], where: str) -> str:
 
 
 def checked_world(scenario: Scenario) -> Scenario:
-    """The saved world as the world loader reads it back (StateError when it refuses it)."""
+    """The saved world as the world loader reads it back (StateError when it refuses it).
+
+    Args:
+        scenario: the saved ground's world.
+
+    Returns:
+        The world as the loader reads it back.
+
+    Raises:
+        StateError: the world loader refuses it.
+    """
     where = "run.ground.scenario"
     try:
         loaded = load_scenario_text(_dump(scenario_document(scenario), where), where)
@@ -87,7 +97,18 @@ def _with_bounds_of(loaded: Scenario, saved: Scenario) -> Scenario:
 
 
 def checked_rules(rules: Rulebook, where: str) -> Rulebook:
-    """The saved rulebook as the rulebook loader reads it back (StateError when it refuses it)."""
+    """The saved rulebook as the rulebook loader reads it back (StateError when it refuses it).
+
+    Args:
+        rules: the saved rulebook.
+        where: its path in the document, for the message.
+
+    Returns:
+        The rulebook as the loader reads it back.
+
+    Raises:
+        StateError: the rulebook loader refuses it.
+    """
     try:
         loaded = parse_rulebook(_dump(rulebook_document(rules), where), where)
     except RulebookError as err:
@@ -142,7 +163,14 @@ def _number(where: str, value: float, lo: float, hi: float) -> None:
 
 
 def check_header(saved: SavedRun) -> None:
-    """The strategy, seed and ticks, with the checks `--strategy` and `--seed` have."""
+    """The strategy, seed and ticks, with the checks `--strategy` and `--seed` have.
+
+    Args:
+        saved: the loaded run.
+
+    Raises:
+        StateError: a bad strategy, seed or tick count.
+    """
     try:
         check_strategy(saved.strategy)
     except RexError as err:
@@ -157,7 +185,14 @@ def check_header(saved: SavedRun) -> None:
 
 
 def check_saved(saved: SavedRun) -> None:
-    """Refuse (StateError, one line) a saved run whose values its inputs' checks would refuse."""
+    """Refuse (StateError, one line) a saved run whose values its inputs' checks would refuse.
+
+    Args:
+        saved: the loaded run.
+
+    Raises:
+        StateError: a value its world, rulebook or ground could not have.
+    """
     from rex_bt.record.events import EventBus
     from rex_bt.run.build import build_context
 

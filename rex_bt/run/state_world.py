@@ -111,7 +111,14 @@ def _ground(physics: GroundPhysics) -> dict[str, object]:
 
 
 def scenario_document(scenario: Scenario) -> dict[str, Any]:
-    """`scenario` as the YAML document `load_scenario_text` reads (SI units, written out)."""
+    """`scenario` as the YAML document `load_scenario_text` reads (SI units, written out).
+
+    Args:
+        scenario: the world to write out.
+
+    Returns:
+        A YAML-ready document, in SI units.
+    """
     doc: dict[str, Any] = {"name": scenario.name}
     if scenario.length_unit is not None:
         doc["units"] = scenario.length_unit

@@ -56,7 +56,15 @@ TOOL_ACTIVITY: dict[str, ActivityName] = {"primary_to_secondary": "secondary",
 
 
 def create_alternative(activity: ActivityName, kind: str) -> Behaviour:
-    """One alternative: rewrite the failed decision, work it, evaluate it (retried if it may)."""
+    """One alternative: rewrite the failed decision, work it, evaluate it (retried if it may).
+
+    Args:
+        activity: the activity the alternative serves.
+        kind: the fallback's name (`knowledge/fallbacks.py`).
+
+    Returns:
+        The alternative's subtree.
+    """
     label = LABELS[kind]
     branch = SequenceNode(
         f"{activity.capitalize()} {label}", memory=True,
@@ -70,7 +78,14 @@ def create_alternative(activity: ActivityName, kind: str) -> Behaviour:
 
 
 def create_activity_tree(activity: ActivityName) -> Behaviour:
-    """Plan, operate, evaluate one activity; if it cannot, the alternatives, then why not."""
+    """Plan, operate, evaluate one activity; if it cannot, the alternatives, then why not.
+
+    Args:
+        activity: scan, primary or secondary.
+
+    Returns:
+        The activity's subtree.
+    """
     work = SequenceNode(
         f"{activity.capitalize()} activity", memory=True,
         children=[PathEnabled(activity), Inverter(f"{activity.capitalize()} not failed?",
@@ -90,7 +105,11 @@ def create_activity_tree(activity: ActivityName) -> Behaviour:
 
 
 def create_mission_tree() -> Behaviour:
-    """The Monitor/Controller: the activities in the priority a reactive selector needs."""
+    """The Monitor/Controller: the activities in the priority a reactive selector needs.
+
+    Returns:
+        The Monitor/Controller's reactive selector.
+    """
     return Selector(
         "Monitor/Controller", memory=False,
         children=[
@@ -109,6 +128,12 @@ def blackboard_access(root: Behaviour) -> dict[str, tuple[tuple[str, ...], tuple
 
     Read from the leaves' `BLACKBOARD` declarations, so it needs no run; in a run every leaf
     registers exactly these keys, with this access, in the run's namespace.
+
+    Args:
+        root: the tree's root.
+
+    Returns:
+        Key -> (writers, readers), each sorted.
     """
     writers: dict[str, list[str]] = {}
     readers: dict[str, list[str]] = {}
@@ -124,7 +149,14 @@ def blackboard_access(root: Behaviour) -> dict[str, tuple[tuple[str, ...], tuple
 
 
 def create_rex_tree(guards: Sequence[Behaviour] = ()) -> Behaviour:
-    """The whole tree: the safety guards first, re-checked every tick, then the mission."""
+    """The whole tree: the safety guards first, re-checked every tick, then the mission.
+
+    Args:
+        guards: the safety guards, in the order they are checked.
+
+    Returns:
+        The root of the run's tree.
+    """
     guard_node = SequenceNode(
         "Safety guards", memory=False,
         children=list(guards) or [py_trees.behaviours.Success("No guards fitted")],
