@@ -45,7 +45,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("robot",),
     ("rex_bt.version", "rex_bt.errors"),
     ("rex_bt.world",),
-    ("rex_bt.interface", "rex_bt.vocabulary", "rex_bt.oracle"),
+    ("rex_bt.interface", "rex_bt.vocabulary", "rex_bt.oracle", "rex_bt.trajectory"),
     ("rex_bt.record",),  # the run's record: events, kinds, tally, results, the log, ticks
     ("rex_bt.sim", "rex_bt.grounds"),  # the grounds: the simulator, a replay of a recording
     ("rex_bt.machine",),
@@ -99,7 +99,9 @@ def layer_of(module: str) -> int | None:
     best: tuple[int, int] | None = None
     for i, packages in enumerate(LAYERS):
         for package in packages:
-            if _under(module, package) and (best is None or len(package) > best[1]):
+            # the top package's row holds its own __init__ only, not everything under it
+            inside = module == package if package == "rex_bt" else _under(module, package)
+            if inside and (best is None or len(package) > best[1]):
                 best = (i, len(package))
     return best[0] if best is not None else None
 

@@ -94,7 +94,7 @@ def test_without_resume_the_faults_join_the_world_and_the_state_path_is_passed()
 
 def _saved(strategy: str = "volume", seed: int = 0) -> SimpleNamespace:
     """What check_resume_agrees reads of a saved run: its world, strategy, seed and rulebook."""
-    ctx = SimpleNamespace(scenario=paper(), knowledge=SimpleNamespace(rules=load_rulebook()))
+    ctx = SimpleNamespace(scenario=paper().spec, knowledge=SimpleNamespace(rules=load_rulebook()))
     return SimpleNamespace(ctx=ctx, strategy=strategy, seed=seed)
 
 

@@ -6,8 +6,8 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 from rex_bt.errors import RexError
+from rex_bt.run.config import STRATEGY_NAMES
 
-STRATEGIES = ("element", "sequence", "volume")  # mirrors rex_bt.run.runner.STRATEGIES
 BUILTIN_RULEBOOK = "paper1985"
 _KNOWLEDGE_DIR = Path(__file__).resolve().parent.parent / "knowledge"
 
@@ -49,10 +49,10 @@ class Task:
 def parse_strategies(text: str) -> tuple[str, ...]:
     """`"element,volume"` -> ("element", "volume"), checked against the known strategies."""
     names = tuple(dict.fromkeys(s.strip() for s in text.split(",") if s.strip()))
-    unknown = [n for n in names if n not in STRATEGIES]
+    unknown = [n for n in names if n not in STRATEGY_NAMES]
     if unknown or not names:
         raise RexError(
-            f"--strategies: expected a comma-separated subset of {', '.join(STRATEGIES)}, "
+            f"--strategies: expected a comma-separated subset of {', '.join(STRATEGY_NAMES)}, "
             f"found {text!r}"
         )
     return names

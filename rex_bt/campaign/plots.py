@@ -7,7 +7,7 @@ from typing import Any
 
 from rex_bt.campaign.calibration import Calibration, calibrate
 from rex_bt.campaign.execute import ERROR_OUTCOME, Row
-from rex_bt.campaign.plan import STRATEGIES
+from rex_bt.run.config import STRATEGY_NAMES
 
 DISTRIBUTIONS = (
     ("excavated_pct", "excavated [%]"),
@@ -32,7 +32,7 @@ def _pyplot() -> Any:
 
 def _groups(rows: list[Row]) -> list[tuple[str, str]]:
     """(strategy, rulebook) pairs in a stable order: the paper's strategies first."""
-    order = {s: i for i, s in enumerate(STRATEGIES)}
+    order = {s: i for i, s in enumerate(STRATEGY_NAMES)}
     pairs = {(r["strategy"], r["rulebook"]) for r in rows}
     return sorted(pairs, key=lambda p: (order.get(p[0], len(order)), p[0], p[1]))
 

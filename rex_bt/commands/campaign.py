@@ -9,9 +9,10 @@ from pathlib import Path
 from typing import Any
 
 from rex_bt.campaign.limits import HARD_GRACE_S, RunLimits
-from rex_bt.campaign.plan import STRATEGIES, parse_strategies
+from rex_bt.campaign.plan import parse_strategies
 from rex_bt.commands.arg_types import SEED, positive, rules_help, whole
 from rex_bt.errors import RexError
+from rex_bt.run.config import STRATEGY_NAMES
 
 
 def _strategies(text: str) -> tuple[str, ...]:
@@ -45,8 +46,8 @@ def register(subparsers: Any) -> None:
                    help="obstructions per random world (default 2)")
     p.add_argument("--ground", choices=("ideal", "realistic"), default="ideal",
                    help="random worlds' ground: ideal (default) or realistic (issue 13)")
-    p.add_argument("--strategies", type=_strategies, default=STRATEGIES,
-                   metavar="LIST", help="comma-separated, default " + ",".join(STRATEGIES))
+    p.add_argument("--strategies", type=_strategies, default=STRATEGY_NAMES,
+                   metavar="LIST", help="comma-separated, default " + ",".join(STRATEGY_NAMES))
     p.add_argument("--rules", nargs="+", action="extend", default=[], metavar="FILE",
                    help=rules_help().replace("a rulebook YAML file or a shipped name",
                                              "rulebook files or shipped names"))

@@ -4,13 +4,14 @@ from __future__ import annotations
 
 import argparse
 from dataclasses import replace
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 from rex_bt.safety.faults import with_faults
-from rex_bt.world.scenario_types import Scenario
+from rex_bt.world.scenario_types import Scenario, SiteSpec
 
 if TYPE_CHECKING:
     from rex_bt.run.config import RunConfig
+    from rex_bt.run.saved import SavedRun
 
 
 def add_safety_arguments(parser: argparse.ArgumentParser) -> None:
@@ -57,21 +58,23 @@ def apply_safety_arguments(
     return with_faults(scenario, args.fault), config
 
 
-def _same_world(given: Scenario, saved: Scenario) -> bool:
+def _same_world(given: SiteSpec, saved: SiteSpec) -> bool:
     """The same world, whatever file it came from and whatever faults were injected into it."""
     try:
-        return bool(replace(given, source="", faults=()) == replace(saved, source="", faults=()))
+        return bool(replace(given, name="", source="", faults=())
+                    == replace(saved, name="", source="", faults=()))
     except (ValueError, TypeError):  # a field that does not compare: fall back to the name
         return given.name == saved.name
 
 
-def check_resume_agrees(args: argparse.Namespace, saved: Any, world: Scenario | None) -> None:
+def check_resume_agrees(args: argparse.Namespace, saved: SavedRun,
+                        world: Scenario | None) -> None:
     """Refuse (RexError) a WORLD, --strategy, --seed or --rules other than the saved run's."""
     from rex_bt.errors import RexError
     from rex_bt.knowledge.rulebook import load_rulebook
 
     where = f"--resume {args.resume}"
-    if world is not None and not _same_world(world, saved.ctx.scenario):
+    if world is not None and not _same_world(world.spec, saved.ctx.scenario):
         raise RexError(f"{where}: the saved run is of {saved.ctx.scenario.source!r} "
                        f"({saved.ctx.scenario.name}), not {world.source!r}; leave WORLD out")
     strategy = getattr(args, "strategy", None)

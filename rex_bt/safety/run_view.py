@@ -6,13 +6,15 @@ A protocol, so `rex_bt.safety` imports nothing from `rex_bt.behaviours` (the lea
 
 from __future__ import annotations
 
-from typing import Any, Protocol
+from typing import Protocol
 
 from rex_bt.interface import CountingLink, ToolName
 from rex_bt.knowledge.evaluation import Knowledge
 from rex_bt.machine import Machine, TimedMotion
 from rex_bt.record.events import EventBus
 from rex_bt.record.results import Step
+from rex_bt.safety.interrupted import Interrupted
+from rex_bt.safety.monitor import SafetyMonitor
 from rex_bt.vocabulary import ActivityName, PathName
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world.scenario_types import SiteSpec
@@ -24,11 +26,11 @@ class GuardedRun(Protocol):
     halt_q: tuple[float, ...] | None  # the arm where a halt stowed it from
 
     @property
-    def safety(self) -> Any:
+    def safety(self) -> SafetyMonitor | None:
         """The run's `SafetyMonitor` (None: no guards fitted)."""
 
     @property
-    def interrupted(self) -> Any:
+    def interrupted(self) -> Interrupted | None:
         """The work a halt left undone (`Interrupted`), or None."""
 
     @property
