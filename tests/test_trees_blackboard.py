@@ -49,3 +49,17 @@ def test_a_run_registers_the_keys_and_the_context_reads_them_there() -> None:
     assert ctx.decision is Blackboard.storage[f"{ns}/decision"] and ctx.decision is not None
     assert ctx.decision.activity == "scan"
     assert ctx.pieces is Blackboard.storage[f"{ns}/pieces"] and ctx.pieces
+
+
+def test_a_run_leaves_no_keys_on_the_process_blackboard() -> None:
+    """Runs in one process (a campaign's worker) do not pile their keys up on the blackboard."""
+    from pathlib import Path
+
+    from rex_bt.run.runner import run_world
+
+    world = Path(__file__).resolve().parent.parent / "worlds" / "paper_example.yaml"
+    run_world(world, RunConfig(rules="paper1985"))
+    before = set(Blackboard.storage)
+    for _ in range(2):
+        assert run_world(world, RunConfig(rules="paper1985")).outcome == "exposed"
+    assert set(Blackboard.storage) <= before

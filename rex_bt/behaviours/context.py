@@ -77,10 +77,24 @@ class RunContext:
         Blackboard.set(f"{self.blackboard_ns}/pieces", [])
         Blackboard.set(f"{self.blackboard_ns}/pending", None)
 
+    def _read(self, key: str, default: Any = None) -> Any:
+        """The run's blackboard value under `key`: the one place the context reads the board.
+
+        The leaves read and write through their registered `Client`s; the context is read on
+        every tick by every guard and condition, so it reads the store itself, without a
+        client's per-access checks.
+        """
+        return Blackboard.storage.get(f"{self.blackboard_ns}/{key}", default)
+
+    def release_blackboard(self) -> None:
+        """Drop this run's keys from the process's blackboard (a campaign runs many in one)."""
+        for name in [k for k in Blackboard.storage if k.startswith(self.blackboard_ns + "/")]:
+            Blackboard.unset(name)
+
     @property
     def failure(self) -> str | None:
         """Why the activity cannot go on now (the blackboard's `<namespace>/failure`), or None."""
-        value = Blackboard.storage.get(f"{self.blackboard_ns}/failure")
+        value = self._read("failure")
         return None if value is None else str(value)
 
     @failure.setter
@@ -90,7 +104,7 @@ class RunContext:
     @property
     def decision(self) -> Decision | None:
         """The decision being worked (`<namespace>/decision`), or None."""
-        value = Blackboard.storage.get(f"{self.blackboard_ns}/decision")
+        value = self._read("decision")
         return value if isinstance(value, Decision) else None
 
     @decision.setter
@@ -100,7 +114,7 @@ class RunContext:
     @property
     def pieces(self) -> list[Piece]:
         """The decision's commands, in working order (`<namespace>/pieces`)."""
-        return cast(list[Piece], Blackboard.storage.get(f"{self.blackboard_ns}/pieces", []))
+        return cast(list[Piece], self._read("pieces", []))
 
     @pieces.setter
     def pieces(self, pieces: list[Piece]) -> None:
@@ -109,12 +123,12 @@ class RunContext:
     @property
     def attempts(self) -> tuple[Attempt, ...]:
         """The run's plans that could not be worked, in order (`<namespace>/attempts`)."""
-        return tuple(Blackboard.storage.get(f"{self.blackboard_ns}/attempts", ()))
+        return tuple(self._read("attempts", ()))
 
     @property
     def path(self) -> PathName:
         """The enabled path (paper 3.2.2): the blackboard's `<namespace>/path`."""
-        return cast(PathName, Blackboard.storage.get(f"{self.blackboard_ns}/path", "start"))
+        return cast(PathName, self._read("path", "start"))
 
     @path.setter
     def path(self, activity: PathName) -> None:

@@ -129,7 +129,9 @@ def run_scenario(
             break
         if ctx.steps and ctx.steps[-1].activity == "stop":
             ctx.path = "done"
-    return _result(scenario, strategy, seed, ctx, ground, ticks)
+    result = _result(scenario, strategy, seed, ctx, ground, ticks)
+    ctx.release_blackboard()  # the next run in this process starts from a clean board
+    return result
 
 
 def _start(scenario: Scenario, config: RunConfig, listeners: Sequence[Listener],
