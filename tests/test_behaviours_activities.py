@@ -48,8 +48,8 @@ def test_only_the_primary_keeps_tolerance_zones() -> None:
     ctx, _ = build_context(paper(), RunConfig(), EventBus())
     from rex_bt.world_model.preplan import from_preplan
 
-    ctx.model = from_preplan(ctx.scenario, ctx.knowledge.rules.map_search_m)
-    width = ctx.knowledge.rules.tolerance_zone_m
+    ctx.model = from_preplan(ctx.scenario, ctx.knowledge.rules.map.search_m)
+    width = ctx.knowledge.rules.tolerance_zone.width_m
     assert ACTIVITIES["primary"].zones(ctx) == {n: width for n in ctx.model.objects}
     assert ctx.model.objects and not ACTIVITIES["scan"].zones(ctx)
     assert not ACTIVITIES["secondary"].zones(ctx)

@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from rex_bt.campaign.execute import ROW_FIELDS
-from rex_bt.campaign.plan import Rulebook, build_plan, parse_strategies, resolve_rulebooks
+from rex_bt.campaign.plan import RulebookChoice, build_plan, parse_strategies, resolve_rulebooks
 from rex_bt.campaign.store import RowStore, check_manifest, read_jsonl, row_key, sort_rows
 from rex_bt.errors import RexError
 
@@ -22,7 +22,7 @@ def _row(world: str, strategy: str = "volume", seed: int = 0) -> dict[str, objec
 def test_plan_is_every_combination_sorted_by_key(tmp_path: Path) -> None:
     """Two worlds x two strategies x two rulebooks make eight tasks, sorted by key."""
     worlds = (tmp_path / "b.yaml", tmp_path / "a.yaml")
-    books = (Rulebook("paper1985", None), Rulebook("cautious", "/x/cautious.yaml"))
+    books = (RulebookChoice("paper1985", None), RulebookChoice("cautious", "/x/cautious.yaml"))
     tasks = build_plan(worlds, ("volume", "element"), books, seed=3)
     assert len(tasks) == 8
     assert [t.key for t in tasks] == sorted(t.key for t in tasks)
@@ -38,7 +38,7 @@ def test_strategies_and_rulebooks_are_checked() -> None:
         parse_strategies("volum")
     with pytest.raises(RexError, match=r"^--rules: expected a rulebook file or a shipped name"):
         resolve_rulebooks(["no/such/file.yaml"])
-    assert resolve_rulebooks(None) == (Rulebook("paper1985", None),)
+    assert resolve_rulebooks(None) == (RulebookChoice("paper1985", None),)
 
 
 def test_a_torn_last_line_is_skipped_and_a_torn_middle_line_is_an_error(tmp_path: Path) -> None:
@@ -89,7 +89,7 @@ def test_rulebooks_are_checked_once_before_any_run(tmp_path: Path) -> None:
     """A shipped rulebook is named as such; a malformed file stops the campaign before it starts."""
     from rex_bt.errors import RulebookError
 
-    assert resolve_rulebooks(["modern_18in"]) == (Rulebook("modern_18in", "modern_18in"),)
+    assert resolve_rulebooks(["modern_18in"]) == (RulebookChoice("modern_18in", "modern_18in"),)
     bad = tmp_path / "bad.yaml"
     bad.write_text("rules: [1\n", encoding="utf-8")
     with pytest.raises(RulebookError, match=r"bad.yaml: not valid YAML"):

@@ -222,7 +222,7 @@ def test_shipped_rulebooks_are_discovered_and_named_in_errors(
     names = shipped_names()
     assert names[0] == "paper1985" and {"improved", "modern_18in"} <= set(names)
     for name in names:
-        assert math.isfinite(load_rulebook(name).gas_alarm_ppm)
+        assert math.isfinite(load_rulebook(name).health.gas_alarm_ppm)
     err = _refused(capsys, "run", "--rules", "nope")
     assert f"({', '.join(names)})" in err
 

@@ -72,7 +72,7 @@ def test_the_trench_spans_the_target_and_beyond_target_past_both_faces() -> None
         pass
     trench = planner.next_secondary(model)
     assert trench is not None and trench.region == "trench 1" and trench.domain is not None
-    beyond = rules.beyond_target_m
+    beyond = rules.secondary.beyond_target_m
     assert beyond == pytest.approx(2 * IN_M)
     assert trench.domain.lo[1] == pytest.approx(TARGET.lo[1] - beyond)
     assert trench.domain.hi[1] == pytest.approx(TARGET.hi[1] + beyond)
@@ -96,7 +96,7 @@ def test_corners_keep_the_wall_margin_and_a_middle_under_an_obstruction_is_skipp
         corners.append(decision)
         _work(model, decision)
     band = (corners[0].domain.lo[1], corners[0].domain.hi[1])  # type: ignore[union-attr]
-    assert band == pytest.approx((SITE.lo[1] + rules.wall_margin_m,
+    assert band == pytest.approx((SITE.lo[1] + rules.corners.wall_margin_m,
                                   TARGET.lo[1] - planner.clearance_m))
     assert planner.next_primary(model) is None
     middle = [d for d in planner.skipped if d.region == "middle"]

@@ -26,7 +26,7 @@ def _run(world: str, strategy: str = "volume") -> RunResult:
 def test_rulebook_picks_the_keyhole_planner() -> None:
     """`--rules keyhole` names the keyhole planner and blends motions; the paper's stays default."""
     rules = load_rulebook("keyhole")
-    assert (rules.planner, rules.blend_waypoints) == ("keyhole", True)
+    assert (rules.planner, rules.motion.blend_waypoints) == ("keyhole", True)
     assert load_rulebook(None).planner == "paper1985"
 
 
@@ -95,7 +95,7 @@ class _ZoneWatch:
         if decision is None or decision.activity != "primary" or id(ctx.pieces) in self._seen:
             return
         self._seen.add(id(ctx.pieces))
-        width = ctx.knowledge.rules.tolerance_zone_m
+        width = ctx.knowledge.rules.tolerance_zone.width_m
         for piece in ctx.pieces:
             self.checked += 1
             for name, obj in ctx.model.objects.items():

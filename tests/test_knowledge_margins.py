@@ -22,7 +22,7 @@ SIZES = ToolSizes((0.3, 0.3, 0.3), (0.15, 0.15, 0.15), 6 * IN_M)
 def test_modern_18in_primary_domains_keep_the_zone_from_every_believed_object(world: str) -> None:
     """Under modern_18in every primary domain the knowledge plans is >= 18 in from what it knows."""
     rules = load_rulebook("modern_18in")
-    zone_m = rules.tolerance_zone_m
+    zone_m = rules.tolerance_zone.width_m
     assert zone_m == pytest.approx(18 * IN_M)
     gaps: list[tuple[str, str, float]] = []
 
@@ -68,7 +68,7 @@ def test_top_slice_skipped_when_the_closest_object_is_exactly_18_in_deep() -> No
     """Rule 3 needs the closest object deeper than 18 in: at exactly 18 in the slice is skipped."""
     rules = load_rulebook()
     planner = Planner(rules, SIZES, Tally())
-    assert planner.plan_top_slice(_model_with_closest_top_at(rules.top_slice_min_depth_m)) is None
+    assert planner.plan_top_slice(_model_with_closest_top_at(rules.top_slice.min_depth_m)) is None
     (skipped,) = planner.skipped
     assert skipped.region == "top slice" and "18 in <= 18 in" in skipped.reason
 

@@ -21,7 +21,8 @@ def test_paper_example_follows_the_papers_steps_3_to_12() -> None:
 
 def test_top_slice_threshold_is_one_line_of_data() -> None:
     """Raising rule 3's 18 in to 30 in skips the top slice (the obstruction is at 28 in)."""
-    rules = replace(load_rulebook(), top_slice_min_depth_m=30 * 0.0254)
+    paper = load_rulebook()
+    rules = replace(paper, top_slice=replace(paper.top_slice, min_depth_m=30 * 0.0254))
     steps, outcome, _, _ = dry_run("paper_example.yaml", rules)
     assert ("primary", "top slice") not in steps
     assert outcome == "exposed"

@@ -99,4 +99,4 @@ def test_a_bad_budget_or_prior_is_refused_in_one_line(key: str, value: str,
 def test_the_shipped_rulebooks_state_the_prior() -> None:
     """Every shipped rulebook has the prior's default, 0.6 lines per m2 not where believed."""
     for name in ("paper1985", "improved", "keyhole", "modern_18in"):
-        assert load_rulebook(name).risk_lines_per_m2 == pytest.approx(0.6)
+        assert load_rulebook(name).risk.lines_per_m2 == pytest.approx(0.6)

@@ -32,20 +32,21 @@ def test_paper1985_thresholds_in_metres() -> None:
     """The paper's rulebook gives 18, 6, 36, 6, 4, 2, 2, 2 and 4 in, and no zone."""
     r = load_rulebook()
     assert r.name == "paper1985" and r.source == "paper1985"
-    assert (r.scans_before_top_slice, r.rescan_after_top_slice) == (2, True)
-    inches = [r.top_slice_min_depth_m, r.top_slice_tolerance_m, r.top_slice_max_depth_m,
-              r.corner_clearance_m, r.below_target_m, r.wall_margin_m, r.middle_clearance_m,
-              r.beyond_target_m, r.merge_distance_m, r.tolerance_zone_m]
+    assert (r.scan.scans_before_top_slice, r.scan.rescan_after_top_slice) == (2, True)
+    inches = [r.top_slice.min_depth_m, r.top_slice.tolerance_m, r.top_slice.max_depth_m,
+              r.corners.clearance_m, r.corners.below_target_m, r.corners.wall_margin_m,
+              r.middle.clearance_m, r.secondary.beyond_target_m, r.secondary.merge_distance_m,
+              r.tolerance_zone.width_m]
     assert [round(v / IN_M, 9) for v in inches] == [18, 6, 36, 6, 4, 2, 2, 2, 4, 0]
-    assert r.corner_order == ("origin", "along_target") and r.trench_uncovered is False
-    assert (r.gas_alarm_ppm, r.on_scanner_sensor_fault, r.on_scanner_fault,
-            r.on_primary_fault, r.on_secondary_fault) == (1000.0, "continue", "stop",
-                                                           "secondary", "stop")
+    assert r.corners.order == ("origin", "along_target") and r.secondary.trench_uncovered is False
+    assert (r.health.gas_alarm_ppm, r.health.on_scanner_sensor_fault, r.health.on_scanner_fault,
+            r.health.on_primary_fault, r.health.on_secondary_fault) == (
+                1000.0, "continue", "stop", "secondary", "stop")
 
 
 def test_every_shipped_rulebook_loads_by_name() -> None:
     """Each shipped rulebook loads by its name and says so; the zone differs where it should."""
-    zones = {name: load_rulebook(name).tolerance_zone_m for name in SHIPPED}
+    zones = {name: load_rulebook(name).tolerance_zone.width_m for name in SHIPPED}
     assert all(load_rulebook(name).name == name for name in SHIPPED)
     assert zones["paper1985"] == 0.0 and zones["modern_18in"] == pytest.approx(18 * IN_M)
 
@@ -57,9 +58,9 @@ def test_units_and_optional_health_are_read_from_the_file() -> None:
     doc["health"] = {"gas_alarm_ppm": 500, "primary": "stop"}
     doc.pop("name")
     r = _parse(doc)
-    assert r.top_slice_min_depth_m == 18.0
-    assert r.gas_alarm_ppm == 500.0 and r.on_primary_fault == "stop"
-    assert r.on_secondary_fault == "stop"
+    assert r.top_slice.min_depth_m == 18.0
+    assert r.health.gas_alarm_ppm == 500.0 and r.health.on_primary_fault == "stop"
+    assert r.health.on_secondary_fault == "stop"
     assert r.name == "rules"  # the file's stem when unnamed
 
 
@@ -67,7 +68,7 @@ def test_a_length_with_its_own_unit_wins_over_the_files() -> None:
     """A field written `2 ft` is 24 in whatever the file's default unit."""
     doc = _paper_doc()
     doc["top_slice"] = {**doc["top_slice"], "min_depth_of_closest_object": "2 ft"}
-    assert _parse(doc).top_slice_min_depth_m == pytest.approx(24 * IN_M)
+    assert _parse(doc).top_slice.min_depth_m == pytest.approx(24 * IN_M)
 
 
 @pytest.mark.parametrize(
@@ -103,7 +104,7 @@ def test_zero_is_a_valid_length_and_count_but_not_an_alarm() -> None:
     doc["scan"] = {**doc["scan"], "scans_before_top_slice": 0}
     doc["tolerance_zone"] = {"width": 0}
     r = _parse(doc)
-    assert r.scans_before_top_slice == 0 and r.tolerance_zone_m == 0.0
+    assert r.scan.scans_before_top_slice == 0 and r.tolerance_zone.width_m == 0.0
     doc["health"] = {"gas_alarm_ppm": 0}
     with pytest.raises(RulebookError, match=r"gas_alarm_ppm: expected a finite number above 0"):
         _parse(doc)
@@ -163,4 +164,4 @@ def test_bare_numbers_are_inches_when_the_file_names_no_unit() -> None:
     """Without `units:` a rulebook's bare numbers are inches, as the paper writes them."""
     doc = _paper_doc()
     doc.pop("units")
-    assert _parse(doc).top_slice_min_depth_m == 18 * IN_M
+    assert _parse(doc).top_slice.min_depth_m == 18 * IN_M

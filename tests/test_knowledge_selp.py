@@ -29,7 +29,7 @@ def _pipe(y_lo_in: float, y_hi_in: float) -> Cuboid:
 
 
 def _selp(obstacles: dict[str, Cuboid], merge_m: float) -> list[BoundingExcavation]:
-    beyond_m = load_rulebook().beyond_target_m
+    beyond_m = load_rulebook().secondary.beyond_target_m
     return plan_secondary(
         FRAME, WORKING, 0.0, BOTTOM_Z_M, beyond_m, merge_m, obstacles, Tally()
     )
@@ -41,7 +41,7 @@ def _advance(boxes: list[BoundingExcavation]) -> list[BoundingExcavation]:
 
 def test_two_obstacles_2_in_apart_are_one_object_in_the_path() -> None:
     """Pipes 2 in apart (< the rule's 4 in) are one object: one slab past both, then the target."""
-    merge_m = load_rulebook().merge_distance_m
+    merge_m = load_rulebook().secondary.merge_distance_m
     assert merge_m == pytest.approx(4 * IN_M)
     boxes = _advance(_selp({"a": _pipe(29, 30), "b": _pipe(32, 33)}, merge_m))
     assert [b.obstacles for b in boxes] == [("a", "b"), ()]
@@ -55,7 +55,7 @@ def test_two_obstacles_2_in_apart_are_one_object_in_the_path() -> None:
 
 def test_two_obstacles_5_in_apart_stay_two_objects() -> None:
     """Pipes 5 in apart are two objects: one slab to the far face of each, then the target."""
-    merge_m = load_rulebook().merge_distance_m
+    merge_m = load_rulebook().secondary.merge_distance_m
     boxes = _advance(_selp({"a": _pipe(29, 30), "b": _pipe(35, 36)}, merge_m))
     assert [b.obstacles for b in boxes] == [("a",), ("b",), ()]
     assert [round(b.region.hi[1] / IN_M, 6) for b in boxes] == [30, 36, 40]
@@ -80,7 +80,7 @@ def test_obstacles_exactly_the_merge_distance_apart_are_not_merged() -> None:
 
 def test_beneath_the_working_domain_comes_first() -> None:
     """SELP's first excavation is beneath the working domain, down to the corners' bottom."""
-    boxes = _selp({}, load_rulebook().merge_distance_m)
+    boxes = _selp({}, load_rulebook().secondary.merge_distance_m)
     assert boxes[0].kind == "beneath" and boxes[0].heading == "down"
     assert boxes[0].region.hi[2] == pytest.approx(WORKING.lo[2])
     assert boxes[0].region.lo[2] == pytest.approx(BOTTOM_Z_M)

@@ -163,9 +163,9 @@ def test_blended_pass_keeps_its_clearance_at_a_corner(arm: RexArm) -> None:
 def test_rulebook_motion_key_defaults_off_and_is_checked() -> None:
     """`motion.blend_waypoints` is off unless set, and a non-boolean is one clear error."""
     # on only where a rulebook says so: keyhole (issue 12), never the paper's reproduction
-    assert {n for n in shipped_names() if load_rulebook(n).blend_waypoints} == {"keyhole"}
+    assert {n for n in shipped_names() if load_rulebook(n).motion.blend_waypoints} == {"keyhole"}
     paper = _paper_text()
-    assert parse_rulebook(paper + "motion:\n  blend_waypoints: true\n", "x").blend_waypoints
+    assert parse_rulebook(paper + "motion:\n  blend_waypoints: true\n", "x").motion.blend_waypoints
     with pytest.raises(RulebookError, match=r"motion\.blend_waypoints: expected true or false"):
         parse_rulebook(paper + "motion:\n  blend_waypoints: 1\n", "x")
     with pytest.raises(RulebookError, match=r"motion\.blend: expected one of blend_waypoints"):

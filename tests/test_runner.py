@@ -35,7 +35,7 @@ def test_paper_example_exposes_the_target_in_the_papers_13_steps(strategy: str) 
     assert result.stats.target_exposed_pct == pytest.approx(100.0)
     assert [(s.activity, s.region) for s in result.steps] == PAPER_ORDER
     clearance_m = result.stats.min_clearance_m
-    assert clearance_m is not None and clearance_m >= load_rulebook().middle_clearance_m
+    assert clearance_m is not None and clearance_m >= load_rulebook().middle.clearance_m
 
 
 def test_strategies_differ_only_in_the_supervisors_work() -> None:

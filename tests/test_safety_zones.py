@@ -53,7 +53,7 @@ def test_no_primary_command_enters_a_tolerance_zone_over_random_worlds(rules: st
     """Over random worlds and both shipped rulebooks, every primary command keeps out of zones."""
     scenario = load_scenario_text(generate_world_text(seed, obstructions=1 + seed % 3),
                                   f"<random {seed}>")
-    watch = ZoneWatch(load_rulebook(rules).tolerance_zone_m)
+    watch = ZoneWatch(load_rulebook(rules).tolerance_zone.width_m)
     run_scenario(scenario, RunConfig(rules=rules), listeners=(watch,), on_tick=watch.on_tick)
     assert watch.violations == []
 
@@ -69,7 +69,7 @@ def test_the_send_refuses_what_the_strategy_failed_to_subtract(
         return original(self, domain, heading, element_m, model, zones, tally, scope)
 
     monkeypatch.setattr(rex_bt.strategies.Strategy, "commands", broken)
-    watch = ZoneWatch(load_rulebook().tolerance_zone_m)
+    watch = ZoneWatch(load_rulebook().tolerance_zone.width_m)
     result = run_scenario(paper(), listeners=(watch,), on_tick=watch.on_tick)
     assert watch.refused and watch.checked == 0, "nothing destructive was sent"
     assert result.outcome == "exposed" and result.stats.strikes == 0
@@ -83,5 +83,5 @@ def test_the_send_refuses_what_the_strategy_failed_to_subtract(
 
 def test_zone_width_is_a_rule() -> None:
     """The paper's rulebook has no zone; the shipped modern one an 18 in zone."""
-    assert load_rulebook().tolerance_zone_m == 0.0
-    assert load_rulebook("modern_18in").tolerance_zone_m == pytest.approx(18 * 0.0254)
+    assert load_rulebook().tolerance_zone.width_m == 0.0
+    assert load_rulebook("modern_18in").tolerance_zone.width_m == pytest.approx(18 * 0.0254)

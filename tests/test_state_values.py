@@ -37,8 +37,9 @@ def real_state(tmp_path_factory: pytest.TempPathFactory) -> Path:
     return state
 
 
-def _set_rules(saved: SavedRun, **changes: Any) -> None:
-    rules = replace(saved.ctx.knowledge.rules, **changes)
+def _set_rules(saved: SavedRun, section: str, **changes: Any) -> None:
+    rules = saved.ctx.knowledge.rules
+    rules = replace(rules, **{section: replace(getattr(rules, section), **changes)})
     saved.ctx.knowledge.rules = saved.ctx.knowledge.planner.rules = rules
 
 
@@ -67,11 +68,11 @@ def _tampered(real_state: Path, tmp_path: Path, change: Callable[[SavedRun], Non
 
 
 VALUE_CASES: list[tuple[str, Callable[[SavedRun], None], str]] = [
-    ("gas alarm NaN", lambda s: _set_rules(s, gas_alarm_ppm=math.nan),
-     r"rules\.gas_alarm_ppm: expected a number \(inf or -inf\), found 'nan'"),
-    ("gas alarm 0", lambda s: _set_rules(s, gas_alarm_ppm=0.0),
+    ("gas alarm NaN", lambda s: _set_rules(s, "health", gas_alarm_ppm=math.nan),
+     r"rules\.health\.gas_alarm_ppm: expected a number \(inf or -inf\), found 'nan'"),
+    ("gas alarm 0", lambda s: _set_rules(s, "health", gas_alarm_ppm=0.0),
      r"rules\.health\.gas_alarm_ppm: expected a finite number above 0 and at most 1000000"),
-    ("infinite tolerance zone", lambda s: _set_rules(s, tolerance_zone_m=math.inf),
+    ("infinite tolerance zone", lambda s: _set_rules(s, "tolerance_zone", width_m=math.inf),
      r"rules\.tolerance_zone\.width: expected a length"),
     ("NaN clock", lambda s: setattr(s.ctx, "clock_s", math.nan),
      r"run\.ctx\.clock_s: expected a number \(inf or -inf\), found 'nan'"),
@@ -147,7 +148,7 @@ def test_resuming_a_nan_gas_alarm_is_exit_2_in_one_line(real_state: Path,
                                                         tmp_path: Path) -> None:
     """The issue's case: a NaN alarm, resumed into a 2000 ppm leak, is refused, not dug through."""
     def change(saved: SavedRun) -> None:
-        _set_rules(saved, gas_alarm_ppm=math.nan)
+        _set_rules(saved, "health", gas_alarm_ppm=math.nan)
         faults = (*saved.ground.scenario.faults, replace(saved.ground.scenario.faults[0],
                                                          kind="gas", at_s=800.0,
                                                          detail="2000"))

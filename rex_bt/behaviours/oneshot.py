@@ -40,8 +40,8 @@ class Preplan(RexBehaviour):
         ctx = self.ctx
         rules = ctx.knowledge.rules
         ctx.model = from_preplan(
-            ctx.scenario, rules.map_search_m, rules.identity_min_confidence,
-            max(rules.map_search_m, rules.identity_search_band_m) if rules.identity_search
+            ctx.scenario, rules.map.search_m, rules.identity.min_confidence,
+            max(rules.map.search_m, rules.identity.search_band_m) if rules.identity.search
             else 0.0)
         names = sorted(ctx.model.objects)
         ctx.add_step(

@@ -214,7 +214,7 @@ class Operate(ActivityLeaf):
         """
         ctx = self.ctx
         planned = self.work.tool(ctx)
-        budget = ctx.knowledge.rules.risk_max_strike_probability
+        budget = ctx.knowledge.rules.risk.max_strike_probability
         if planned not in DESTRUCTIVE_TOOLS or ctx.risk is None or budget >= 1.0:
             return planned
         model = ctx.model
@@ -240,7 +240,8 @@ class Operate(ActivityLeaf):
         decision = self.board.decision
         assert decision is not None and decision.domain is not None
         if self.tool in DESTRUCTIVE_TOOLS:  # the last line: nothing destructive into a zone
-            refused = zone_violation(piece.volume, ctx.model, ctx.knowledge.rules.tolerance_zone_m)
+            zone = ctx.knowledge.rules.tolerance_zone
+            refused = zone_violation(piece.volume, ctx.model, zone.width_m)
             if refused is not None:
                 ctx.bus.publish(GuardEvent("tolerance zone", "refused", refused))
                 return refused
@@ -311,8 +312,9 @@ class Operate(ActivityLeaf):
         The runner ends the run on it (`struck`), whatever the rulebook says.
         """
         ctx = self.ctx
+        zone = ctx.knowledge.rules.tolerance_zone
         believed = [o for o in ctx.model.objects.values()
-                    if o.envelope.inflated(ctx.knowledge.rules.tolerance_zone_m).overlaps(contact)]
+                    if o.envelope.inflated(zone.width_m).overlaps(contact)]
         near = min(believed, key=lambda o: o.bounds.distance_to(contact), default=None)
         command = f"{self.tool} command {self._sent} of the {self.activity} work"
         decision = self.board.decision

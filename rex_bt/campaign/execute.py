@@ -59,15 +59,13 @@ def run_task(task: Task, limits: RunLimits | None = None) -> Row:
     """
     start = time.perf_counter()
     try:
-        from rex_bt.knowledge.rulebook import Rulebook, parse_rulebook
+        from rex_bt.knowledge.rulebook import load_rulebook
         from rex_bt.run.config import RunConfig
         from rex_bt.world.scenario import load_scenario, load_scenario_text
 
         scenario = (load_scenario(task.world_path) if task.world_text is None
                     else load_scenario_text(task.world_text, task.world_path))
-        rules: str | Rulebook | None = task.rules
-        if task.rules_text is not None and task.rules is not None:  # parsed as the file would be
-            rules = parse_rulebook(task.rules_text, task.rules)
+        rules = load_rulebook(task.rules, text=task.rules_text)  # parsed as the file would be
         result = run_limited(scenario, RunConfig(strategy=task.strategy, rules=rules,
                                                  seed=task.seed), limits or RunLimits())
         doc = result.as_json()

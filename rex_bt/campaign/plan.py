@@ -15,7 +15,7 @@ Key = tuple[str, str, str, int]
 
 
 @dataclass(frozen=True)
-class Rulebook:
+class RulebookChoice:
     """A rulebook as a campaign names it: a label for the rows and what the runner is given."""
 
     label: str  # "paper1985" or the file's stem
@@ -58,7 +58,7 @@ def parse_strategies(text: str) -> tuple[str, ...]:
     return names
 
 
-def resolve_rulebooks(values: list[str] | None) -> tuple[Rulebook, ...]:
+def resolve_rulebooks(values: list[str] | None) -> tuple[RulebookChoice, ...]:
     """Rulebook files (or shipped names) -> labelled rulebooks, each loaded once to check it.
 
     The built-in paper1985 when none are given. A malformed file raises RulebookError here, once,
@@ -67,16 +67,16 @@ def resolve_rulebooks(values: list[str] | None) -> tuple[Rulebook, ...]:
     from rex_bt.knowledge.rulebook import load_rulebook, shipped_names
 
     if not values:
-        return (Rulebook(BUILTIN_RULEBOOK, None),)
-    books: list[Rulebook] = []
+        return (RulebookChoice(BUILTIN_RULEBOOK, None),)
+    books: list[RulebookChoice] = []
     for value in values:
         path = Path(value)
         if path.is_file():
-            books.append(Rulebook(path.stem, str(path.resolve())))
+            books.append(RulebookChoice(path.stem, str(path.resolve())))
         elif value == BUILTIN_RULEBOOK:
-            books.append(Rulebook(BUILTIN_RULEBOOK, None))
+            books.append(RulebookChoice(BUILTIN_RULEBOOK, None))
         elif (_KNOWLEDGE_DIR / f"{value}.yaml").is_file():
-            books.append(Rulebook(value, value))  # shipped: the runner loads it by name
+            books.append(RulebookChoice(value, value))  # shipped: the runner loads it by name
         else:
             raise RexError(
                 f"--rules: expected a rulebook file or a shipped name "
@@ -147,7 +147,7 @@ def _read_text(path: Path) -> str | None:
 def build_plan(
     worlds: tuple[Path, ...],
     strategies: tuple[str, ...],
-    rulebooks: tuple[Rulebook, ...],
+    rulebooks: tuple[RulebookChoice, ...],
     seed: int,
 ) -> tuple[Task, ...]:
     """Every world x strategy x rulebook at `seed`, sorted by key."""

@@ -70,7 +70,7 @@ class Knowledge:
         self.scans_done += 1
         if model.target is not None:
             return self._next_work(model, "scan_eval::target_known")
-        if self.scans_done < self.rules.scans_before_top_slice:
+        if self.scans_done < self.rules.scan.scans_before_top_slice:
             return Transition(
                 "scan", "scan_eval::scan_again", "no target after the scan: scan again"
             )
@@ -92,7 +92,8 @@ class Knowledge:
 
     def after_primary(self, model: WorldModel, region: str) -> Transition:
         """Scan again after the top slice; all primary work before any secondary (rule 6)."""
-        if region == "top slice" and (self.rules.rescan_after_top_slice or model.target is None):
+        scan = self.rules.scan
+        if region == "top slice" and (scan.rescan_after_top_slice or model.target is None):
             return Transition(
                 "scan",
                 "prim_eval::top_slice_rescan",
@@ -137,8 +138,9 @@ class Knowledge:
             return Transition("stop", "identity::off_locate",
                               f"the locator reads the target line {off:.1f} sigma from the line "
                               "uncovered: it is another line", outcome="not_found")
-        found = rivals(model, self.rules, self.planner.tools.sensors_may_miss, self._looked)
-        sure = self.rules.identity_min_confidence
+        search_m = max(self.rules.map.search_m, self.rules.identity.search_band_m)
+        found = rivals(model, search_m, self.planner.tools.sensors_may_miss, self._looked)
+        sure = self.rules.identity.min_confidence
         likelier = found.likelier(sure)
         if likelier is not None:
             self.changes = (*self.changes, *model.retarget(likelier))
@@ -171,7 +173,7 @@ class Knowledge:
         todo = [span for span in missing if span not in self._cleared]
         if todo:
             self._cleared = (*self._cleared, *todo)
-            beyond = self.rules.beyond_target_m
+            beyond = self.rules.secondary.beyond_target_m
             bounds = target.bounds
             across = (max(bounds.lo[frame.across] - beyond, model.site.lo[frame.across]),
                       min(bounds.hi[frame.across] + beyond, model.site.hi[frame.across]))
@@ -201,7 +203,7 @@ class Knowledge:
         if target is None:
             return Transition("stop", "stop::no_target", "no target known" + rejected_reason(model),
                               outcome="not_found")
-        if (self.rules.identity_search and model.record is not None
+        if (self.rules.identity.search and model.record is not None
                 and not model.seen_as_target(target.seen)):
             # nothing dug showed the target: search for it (potholes) before any other verdict
             return Transition("stop", "identity::unseen",

@@ -240,10 +240,10 @@ def secondary_trench(attempts: Sequence[Attempt], view: FallbackView) -> Decisio
     spans = [frame.along_range(d.region) for d in model.completed("secondary")
              if d.rule != SLIT_RULE]  # the slit stops above the target
     failed = [d.domain for d in view.offered if d.rule == FALLBACK + "secondary_trench"]
-    beyond = planner.rules.beyond_target_m
+    beyond = planner.rules.secondary.beyond_target_m
     across = (max(target.lo[frame.across] - beyond, model.site.lo[frame.across]),
               min(target.hi[frame.across] + beyond, model.site.hi[frame.across]))
-    z = (max(model.site.lo[2], frame.target.lo[2] - planner.rules.below_target_m),
+    z = (max(model.site.lo[2], frame.target.lo[2] - planner.rules.corners.below_target_m),
          model.floor_z_m())
     for span in uncovered_spans(spans, frame.along_range(target)):
         box = frame.box(span, across, z)
@@ -280,18 +280,18 @@ def _pothole(view: FallbackView, wide: bool) -> Decision | None:
     """An air-knife slit across the target's drawn line, to uncover what crosses it there."""
     model, planner = view.model, view.planner
     record, drawn = model.record, model.drawn
-    if not planner.rules.identity_search or record is None or drawn is None or (
+    if not planner.rules.identity.search or record is None or drawn is None or (
             record.axis not in (0, 1)):
         return None
     along = record.axis
     across = 1 - along
     site = model.site
-    band = planner.rules.identity_search_band_m + drawn.uncertainty_m
+    band = planner.rules.identity.search_band_m + drawn.uncertainty_m
     line = (drawn.bounds.lo[across], drawn.bounds.hi[across])
     if model.locate is not None and model.locate.axis == along:  # the locator's line first
         half = LOCATE_SIGMAS * model.locate.sigma_across_m
         line = (model.locate.across_m - half, model.locate.across_m + half)
-        band = planner.rules.identity_search_band_m / 2
+        band = planner.rules.identity.search_band_m / 2
     if wide:
         span = (site.lo[across], site.hi[across])
     else:

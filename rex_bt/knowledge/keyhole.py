@@ -76,7 +76,7 @@ class KeyholePlanner(Planner):
     @property
     def zone_m(self) -> float:
         """How far the auger keeps from every known object's envelope [m]."""
-        return self.clearance_m + self.rules.keyhole_zone_margin_m
+        return self.clearance_m + self.rules.keyhole.zone_margin_m
 
     def _widths(self, frame: TargetFrame) -> tuple[float, float, float]:
         """Auger width across, auger length along, air-knife width across [m]."""
@@ -152,7 +152,7 @@ class KeyholePlanner(Planner):
 
     def _slit_first(self, model: WorldModel, frame: TargetFrame) -> bool:
         """True while the rulebook's slit is planned and not yet sent."""
-        if not (self.rules.keyhole_slit and self.tools.sensors_may_miss) or (
+        if not (self.rules.keyhole.slit and self.tools.sensors_may_miss) or (
                 self._primary is not None):
             return False
         if not self._slit_planned:
@@ -166,7 +166,7 @@ class KeyholePlanner(Planner):
 
     def count_looks(self, model: WorldModel) -> None:
         """The scan just done, counted against the map records it covered and did not see."""
-        for text in unseen.count_last_scan(model, self.rules, self.tools.scanner_standoff_m,
+        for text in unseen.count_last_scan(model, self.rules.map, self.tools.scanner_standoff_m,
                                            self._looks):
             self.add_note(text)
 
@@ -178,16 +178,16 @@ class KeyholePlanner(Planner):
         # the auger opens the target's best-estimate section plus the margin, at least its width
         lo, hi = frame.across_range(target.bounds)
         # half the uncertainty more: the trench the air knife cuts later centres on the truth
-        half = (hi - lo) / 2 + self.rules.keyhole_margin_m + target.uncertainty_m / 2
+        half = (hi - lo) / 2 + self.rules.keyhole.margin_m + target.uncertainty_m / 2
         centre = (lo + hi) / 2
         site = frame.across_range(model.site)
         narrow = (max(centre - half, site[0]), min(centre + half, site[1]))
         blocks = self._blocks(model, frame, [Station(along, narrow)])
         probe = None
-        if target.uncertainty_m > self.rules.keyhole_probe_uncertainty_m:
+        if target.uncertainty_m > self.rules.keyhole.probe_uncertainty_m:
             probe = self._probe_stretch(blocks, target.name, along, max(length, width))
         if probe is not None:
-            wide = self._around(frame, self.rules.beyond_target_m, width)
+            wide = self._around(frame, self.rules.secondary.beyond_target_m, width)
             stations = [Station(s, narrow) for s in ((along[0], probe[0]), (probe[1], along[1]))
                         if s[1] - s[0] > 1e-6]
             stations.append(Station(probe, wide))
@@ -266,12 +266,12 @@ class KeyholePlanner(Planner):
         once it lies that much below the last scan's (`unseen.deeper_rescan`), and the rest of
         the auger's trench planned again from what it showed.
         """
-        if self.rules.keyhole_rescan_step_m > 0.0 and self.tools.sensors_may_miss:
+        if self.rules.keyhole.rescan_step_m > 0.0 and self.tools.sensors_may_miss:
             if self._primary is None or self._no_deeper:
                 return None
             head = self.tools.scanner_head_m
             self._rescan, why = unseen.deeper_rescan(model, head, SCAN_TRENCH_WALL_MARGIN_M,
-                                              self.rules.keyhole_rescan_step_m)
+                                              self.rules.keyhole.rescan_step_m)
             if why:
                 self._no_deeper = True  # the trench only narrows going down
                 self.add_note(why)
@@ -296,9 +296,9 @@ class KeyholePlanner(Planner):
             self.note = (f"no rescan: the scanner head ({_in(head_x)} x {_in(head_y)}) does not "
                          f"fit the {_in(min(floor.size[0], floor.size[1]))} trench")
             return None
-        if gain < self.rules.keyhole_rescan_gain_m:
+        if gain < self.rules.keyhole.rescan_gain_m:
             self.note = (f"no rescan: from the trench floor the target would be known to "
-                         f"{_in(expected)}, not {_in(self.rules.keyhole_rescan_gain_m)} better")
+                         f"{_in(expected)}, not {_in(self.rules.keyhole.rescan_gain_m)} better")
             return None
         domain = floor.inflated(-SCAN_TRENCH_WALL_MARGIN_M).with_face(2, 0, floor.lo[2] - 0.001)
         domain = domain.with_face(2, 1, floor.lo[2])
@@ -361,7 +361,7 @@ class KeyholePlanner(Planner):
     def _plan_air(self, model: WorldModel, frame: TargetFrame) -> list[Decision]:
         _, _, knife = self._widths(frame)
         frame = self._probed_frame(model, frame)
-        across = self._around(frame, self.rules.keyhole_margin_m, knife)
+        across = self._around(frame, self.rules.keyhole.margin_m, knife)
         along = self._along(model, frame)
         top = model.floor_z_m()
         bottom = max(model.site.lo[2], frame.target.lo[2])
@@ -394,7 +394,7 @@ class KeyholePlanner(Planner):
             why = f"air knife {inside}, {where}, {_depths((piece.lo[2], piece.hi[2]), top)}"
             return [Decision("secondary", f"trench zone {k}", "keyhole::zone_air_knife", why,
                              piece, "down")]
-        groups = _merge_and_number(obstacles, self.rules.merge_distance_m, self.tally)
+        groups = _merge_and_number(obstacles, self.rules.secondary.merge_distance_m, self.tally)
         names = ", ".join(n for g in groups for n in g.names)
         split = min(max(min(g.local.lo[2] for g in groups), piece.lo[2]), piece.hi[2])
         out = []

@@ -63,7 +63,7 @@ class Planner:
     def clearance_m(self) -> float:
         """How far the primary stays from every known object: the rule, the tool, the zone."""
         r = self.rules
-        return max(r.corner_clearance_m, self.tools.primary_tolerance_m, r.tolerance_zone_m)
+        return max(r.corners.clearance_m, self.tools.primary_tolerance_m, r.tolerance_zone.width_m)
 
     def plan_top_slice(self, model: WorldModel) -> Decision | None:
         """Rule 3: the whole footprint down to a tolerance above the closest known object."""
@@ -75,26 +75,26 @@ class Planner:
         closest_z = max(tops) if tops else site.lo[2]
         depth = site.hi[2] - closest_z
         r = self.rules
-        if depth <= r.top_slice_min_depth_m:
+        if depth <= r.top_slice.min_depth_m:
             self.skipped.append(
                 Decision(
                     "primary",
                     "top slice",
                     "prim_ex_plan::top_slice",
                     f"top slice skipped: closest object at {_inches(depth)} <= "
-                    f"{_inches(r.top_slice_min_depth_m)}",
+                    f"{_inches(r.top_slice.min_depth_m)}",
                 )
             )
             return None
-        bottom = closest_z + max(r.top_slice_tolerance_m, r.tolerance_zone_m)
-        bottom = max(bottom, site.hi[2] - r.top_slice_max_depth_m)
+        bottom = closest_z + max(r.top_slice.tolerance_m, r.tolerance_zone.width_m)
+        bottom = max(bottom, site.hi[2] - r.top_slice.max_depth_m)
         domain = Cuboid((site.lo[0], site.lo[1], bottom), (site.hi[0], site.hi[1], site.hi[2]))
         return Decision(
             "primary",
             "top slice",
             "prim_ex_plan::top_slice",
             f"top cut over the site, as the closest object is at {_inches(depth)} > "
-            f"{_inches(r.top_slice_min_depth_m)}; down to {_inches(r.top_slice_tolerance_m)} "
+            f"{_inches(r.top_slice.min_depth_m)}; down to {_inches(r.top_slice.tolerance_m)} "
             "above it",
             domain,
             "down",
@@ -108,7 +108,7 @@ class Planner:
         frame = self.frame(model)
         if frame is None:
             return None
-        for corner in self.rules.corner_order:
+        for corner in self.rules.corners.order:
             name = self._corner_name(corner, frame)
             if name in self.decided:
                 continue
@@ -138,7 +138,7 @@ class Planner:
         return {o.name: o.envelope.inflated(margin_m) for o in model.obstructions()}
 
     def _bottom_z(self, model: WorldModel, frame: TargetFrame) -> float:
-        return max(model.site.lo[2], frame.target.lo[2] - self.rules.below_target_m)
+        return max(model.site.lo[2], frame.target.lo[2] - self.rules.corners.below_target_m)
 
     def _corner(
         self, model: WorldModel, frame: TargetFrame, corner: str, name: str
@@ -146,7 +146,7 @@ class Planner:
         """Rule 4: from a site corner along the target, below it, clear of every known object."""
         site = model.site
         clear = self.clearance_m
-        c0, c1 = frame.band(clear, self.rules.wall_margin_m)
+        c0, c1 = frame.band(clear, self.rules.corners.wall_margin_m)
         z_top = model.floor_z_m()
         z_bot = self._bottom_z(model, frame)
         a_lo, a_hi = frame.along_range(site)
@@ -204,11 +204,11 @@ class Planner:
         gap = (spans[0][1], spans[-1][0])
         if gap[1] - gap[0] <= 1e-3:
             return None  # the corners' faces meet
-        c0, c1 = frame.band(self.clearance_m, self.rules.wall_margin_m)
+        c0, c1 = frame.band(self.clearance_m, self.rules.corners.wall_margin_m)
         z_top = model.floor_z_m()
         z_bot = self._bottom_z(model, frame)
         column = frame.box(gap, (c0, c1), (z_bot, z_top))
-        margin = max(self.rules.middle_clearance_m, self.rules.tolerance_zone_m)
+        margin = max(self.rules.middle.clearance_m, self.rules.tolerance_zone.width_m)
         hits = [
             (n, o) for n, o in self._obstacles(model, margin).items() if self.tally.hits(column, o)
         ]
@@ -243,7 +243,7 @@ class Planner:
                 self._secondary_queue.extend(self._selp(model, frame, wd.name, wd.region))
                 if self._secondary_queue:
                     break
-        if not self._secondary_queue and self.rules.trench_uncovered:
+        if not self._secondary_queue and self.rules.secondary.trench_uncovered:
             self._secondary_queue.extend(self._trenches(model, frame))
         return self._secondary_queue.pop(0) if self._secondary_queue else None
 
@@ -254,7 +254,7 @@ class Planner:
         self.decided.add("trench")
         target = frame.target.intersection(model.site) or frame.target
         spans = [frame.along_range(d.region) for d in model.completed("secondary")]
-        beyond = self.rules.beyond_target_m
+        beyond = self.rules.secondary.beyond_target_m
         across = (max(target.lo[frame.across] - beyond, model.site.lo[frame.across]),
                   min(target.hi[frame.across] + beyond, model.site.hi[frame.across]))
         z = (self._bottom_z(model, frame), model.floor_z_m())
@@ -279,8 +279,8 @@ class Planner:
             region,
             model.floor_z_m(),
             min(self._bottom_z(model, frame), region.lo[2]),
-            r.beyond_target_m,
-            r.merge_distance_m,
+            r.secondary.beyond_target_m,
+            r.secondary.merge_distance_m,
             obstacles,
             self.tally,
         )

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 from rex_bt.knowledge.decisions import SLIT_RULE, Decision
 from rex_bt.knowledge.fallbacks import FALLBACK, SCAN_CLOSE_STANDOFF_M
-from rex_bt.knowledge.rulebook import Rulebook
+from rex_bt.knowledge.rule_sections import MapRules
 from rex_bt.knowledge.site_frame import TargetFrame
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world.units import m_to_in
@@ -85,17 +85,17 @@ class LookRules:
     clear_after: int  # this many empty looks from different heights clear a record (0: never)
 
 
-def count_last_scan(model: WorldModel, rules: Rulebook, standoff_m: float,
+def count_last_scan(model: WorldModel, rules: MapRules, standoff_m: float,
                     looks: dict[str, tuple[float, ...]]) -> list[str]:
     """`empty_looks` for the scan just completed, from the height its array swept at."""
     scans = model.completed("scan")
-    if not scans or rules.map_trusted_range_m <= 0.0:
+    if not scans or rules.trusted_range_m <= 0.0:
         return []
     scan = scans[-1]
     if scan.rule == FALLBACK + "scan_closer":
         standoff_m = SCAN_CLOSE_STANDOFF_M
     return empty_looks(model, scan.region, scan.region.hi[2] + standoff_m,
-                       LookRules(rules.map_trusted_range_m, rules.map_clear_after_looks), looks)
+                       LookRules(rules.trusted_range_m, rules.clear_after_looks), looks)
 
 
 def empty_looks(model: WorldModel, scan: Cuboid, sensor_z_m: float, rules: LookRules,

@@ -17,7 +17,6 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 
 from rex_bt.knowledge.decisions import Decision
-from rex_bt.knowledge.rulebook import Rulebook
 from rex_bt.knowledge.site_frame import TargetFrame
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world.units import m_to_in
@@ -65,7 +64,7 @@ class Rivals:
         return self.own < confidence * self.total
 
 
-def rivals(model: WorldModel, rules: Rulebook, may_miss: bool = False,
+def rivals(model: WorldModel, search_m: float, may_miss: bool = False,
            looked: tuple[str, ...] = ()) -> Rivals:
     """The lines that could be the target besides the believed one (see the module's doc).
 
@@ -77,7 +76,7 @@ def rivals(model: WorldModel, rules: Rulebook, may_miss: bool = False,
     axis = place.axis
     located = model.locate is not None
     # as far off as the rules search, and farther when the believed target is off by more
-    reach = max(rules.map_search_m, rules.identity_search_band_m,
+    reach = max(search_m,
                 BEYOND_BELIEVED * _off_line_m(target.bounds, drawn.bounds, axis)
                 ) + drawn.uncertainty_m
     seen: list[tuple[float, str]] = []

@@ -14,7 +14,7 @@ from rex_bt.interface import CountingLink, MonitoredGround
 from rex_bt.knowledge.choose import make_knowledge
 from rex_bt.knowledge.planning import ToolSizes
 from rex_bt.knowledge.risk import StrikeRisk
-from rex_bt.knowledge.rulebook import Rulebook, load_rulebook
+from rex_bt.knowledge.rulebook import load_rulebook
 from rex_bt.machine import Machine
 from rex_bt.oracle import belief_watcher_of
 from rex_bt.record.events import EventBus
@@ -73,9 +73,7 @@ def build_context(
     Raises:
         RulebookError: the rulebook named by `config.rules` is missing or malformed.
     """
-    # a campaign's worker is handed the parsed rulebook (its file need not exist there)
-    rules = config.rules
-    rulebook = rules if isinstance(rules, Rulebook) else load_rulebook(rules)
+    rulebook = load_rulebook(config.rules)  # a campaign's worker is handed it parsed
     ground = (config.ground or simulated_ground)(scenario, config.seed)
     spec = scenario.spec  # all the supervisor may know; the truth stays with the ground
     tally = Tally()
@@ -83,7 +81,7 @@ def build_context(
         scenario=spec,
         knowledge=make_knowledge(rulebook, tool_sizes(spec), tally),
         strategy=make_strategy(config.strategy),
-        machine=Machine(spec, blend_waypoints=rulebook.blend_waypoints),
+        machine=Machine(spec, blend_waypoints=rulebook.motion.blend_waypoints),
         link=CountingLink(ground),
         safety=SafetyMonitor(FaultSchedule.of(scenario)),  # the operator's `stop` events
         bus=bus,
@@ -91,7 +89,7 @@ def build_context(
         model=WorldModel(spec.site.bounds, spec.target_name),
         max_tick_s=config.max_tick_s,
         risk=StrikeRisk(spec.site.bounds, spec.tools.scanner.sensors, spec.sensors_may_miss,
-                        spec.surveyed_attenuation_db_per_m, rulebook.risk_lines_per_m2),
+                        spec.surveyed_attenuation_db_per_m, rulebook.risk.lines_per_m2),
     )
     return ctx, ground
 
@@ -106,7 +104,7 @@ def watch_beliefs(ground: MonitoredGround, ctx: RunContext) -> None:
     watcher = belief_watcher_of(ground)
     if watcher is None:
         return
-    zone_m = ctx.knowledge.rules.tolerance_zone_m
+    zone_m = ctx.knowledge.rules.tolerance_zone.width_m
     watcher.watch_beliefs(
         lambda: tuple(o.envelope.inflated(zone_m) for o in ctx.model.objects.values())
     )

@@ -18,6 +18,7 @@ from typing import Any, cast
 import numpy as np
 
 from rex_bt.errors import RexError
+from rex_bt.knowledge.rule_sections import SECTION_NAMES
 from rex_bt.record.event_kinds import KINDS
 
 # module -> class names a state file may contain (everything a halted run's context and ground
@@ -40,6 +41,7 @@ ALLOWED_NAMES: dict[str, tuple[str, ...]] = {
     "rex_bt.knowledge.trench": ("AugerBlock", "Station", "Zone"),
     "rex_bt.knowledge.site_frame": ("TargetFrame",),
     "rex_bt.knowledge.rulebook": ("Rulebook",),
+    "rex_bt.knowledge.rule_sections": SECTION_NAMES,  # every section a rulebook holds
     "rex_bt.machine": ("Machine",),
     "rex_bt.record.results": ("Step", "Strike"),
     "rex_bt.world_model.identity": ("TargetRecord",),

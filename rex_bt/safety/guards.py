@@ -104,7 +104,7 @@ class GasAlarm(Guard):
     def update(self) -> Status:
         """Abort on gas."""
         ppm = self.monitor.reading.gas_ppm
-        alarm = self.ctx.knowledge.rules.gas_alarm_ppm
+        alarm = self.ctx.knowledge.rules.health.gas_alarm_ppm
         if ppm > alarm:
             why = f"gas {ppm:.0f} ppm over the {alarm:.0f} ppm alarm (health.gas_alarm_ppm)"
             self.monitor.halt("gas", why)
@@ -122,7 +122,7 @@ class ToolHealth(Guard):
 
     def update(self) -> Status:
         """SUCCESS, RUNNING for the one tick a tool is swapped, or FAILURE to stop."""
-        ctx, rules = self.ctx, self.ctx.knowledge.rules
+        ctx, health = self.ctx, self.ctx.knowledge.rules.health
         faults = set(self.monitor.reading.tool_faults)
         activity = ctx.path
         if not is_activity(activity) or not faults:
@@ -133,10 +133,10 @@ class ToolHealth(Guard):
         if tool == "scanner":
             failed = {f.split(":", 1)[1] for f in faults if f.startswith("scanner:")}
             whole = "scanner" in faults or (failed >= sensors)
-            action = rules.on_scanner_fault if whole else (
-                rules.on_scanner_sensor_fault if failed else "continue")
+            action = health.on_scanner_fault if whole else (
+                health.on_scanner_sensor_fault if failed else "continue")
         elif tool in faults:
-            action = rules.on_primary_fault if tool == "primary" else rules.on_secondary_fault
+            action = health.on_primary_fault if tool == "primary" else health.on_secondary_fault
             if action == "secondary" and (tool != "primary" or "secondary" in faults):
                 action = "stop"  # no healthy tool to fall back on
         else:

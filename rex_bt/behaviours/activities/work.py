@@ -60,12 +60,12 @@ class Primary(Dig):
 
     def zones(self, ctx: RunContext) -> dict[str, float]:
         """Every known object's tolerance zone (only the destructive tool keeps out of them)."""
-        width = ctx.knowledge.rules.tolerance_zone_m
+        width = ctx.knowledge.rules.tolerance_zone.width_m
         return {o.name: width for o in ctx.model.objects.values()}
 
     def obstacles(self, ctx: RunContext) -> list[tuple[str, Cuboid, float]]:
         """Every known object, with its tolerance zone as the clearance to keep."""
-        width = ctx.knowledge.rules.tolerance_zone_m
+        width = ctx.knowledge.rules.tolerance_zone.width_m
         return [(o.name, o.envelope, width) for o in ctx.model.objects.values()]
 
     def command(self, ctx: RunContext, tool: ToolName, piece: Piece,
