@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import ast
 import re
 from collections.abc import Callable
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -165,3 +167,33 @@ def test_bare_numbers_are_inches_when_the_file_names_no_unit() -> None:
     doc = _paper_doc()
     doc.pop("units")
     assert _parse(doc).top_slice.min_depth_m == 18 * IN_M
+
+
+def test_one_loader_takes_a_name_a_file_a_text_or_a_parsed_rulebook(tmp_path: Path) -> None:
+    """`load_rulebook` serves every command: a parsed rulebook as is, a file's text by its name."""
+    keyhole = load_rulebook("keyhole")
+    assert load_rulebook(keyhole) is keyhole
+    text = (Path(__file__).parents[1] / "rex_bt" / "knowledge" / "keyhole.yaml").read_text()
+    sent = load_rulebook(str(tmp_path / "gone.yaml"), text=text)  # a campaign worker's copy
+    assert sent == replace(keyhole, source=str(tmp_path / "gone.yaml"))
+
+
+def _rex_sources() -> list[tuple[str, ast.Module]]:
+    root = Path(__file__).parents[1] / "rex_bt"
+    return [(str(p.relative_to(root.parent)), ast.parse(p.read_text()))
+            for p in sorted(root.rglob("*.py"))]
+
+
+def test_one_class_is_named_rulebook() -> None:
+    """The rulebook is `knowledge.rulebook.Rulebook`; no second class shares its name."""
+    named = [where for where, tree in _rex_sources() for node in ast.walk(tree)
+             if isinstance(node, ast.ClassDef) and node.name == "Rulebook"]
+    assert named == ["rex_bt/knowledge/rulebook.py"]
+
+
+def test_commands_load_rulebooks_through_the_one_loader() -> None:
+    """Only the loader parses rulebook text (and the saved run's check, its write-back)."""
+    parsing = sorted({where for where, tree in _rex_sources() for node in ast.walk(tree)
+                      if isinstance(node, ast.Call) and isinstance(node.func, ast.Name)
+                      and node.func.id == "parse_rulebook"})
+    assert parsing == ["rex_bt/knowledge/rulebook.py", "rex_bt/run/state_values.py"]
