@@ -47,9 +47,20 @@ def modules_for(argv: Sequence[str] | None) -> tuple[str, ...]:
     return COMMAND_MODULES
 
 
+def package_version() -> str:
+    """The installed distribution's version (`unknown` when run from an uninstalled tree)."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("rex-bt")
+    except PackageNotFoundError:
+        return "unknown"
+
+
 def build_parser(modules: Sequence[str] = COMMAND_MODULES) -> argparse.ArgumentParser:
     """The command line of the given command modules (all by default) that are present."""
     parser = OneLineParser(prog="rex", description="REX Monitor/Controller")
+    parser.add_argument("--version", action="version", version=f"rex {package_version()}")
     sub = parser.add_subparsers(dest="command", required=True)
     for name in modules:
         try:

@@ -11,6 +11,7 @@ import yaml
 from rex_bt.cli import main
 from rex_bt.errors import WorldFileError
 from rex_bt.world.scenario import load_scenario_text
+from rex_bt.world.shipped import shipped_world_names
 
 WORLDS = Path(__file__).resolve().parent.parent / "worlds"
 PAPER = (WORLDS / "paper_example.yaml").read_text()
@@ -232,7 +233,8 @@ def test_missing_file(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> Non
     assert _run(capsys, path) == (
         2,
         "",
-        f"rex: {path}: (file): expected an existing world file, found no such file\n",
+        f"rex: {path}: (file): expected an existing world file or a shipped world "
+        f"({', '.join(shipped_world_names())}), found no such file\n",
     )
 
 

@@ -34,7 +34,7 @@ def register(subparsers: Any) -> None:
         f"Grids of more than {format_count(MAX_REACH_CELLS)} points per tool and heading are "
         "refused; progress goes to stderr.",
     )
-    p.add_argument("world", help="world file (YAML)")
+    p.add_argument("world", help="world file (YAML), or a shipped world by name")
     p.add_argument("--json", action="store_true", help="print JSON instead of a table")
     p.add_argument("--resolution", type=positive(MIN_RESOLUTION_M, 10.0, "m"), default=0.1,
                    metavar="M", help=f"grid spacing [m] (default 0.1, at least "
@@ -126,8 +126,9 @@ def _table(arm: RexArm, box: Box, resolution_m: float) -> list[ReachShare]:
 def run(args: argparse.Namespace) -> int:
     """Load the world, place the truck, print the reach table; 0 on success, 2 on our errors."""
     from rex_bt.world.scenario import load_scenario
+    from rex_bt.world.shipped import world_file
 
-    scenario = load_scenario(args.world)
+    scenario = load_scenario(world_file(args.world))
     site = scenario.site
     box = Box((0.0, 0.0, -site.depth_m), (site.length_x_m, site.width_y_m, 0.0), "site")
     check_grid(box, args.resolution)

@@ -14,13 +14,13 @@ from typing import Any, TextIO
 
 from rex_bt.commands import replay
 from rex_bt.commands.arg_types import SEED, rules_help
-from rex_bt.errors import WorldFileError
 from rex_bt.report import format_report, result_from_json
 from rex_bt.run.config import DEFAULT_STRATEGY, check_strategy
 from rex_bt.run.log import LogWriter, make_header
 from rex_bt.run.results import RunResult
 from rex_bt.safety.cli_options import add_safety_arguments, apply_safety_arguments
 from rex_bt.viz.cli_options import ResultHolder, add_viz_arguments, viz_session
+from rex_bt.world.shipped import world_file
 
 DEFAULT_RULEBOOK = "paper1985"
 
@@ -42,19 +42,16 @@ def resolve_world(arg: str | None) -> WorldChoice:
         path = Path(PAPER_EXAMPLE)
         relative = os.path.relpath(path)
         shown = str(path) if relative.startswith("..") else relative
-    elif arg == "":
-        raise WorldFileError("''", "(file)", "a world file", "an empty path")
     else:
-        path, shown = Path(arg), arg
-    if not path.exists():
-        raise WorldFileError(shown, "(file)", "an existing world file", "no such file")
+        path, shown = Path(world_file(arg)), arg
     return WorldChoice(path, shown, path.resolve() == Path(PAPER_EXAMPLE).resolve())
 
 
 def add_run_options(parser: argparse.ArgumentParser) -> None:
     """Add the options `run` and `compare` share: the world, the rulebook, the seed, --json."""
     parser.add_argument("world", nargs="?", default=None,
-                        help="world file (default: the paper's example, worlds/paper_example.yaml)")
+                        help="world file or shipped world name (default: the paper's example, "
+                             "worlds/paper_example.yaml)")
     parser.add_argument("--rules", metavar="FILE", default=None, help=rules_help())
     parser.add_argument("--seed", type=SEED, default=0, help="sensor noise seed (default 0)")
     parser.add_argument("--json", action="store_true", help="print one JSON document instead")

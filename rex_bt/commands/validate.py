@@ -10,6 +10,7 @@ from rex_bt.errors import printable
 from rex_bt.world.geometry import AXES, principal_axis
 from rex_bt.world.scenario import load_scenario
 from rex_bt.world.scenario_types import BuriedObject, ExcavatorSpec, GroundPhysics, Scenario
+from rex_bt.world.shipped import world_file
 from rex_bt.world.units import FT_M, format_ft_in
 
 
@@ -22,13 +23,14 @@ def register(subparsers: Any) -> None:
         "number) and summarise it in feet and inches. Exit status: 0 "
         "valid, 2 with one line naming the file, line, field and what was expected.",
     )
-    parser.add_argument("world", help="path to a world YAML file")
+    parser.add_argument("world", help="a world YAML file, or a shipped world by name")
     parser.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
     """Load `args.world` (errors propagate as WorldFileError) and print its summary."""
-    print(summarise(load_scenario(args.world)))  # a closed pipe is handled by rex_bt.cli
+    # a closed pipe is handled by rex_bt.cli
+    print(summarise(load_scenario(world_file(args.world))))
     return 0
 
 
