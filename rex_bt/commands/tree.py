@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import shutil
 import subprocess
+import sys
 from pathlib import Path
 from typing import Any
 
@@ -26,9 +27,10 @@ def register(subparsers: Any) -> None:
     parser = subparsers.add_parser("tree", help="print the behaviour tree", description=__doc__)
     parser.add_argument("--dot", metavar="FILE", default=None,
                         help="also write the tree as Graphviz: .dot text, or .png/.svg/.pdf "
-                             "(these need Graphviz's `dot` on PATH)")
+                             "(these need Graphviz's `dot` on PATH); - for stdout")
     parser.add_argument("--xml", metavar="FILE", default=None,
-                        help="also write the tree as BehaviorTree.CPP v4 XML (opens in Groot2)")
+                        help="also write the tree as BehaviorTree.CPP v4 XML (opens in Groot2); "
+                             "- for stdout")
     parser.add_argument("--no-guards", action="store_true",
                         help="leave out the safety guards (as `run_scenario(guards=False)`)")
     parser.add_argument("--ascii", action="store_true", help="ASCII instead of Unicode")
@@ -72,8 +74,26 @@ def write_dot(root: py_trees.behaviour.Behaviour, path: Path) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Print the tree and optionally write it as Graphviz and BehaviorTree.CPP XML."""
+    """Write the exports first (a failure prints nothing), then print the tree.
+
+    `-` as FILE writes that export to stdout alone (no tree text around it, so it pipes);
+    each "wrote FILE" line goes to stderr, never into the text on stdout.
+    """
+    if args.dot == "-" and args.xml == "-":
+        raise RexError("rex tree: --dot - and --xml - cannot both write to stdout")
     root = ticked_tree(guards=not args.no_guards)
+    if args.dot == "-":
+        sys.stdout.write(dot_text(root))
+    elif args.dot:
+        write_dot(root, Path(args.dot))
+        print(f"wrote {args.dot}", file=sys.stderr)
+    if args.xml == "-":
+        sys.stdout.write(btcpp_xml(root))
+    elif args.xml:
+        _write_text(Path(args.xml), btcpp_xml(root))
+        print(f"wrote {args.xml}", file=sys.stderr)
+    if "-" in (args.dot, args.xml):
+        return 0
     render = py_trees.display.ascii_tree if args.ascii else py_trees.display.unicode_tree
     print(render(root))
     from rex_bt.run.trees import blackboard_access
@@ -81,10 +101,4 @@ def run(args: argparse.Namespace) -> int:
     print("Blackboard (each run's own namespace): key - written by; read by")
     for key, (writers, readers) in blackboard_access(root).items():
         print(f"  {key:<13}{', '.join(writers) or '-'}; {', '.join(readers) or '-'}")
-    if args.dot:
-        write_dot(root, Path(args.dot))
-        print(f"wrote {args.dot}")
-    if args.xml:
-        _write_text(Path(args.xml), btcpp_xml(root))
-        print(f"wrote {args.xml}")
     return 0
