@@ -220,8 +220,8 @@ def test_reach_shows_progress_and_the_world_s_units(capsys: pytest.CaptureFixtur
     status, out, err = _rex(capsys, "reach", str(PAPER), "--resolution", "1.0")
     assert status == 0
     assert "rex reach: 10/11 done, now secondary -y" in err
-    assert out.startswith("reach over paper_example: 5 ft x 5 ft x 5 ft, truck at (-2 ft 11.4 in, "
-                          "2 ft 6 in), grid 3 ft 3.4 in")
+    assert out.startswith("reach over paper_example: 5 ft x 5 ft x 5 ft deep, truck at "
+                          "(-2 ft 11.4 in, 2 ft 6 in), grid 3 ft 3.4 in")
 
 
 @pytest.mark.parametrize("argv", [("run", "--seed", "\u0661"),

@@ -44,7 +44,9 @@ def register(subparsers: Any) -> None:
 
 def _as_dict(r: ReachShare) -> dict[str, Any]:
     return {"tool": r.tool, "heading": r.heading, "share": r.share, "cells": r.cells,
-            "missed_bands": [{"z_lo_m": b.z_lo_m, "z_hi_m": b.z_hi_m, "share": b.share,
+            "missed_bands": [{"z_lo_m": b.z_lo_m, "z_hi_m": b.z_hi_m,
+                              "depth_top_m": depth_m(b.z_hi_m),
+                              "depth_bottom_m": depth_m(b.z_lo_m), "share": b.share,
                               "missed_lo": b.missed_bounds.lo if b.missed_bounds else None,
                               "missed_hi": b.missed_bounds.hi if b.missed_bounds else None}
                              for b in r.missed_bands]}
@@ -150,12 +152,27 @@ def run(args: argparse.Namespace) -> int:
         return format_length(v, unit)
 
     print(f"reach over {scenario.name}: {length(site.length_x_m)} x {length(site.width_y_m)} x "
-          f"{length(site.depth_m)}, truck at ({length(truck.x_m)}, {length(truck.y_m)}), "
+          f"{length(site.depth_m)} deep, truck at ({length(truck.x_m)}, {length(truck.y_m)}), "
           f"grid {length(args.resolution)}")
     for r in table:
-        missed = r.missed_bands
-        where = "" if not missed else (
-            f"  missed in {len(missed)} depth bands, worst z "
-            f"{length(min(b.z_lo_m for b in missed))}..{length(max(b.z_hi_m for b in missed))}")
-        print(f"  {r.tool:<9} {r.heading:<5} {100 * r.share:6.1f} %{where}")
+        print(f"  {r.tool:<9} {r.heading:<5} {100 * r.share:6.1f} %{missed_text(r, unit)}")
     return 0
+
+
+def depth_m(z_m: float) -> float:
+    """The depth below the surface [m] of a site-frame z (z up, 0 at the surface).
+
+    Never negative; a float's residue at the surface (-7.1e-15 m) is the surface itself.
+    """
+    return max(0.0, round(-z_m, 9))
+
+
+def missed_text(r: ReachShare, unit: str | None) -> str:
+    """`  missed in 2 depth bands, at depths 3 ft 9 in..5 ft` (depth positive down), or ''."""
+    missed = r.missed_bands
+    if not missed:
+        return ""
+    top = depth_m(max(b.z_hi_m for b in missed))
+    bottom = depth_m(min(b.z_lo_m for b in missed))
+    return (f"  missed in {len(missed)} depth bands, at depths "
+            f"{format_length(top, unit)}..{format_length(bottom, unit)}")
