@@ -95,3 +95,20 @@ def test_resume_refuses_to_log_over_its_own_state(saved_state: Path,
     assert "input" in refused(["run", "--resume", str(saved_state), "--log", str(saved_state)],
                               capsys)
     assert saved_state.read_bytes() == before
+
+
+def test_log_refuses_to_overwrite_without_force(tmp_path: Path,
+                                                capsys: pytest.CaptureFixture[str]) -> None:
+    """`--log F` onto an existing F is one line naming --force, and F is untouched."""
+    log = tmp_path / "run.jsonl"
+    log.write_text("an earlier run's log\n")
+    assert "--force" in refused(["run", "--log", str(log)], capsys)
+    assert log.read_text() == "an earlier run's log\n"
+
+
+def test_log_with_force_overwrites(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """`--log F --force` replaces F with the new run's log."""
+    log = tmp_path / "run.jsonl"
+    log.write_text("an earlier run's log\n")
+    assert main(["run", "--fault", "stop@10s", "--log", str(log), "--force", "--json"]) == 1
+    assert log.read_text().startswith('{"format":"rex-log"')

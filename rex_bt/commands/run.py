@@ -68,7 +68,10 @@ def register(subparsers: Any) -> None:
                         help=f"element | sequence | volume (default {DEFAULT_STRATEGY}; "
                              "on --resume, the saved run's)")
     parser.add_argument("--log", metavar="FILE", default=None,
-                        help="write a JSON-lines log, one line per tick, to FILE")
+                        help="write a JSON-lines log, one line per tick, to FILE (a new file, "
+                             "unless --force)")
+    parser.add_argument("--force", action="store_true",
+                        help="let --log overwrite an existing file")
     parser.add_argument("--trace", action="store_true",
                         help="print the tree with its status whenever the running leaf changes")
     parser.set_defaults(func=run, seed=None)  # None: not given (on --resume, the saved run's)
@@ -106,7 +109,7 @@ def exit_status(result: RunResult) -> int:
 
 def check_run_outputs(args: argparse.Namespace, world: WorldChoice | None) -> None:
     """Every output (--log, --html, --state) writable and none an input, before the run starts."""
-    from rex_bt.run.output_paths import check_outputs
+    from rex_bt.run.output_paths import OutputPathError, check_outputs
 
     rules = args.rules if args.rules is not None and Path(args.rules).is_file() else None
     check_outputs(
@@ -115,6 +118,10 @@ def check_run_outputs(args: argparse.Namespace, world: WorldChoice | None) -> No
         {"WORLD": world.path if world is not None else None, "--rules": rules,
          "--resume": args.resume},
     )
+    # a log is a run's record: replacing one takes a deliberate --force
+    log = getattr(args, "log", None)
+    if log and Path(log).is_file() and not getattr(args, "force", False):
+        raise OutputPathError(f"--log {log}: the file exists; add --force to overwrite it")
 
 
 def run(args: argparse.Namespace) -> int:
