@@ -6,6 +6,7 @@ import argparse
 import json
 import math
 import os
+import shlex
 import sys
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, replace
@@ -133,6 +134,7 @@ def run(args: argparse.Namespace) -> int:
         check_strategy(args.strategy)
     world = None if args.resume and args.world is None else resolve_world(args.world)
     check_run_outputs(args, world)
+    state_before = _stamp(args.state)
     scenario, config = apply_safety_arguments(
         args, None if world is None else load_scenario(world.path))
     strategy, seed = config.strategy, config.seed
@@ -160,4 +162,28 @@ def run(args: argparse.Namespace) -> int:
         print(json.dumps(result.as_json(), indent=2, sort_keys=True))
     else:
         print(format_report(result, scenario.site))
+    hint = resume_hint(result, args.state, state_before)
+    if hint is not None:  # beside the JSON, never inside it
+        print(hint, file=sys.stderr if args.json else sys.stdout)
     return exit_status(result)
+
+
+def _stamp(path: str | None) -> tuple[int, int] | None:
+    """A file's (mtime_ns, size), or None when there is none (did the run write it)."""
+    try:
+        info = os.stat(path) if path else None
+    except OSError:
+        return None
+    return None if info is None else (info.st_mtime_ns, info.st_size)
+
+
+def resume_hint(result: RunResult, state: str | None,
+                before: tuple[int, int] | None) -> str | None:
+    """For a halted run: the command that resumes it, or how to make it resumable next time."""
+    if result.outcome != "halted":
+        return None
+    if state and _stamp(state) not in (None, before):
+        return f"resume with: rex run --resume {shlex.quote(state)}"
+    if state:
+        return "this halt saved no state (it cannot be resumed)"
+    return "not resumable: no --state FILE was given (add it to save the run at a halt)"

@@ -6,7 +6,7 @@ import math
 import textwrap
 
 from rex_bt.report.text import format_duration, format_length, format_pct
-from rex_bt.run.results import RunResult, Step
+from rex_bt.run.results import Pause, RunResult, Step
 from rex_bt.world.scenario_types import Site
 from rex_bt.world.units import FT_M
 
@@ -41,14 +41,34 @@ def _step_lines(step: Step, number_width: int) -> list[str]:
     return [head, *(indent + line for line in body)]
 
 
-def format_listing(result: RunResult) -> str:
-    """Format the numbered steps: activity, region, simulated time, rule, and the reason."""
-    head = (f"REX run: {result.world}  strategy {result.strategy}  rulebook {result.rulebook}"
+def listing_head(result: RunResult) -> str:
+    """The listing's first line: the world, strategy, rulebook and seed."""
+    return (f"REX run: {result.world}  strategy {result.strategy}  rulebook {result.rulebook}"
             f"  seed {result.seed}")
+
+
+def pause_line(pause: Pause, number_width: int) -> str:
+    """`    paused 0:02:00-0:03:00 by Danger zone clear: a person is inside the danger zone`."""
+    until = format_duration(pause.end_s) if pause.end_s is not None else "the end"
+    return (f"{' ' * (number_width + 2)}paused {format_duration(pause.start_s)}-{until} by "
+            f"{pause.guard}: {pause.detail or 'no detail'}")
+
+
+def format_listing(result: RunResult) -> str:
+    """Format the numbered steps: activity, region, simulated time, rule, and the reason.
+
+    A pause (a person in the danger zone) is an unnumbered line under the step it interrupted.
+    """
     width = len(str(max((s.n for s in result.steps), default=1)))
-    lines = [head, ""]
-    for step in result.steps:
+    lines = [listing_head(result), ""]
+    pauses = list(result.pauses)
+    while pauses and (not result.steps or pauses[0].start_s < result.steps[0].t_s):
+        lines.append(pause_line(pauses.pop(0), width))
+    for k, step in enumerate(result.steps):
         lines += _step_lines(step, width)
+        following = result.steps[k + 1].t_s if k + 1 < len(result.steps) else math.inf
+        while pauses and pauses[0].start_s < following:
+            lines.append(pause_line(pauses.pop(0), width))
     if not result.steps:
         lines.append("(no steps)")
     return "\n".join(lines)
@@ -129,6 +149,25 @@ def _risk(result: RunResult) -> str:
     return text
 
 
+def halt_rows(result: RunResult) -> list[tuple[str, str]]:
+    """The halt overhead's line (the time halts cost), for a run that was halted."""
+    overhead = result.stats.halt_overhead_s
+    if overhead is None:
+        return []
+    return [("halt overhead", f"{format_duration(overhead)} of the simulated time "
+             "(stow, return, redone work)")]
+
+
+UNKNOWN = "unknown (the log has no result line)"
+# the statistic each listing line shows, for marking what a log without its result cannot tell
+_STAT_OF_LABEL = {
+    "clips": "clips", "excavated": "excavated_pct", "primary": "primary_pct",
+    "strikes by cause": "strikes_undetected", "min clearance": "min_clearance_m",
+    "target exposed": "target_exposed_pct", "truly exposed": "true_exposed",
+    "strike risk": "predicted_strike_risk", "model disagreement": "model_disagreement_m",
+}
+
+
 def format_stats(result: RunResult, site: Site | None = None) -> str:
     """Format the statistics: Figure 3-1's columns, then ours; the field goal if it applies."""
     s = result.stats
@@ -148,11 +187,14 @@ def format_stats(result: RunResult, site: Site | None = None) -> str:
         ("truly exposed", "yes" if s.true_exposed else "no"),
         ("strike risk", _risk(result)),
         ("simulated time", format_duration(s.sim_time_s)),
+        *halt_rows(result),
         *time_floor_rows(result),
         ("tool changes", str(s.tool_changes)),
         ("ticks", str(s.ticks)),
         ("model disagreement", format_length(s.model_disagreement_m)),
     ]
+    rows = [(label, UNKNOWN if _STAT_OF_LABEL.get(label) in result.unknown else value)
+            for label, value in rows]
     label_width = max(len(label) for label, _ in rows)
     lines = ["statistics (the paper's Figure 3-1, then ours):"]
     lines += [f"  {label:<{label_width}}  {value}" for label, value in rows]

@@ -13,15 +13,18 @@ from rex_bt.run.event_kinds import (
     OutcomeEvent,
     ReportEvent,
     StepEvent,
+    TickEvent,
     ToolChangeEvent,
     WorldModelEvent,
 )
 from rex_bt.run.events import Event
 from rex_bt.run.log import LogError, RunLog, read_log
+from rex_bt.run.pauses import pauses_of
 from rex_bt.run.results import (
     STRIKE_CAUSE_KEYS,
     TRULY_EXPOSED_PCT,
     Outcome,
+    Pause,
     RunResult,
     RunStats,
     Step,
@@ -66,12 +69,15 @@ def result_from_json(doc: Mapping[str, Any]) -> RunResult:
             predicted_strike_risk=float(st.get("predicted_strike_risk", 0.0)),
         )
         strike = doc.get("strike")
+        pauses = tuple(Pause(str(p["guard"]), str(p["detail"]), float(p["start_s"]),
+                             _float_or_none(p["end_s"])) for p in doc.get("pauses", ()))
         return RunResult(
             world=str(doc["world"]), strategy=str(doc["strategy"]), rulebook=str(doc["rulebook"]),
             seed=int(doc["seed"]), outcome=cast(Outcome, outcome), reason=str(doc["reason"]),
             steps=steps, stats=stats, exposure_evidence=doc.get("exposure_evidence"),
             strike_risk=doc.get("strike_risk"),
             strike=Strike(**strike) if isinstance(strike, dict) else None,
+            pauses=pauses, unknown=tuple(str(k) for k in doc.get("unknown", ())),
         )
     except (KeyError, TypeError, ValueError) as err:
         raise RexError(f"not a REX result document: {err}") from err
@@ -99,17 +105,26 @@ def site_from_header(header: Mapping[str, Any]) -> Site | None:
     return Site(*sizes)
 
 
+# the statistics only the ground's truth or the finished run can give: not in the events
+UNKNOWN_IN_EVENTS = ("min_clearance_m", "target_exposed_pct", "true_exposed",
+                     "strikes_undetected", "predicted_strike_risk", "model_disagreement_m")
+
+
 def result_from_events(events: Iterable[Event], header: Mapping[str, Any]) -> RunResult:
     """Rebuild what the events alone tell of a run that left no result (killed, interrupted).
 
-    Steps, passed, extensions, tool changes, excavated/primary %, strikes, simulated time and ticks
-    come from the events; clips, min clearance, target exposure and model disagreement are not in
-    the event stream and read as 0 / unknown. The soil removed is each work report's
+    Steps, clips (the last tick's count), passed, extensions, tool changes, excavated/primary %,
+    strikes, pauses, simulated time and ticks come from the events; min clearance, target
+    exposure, the truth's verdict, strikes by cause, the strike risk and model disagreement are
+    not in the event stream: the result names them in `unknown` (and the listing says so). The
+    soil removed is each work report's
     `removed_m3`, charged to the tool of the command it answers (one command is under way at a
     time, so the last `command` event names it).
     """
+    events = tuple(events)  # read twice: the statistics, then the pauses
     steps: list[Step] = []
     passed = extensions = tool_changes = strikes = 0
+    clips: int | None = None
     removed: dict[str, float] = {}  # per tool [m^3]
     tool = "?"
     outcome: str | None = None
@@ -132,6 +147,8 @@ def result_from_events(events: Iterable[Event], header: Mapping[str, Any]) -> Ru
                 tool_changes += 1  # mounting the first tool is no change
             case OutcomeEvent(outcome=str() as said, reason=why):
                 outcome, reason = said, why
+            case TickEvent(clips=count):
+                clips = count
         last_t, last_tick = max(last_t, e.t_s), max(last_tick, e.tick)
     total = sum(removed.values())
     volume = _site_volume_m3(header)
@@ -142,15 +159,18 @@ def result_from_events(events: Iterable[Event], header: Mapping[str, Any]) -> Ru
         end = max(last_tick, 0)
         reason = f"the log ends at tick {end} without a result (the run did not finish)"
     stats = RunStats(
-        clips=0, passed=passed, extensions=extensions, excavated_pct=excavated,
-        primary_pct=primary, strikes=strikes, min_clearance_m=None, target_exposed_pct=0.0,
-        sim_time_s=last_t, tool_changes=tool_changes, ticks=last_tick + 1,
-        model_disagreement_m=None,
+        clips=clips or 0, passed=passed, extensions=extensions, excavated_pct=excavated,
+        primary_pct=primary, strikes=strikes, min_clearance_m=None,
+        target_exposed_pct=math.nan, sim_time_s=last_t, tool_changes=tool_changes,
+        ticks=last_tick + 1, model_disagreement_m=None,
     )
+    unknown = (*(("clips",) if clips is None else ()),
+               *(("excavated_pct", "primary_pct") if volume is None else ()), *UNKNOWN_IN_EVENTS)
     return RunResult(
         world=str(header.get("world", "?")), strategy=str(header.get("strategy", "?")),
         rulebook=str(header.get("rulebook", "?")), seed=int(header.get("seed", 0)),
         outcome=cast(Outcome, outcome), reason=reason, steps=tuple(steps), stats=stats,
+        pauses=pauses_of(events), unknown=unknown,
     )
 
 

@@ -82,6 +82,16 @@ class Strike:
 
 
 @dataclass(frozen=True)
+class Pause:
+    """Motion paused by `guard` from `start_s` to `end_s` [s] (None: still paused at the end)."""
+
+    guard: str
+    detail: str  # the guard's own words, "a person is inside the danger zone"
+    start_s: float
+    end_s: float | None
+
+
+@dataclass(frozen=True)
 class RunResult:
     """Everything `rex run --json` prints."""
 
@@ -97,6 +107,9 @@ class RunResult:
     exposure_evidence: dict[str, Any] | None = None
     strike: Strike | None = None
     strike_risk: dict[str, Any] | None = None  # issue 29: the rate and its largest contributors
+    pauses: tuple[Pause, ...] = ()  # a guard paused motion (a person in the danger zone)
+    # statistics a log without its result line cannot tell (`rex report`), by RunStats name
+    unknown: tuple[str, ...] = ()
 
     def as_json(self) -> dict[str, Any]:
         """The JSON document, floats rounded so that the same run gives the same bytes."""
@@ -109,6 +122,13 @@ class RunResult:
         for key in ("strike", "strike_risk"):
             if doc[key] is None:
                 doc.pop(key)
+        for key in ("pauses", "unknown"):  # left out when empty, as before either existed
+            if not doc[key]:
+                doc.pop(key)
+        if self.pauses:
+            doc["pauses"] = [{**p, "start_s": round(p["start_s"], 1),
+                              "end_s": None if p["end_s"] is None else round(p["end_s"], 1)}
+                             for p in doc["pauses"]]
         stats = doc["stats"]
         if stats.get("halt_overhead_s") is None:
             stats.pop("halt_overhead_s", None)

@@ -33,6 +33,7 @@ from rex_bt.run.event_kinds import (
     TreeStatusEvent,
 )
 from rex_bt.run.events import EventBus, Listener
+from rex_bt.run.pauses import pauses_of
 from rex_bt.run.results import TRULY_EXPOSED_PCT, RunResult, RunStats
 from rex_bt.run.state import STATE_VERSION, SavedRun, resume_context, save_state
 from rex_bt.run.tally import Tally
@@ -315,6 +316,7 @@ def _result(
         exposure_evidence=exposure_evidence(ctx.model),
         strike=strike,
         strike_risk=strike_risk(ctx.risk),
+        pauses=pauses_of(ctx.bus.events),
     )
 
 
