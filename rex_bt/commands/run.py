@@ -15,7 +15,8 @@ from typing import Any, TextIO
 
 from rex_bt.commands import replay
 from rex_bt.commands.arg_types import SEED, rules_help
-from rex_bt.report import format_report, result_from_json
+from rex_bt.commands.run_output import live_output
+from rex_bt.report import result_from_json
 from rex_bt.run.config import DEFAULT_STRATEGY, check_strategy
 from rex_bt.run.log import LogWriter, make_header
 from rex_bt.run.results import RunResult
@@ -73,6 +74,9 @@ def register(subparsers: Any) -> None:
                              "unless --force)")
     parser.add_argument("--force", action="store_true",
                         help="let --log overwrite an existing file")
+    parser.add_argument("--quiet", action="store_true",
+                        help="print nothing until the run ends (no steps as they are decided, "
+                             "no status line)")
     parser.add_argument("--trace", action="store_true",
                         help="print the tree with its status whenever the running leaf changes")
     parser.set_defaults(func=run, seed=None)  # None: not given (on --resume, the saved run's)
@@ -146,11 +150,15 @@ def run(args: argparse.Namespace) -> int:
                              site=asdict(scenario.site))
         writer = LogWriter(args.log, header)
     trace = make_tracer(sys.stderr if args.json else sys.stdout) if args.trace else None
+    live = live_output(args, shown, config)
     try:
         holder = ResultHolder()
         with viz_session(args, holder) as viz:
-            listeners = ((writer,) if writer else ()) + tuple(viz)
-            raw = run_scenario(scenario, config, listeners=listeners, trace=trace)
+            listeners = ((writer,) if writer else ()) + tuple(viz) + live.listeners
+            try:
+                raw = run_scenario(scenario, config, listeners=listeners, trace=trace)
+            finally:
+                live.finish()
             result = holder.result = shown_result(raw, shown)
     except BaseException:
         if writer is not None:
@@ -161,7 +169,7 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps(result.as_json(), indent=2, sort_keys=True))
     else:
-        print(format_report(result, scenario.site))
+        live.print_report(result, scenario.site)
     hint = resume_hint(result, args.state, state_before)
     if hint is not None:  # beside the JSON, never inside it
         print(hint, file=sys.stderr if args.json else sys.stdout)

@@ -30,7 +30,8 @@ FIELD_GOAL_S = 30 * 60.0
 _PLAN_TOLERANCE_M = 0.0254  # a site within an inch of 3 x 4 ft counts as the field site
 
 
-def _step_lines(step: Step, number_width: int) -> list[str]:
+def step_lines(step: Step, number_width: int) -> list[str]:
+    """One step's lines: `n. Title - region  [t h:mm:ss, rule r]`, then its reason, wrapped."""
     title = ACTIVITY_TITLES.get(step.activity, step.activity.capitalize())
     head = f"{step.n:>{number_width}}. {title}"
     if step.region:
@@ -41,10 +42,9 @@ def _step_lines(step: Step, number_width: int) -> list[str]:
     return [head, *(indent + line for line in body)]
 
 
-def listing_head(result: RunResult) -> str:
+def listing_head(world: str, strategy: str, rulebook: str, seed: int) -> str:
     """The listing's first line: the world, strategy, rulebook and seed."""
-    return (f"REX run: {result.world}  strategy {result.strategy}  rulebook {result.rulebook}"
-            f"  seed {result.seed}")
+    return f"REX run: {world}  strategy {strategy}  rulebook {rulebook}  seed {seed}"
 
 
 def pause_line(pause: Pause, number_width: int) -> str:
@@ -60,12 +60,12 @@ def format_listing(result: RunResult) -> str:
     A pause (a person in the danger zone) is an unnumbered line under the step it interrupted.
     """
     width = len(str(max((s.n for s in result.steps), default=1)))
-    lines = [listing_head(result), ""]
+    lines = [listing_head(result.world, result.strategy, result.rulebook, result.seed), ""]
     pauses = list(result.pauses)
     while pauses and (not result.steps or pauses[0].start_s < result.steps[0].t_s):
         lines.append(pause_line(pauses.pop(0), width))
     for k, step in enumerate(result.steps):
-        lines += _step_lines(step, width)
+        lines += step_lines(step, width)
         following = result.steps[k + 1].t_s if k + 1 < len(result.steps) else math.inf
         while pauses and pauses[0].start_s < following:
             lines.append(pause_line(pauses.pop(0), width))
