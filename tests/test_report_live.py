@@ -58,3 +58,22 @@ def test_status_line_shows_clock_tick_and_activity_and_is_wiped() -> None:
                            "(Operate primary)")
     status.clear()
     assert err.getvalue().endswith("\r\x1b[K") and "\n" not in err.getvalue()
+
+
+def test_heartbeat_says_a_line_every_few_seconds_and_not_before() -> None:
+    """A tick 1 s after the last line says nothing; one 3 s after says clock, tick, activity."""
+    from rex_bt.report.heartbeat import Heartbeat
+
+    now = [0.0]
+    err = io.StringIO()
+    beat = Heartbeat(err, "rex compare: volume (3/3)", every_s=3.0, clock=lambda: now[0],
+                     first="running")
+    beat(_step(3, 0.0))
+    assert err.getvalue() == ""  # nothing before the run's first tick
+    now[0] = 1.0
+    beat(Event(60.0, 10, TickEvent("RUNNING", "Operate scan", 1, 1, 0)))
+    assert err.getvalue() == "rex compare: volume (3/3): running\n"
+    now[0] = 3.5
+    beat(Event(720.0, 90, TickEvent("RUNNING", "Operate scan", 1, 1, 0)))
+    assert err.getvalue().splitlines()[-1] == (
+        "rex compare: volume (3/3): sim 0:12:00, tick 90, Scan - top surface")

@@ -4,10 +4,13 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
+import time
 from typing import Any
 
 from rex_bt.commands.run import add_run_options, exit_status, resolve_world, shown_result
-from rex_bt.report import check_claims, compare_as_json, format_compare
+from rex_bt.report import check_claims, compare_as_json, format_compare, format_duration
+from rex_bt.report.heartbeat import Heartbeat
 
 
 def register(subparsers: Any) -> None:
@@ -18,8 +21,13 @@ def register(subparsers: Any) -> None:
     parser.set_defaults(func=run)
 
 
+def _started(strategy: str, k: int, of: int) -> Heartbeat:
+    """A strategy's progress on stderr: a line as it starts, every few seconds, at the end."""
+    return Heartbeat(sys.stderr, f"rex compare: {strategy} ({k}/{of})", first="running")
+
+
 def run(args: argparse.Namespace) -> int:
-    """Run every strategy; 0 when all expose the target and the paper's claims hold, else 1."""
+    """Run every strategy, progress on stderr; 0 when all expose and the claims hold, else 1."""
     from rex_bt.run.config import STRATEGY_NAMES, RunConfig
     from rex_bt.run.runner import run_scenario
     from rex_bt.world.scenario import load_scenario
@@ -28,7 +36,16 @@ def run(args: argparse.Namespace) -> int:
     scenario = load_scenario(world.path)
     configs = [RunConfig(strategy=name, rules=args.rules, seed=args.seed)
                for name in STRATEGY_NAMES]
-    results = [shown_result(run_scenario(scenario, config), world.shown) for config in configs]
+    results = []
+    for k, config in enumerate(configs, start=1):
+        progress = () if args.quiet else (_started(config.strategy, k, len(configs)),)
+        start = time.monotonic()
+        result = shown_result(run_scenario(scenario, config, listeners=progress), world.shown)
+        if progress:
+            progress[0].say(f"done: {result.outcome}, sim "
+                            f"{format_duration(result.stats.sim_time_s)}, "
+                            f"{time.monotonic() - start:.1f} s")
+        results.append(result)
     if args.json:
         doc = {"world": world.shown, "seed": args.seed, **compare_as_json(results)}
         print(json.dumps(doc, indent=2, sort_keys=True))

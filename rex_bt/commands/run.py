@@ -57,6 +57,9 @@ def add_run_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--rules", metavar="FILE", default=None, help=rules_help())
     parser.add_argument("--seed", type=SEED, default=0, help="sensor noise seed (default 0)")
     parser.add_argument("--json", action="store_true", help="print one JSON document instead")
+    parser.add_argument("--quiet", action="store_true",
+                        help="no output while it runs (no steps as they are decided, no status "
+                             "or progress lines); the report at the end is the same")
 
 
 def register(subparsers: Any) -> None:
@@ -74,9 +77,6 @@ def register(subparsers: Any) -> None:
                              "unless --force)")
     parser.add_argument("--force", action="store_true",
                         help="let --log overwrite an existing file")
-    parser.add_argument("--quiet", action="store_true",
-                        help="print nothing until the run ends (no steps as they are decided, "
-                             "no status line)")
     parser.add_argument("--trace", action="store_true",
                         help="print the tree with its status whenever the running leaf changes")
     parser.set_defaults(func=run, seed=None)  # None: not given (on --resume, the saved run's)
