@@ -19,7 +19,7 @@ from rex_bt.campaign.plan import (
     resolve_rulebooks,
 )
 from rex_bt.campaign.plots import write_plots
-from rex_bt.campaign.progress import Progress
+from rex_bt.campaign.progress import Mode, Progress
 from rex_bt.campaign.store import RowStore, check_manifest, row_key, sort_rows
 from rex_bt.campaign.summary import GroupSummary, summarize, write_summary
 from rex_bt.errors import RexError
@@ -40,7 +40,7 @@ class CampaignConfig:
     workers: int = field(default_factory=lambda: os.cpu_count() or 1)
     scheduler: str | None = None
     resume: bool = False
-    progress: bool = False
+    progress: Mode = "off"  # stderr: a bar (a terminal), a line every few seconds, or nothing
     plots: bool = True
     limits: RunLimits = field(default_factory=RunLimits)  # each run's ticks, wall time, memory
 
@@ -97,6 +97,13 @@ def _manifest(config: CampaignConfig) -> dict[str, Any]:
     }
 
 
+def planned_runs(config: CampaignConfig) -> int:
+    """How many runs the campaign plans, before its worlds exist (for the first progress)."""
+    worlds = config.random if config.random is not None else len(
+        discover_worlds(config.worlds)) if config.worlds is not None else 0
+    return worlds * len(config.strategies) * max(1, len(config.rules))
+
+
 def run_campaign(config: CampaignConfig,
                  on_row: Callable[[Row], None] | None = None) -> CampaignResult:
     """Run every task of the campaign not already in OUT; write rows, summary and plots."""
@@ -106,28 +113,36 @@ def run_campaign(config: CampaignConfig,
     check_config(config)
     check_output_dir("--out", config.out)  # before any run: a folder it can write
     check_manifest(config.out, _manifest(config), config.resume)
-    if config.scheduler is None:
-        start_forkserver()  # the workers' imports, while the worlds are generated here
-    tasks = plan_campaign(config)
-    store = RowStore(config.out)
-    planned = {t.key for t in tasks}
-    previous = [r for r in store.existing_rows() if row_key(r) in planned] if config.resume else []
-    done = {row_key(r) for r in previous}
-    todo = [t for t in tasks if t.key not in done]
-    rows = list(previous)
-    progress = Progress(len(todo), enabled=config.progress)
-    store.open(rows)
+    total = planned_runs(config)
+    progress = Progress(total, mode=config.progress)
     try:
-        for row in run_tasks(todo, workers=config.workers, scheduler=config.scheduler,
-                             limits=config.limits):
-            store.append(row)
-            rows.append(row)
-            progress.advance(failed=row["outcome"] == ERROR_OUTCOME)
-            if on_row is not None:
-                on_row(row)
+        progress.start("starting the workers" if config.scheduler is None else "planning")
+        if config.scheduler is None:
+            start_forkserver()  # the workers' imports, while the worlds are generated here
+        progress.set_phase("generating the worlds" if config.random else "planning")
+        tasks = plan_campaign(config)
+        store = RowStore(config.out)
+        planned = {t.key for t in tasks}
+        previous = ([r for r in store.existing_rows() if row_key(r) in planned]
+                    if config.resume else [])
+        done = {row_key(r) for r in previous}
+        todo = [t for t in tasks if t.key not in done]
+        rows = list(previous)
+        progress.total, progress.phase = len(todo), "running"
+        store.open(rows)
+        try:
+            for row in run_tasks(todo, workers=config.workers, scheduler=config.scheduler,
+                                 limits=config.limits):
+                store.append(row)
+                rows.append(row)
+                progress.advance(failed=row["outcome"] == ERROR_OUTCOME)
+                if on_row is not None:
+                    on_row(row)
+        finally:
+            store.close()
     finally:
+        progress.set_phase("")
         progress.close()
-        store.close()
     rows = sort_rows(rows)
     store.rewrite(rows)
     summaries = summarize(rows)

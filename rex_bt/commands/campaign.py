@@ -10,6 +10,7 @@ from typing import Any
 
 from rex_bt.campaign.limits import HARD_GRACE_S, RunLimits
 from rex_bt.campaign.plan import STRATEGIES, parse_strategies
+from rex_bt.campaign.progress import Mode
 from rex_bt.commands.arg_types import SEED, positive, rules_help, whole
 from rex_bt.errors import RexError
 
@@ -58,7 +59,9 @@ def register(subparsers: Any) -> None:
     p.add_argument("--resume", action="store_true",
                    help="keep the finished rows in --out and run only the missing ones")
     p.add_argument("--progress", action="store_true",
-                   help="show the progress bar even when stderr is not a terminal")
+                   help="draw the progress bar even when stderr is not a terminal (there, by "
+                        "default, a progress line every few seconds)")
+    p.add_argument("--quiet", action="store_true", help="no progress on stderr")
     p.add_argument("--no-plots", dest="plots", action="store_false", help="skip the PNG plots")
     limits = RunLimits()
     p.add_argument("--run-ticks", type=whole(1, 10_000_000), default=limits.ticks, metavar="N",
@@ -74,6 +77,13 @@ def register(subparsers: Any) -> None:
                    help="a run failing on a bug (not a RexError) ends the campaign with its "
                         "traceback instead of an error row")
     p.set_defaults(func=run)
+
+
+def _progress_mode(args: argparse.Namespace) -> Mode:
+    """A bar on a terminal (or with --progress), lines off one, nothing with --quiet."""
+    if args.quiet:
+        return "off"
+    return "bar" if args.progress or sys.stderr.isatty() else "lines"
 
 
 def run(args: argparse.Namespace) -> int:
@@ -92,7 +102,7 @@ def run(args: argparse.Namespace) -> int:
         out=args.out, worlds=args.worlds, random=args.random, seed=args.seed,
         obstructions=args.obstructions, ground=args.ground, strategies=tuple(args.strategies),
         rules=tuple(args.rules), workers=args.workers, scheduler=args.scheduler,
-        resume=args.resume, progress=args.progress or sys.stderr.isatty(), plots=args.plots,
+        resume=args.resume, progress=_progress_mode(args), plots=args.plots,
         limits=RunLimits(args.run_ticks, args.run_wall_s, args.run_memory_mb),
     )
     result = run_campaign(config)
