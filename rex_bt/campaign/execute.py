@@ -16,29 +16,52 @@ from dataclasses import fields
 from functools import partial
 from multiprocessing import forkserver
 from types import FrameType
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from rex_bt.campaign.limits import RunLimitError, RunLimits, run_limited
-from rex_bt.campaign.plan import Task
+from rex_bt.campaign.plan import Task, world_seed_of
 from rex_bt.errors import RexError, project_errors, strict_mode
 from rex_bt.run.lifetime import PARENT_ENV
 from rex_bt.run.results import RunStats
+
+if TYPE_CHECKING:
+    from rex_bt.world.scenario_types import Scenario
 
 Row = dict[str, Any]
 # a campaign's runs are never resumed, so halt_overhead_s is no column of theirs
 STAT_FIELDS: tuple[str, ...] = tuple(f.name for f in fields(RunStats)
                                      if f.name != "halt_overhead_s")
+# the world's own columns: its ground's sensing model, its obstructions and its generator seed
+# (`seed` is the run's sensor-noise seed, the campaign's on every row)
+WORLD_FIELDS: tuple[str, ...] = ("world_seed", "ground", "obstructions")
+# beside `outcome`: the true object a strike hit, and the identity confidence of the exposure
+OUTCOME_FIELDS: tuple[str, ...] = ("struck_object", "exposure_confidence")
 ROW_FIELDS: tuple[str, ...] = (
-    "world", "strategy", "rulebook", "seed", "outcome", "reason",
-    *STAT_FIELDS, "target_depth_m", "wall_s", "error",
+    "world", *WORLD_FIELDS, "strategy", "rulebook", "seed", "outcome", "reason",
+    *STAT_FIELDS, *OUTCOME_FIELDS, "target_depth_m", "wall_s", "error",
 )
 ERROR_OUTCOME = "error"
 
 
 def _base_row(task: Task) -> Row:
     row: Row = dict.fromkeys(ROW_FIELDS)
-    row.update(world=task.world, strategy=task.strategy, rulebook=task.rulebook, seed=task.seed)
+    row.update(world=task.world, strategy=task.strategy, rulebook=task.rulebook, seed=task.seed,
+               world_seed=world_seed_of(task.world_text))
     return row
+
+
+def world_columns(scenario: Scenario) -> Row:
+    """The world's columns a loaded scenario gives: its ground and how many obstructions."""
+    return {"ground": scenario.physics.sensing,
+            "obstructions": sum(o.role != "target" for o in scenario.objects)}
+
+
+def outcome_columns(doc: dict[str, Any]) -> Row:
+    """The outcome's columns from a result's JSON: what was struck, how sure the exposure is."""
+    strike, evidence = doc.get("strike"), doc.get("exposure_evidence")
+    return {"struck_object": strike.get("true_object") if isinstance(strike, dict) else None,
+            "exposure_confidence": evidence.get("confidence")
+            if isinstance(evidence, dict) and evidence.get("seen") else None}
 
 
 def error_row(task: Task, err: BaseException | str, wall_s: float = 0.0) -> Row:
@@ -58,6 +81,7 @@ def run_task(task: Task, limits: RunLimits | None = None) -> Row:
     A run over a limit is an error row naming it (RunLimitError).
     """
     start = time.perf_counter()
+    world: Row = {}
     try:
         from rex_bt.knowledge.rulebook import Rulebook, parse_rulebook
         from rex_bt.run.config import RunConfig
@@ -65,6 +89,7 @@ def run_task(task: Task, limits: RunLimits | None = None) -> Row:
 
         scenario = (load_scenario(task.world_path) if task.world_text is None
                     else load_scenario_text(task.world_text, task.world_path))
+        world = world_columns(scenario)
         rules: str | Rulebook | None = task.rules
         if task.rules_text is not None and task.rules is not None:  # parsed as the file would be
             rules = parse_rulebook(task.rules_text, task.rules)
@@ -74,8 +99,9 @@ def run_task(task: Task, limits: RunLimits | None = None) -> Row:
     except Exception as err:  # one failing run is a row, not the end of the campaign
         if strict_mode() and not isinstance(err, project_errors()):
             raise  # --strict: a bug ends the campaign with its traceback
-        return error_row(task, err, time.perf_counter() - start)
+        return {**error_row(task, err, time.perf_counter() - start), **world}
     row = _base_row(task)
+    row.update(world, **outcome_columns(doc))
     row.update(outcome=doc["outcome"], reason=doc["reason"],
                target_depth_m=round(-scenario.target.bounds.hi[2], 4),
                wall_s=round(time.perf_counter() - start, 4))

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -107,6 +108,16 @@ def discover_worlds(folder: str | Path) -> tuple[Path, ...]:
 def world_file_name(seed: int) -> str:
     """Name the file of the random world generated from `seed`."""
     return f"world_{seed:05d}.yaml"
+
+
+# the first line `rex new-world` writes (rex_bt.world.worldgen): it names the generator's seed
+_GENERATED = re.compile(r"# Random world, seed (\d+):")
+
+
+def world_seed_of(text: str | None) -> int | None:
+    """The generator seed a random world's first line records; None for any other world."""
+    found = _GENERATED.match(text or "")
+    return int(found.group(1)) if found else None
 
 
 def generate_worlds(folder: Path, count: int, seed: int, obstructions: int,

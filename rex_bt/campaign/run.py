@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import hashlib
 import os
 import time
 from collections.abc import Callable
@@ -94,6 +95,12 @@ def _manifest(config: CampaignConfig) -> dict[str, Any]:
         **({"ground": config.ground} if config.ground != "ideal" else {}),
         "strategies": list(config.strategies),
         "rules": [str(Path(r).resolve()) if Path(r).is_file() else r for r in config.rules],
+        # every rulebook the runs used, as the rows name them: shipped by name, or a file and
+        # the sha256 of the text the workers were sent
+        "rulebooks": [{"name": b.label, "file": b.rules if b.text is not None else None,
+                       "sha256": hashlib.sha256(b.text.encode()).hexdigest()
+                       if b.text is not None else None}
+                      for b in resolve_rulebooks(list(config.rules))],
     }
 
 

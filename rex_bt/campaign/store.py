@@ -110,6 +110,11 @@ class RowStore:
         _atomic_write(self.jsonl_path, "".join(json.dumps(r) + "\n" for r in rows))
 
 
+# manifest keys that record what the arguments gave (not arguments): a campaign started before
+# one existed still resumes
+RECORDED_ONLY = frozenset({"rulebooks"})
+
+
 def check_manifest(out_dir: Path, manifest: dict[str, Any], resume: bool) -> None:
     """Refuse to mix campaigns: a fresh one needs an empty OUT, a resumed one the same arguments."""
     path = out_dir / MANIFEST_NAME
@@ -119,7 +124,9 @@ def check_manifest(out_dir: Path, manifest: dict[str, Any], resume: bool) -> Non
             raise RexError(f"{out_dir}: already holds a campaign; add --resume or use a new --out")
     elif path.exists():
         before = json.loads(path.read_text(encoding="utf-8"))
-        changed = sorted(k for k in set(before) | set(manifest) if before.get(k) != manifest.get(k))
+        changed = sorted(k for k in set(before) | set(manifest)
+                         if before.get(k) != manifest.get(k)
+                         and not (k in RECORDED_ONLY and k not in before))
         if changed:
             raise RexError(
                 f"{out_dir}: was started with other arguments ({', '.join(changed)}); "
