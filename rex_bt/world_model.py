@@ -229,7 +229,7 @@ class WorldModel:
     def activate(self, domain: Domain) -> ModelChange:
         """Make `domain` the current operating domain."""
         self.operating = replace(domain, status="active")
-        return ModelChange("domain_active", domain.name, {"region": domain.region.as_dict()})
+        return ModelChange("domain_active", domain.name, {"domain": domain.region.as_dict()})
 
     def keep_worked(self, name: str, volumes: Sequence[Cuboid]) -> list[ModelChange]:
         """Volumes of domain `name` its failed plan excavated: free space from now on.
@@ -239,7 +239,7 @@ class WorldModel:
         """
         new = [v for v in volumes if v not in self.worked]
         self.worked = (*self.worked, *new)
-        return [ModelChange("worked_kept", name, {"region": v.as_dict()}) for v in new]
+        return [ModelChange("worked_kept", name, {"domain": v.as_dict()}) for v in new]
 
     def complete_operating(self) -> ModelChange | None:
         """The operating domain becomes a completed working domain (paper 2.2)."""
@@ -248,7 +248,7 @@ class WorldModel:
         done = replace(self.operating, status="completed")
         self.domains.append(done)
         self.operating = None
-        return ModelChange("domain_completed", done.name, {"region": done.region.as_dict()})
+        return ModelChange("domain_completed", done.name, {"domain": done.region.as_dict()})
 
     def integrate(
         self, detections: Iterable[Detection], exposed: bool = False

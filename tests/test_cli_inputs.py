@@ -163,6 +163,16 @@ def test_report_refuses_an_unknown_log_version(capsys: pytest.CaptureFixture[str
     assert f"log_version: expected {LOG_VERSION} (this reader's), found 99" in err
 
 
+def test_report_refuses_a_version_1_log_in_one_line(capsys: pytest.CaptureFixture[str],
+                                                    tmp_path: Path) -> None:
+    """A log_version 1 log (fields of other types) is one line saying to run again."""
+    log = tmp_path / "v1.jsonl"
+    header = {**make_header("w", "volume", "paper1985", 0), "log_version": 1}
+    log.write_text(json.dumps(header) + "\n")
+    err = _refused(capsys, "report", str(log))
+    assert "found 1 (an older rex's log" in err and "run again" in err
+
+
 @pytest.mark.parametrize(("old", "new", "message"), [
     ("tool_change: 90 s", "tool_change: -90 s",
      "tools.tool_change: expected a duration of zero or more, found -90 s"),

@@ -20,14 +20,14 @@ SAMPLES: list[ek.Payload] = [
     ek.StepEvent(1, "start", "site", "start", "start", None, None),
     ek.TreeEvent("Scan plan", "[-] REX"),
     ek.TreeShapeEvent(({"i": 0, "p": -1, "name": "REX", "cls": "Sequence", "kind": "Sequence"},)),
-    ek.TreeStatusEvent("RSI", {"0": "running"}),
+    ek.TreeStatusEvent("RSI", ("running", "", "")),
     ek.TickEvent("RUNNING", "Operate scan", 0, 4, 1),
     ek.BlackboardEvent("/rex/run_0/path", "scan", "Preplan"),
     ek.BlackboardEvent("/rex/run_0/failure", "unreachable", "Plan", "primary::corner"),
     ek.TransitionEvent("primary", "scan::target_found", "found it"),
     ek.WorldModelEvent("object_added", "pipe", role="target", status="mapped", bounds=BOX,
                        uncertainty_m=0.05),
-    ek.WorldModelEvent("domain_active", "top slice", region=BOX),
+    ek.WorldModelEvent("domain_active", "top slice", domain=BOX),
     ek.WorldModelEvent("map_disagreed", "pipe", map_bounds=BOX, scan_bounds=BOX,
                        map_uncertainty_m=0.1, scan_uncertainty_m=0.02,
                        scan_minus_map_m=(0.1, 0.0, 0.0), source="radar"),
@@ -35,6 +35,7 @@ SAMPLES: list[ek.Payload] = [
     ek.CommandEvent("primary", "+x", BOX, 2, 8.0, True),
     ek.ReportEvent("scan", ("sonar",), detections=2),
     ek.ReportEvent("work", (), removed_m3=0.01, contacts=1, strikes=0, halted=False),
+    ek.StrikeEvent("primary command 1", BOX, "nothing known", "tie_bar"),
     ek.MotionEvent(TimedMotion("primary", 1.5, (0.0, 1.5), ((0.0, 1.0), (0.5, 1.0))), 10.0, BOX),
     ek.MotionEvent(TimedMotion("scanner", 2.0, (0.0, 2.0), ((0.0,), (1.0,))), 0.0),
     ek.ToolChangeEvent(None, "scanner", 90.0),
@@ -104,3 +105,32 @@ def test_the_architecture_table_lists_exactly_the_kinds() -> None:
     rows = [line.split("|")[1].strip().strip("`") for line in doc.splitlines()
             if line.startswith("| `")]
     assert sorted(rows) == sorted(ek.KINDS) and "soil" not in rows
+
+
+def _field_types() -> dict[str, set[str]]:
+    """Each data field's type by name, over every kind (None, for a field left out, dropped)."""
+    import typing
+
+    types: dict[str, set[str]] = {}
+    for kind, cls in ek.KINDS.items():
+        wire = ek._MotionJSON if kind == "motion" else cls  # the motion's flat JSON form
+        hints = typing.get_type_hints(wire, vars(ek))
+        for f in dataclasses.fields(wire):
+            args = [a for a in typing.get_args(hints[f.name]) if a is not type(None)]
+            shown = str(args[0] if len(args) == 1 and hints[f.name].__class__.__name__ in (
+                "UnionType", "_UnionGenericAlias") else hints[f.name])
+            types.setdefault(f.name, set()).add(shown)
+    return types
+
+
+def test_each_field_name_has_one_type_in_every_kind() -> None:
+    """A field name means one type wherever it appears (region, feedback, q), so logs tabulate."""
+    mixed = {name: kinds for name, kinds in _field_types().items() if len(kinds) > 1}
+    assert mixed == {}
+
+
+def test_feedback_is_one_message_per_node() -> None:
+    """A tree snapshot's feedback is a list aligned with the status letters, "" for none."""
+    event = ek.TreeStatusEvent.of("RSI", {"1": "gas 0 ppm"})
+    assert event.to_json() == {"status": "RSI", "feedback": ["", "gas 0 ppm", ""]}
+    assert event.feedback_by_index == {"1": "gas 0 ppm"}

@@ -1,8 +1,10 @@
 """The run log: `rex run --log` writes the paper example's log as the kept record, event for event.
 
-The record (`tests/golden/paper1985_volume.log.jsonl.gz`) was re-written in session 6 (issues 28,
-29: the scan's potholing alternatives, the result's exposure evidence and strike risk; nothing
-else moved). It was first
+The record (`tests/golden/paper1985_volume.log.jsonl.gz`) was re-written in session 7 (issue 25,
+log_version 2: each event field one type; tree_status feedback a list per node, world_model
+`domain` for its box, halt `arm_q`; with those renamed back, every event is as before). Before
+that in session 6 (issues 28, 29: the scan's potholing alternatives, the result's exposure
+evidence and strike risk; nothing else moved). It was first
 written in session 4 by the code of commit eb3dbaa; its digest (header `version` blanked) was the
 one the code before issue 11's typed events (commit 2248560) writes on that machine once a rounded
 zero has no sign. The log rounds its numbers, but their last digits are a machine's: the wrist rolls
@@ -28,7 +30,7 @@ from typing import Any
 REPO = Path(__file__).resolve().parents[1]
 RECORD = Path(__file__).with_name("golden") / "paper1985_volume.log.jsonl.gz"
 # The sha256 of the record (header version blanked), on the machine that wrote it
-RECORD_SHA256 = "dbe99af3e041a2555d80c7128fe3f3846cdf2d5d8d1b1c7d182fc8d4f9c458a5"
+RECORD_SHA256 = "2f7aaee7389bb3200601aafc2123604a54598c27c6119ef10b68a75e852a0a34"
 FLOAT_TOL = 1e-4  # machine-dependent last digits of IK and BLAS sums, after the log's rounding
 
 

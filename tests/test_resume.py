@@ -26,7 +26,7 @@ def test_halt_at_a_random_time_then_resume_matches_the_unbroken_run(tmp_path: Pa
     assert [p.name for p in tmp_path.iterdir()] == ["run.state"], "no temporary file is left"
     saved = load_state(state)
     resumed = run_scenario(saved.ground.scenario, RunConfig.resuming(saved))
-    interrupted = len([e for e in rec.of("halt") if "q" in e.data])
+    interrupted = len([e for e in rec.of("halt") if "arm_q" in e.data])
     expected, got = stats_without_time(unbroken()), stats_without_time(resumed)
     assert got.pop("passed") == expected.pop("passed") + 3 * interrupted  # halt, report, re-send
     assert got == expected

@@ -91,3 +91,16 @@ def test_other_shipped_worlds_end_sensibly_without_a_strike(world: str) -> None:
     if result.outcome == "unreachable":
         assert result.reason
     assert result.stats.strikes == 0
+
+
+def test_a_strike_event_names_the_object_struck() -> None:
+    """The strike world's events hold one `strike` naming the true tie bar and the command."""
+    from rex_bt.run.event_kinds import StrikeEvent
+    from rex_bt.run.events import Event
+
+    seen: list[Event] = []
+    result = run_world(WORLDS / "strike_unseen_bar.yaml", RunConfig(), listeners=(seen.append,))
+    strikes = [e.payload for e in seen if isinstance(e.payload, StrikeEvent)]
+    assert result.outcome == "struck" and len(strikes) == 1
+    assert strikes[0].true_object == "tie_bar" and strikes[0].believed == "nothing known"
+    assert result.strike is not None and strikes[0].command == result.strike.command

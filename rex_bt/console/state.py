@@ -65,8 +65,8 @@ class ConsoleState:
                                        "region": step.region, "reason": step.reason})
                 case TreeShapeEvent(nodes=nodes):
                     self.shape = [dict(node) for node in nodes]
-                case TreeStatusEvent(status=letters, feedback=feedback):
-                    self.letters, self.feedback = letters, dict(feedback)
+                case TreeStatusEvent(status=letters) as snapshot:
+                    self.letters, self.feedback = letters, snapshot.feedback_by_index
                 case GuardEvent() as guard:
                     self._guard(guard, event.tick)
                 case HaltEvent() as halt if halt.of_run:

@@ -60,7 +60,19 @@ class TreeStatusEvent(Payload):
 
     KIND: ClassVar[str] = "tree_status"
     status: str  # R/S/F/I per node, pre-order
-    feedback: Mapping[str, str]  # node index -> feedback message, for the nodes not idle
+    # one message per node, pre-order as `status` ("" for an idle node or none); a list, not a
+    # map keyed by index, so that each field of the log has one type and tabulates flat
+    feedback: tuple[str, ...]
+
+    @classmethod
+    def of(cls, status: str, feedback: Mapping[str, str]) -> TreeStatusEvent:
+        """The event of a snapshot: letters, and {node index: message} for the nodes not idle."""
+        return cls(status, tuple(feedback.get(str(i), "") for i in range(len(status))))
+
+    @property
+    def feedback_by_index(self) -> dict[str, str]:
+        """{node index: message} of the nodes with a message (what the viewers draw)."""
+        return {str(i): text for i, text in enumerate(self.feedback) if text}
 
 
 @dataclass(frozen=True)
@@ -102,7 +114,8 @@ class WorldModelEvent(Payload):
 
     Object changes (object_added, object_updated, target_identified, object_extended) carry
     role, status, bounds, uncertainty_m; domain changes (domain_active, domain_completed) and
-    worked_kept (a command a failed plan completed, free space from then on) carry region;
+    worked_kept (a command a failed plan completed, free space from then on) carry domain (a
+    box, as a step's `domain`; a step's `region` is the domain's name);
     map_disagreed carries the map's and the scan's boxes and their offset.
     """
 
@@ -113,7 +126,7 @@ class WorldModelEvent(Payload):
     status: str | None = field(default=None, metadata=WHEN_SET)
     bounds: Box | None = field(default=None, metadata=WHEN_SET)
     uncertainty_m: float | None = field(default=None, metadata=WHEN_SET)
-    region: Box | None = field(default=None, metadata=WHEN_SET)
+    domain: Box | None = field(default=None, metadata=WHEN_SET)
     map_bounds: Box | None = field(default=None, metadata=WHEN_SET)
     scan_bounds: Box | None = field(default=None, metadata=WHEN_SET)
     map_uncertainty_m: float | None = field(default=None, metadata=WHEN_SET)
@@ -164,6 +177,20 @@ class ReportEvent(Payload):
     contacts: int | None = field(default=None, metadata=WHEN_SET)  # work: every touch
     strikes: int | None = field(default=None, metadata=WHEN_SET)  # work: the destructive ones
     halted: bool | None = field(default=None, metadata=WHEN_SET)  # work: the pass was broken off
+
+
+@dataclass(frozen=True)
+class StrikeEvent(Payload):
+    """A strike ended the dig: the command, the contact, what was believed there, what was hit.
+
+    `true_object` is the truth's name, set by the runner (as the result's `strike.true_object`).
+    """
+
+    KIND: ClassVar[str] = "strike"
+    command: str
+    contact: Box
+    believed: str  # the known object whose envelope held the contact, or "nothing known"
+    true_object: str | None  # the ground's name of the object struck (None: not known)
 
 
 @dataclass(frozen=True)
@@ -234,16 +261,19 @@ class GuardEvent(Payload):
 
 @dataclass(frozen=True)
 class HaltEvent(Payload):
-    """A halt: of the run (no `q`), or of the command under way, the arm at `q` [rad, m]."""
+    """A halt: of the run (no `arm_q`), or of the command under way, the arm at `arm_q`.
+
+    `arm_q` is one joint configuration [rad, m] (a motion's `q` is a list of them).
+    """
 
     KIND: ClassVar[str] = "halt"
     reason: str
-    q: tuple[float, ...] | None = field(default=None, metadata=WHEN_SET)
+    arm_q: tuple[float, ...] | None = field(default=None, metadata=WHEN_SET)
 
     @property
     def of_run(self) -> bool:
         """The run halted (not only the command a leaf broke off)."""
-        return self.q is None
+        return self.arm_q is None
 
 
 @dataclass(frozen=True)
@@ -295,7 +325,8 @@ class ListenerFailedEvent(Payload):
 
 KINDS: dict[str, type[Payload]] = {cls.KIND: cls for cls in (
     StepEvent, TreeEvent, TreeShapeEvent, TreeStatusEvent, TickEvent, BlackboardEvent,
-    TransitionEvent, WorldModelEvent, CommandEvent, ReportEvent, MotionEvent, ToolChangeEvent,
+    TransitionEvent, WorldModelEvent, CommandEvent, ReportEvent, StrikeEvent, MotionEvent,
+    ToolChangeEvent,
     GuardEvent, HaltEvent, SafeStateEvent, ResumeEvent, OutcomeEvent, ExceptionEvent,
     ListenerFailedEvent)}
 

@@ -29,7 +29,7 @@ from rex_bt.run.results import RunResult
 from rex_bt.world.input_files import MAX_LOG_BYTES, InputFileError, read_input_bytes
 
 LOG_FORMAT = "rex-log"
-LOG_VERSION = 1
+LOG_VERSION = 2  # 2: each event field one type (feedback a list; world_model domain; halt arm_q)
 
 
 class LogError(RexError):
@@ -182,8 +182,10 @@ def _header(path: str | Path, doc: dict[str, Any] | None) -> dict[str, Any]:
         raise LogError(f"{path}: not a REX log: expected a header line of format {LOG_FORMAT!r}")
     version = doc.get("log_version")
     if version != LOG_VERSION or isinstance(version, bool):
-        raise LogError(f"{path}:1: log_version: expected {LOG_VERSION} (this reader's), found "
-                       f"{version!r}"[:200])
+        older = (" (an older rex's log: its event fields have other types; run again to write "
+                 "a new one)" if isinstance(version, int) and 0 < version < LOG_VERSION else "")
+        raise LogError((f"{path}:1: log_version: expected {LOG_VERSION} (this reader's), found "
+                        f"{version!r}")[:200] + older)
     return doc
 
 

@@ -27,6 +27,7 @@ from rex_bt.run.event_kinds import (
     ExceptionEvent,
     HaltEvent,
     OutcomeEvent,
+    StrikeEvent,
     TickEvent,
     TreeEvent,
     TreeShapeEvent,
@@ -182,7 +183,7 @@ def run_scenario(
         snapshot = snapshot_of(nodes)
         if snapshot != last_snapshot:  # the viewers replay the tree from these
             last_snapshot = snapshot
-            bus.publish(TreeStatusEvent(*snapshot))
+            bus.publish(TreeStatusEvent.of(*snapshot))
         if tip_name != last_tip:
             last_tip = tip_name
             text = py_trees.display.unicode_tree(root, show_status=True)
@@ -192,7 +193,7 @@ def run_scenario(
         if on_tick is not None:
             on_tick(ctx)
         if ctx.strike is not None and ctx.outcome in (None, "exposed"):
-            _end_on_strike(root, ctx)  # an interlock no rulebook can turn off (issue 28)
+            _end_on_strike(root, ctx, ground)  # an interlock no rulebook can turn off (issue 28)
             break
         if root.status == Status.FAILURE and (ctx.outcome is None or guard_halted(ctx)):
             root.stop(Status.INVALID)
@@ -207,10 +208,18 @@ def run_scenario(
     return _result(scenario, strategy, seed, ctx, ground, ticks)
 
 
-def _end_on_strike(root: py_trees.behaviour.Behaviour, ctx: RunContext) -> None:
-    """The first strike ends the dig: the arm stops, the tool goes off, the arm retreats."""
+def _end_on_strike(root: py_trees.behaviour.Behaviour, ctx: RunContext,
+                   ground: SimulatedSite) -> None:
+    """The first strike ends the dig: the arm stops, the tool goes off, the arm retreats.
+
+    The `strike` event names the object struck from the truth (the runner holds the ground for
+    the report, as the result's `strike.true_object`); the supervisor never reads it.
+    """
     strike = ctx.strike
     assert strike is not None
+    first = ground.first_strike
+    ctx.bus.emit(StrikeEvent.KIND, command=strike.command, contact=dict(strike.contact),
+                 believed=strike.believed, true_object=first.name if first is not None else None)
     root.stop(Status.INVALID)
     ctx.outcome = "struck"
     where = (f"believed there: {strike.believed}" if strike.believed_bounds is not None

@@ -34,7 +34,8 @@ from rex_bt.run.state_values import check_saved
 from rex_bt.sim.site import SimulatedSite
 
 STATE_FORMAT = "rex-state"
-STATE_VERSION = 3  # 2: events hold typed payloads; 3: a re-sent rest keeps its passes and motions
+# 2: typed payloads; 3: a re-sent rest keeps its passes; 4: one type per event field
+STATE_VERSION = 4
 MAX_STATE_BYTES = 256 * 2**20  # a saved paper run is about 1 MB
 # JSON nodes: a saved paper run has 50k-100k, a run paused to the tick limit about 5 M (some 25 a
 # tick in its log). Decoded, a node costs 50-200 bytes where the file spends 2 ("0,"), so bytes

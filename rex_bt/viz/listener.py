@@ -121,12 +121,12 @@ class SceneListener:
         if change.change in _OBJECT_CHANGES and change.bounds is not None:
             self.scene.believe(change.name, change.role or "obstruction", change.bounds,
                                change.uncertainty_m or 0.0, t_s)
-        elif change.change == "domain_active" and change.region is not None:
-            self.scene.operating(change.region, t_s)
+        elif change.change == "domain_active" and change.domain is not None:
+            self.scene.operating(change.domain, t_s)
         elif change.change == "domain_completed":
             self.scene.operating(None, t_s)
-            if self._activity != "scan" and change.region is not None:
-                self.scene.working(change.name, change.region, t_s)
+            if self._activity != "scan" and change.domain is not None:
+                self.scene.working(change.name, change.domain, t_s)
 
     def _mark_motion(self, event: MotionEvent) -> None:
         robot, motion = self.scene.robot, event.motion

@@ -61,8 +61,8 @@ class ReplayData:
         match event.payload:
             case TreeShapeEvent(nodes=nodes):
                 self.shape = [dict(node) for node in nodes]
-            case TreeStatusEvent(status=letters, feedback=feedback):
-                self._add(self.snapshots, event, st=letters, fb=dict(feedback))
+            case TreeStatusEvent(status=letters) as snapshot:
+                self._add(self.snapshots, event, st=letters, fb=snapshot.feedback_by_index)
             case StepEvent(n=n):
                 self._add(self.steps, event, n=n)
             case GuardEvent() as guard:
