@@ -39,10 +39,12 @@ class _Item:
     data: dict[str, Any]
 
 
-def _box_text(bounds: Cuboid) -> str:
-    centre = ", ".join(f"{(a + b) / 2:.2f}" for a, b in zip(bounds.lo, bounds.hi, strict=True))
+def box_text(bounds: Cuboid) -> str:
+    """`x 0.76, y 0.30, depth 0.77 m, 0.05 x 1.52 x 0.05 m`: the centre, depth positive down."""
+    cx, cy, cz = ((a + b) / 2 for a, b in zip(bounds.lo, bounds.hi, strict=True))
     size = " x ".join(f"{b - a:.2f}" for a, b in zip(bounds.lo, bounds.hi, strict=True))
-    return f"at ({centre}) m, {size} m"
+    depth = max(0.0, round(-cz, 9))  # as the listing and the world file: positive down
+    return f"x {cx:.2f}, y {cy:.2f}, depth {depth:.2f} m, {size} m"
 
 
 @dataclass
@@ -83,7 +85,7 @@ class ReplayData:
             case CommandEvent() as command:
                 self._add(self.state, event, f="command",
                           v=f"{command.tool} heading {command.heading}, {command.passes} passes "
-                            f"{_box_text(command.volume)}".strip())
+                            f"{box_text(command.volume)}".strip())
             case WorldModelEvent() as change:
                 self._world_model(event, change)
 
@@ -107,7 +109,7 @@ class ReplayData:
             unc = change.uncertainty_m or 0.0
             self._add(self.state, event, f=f"obj:{change.name}",
                       v=f"{change.role or 'object'}, {change.status or '?'}, "
-                        f"{_box_text(change.bounds)}, \u00b1{unc:.3f} m")
+                        f"{box_text(change.bounds)}, \u00b1{unc:.3f} m")
         elif change.change == "domain_active":
             self._add(self.state, event, f="domain", v=change.name)
         elif change.change == "domain_completed":
