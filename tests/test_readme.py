@@ -1,5 +1,7 @@
-"""The README serves a user: two set-up commands in a venv, CI runs the second, every statistic
-is defined, no development history, and every link it makes resolves."""
+"""The README serves a user: two set-up commands in a venv, every statistic defined, no history.
+
+CI runs the second command, and every link the README makes resolves.
+"""
 
 from __future__ import annotations
 
