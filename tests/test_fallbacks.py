@@ -238,5 +238,5 @@ def test_an_alternative_that_takes_the_rest_of_a_slice_keeps_what_the_auger_dug(
         listeners=[lambda e: kept.append(e.payload) if isinstance(e.payload, WorldModelEvent)
                    and e.payload.change == "worked_kept" else None])
     assert any(s.rule == "fallback::primary_to_secondary" for s in result.steps)
-    assert kept and all(e.name == "top slice" and e.region is not None for e in kept)
+    assert kept and all(e.name == "top slice" and e.domain is not None for e in kept)
     assert result.outcome == "exposed", result.reason

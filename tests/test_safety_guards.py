@@ -25,13 +25,13 @@ def _halt_tick(rec, guard: str, state: str) -> int:
 
 def _assert_leaf_halted_in(rec, tick: int) -> None:
     """The running command got its terminate in `tick`, and the arm stopped on its motion."""
-    halts = [e for e in rec.of("halt") if "q" in e.data]
+    halts = [e for e in rec.of("halt") if "arm_q" in e.data]
     assert halts and halts[0].tick == tick
     reports = [e for e in rec.of("report", halted=True) if e.tick == tick]
     assert reports, "the ground's report of the halted command comes back in the same tick"
     halt = halts[0]
     before = [e for e in rec.events if e.t_s <= halt.t_s and e.tick <= tick]
-    np.testing.assert_allclose(halt.data["q"], commanded_q(before, halt.t_s), atol=2e-3)
+    np.testing.assert_allclose(halt.data["arm_q"], commanded_q(before, halt.t_s), atol=2e-3)
     later = [e for e in rec.events if e.tick == tick and e.kind == "command"]
     assert not later, "nothing is sent in the tick of the halt"
 
@@ -61,7 +61,7 @@ def test_operator_resume_reaches_the_unbroken_statistics() -> None:
     assert rec.of("resume") and pressed
     expected = stats_without_time(unbroken())
     got = stats_without_time(result)
-    interrupted = len([e for e in rec.of("halt") if "q" in e.data])
+    interrupted = len([e for e in rec.of("halt") if "arm_q" in e.data])
     assert got.pop("passed") == expected.pop("passed") + 3 * interrupted  # halt, report, re-send
     assert got == expected and result.outcome == unbroken().outcome
 
