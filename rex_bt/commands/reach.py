@@ -34,7 +34,7 @@ def register(subparsers: Any) -> None:
         f"Grids of more than {format_count(MAX_REACH_CELLS)} points per tool and heading are "
         "refused; progress goes to stderr.",
     )
-    p.add_argument("world", help="world file (YAML)")
+    p.add_argument("world", help="world file (YAML), or a shipped world by name")
     p.add_argument("--json", action="store_true", help="print JSON instead of a table")
     p.add_argument("--resolution", type=positive(MIN_RESOLUTION_M, 10.0, "m"), default=0.1,
                    metavar="M", help=f"grid spacing [m] (default 0.1, at least "
@@ -44,7 +44,9 @@ def register(subparsers: Any) -> None:
 
 def _as_dict(r: ReachShare) -> dict[str, Any]:
     return {"tool": r.tool, "heading": r.heading, "share": r.share, "cells": r.cells,
-            "missed_bands": [{"z_lo_m": b.z_lo_m, "z_hi_m": b.z_hi_m, "share": b.share,
+            "missed_bands": [{"z_lo_m": b.z_lo_m, "z_hi_m": b.z_hi_m,
+                              "depth_top_m": depth_m(b.z_hi_m),
+                              "depth_bottom_m": depth_m(b.z_lo_m), "share": b.share,
                               "missed_lo": b.missed_bounds.lo if b.missed_bounds else None,
                               "missed_hi": b.missed_bounds.hi if b.missed_bounds else None}
                              for b in r.missed_bands]}
@@ -126,8 +128,9 @@ def _table(arm: RexArm, box: Box, resolution_m: float) -> list[ReachShare]:
 def run(args: argparse.Namespace) -> int:
     """Load the world, place the truck, print the reach table; 0 on success, 2 on our errors."""
     from rex_bt.world.scenario import load_scenario
+    from rex_bt.world.shipped import world_file
 
-    scenario = load_scenario(args.world)
+    scenario = load_scenario(world_file(args.world))
     site = scenario.site
     box = Box((0.0, 0.0, -site.depth_m), (site.length_x_m, site.width_y_m, 0.0), "site")
     check_grid(box, args.resolution)
@@ -149,12 +152,27 @@ def run(args: argparse.Namespace) -> int:
         return format_length(v, unit)
 
     print(f"reach over {scenario.name}: {length(site.length_x_m)} x {length(site.width_y_m)} x "
-          f"{length(site.depth_m)}, truck at ({length(truck.x_m)}, {length(truck.y_m)}), "
+          f"{length(site.depth_m)} deep, truck at ({length(truck.x_m)}, {length(truck.y_m)}), "
           f"grid {length(args.resolution)}")
     for r in table:
-        missed = r.missed_bands
-        where = "" if not missed else (
-            f"  missed in {len(missed)} depth bands, worst z "
-            f"{length(min(b.z_lo_m for b in missed))}..{length(max(b.z_hi_m for b in missed))}")
-        print(f"  {r.tool:<9} {r.heading:<5} {100 * r.share:6.1f} %{where}")
+        print(f"  {r.tool:<9} {r.heading:<5} {100 * r.share:6.1f} %{missed_text(r, unit)}")
     return 0
+
+
+def depth_m(z_m: float) -> float:
+    """The depth below the surface [m] of a site-frame z (z up, 0 at the surface).
+
+    Never negative; a float's residue at the surface (-7.1e-15 m) is the surface itself.
+    """
+    return max(0.0, round(-z_m, 9))
+
+
+def missed_text(r: ReachShare, unit: str | None) -> str:
+    """`  missed in 2 depth bands, at depths 3 ft 9 in..5 ft` (depth positive down), or ''."""
+    missed = r.missed_bands
+    if not missed:
+        return ""
+    top = depth_m(max(b.z_hi_m for b in missed))
+    bottom = depth_m(min(b.z_lo_m for b in missed))
+    return (f"  missed in {len(missed)} depth bands, at depths "
+            f"{format_length(top, unit)}..{format_length(bottom, unit)}")

@@ -6,6 +6,7 @@ import argparse
 import json
 import math
 import os
+import shlex
 import sys
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, replace
@@ -14,13 +15,14 @@ from typing import Any, TextIO
 
 from rex_bt.commands import replay
 from rex_bt.commands.arg_types import SEED, rules_help
+from rex_bt.commands.run_output import live_output
 from rex_bt.commands.safety_options import add_safety_arguments, apply_safety_arguments
 from rex_bt.commands.viz_options import ResultHolder, add_viz_arguments, viz_session
-from rex_bt.errors import WorldFileError
 from rex_bt.record.log import LogWriter, make_header
 from rex_bt.record.results import RunResult
-from rex_bt.report import format_report, result_from_json
+from rex_bt.report import result_from_json
 from rex_bt.run.config import DEFAULT_STRATEGY, check_strategy
+from rex_bt.world.shipped import world_file
 
 DEFAULT_RULEBOOK = "paper1985"
 
@@ -42,22 +44,22 @@ def resolve_world(arg: str | None) -> WorldChoice:
         path = Path(PAPER_EXAMPLE)
         relative = os.path.relpath(path)
         shown = str(path) if relative.startswith("..") else relative
-    elif arg == "":
-        raise WorldFileError("''", "(file)", "a world file", "an empty path")
     else:
-        path, shown = Path(arg), arg
-    if not path.exists():
-        raise WorldFileError(shown, "(file)", "an existing world file", "no such file")
+        path, shown = Path(world_file(arg)), arg
     return WorldChoice(path, shown, path.resolve() == Path(PAPER_EXAMPLE).resolve())
 
 
 def add_run_options(parser: argparse.ArgumentParser) -> None:
     """Add the options `run` and `compare` share: the world, the rulebook, the seed, --json."""
     parser.add_argument("world", nargs="?", default=None,
-                        help="world file (default: the paper's example, worlds/paper_example.yaml)")
+                        help="world file or shipped world name (default: the paper's example, "
+                             "worlds/paper_example.yaml)")
     parser.add_argument("--rules", metavar="FILE", default=None, help=rules_help())
     parser.add_argument("--seed", type=SEED, default=0, help="sensor noise seed (default 0)")
     parser.add_argument("--json", action="store_true", help="print one JSON document instead")
+    parser.add_argument("--quiet", action="store_true",
+                        help="no output while it runs (no steps as they are decided, no status "
+                             "or progress lines); the report at the end is the same")
 
 
 def register(subparsers: Any) -> None:
@@ -71,7 +73,10 @@ def register(subparsers: Any) -> None:
                         help=f"element | sequence | volume (default {DEFAULT_STRATEGY}; "
                              "on --resume, the saved run's)")
     parser.add_argument("--log", metavar="FILE", default=None,
-                        help="write a JSON-lines log, one line per tick, to FILE")
+                        help="write a JSON-lines log, one line per tick, to FILE (a new file, "
+                             "unless --force)")
+    parser.add_argument("--force", action="store_true",
+                        help="let --log overwrite an existing file")
     parser.add_argument("--trace", action="store_true",
                         help="print the tree with its status whenever the running leaf changes")
     parser.set_defaults(func=run, seed=None)  # None: not given (on --resume, the saved run's)
@@ -109,7 +114,7 @@ def exit_status(result: RunResult) -> int:
 
 def check_run_outputs(args: argparse.Namespace, world: WorldChoice | None) -> None:
     """Every output (--log, --html, --state) writable and none an input, before the run starts."""
-    from rex_bt.run.output_paths import check_outputs
+    from rex_bt.run.output_paths import OutputPathError, check_outputs
 
     rules = args.rules if args.rules is not None and Path(args.rules).is_file() else None
     check_outputs(
@@ -118,6 +123,10 @@ def check_run_outputs(args: argparse.Namespace, world: WorldChoice | None) -> No
         {"WORLD": world.path if world is not None else None, "--rules": rules,
          "--resume": args.resume},
     )
+    # a log is a run's record: replacing one takes a deliberate --force
+    log = getattr(args, "log", None)
+    if log and Path(log).is_file() and not getattr(args, "force", False):
+        raise OutputPathError(f"--log {log}: the file exists; add --force to overwrite it")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -129,6 +138,7 @@ def run(args: argparse.Namespace) -> int:
         check_strategy(args.strategy)
     world = None if args.resume and args.world is None else resolve_world(args.world)
     check_run_outputs(args, world)
+    state_before = _stamp(args.state)
     scenario, config = apply_safety_arguments(
         args, None if world is None else load_scenario(world.path))
     strategy, seed = config.strategy, config.seed
@@ -140,11 +150,15 @@ def run(args: argparse.Namespace) -> int:
                              site=asdict(scenario.site))
         writer = LogWriter(args.log, header)
     trace = make_tracer(sys.stderr if args.json else sys.stdout) if args.trace else None
+    live = live_output(args, shown, config)
     try:
         holder = ResultHolder()
         with viz_session(args, holder) as viz:
-            listeners = ((writer,) if writer else ()) + tuple(viz)
-            raw = run_scenario(scenario, config, listeners=listeners, trace=trace)
+            listeners = ((writer,) if writer else ()) + tuple(viz) + live.listeners
+            try:
+                raw = run_scenario(scenario, config, listeners=listeners, trace=trace)
+            finally:
+                live.finish()
             result = holder.result = shown_result(raw, shown)
     except BaseException:
         if writer is not None:
@@ -155,5 +169,29 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps(result.as_json(), indent=2, sort_keys=True))
     else:
-        print(format_report(result, scenario.site))
+        live.print_report(result, scenario.site)
+    hint = resume_hint(result, args.state, state_before)
+    if hint is not None:  # beside the JSON, never inside it
+        print(hint, file=sys.stderr if args.json else sys.stdout)
     return exit_status(result)
+
+
+def _stamp(path: str | None) -> tuple[int, int] | None:
+    """A file's (mtime_ns, size), or None when there is none (did the run write it)."""
+    try:
+        info = os.stat(path) if path else None
+    except OSError:
+        return None
+    return None if info is None else (info.st_mtime_ns, info.st_size)
+
+
+def resume_hint(result: RunResult, state: str | None,
+                before: tuple[int, int] | None) -> str | None:
+    """For a halted run: the command that resumes it, or how to make it resumable next time."""
+    if result.outcome != "halted":
+        return None
+    if state and _stamp(state) not in (None, before):
+        return f"resume with: rex run --resume {shlex.quote(state)}"
+    if state:
+        return "this halt saved no state (it cannot be resumed)"
+    return "not resumable: no --state FILE was given (add it to save the run at a halt)"

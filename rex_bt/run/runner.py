@@ -22,12 +22,14 @@ from rex_bt.record.event_kinds import (
     ExceptionEvent,
     HaltEvent,
     OutcomeEvent,
+    StrikeEvent,
     TickEvent,
     TreeEvent,
     TreeShapeEvent,
     TreeStatusEvent,
 )
 from rex_bt.record.events import EventBus, Listener
+from rex_bt.record.pauses import pauses_of
 from rex_bt.record.results import TRULY_EXPOSED_PCT, RunResult, RunStats
 from rex_bt.record.tree_data import preorder_nodes, snapshot_of, tree_shape
 from rex_bt.run.build import build_context, watch_beliefs
@@ -117,7 +119,7 @@ def run_scenario(
         if on_tick is not None:
             on_tick(ctx)
         if ctx.strike is not None and ctx.outcome in (None, "exposed"):
-            _end_on_strike(root, ctx)  # an interlock no rulebook can turn off (issue 28)
+            _end_on_strike(root, ctx, ground)  # an interlock no rulebook can turn off (issue 28)
             break
         if root.status == Status.FAILURE and (ctx.outcome is None or guard_halted(ctx)):
             root.stop(Status.INVALID)
@@ -172,7 +174,7 @@ class _TreeWatch:
         snapshot = snapshot_of(self.nodes)
         if snapshot != self.last_snapshot:  # the viewers replay the tree from these
             self.last_snapshot = snapshot
-            bus.publish(TreeStatusEvent(*snapshot))
+            bus.publish(TreeStatusEvent.of(*snapshot))
         if tip_name != self.last_tip:
             self.last_tip = tip_name
             text = py_trees.display.unicode_tree(root, show_status=True)
@@ -195,10 +197,20 @@ def _halt_on_fault(err: Exception, root: py_trees.behaviour.Behaviour, ctx: RunC
         safe_state(ctx)
 
 
-def _end_on_strike(root: py_trees.behaviour.Behaviour, ctx: RunContext) -> None:
-    """The first strike ends the dig: the arm stops, the tool goes off, the arm retreats."""
+def _end_on_strike(root: py_trees.behaviour.Behaviour, ctx: RunContext,
+                   ground: MonitoredGround) -> None:
+    """The first strike ends the dig: the arm stops, the tool goes off, the arm retreats.
+
+    The `strike` event names the object struck from the truth, where the ground has one (the
+    runner holds the ground for the report, as the result's `strike.true_object`); the
+    supervisor never reads it.
+    """
     strike = ctx.strike
     assert strike is not None
+    truth = oracle_of(ground)
+    first = truth.metrics().first_strike if truth is not None else None
+    ctx.bus.emit(StrikeEvent.KIND, command=strike.command, contact=dict(strike.contact),
+                 believed=strike.believed, true_object=first.name if first is not None else None)
     root.stop(Status.INVALID)
     ctx.outcome = "struck"
     where = (f"believed there: {strike.believed}" if strike.believed_bounds is not None
@@ -275,6 +287,7 @@ def _result(
         exposure_evidence=exposure_evidence(ctx.model),
         strike=strike,
         strike_risk=strike_risk(ctx.risk),
+        pauses=pauses_of(ctx.bus.events),
     )
 
 
