@@ -46,13 +46,14 @@ def test_xml_is_btcpp_v4_and_mirrors_the_tree() -> None:
         assert element.get("name") == node.name
         if kind_of(node) == "Decorator" and type(node).__name__ in BTCPP_DECORATORS:
             assert element.tag == BTCPP_DECORATORS[type(node).__name__]
-        else:
+        elif kind_of(node) in _CONTROL:
             assert element.tag == kind_of(node)
-            assert element.tag in _CONTROL or element.get("ID") == type(node).__name__
+        else:  # compact form: the node type is the tag (BT.CPP needs it under reactive nodes)
+            assert element.tag == type(node).__name__ and element.get("ID") is None
         assert len(element) == len(node.children)
     model = {(e.tag, e.get("ID")) for e in doc.find("TreeNodesModel") or []}
-    leaves = {(e.tag, e.get("ID")) for e in elements
-              if e.tag in ("Action", "Condition", "Decorator")}
+    leaves = {(kind_of(node), type(node).__name__) for node, _ in nodes
+              if kind_of(node) in ("Action", "Condition")}
     assert model == leaves
 
 

@@ -2,9 +2,11 @@
 
 Both walk `tree_shape` (pre-order, the viewers' order), so nodes are told apart by their index,
 never by a renamed duplicate (py_trees' own dot export appends `*` to repeated names). The XML
-opens in Groot2: a `<root BTCPP_format="4">` with one `<BehaviorTree ID="REX">`, composites as
-Sequence / ReactiveSequence / Fallback / ReactiveFallback, leaves as `<Action ID=...>` or
-`<Condition ID=...>` named by their py_trees name, and a `<TreeNodesModel>` of the leaf types.
+builds and ticks in BehaviorTree.CPP 4.8 and opens in Groot2: a `<root BTCPP_format="4">` with
+one `<BehaviorTree ID="REX">`, composites as Sequence / ReactiveSequence / Fallback /
+ReactiveFallback, leaves in the compact form (`<Plan name="Plan scan" activity="scan"/>`) with
+their input ports, every retry with its `num_attempts`, and a `<TreeNodesModel>` of the leaf types
+with their ports' types.
 """
 
 from __future__ import annotations
@@ -13,7 +15,7 @@ import xml.etree.ElementTree as ET
 
 from py_trees.behaviour import Behaviour
 
-from rex_bt.viz.tree_data import TreeNode, tree_shape
+from rex_bt.viz.tree_data import TreeNode, preorder, tree_shape
 
 TREE_ID = "REX"
 _STYLE = {  # kind -> (shape, fill, the word shown under the name)
@@ -85,8 +87,15 @@ def _edges(nodes: list[TreeNode]) -> list[str]:
     return out
 
 
-# py_trees decorators that BehaviorTree.CPP has built in; any other is a custom <Decorator ID=...>
+# py_trees decorators that BehaviorTree.CPP has built in; any other is a custom decorator
 BTCPP_DECORATORS = {"Inverter": "Inverter", "Retry": "RetryUntilSuccessful"}
+PORT_TYPE = "std::string"
+# the input ports a leaf declares: port -> (the py_trees attribute it shows, its description)
+PORTS: dict[str, tuple[str, str]] = {
+    "activity": ("activity", "the activity this leaf serves: start | preplan | scan | primary | "
+                             "secondary | stop"),
+    "alternative": ("kind", "the knowledge's alternative it tries (rex_bt.knowledge.fallbacks)"),
+}
 
 
 def _is_custom(node: TreeNode) -> bool:
@@ -94,28 +103,53 @@ def _is_custom(node: TreeNode) -> bool:
         node.kind == "Decorator" and node.cls not in BTCPP_DECORATORS)
 
 
-def _element(node: TreeNode, parent: ET.Element) -> ET.Element:
+def ports_of(node: Behaviour) -> dict[str, str]:
+    """The input ports of a leaf and their values (`activity`, `alternative`), as XML attributes."""
+    out: dict[str, str] = {}
+    for port, (attribute, _) in PORTS.items():
+        value = getattr(node, attribute, None)
+        if isinstance(value, str) and not node.children:
+            out[port] = value
+    return out
+
+
+def _element(node: TreeNode, behaviour: Behaviour, parent: ET.Element) -> ET.Element:
+    # Compact form (the node type as the tag) for every custom node: BT.CPP checks the children
+    # of a ReactiveSequence by tag, and refuses <Condition ID=...> there ("Unknown node type").
     if _is_custom(node):
-        return ET.SubElement(parent, node.kind, {"ID": node.cls, "name": node.name})
+        return ET.SubElement(parent, node.cls, {"name": node.name, **ports_of(behaviour)})
     if node.kind == "Decorator":
-        return ET.SubElement(parent, BTCPP_DECORATORS[node.cls], {"name": node.name})
+        attributes = {"name": node.name}
+        if node.cls == "Retry":  # py_trees fails on the nth failure: n attempts in all
+            attributes["num_attempts"] = str(int(getattr(behaviour, "num_failures", 1)))
+        return ET.SubElement(parent, BTCPP_DECORATORS[node.cls], attributes)
     tag = node.kind if node.kind != "Parallel" else node.cls
     return ET.SubElement(parent, tag, {"name": node.name})
 
 
+def _model(nodes: list[TreeNode], behaviours: list[Behaviour], doc: ET.Element) -> None:
+    """The TreeNodesModel: each custom node type once, with its typed input ports."""
+    model = ET.SubElement(doc, "TreeNodesModel")
+    types: dict[str, tuple[str, set[str]]] = {}
+    for n, b in zip(nodes, behaviours, strict=True):
+        if _is_custom(n):
+            types.setdefault(n.cls, (n.kind, set()))[1].update(ports_of(b))
+    for cls, (kind, ports) in types.items():
+        element = ET.SubElement(model, kind, {"ID": cls})
+        for port in sorted(ports):
+            ET.SubElement(element, "input_port", {"name": port, "type": PORT_TYPE}).text = (
+                PORTS[port][1])
+
+
 def btcpp_xml(root: Behaviour) -> str:
-    """The tree as BehaviorTree.CPP v4 XML (Groot2 opens it)."""
+    """The tree as BehaviorTree.CPP v4 XML: BT.CPP 4.8 builds and ticks it; Groot2 opens it."""
     nodes = tree_shape(root)
+    behaviours = [b for b, _ in preorder(root)]
     doc = ET.Element("root", {"BTCPP_format": "4", "main_tree_to_execute": TREE_ID})
     tree = ET.SubElement(doc, "BehaviorTree", {"ID": TREE_ID})
     elements: list[ET.Element] = []
-    for n in nodes:
-        elements.append(_element(n, tree if n.parent < 0 else elements[n.parent]))
-    model = ET.SubElement(doc, "TreeNodesModel")
-    seen: set[tuple[str, str]] = set()
-    for n in nodes:
-        if _is_custom(n) and (n.kind, n.cls) not in seen:
-            seen.add((n.kind, n.cls))
-            ET.SubElement(model, n.kind, {"ID": n.cls})
+    for n, b in zip(nodes, behaviours, strict=True):
+        elements.append(_element(n, b, tree if n.parent < 0 else elements[n.parent]))
+    _model(nodes, behaviours, doc)
     ET.indent(doc)
     return '<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(doc, encoding="unicode") + "\n"
