@@ -57,7 +57,8 @@ def test_the_own_host_may_read_the_state(console: ConsoleRun, host: str) -> None
     assert status == 200 and "status" in json.loads(body)
 
 
-@pytest.mark.parametrize("path", ["/", "/api/state", "/download/log", "/download/recording"])
+@pytest.mark.parametrize("path", ["/", "/api/state", "/download/log", "/download/recording",
+                                  "/download/mcap"])
 def test_a_read_without_the_token_is_refused(console: ConsoleRun, path: str) -> None:
     """Reads need the token too (as Jupyter's): none or a wrong one gets 403 and no run data."""
     for headers in ({}, {TOKEN_HEADER: "wrong"}, {"Cookie": f"{console.cookie_name}=wrong"},

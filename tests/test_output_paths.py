@@ -32,10 +32,17 @@ def test_an_unwritable_state_path_is_refused_at_once(state: str,
     assert "--state" in refused(["run", "--fault", "stop@1000s", "--state", state], capsys)
 
 
-@pytest.mark.parametrize("option", ["--log", "--html", "--state"])
+@pytest.mark.parametrize("mcap", ["/nonexistent/run.mcap", "/tmp", "/dev/full"])
+def test_an_unwritable_mcap_path_is_refused_at_once(mcap: str,
+                                                    capsys: pytest.CaptureFixture[str]) -> None:
+    """`--mcap` in a missing folder, onto a directory or a device: one line, exit 2, no run."""
+    assert "--mcap" in refused(["run", "--mcap", mcap], capsys)
+
+
+@pytest.mark.parametrize("option", ["--log", "--html", "--state", "--mcap"])
 def test_an_output_that_is_the_world_file_is_refused(option: str, tmp_path: Path,
                                                      capsys: pytest.CaptureFixture[str]) -> None:
-    """`rex run W --log W` (or --html, --state; by another spelling too) never overwrites W."""
+    """`rex run W --log W` (or --html, --state, --mcap; by another spelling) never overwrites W."""
     world = tmp_path / "w.yaml"
     shutil.copy(WORLD, world)
     before = world.read_bytes()

@@ -9,7 +9,8 @@ from typing import Any
 
 from rex_bt.errors import RexError, printable
 from rex_bt.report import format_report, result_from_events, result_from_json, site_of_log
-from rex_bt.run.log import LogError, read_log
+from rex_bt.run.log import LogError
+from rex_bt.viz.mcap_read import read_run_log
 
 NAME = "report"
 
@@ -20,14 +21,15 @@ def register(subparsers: Any) -> None:
         return
     parser = subparsers.add_parser(NAME, help="print the listing and statistics of a run log",
                                    description=__doc__)
-    parser.add_argument("log", metavar="LOG", help="a log written by `rex run --log`")
+    parser.add_argument("log", metavar="LOG",
+                        help="a log written by `rex run --log` (or an MCAP by `--mcap`)")
     parser.add_argument("--json", action="store_true", help="print the result as JSON")
     parser.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
     """Print what the log says; 0 if the target was exposed, 1 otherwise."""
-    log = read_log(args.log)
+    log = read_run_log(args.log)  # JSON lines or MCAP
     try:
         return _report(args, log)
     except (KeyError, TypeError, ValueError, AttributeError, OverflowError) as err:

@@ -72,6 +72,9 @@ def register(subparsers: Any) -> None:
                              "on --resume, the saved run's)")
     parser.add_argument("--log", metavar="FILE", default=None,
                         help="write a JSON-lines log, one line per tick, to FILE")
+    parser.add_argument("--mcap", metavar="FILE", default=None,
+                        help="write the run as MCAP to FILE (Foxglove opens it; `rex report` "
+                             "reads it)")
     parser.add_argument("--trace", action="store_true",
                         help="print the tree with its status whenever the running leaf changes")
     parser.set_defaults(func=run, seed=None)  # None: not given (on --resume, the saved run's)
@@ -108,16 +111,31 @@ def exit_status(result: RunResult) -> int:
 
 
 def check_run_outputs(args: argparse.Namespace, world: WorldChoice | None) -> None:
-    """Every output (--log, --html, --state) writable and none an input, before the run starts."""
+    """Every output (--log, --mcap, --html, --state) writable and none an input, before the run."""
     from rex_bt.run.output_paths import check_outputs
 
     rules = args.rules if args.rules is not None and Path(args.rules).is_file() else None
     check_outputs(
         {"--log": getattr(args, "log", None), "--html": getattr(args, "html", None),
-         "--state": args.state},
+         "--state": args.state, "--mcap": getattr(args, "mcap", None)},
         {"WORLD": world.path if world is not None else None, "--rules": rules,
          "--resume": args.resume},
     )
+
+
+def open_records(args: argparse.Namespace, header: dict[str, Any]) -> list[Any]:
+    """The run's records asked for: the JSON-lines log (--log) and the MCAP (--mcap)."""
+    records: list[Any] = [LogWriter(args.log, header)] if args.log else []
+    if getattr(args, "mcap", None):
+        from rex_bt.viz.mcap_sink import open_mcap_sink
+
+        try:
+            records.append(open_mcap_sink(args.mcap, header))
+        except BaseException:
+            for record in records:
+                record.close(None)
+            raise
+    return records
 
 
 def run(args: argparse.Namespace) -> int:
@@ -133,25 +151,22 @@ def run(args: argparse.Namespace) -> int:
         args, None if world is None else load_scenario(world.path))
     strategy, seed = config.strategy, config.seed
     shown = scenario.source if args.resume else world.shown if world is not None else "?"
-    writer: LogWriter | None = None
-    if args.log:
-        header = make_header(shown, strategy, DEFAULT_RULEBOOK if args.rules is None
-                             else str(args.rules), seed, rules=args.rules,
-                             site=asdict(scenario.site))
-        writer = LogWriter(args.log, header)
+    header = make_header(shown, strategy, DEFAULT_RULEBOOK if args.rules is None
+                         else str(args.rules), seed, rules=args.rules, site=asdict(scenario.site))
+    records = open_records(args, header)
     trace = make_tracer(sys.stderr if args.json else sys.stdout) if args.trace else None
     try:
         holder = ResultHolder()
         with viz_session(args, holder) as viz:
-            listeners = ((writer,) if writer else ()) + tuple(viz)
+            listeners = tuple(records) + tuple(viz)
             raw = run_scenario(scenario, config, listeners=listeners, trace=trace)
             result = holder.result = shown_result(raw, shown)
     except BaseException:
-        if writer is not None:
-            writer.close(None)
+        for record in records:
+            record.close(None)
         raise
-    if writer is not None:
-        writer.close(result)
+    for record in records:
+        record.close(result)
     if args.json:
         print(json.dumps(result.as_json(), indent=2, sort_keys=True))
     else:

@@ -228,7 +228,7 @@ class ConsoleRun:
             (r"/api/start", _Start, args), (r"/api/pause", _Pause, args),
             (r"/api/tick", _Tick, args), (r"/api/speed", _Speed, args),
             (r"/api/restart", _Restart, args),
-            (r"/download/(log|recording)", _Download, args),
+            (r"/download/(log|recording|mcap)", _Download, args),
         ])
 
     def _pace(self, ctx: RunContext) -> None:
@@ -281,7 +281,9 @@ class ConsoleRun:
         self._threads[1:] = [thread]
 
     def download(self, what: str) -> tuple[str, str, bytes]:
-        """(file name, content type, bytes) of the run's log or recording."""
+        """(file name, content type, bytes) of the run's log, recording or MCAP."""
+        if what == "mcap":
+            return "rex_run.mcap", "application/octet-stream", self.record.mcap_bytes(self.result)
         if what == "log":
             return "rex_run.jsonl", "application/x-ndjson", self.record.log_bytes(self.result)
         return "rex_run.html", "text/html; charset=utf-8", self.record.html_bytes(self.result)

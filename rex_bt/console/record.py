@@ -1,11 +1,13 @@
-"""What the console keeps of its run for the end: the log and the recording, to download.
+"""What the console keeps of its run for the end: the log, the recording and the MCAP.
 
 A listener: it keeps every event (the log is written from them on request, in the `rex run
---log` format) and feeds a `Recorder`, whose page is baked only when someone asks for it.
+--log` format), feeds a `Recorder`, whose page is baked only when someone asks for it, and an
+MCAP writer into memory (`rex run --mcap`'s file), finished when the run has ended.
 """
 
 from __future__ import annotations
 
+import io
 import tempfile
 import threading
 from dataclasses import asdict
@@ -32,16 +34,23 @@ class RunRecord:
                                    site=asdict(scenario.site))
         self._lock = threading.Lock()
         self._html: bytes | None = None
+        from rex_bt.viz.mcap_sink import McapSink
+
+        self._mcap_file = io.BytesIO()
+        self.mcap = McapSink(self._mcap_file, self._header)
+        self._mcap: bytes | None = None
 
     def attach(self, **kwargs: Any) -> None:
-        """Let the recorder draw the site before the run starts."""
+        """Let the recorder and the MCAP draw the site before the run starts."""
         self.recorder.attach(**kwargs)
+        self.mcap.attach(**kwargs)
 
     def __call__(self, event: Event) -> None:
         """Keep the event."""
         with self._lock:
             self.events.append(event)
             self.recorder(event)
+            self.mcap(event)
 
     def finish(self, result: RunResult) -> str:
         """The outcome and statistics as the CLI prints them."""
@@ -67,3 +76,13 @@ class RunRecord:
             if self._html is None:
                 self._html = self.recorder.html(result, self.scenario.site).encode("utf-8")
             return self._html
+
+    def mcap_bytes(self, result: RunResult | None) -> bytes:
+        """The run as MCAP, finished once the run has ended (LookupError before)."""
+        if result is None:
+            raise LookupError("the MCAP is ready when the run has ended")
+        with self._lock:
+            if self._mcap is None:
+                self.mcap.close(result)
+                self._mcap = self._mcap_file.getvalue()
+            return self._mcap

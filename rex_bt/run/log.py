@@ -69,6 +69,31 @@ def make_header(world: str, strategy: str, rulebook: str, seed: int, *,
     }
 
 
+def event_data(event: Event) -> Any:
+    """An event's `data` as the log writes it (plain JSON values, floats to 6 decimals)."""
+    return _plain(event.payload.to_json())
+
+
+def tick_line(events: list[Event]) -> dict[str, Any]:
+    """The log line of one tick's events (all of one tick, in order; at least one)."""
+    first = events[0]
+    return {
+        "type": "tick", "tick": first.tick, "t_s": round(first.t_s, 6),
+        "events": [{"t_s": round(e.t_s, 6), "kind": e.kind, "data": event_data(e)}
+                   for e in events],
+    }
+
+
+def result_line(result: RunResult) -> dict[str, Any]:
+    """The log's footer line: the run's result."""
+    return {"type": "result", "result": result.as_json()}
+
+
+def dump_line(doc: dict[str, Any]) -> str:
+    """One log line's JSON text (keys sorted, compact, no NaN), without its newline."""
+    return _dump(doc)
+
+
 class LogWriter:
     """A `Listener` writing the event stream of one run as JSON lines to `path`."""
 
@@ -102,12 +127,7 @@ class LogWriter:
         """Write the buffered tick, if any, as one line."""
         if not self._buffer:
             return
-        first = self._buffer[0]
-        self._write({
-            "type": "tick", "tick": first.tick, "t_s": round(first.t_s, 6),
-            "events": [{"t_s": round(e.t_s, 6), "kind": e.kind,
-                        "data": _plain(e.payload.to_json())} for e in self._buffer],
-        })
+        self._write(tick_line(self._buffer))
         self._buffer = []
 
     def close(self, result: RunResult | None = None) -> None:
@@ -116,7 +136,7 @@ class LogWriter:
             return
         self.flush()
         if result is not None:
-            self._write({"type": "result", "result": result.as_json()})
+            self._write(result_line(result))
         self._file.close()
         self._file = None
 
@@ -200,6 +220,11 @@ def read_log(path: str | Path) -> RunLog:
     except InputFileError as err:
         raise LogError(f"{path}: cannot read the log: expected {err.what}, found {err.found}"
                        ) from None
+    return parse_log(path, raw)
+
+
+def parse_log(path: str | Path, raw: bytes) -> RunLog:
+    """Read a log's text (`read_log`'s rules; `path` only names it in errors)."""
     lines = raw.split(b"\n")
     truncated = lines[-1] != b""  # a last line without its newline was cut off mid-write
     header = _header(path, _parse_line(lines[0]) if len(lines) > 1 else None)
