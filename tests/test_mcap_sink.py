@@ -11,13 +11,13 @@ import numpy as np
 import pytest
 
 from rex_bt.cli import main
-from rex_bt.run.event_kinds import MotionEvent, StepEvent, TickEvent, TreeStatusEvent
+from rex_bt.run.event_kinds import HaltEvent, MotionEvent, StepEvent, TickEvent, TreeStatusEvent
 from rex_bt.viz.mcap_read import MCAP_MAGIC, read_run_log
 from rex_bt.viz.mcap_scene import ns_of
 from rex_bt.viz.mcap_topics import JSON_SCHEMAS, SCENES
 from rex_bt.viz.scene import soil_chunks
 from rex_bt.viz.soil_mesh import exposed_faces, faces_mesh
-from tests.mcap_fixtures import Recorded, record_paper_run
+from tests.mcap_fixtures import Recorded, decode_mcap, record_paper_run
 
 REPO = Path(__file__).resolve().parents[1]
 OWN_TOPICS = {"step", "tick", "tree_status", "tree_shape"}  # the kinds not on /rex/events
@@ -205,3 +205,37 @@ def test_an_mcap_that_is_not_a_run_is_one_line(tmp_path: Path,
     assert main(["report", str(other)]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "/rex/record" in err
+
+
+def test_a_resumed_run_records_the_saved_motions_too(tmp_path: Path) -> None:
+    """`--resume S --mcap F`: the arm's frames cover the saved run's motions and the new ones."""
+    state, mcap = tmp_path / "S.state", tmp_path / "resumed.mcap"
+    assert main(["run", "--fault", "stop@300s", "--state", str(state), "--json"]) == 1
+    assert main(["run", "--resume", str(state), "--mcap", str(mcap), "--json"]) == 0
+    log = read_run_log(mcap)
+    motions = [e.payload for e in log.events if isinstance(e.payload, MotionEvent)]
+    saved = [e for e in log.events if e.kind == "resume"]
+    assert saved and motions[0].t0_s < saved[0].t_s  # some motions came from the saved run
+    samples = sum(len(m.motion.times_s) for m in motions)
+    halts = sum(isinstance(e.payload, HaltEvent) and e.payload.q is not None for e in log.events)
+    frames = [m for m in decode_mcap(mcap) if m.topic == "/tf"]
+    # the stowed arm at 0, each sample, each halted command's arm, where the saved run left it
+    assert len(frames) == 1 + samples + halts + 1
+
+
+def test_the_arms_shapes_hang_on_its_frames_and_only_the_mounted_tool_shows(
+        recorded: Recorded) -> None:
+    """Each link shape is locked to a /tf frame; one tool shows at a time, the others deleted."""
+    tf = recorded.on("/tf")[0].value.transforms
+    frames = {"site", *(t.child_frame_id for t in tf)}
+    shown: set[str] = set()
+    for m in recorded.on("/rex/scene/robot"):
+        for gone in m.value.deletions:
+            shown.discard(gone.id)
+        for entity in m.value.entities:
+            assert entity.frame_id in frames and entity.frame_locked
+            shown.add(entity.id)
+        tools = {tool for tool in ("scanner", "primary", "secondary")
+                 if f"link/{tool}_0" in shown}
+        assert len(tools) <= 1, tools
+    assert "link/boom_0" in shown and "link/secondary_0" in shown  # the run ends on the air knife

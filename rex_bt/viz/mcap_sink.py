@@ -83,6 +83,7 @@ class McapSink:
         self._excavated_m3 = -1.0
         self._gas_at: float | None = None
         self._swept: Cuboid | None = None
+        self._unplayed: list[Event] = []  # motions before `attach` (a resume's saved ones)
         self._record(header, 0.0)
 
     # --- the listener ------------------------------------------------------------------------
@@ -94,7 +95,13 @@ class McapSink:
         self.scene.draw_site(scenario.site.bounds, t)
         self.scene.draw_truth(dict(ground.true_object_bounds()), t)
         self.arm = ArmFrames(arm)
-        self._pose(self._q if self._q is not None else arm.q_stow, t)
+        resumed = self._q is not None or bool(self._unplayed)
+        self._pose(arm.q_stow, 0.0)
+        for event in self._unplayed:  # the saved run's motions, at their own times
+            self._draw(event)
+        self._unplayed = []
+        if resumed:
+            self._pose(self._q, t)  # where the saved run left the arm
         self._mount(self.tool, t)
         self._refresh_soil(t)
 
@@ -133,6 +140,9 @@ class McapSink:
     # --- what each event changes -------------------------------------------------------------
     def _draw(self, event: Event) -> None:
         t = event.t_s
+        if self.arm is None and isinstance(event.payload, MotionEvent | HaltEvent):
+            self._unplayed.append(event)  # drawn once `attach` gives the arm
+            return
         match event.payload:
             case WorldModelEvent() as change:
                 self._believe(change, t)
