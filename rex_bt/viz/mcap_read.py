@@ -8,6 +8,8 @@ record by record, so an MCAP cut off mid-run (no footer) still gives the ticks i
 from __future__ import annotations
 
 import io
+import os
+import stat
 from pathlib import Path
 
 from rex_bt.run.log import LogError, RunLog, parse_log, read_log
@@ -18,11 +20,17 @@ RECORD_TOPIC = "/rex/record"  # the log's lines, one message each (`rex_bt.viz.m
 
 
 def is_mcap(path: str | Path) -> bool:
-    """True when the file starts with MCAP's magic bytes (False if it cannot be read)."""
+    """True when `path` is a regular file starting with MCAP's magic bytes.
+
+    Anything else is False without being opened (a FIFO would block the open), and is left to
+    the log reader's refusal by type.
+    """
     try:
+        if not stat.S_ISREG(os.stat(path).st_mode):
+            return False
         with open(path, "rb") as f:
             return f.read(len(MCAP_MAGIC)) == MCAP_MAGIC
-    except OSError:
+    except (OSError, ValueError):
         return False
 
 
