@@ -37,6 +37,8 @@ def _pixels(png: Path) -> dict[str, int]:
         "soil": int(((r > g) & (g > b) & (r - b > 45) & (r < 215) & (g < 0.8 * r)).sum()),
         "target": int(((g > r + 25) & (g > b + 25)).sum()),
         "arm": int(((r > 170) & (g > 110) & (b < 90) & (g > 0.6 * r)).sum()),
+        # the mounted tool's blue head (the overview frames the site: the boom is above it)
+        "tool": int(((b > r + 60) & (b > g + 40)).sum()),
         "colours": len(np.unique(view.reshape(-1, 3), axis=0)),
     }
 
@@ -63,7 +65,7 @@ def test_recording_is_self_contained(recording: tuple[Path, float]) -> None:
 
 def test_recording_shows_soil_target_and_arm_and_plays(recording: tuple[Path, float],
                                                        tmp_path: Path) -> None:
-    """Mid-excavation the view has soil, target and arm; two animation times look different."""
+    """Mid-excavation the view has soil, target and tool; two animation times look different."""
     path, duration = recording
     early = screenshot(f"{path.as_uri()}#t={0.35 * duration:.2f}", tmp_path / "early.png",
                        virtual_time_ms=1500)
@@ -71,9 +73,9 @@ def test_recording_shows_soil_target_and_arm_and_plays(recording: tuple[Path, fl
                       virtual_time_ms=1500)
     counts = _pixels(early)
     assert counts["colours"] > 500, counts
-    assert counts["soil"] > 5000, counts
+    assert counts["soil"] > 3000, counts
     assert counts["target"] > 50, counts  # the soil is opaque: only the uncovered target shows
-    assert counts["arm"] > 2000, counts
+    assert counts["tool"] > 2000, counts
     from PIL import Image
 
     a = np.asarray(Image.open(early).convert("RGB"))

@@ -124,6 +124,12 @@ def test_pit_walls_are_opaque(page: Any, tmp_path: Path) -> None:
                   "viewer.set_property(['Background'], p, [1, 0, 0]))")
     for red_things in ("markers", "robot"):  # the closest-approach line, the red cutter tip
         page.evaluate(f"viewer.set_property(['meshcat', '{red_things}'], 'visible', false)")
+    page.evaluate("document.getElementById('rex-labels').hidden = true")  # the markers' words
+    page.click("[data-camera='side']")  # the sky shows beside the site from here
+    page.wait_for_timeout(500)
+    page.screenshot(path=str(tmp_path / "sky.png"))
+    sky = np.asarray(Image.open(tmp_path / "sky.png").convert("RGB")).astype(int)
+    assert ((sky[..., 0] > 200) & (sky[..., 1] < 40)).sum() > 100  # the sky is red
     page.click("[data-camera='top']")
     page.wait_for_timeout(800)
     site = load_scenario(PAPER_EXAMPLE).site.bounds
@@ -141,5 +147,3 @@ def test_pit_walls_are_opaque(page: Any, tmp_path: Path) -> None:
     # a pit open to the sky, as before, shows thousands
     area = inside.shape[0] * inside.shape[1]
     assert area > 0 and red.sum() <= 5e-4 * area, f"{red.sum()} red pixels inside the site"
-    outside = rgb[:, : int(x0) - 5]
-    assert ((outside[..., 0] > 200) & (outside[..., 1] < 40)).sum() > 100  # the sky is red

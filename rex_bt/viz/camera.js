@@ -3,15 +3,30 @@
 // "follow tool" keeps the overview's offset and moves the target with the visible tool tip.
 var RexCamera = (function () {
   "use strict";
-  function apply(viewer, target, offset, zoom) {
-    const m = [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, target[0], target[1], target[2], 1];
-    viewer.handle_command({type: "set_transform", path: "/Cameras/default", matrix: m});
+  // meshcat's orbit controls look at their `target` in world coordinates (the origin unless
+  // moved): the camera's group stays at the origin, the camera sits at target + offset and the
+  // controls' target is the preset's, so every preset looks where it says (and orbits there).
+  function apply(viewer, target, offset, zoom, floorZ) {
+    viewer.handle_command({type: "set_transform", path: "/Cameras/default",
+      matrix: [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]});
+    let z = target[2] + offset[2];
+    if (floorZ !== undefined && z < floorZ) z = floorZ;  // never under the ground
     // three.js is Y-up under "rotated": site (x, y, z) is (x, z, -y) there
+    const pos = [target[0] + offset[0], z, -(target[1] + offset[1])];
     viewer.handle_command({type: "set_property", path: "/Cameras/default/rotated/<object>",
-      property: "position", value: [offset[0], offset[2], -offset[1]]});
+      property: "position", value: pos});
+    if (viewer.controls) {
+      viewer.controls.target.set(target[0], target[2], -target[1]);
+      viewer.controls.update();
+    }
     viewer.camera.zoom = zoom || 1;
     viewer.camera.updateProjectionMatrix();
     viewer.set_dirty();
+  }
+  function setVisible(viewer, paths, on) {
+    for (const p of paths || []) {
+      viewer.handle_command({type: "set_property", path: p, property: "visible", value: on});
+    }
   }
   function toolTip(viewer, paths) {
     for (const p of paths) {
@@ -29,17 +44,24 @@ var RexCamera = (function () {
     if (!cfg || !cfg.presets || !bar) return null;
     let mode = "overview";
     const buttons = Array.from(bar.querySelectorAll("[data-camera]"));
+    let hidden = [];
     function choose(name) {
       mode = name;
       buttons.forEach((b) => b.classList.toggle("on", b.dataset.camera === name));
       const p = cfg.presets[name === "follow tool" ? "overview" : name];
-      if (p) apply(viewer, p.target, p.offset, p.zoom);
+      setVisible(viewer, hidden, true);
+      hidden = (p && p.hide) || [];
+      setVisible(viewer, hidden, false);
+      if (p) {
+        const off = [p.offset[0], p.offset[1], p.offset[2] + (p.lift || 0)];
+        apply(viewer, p.target, off, p.zoom, cfg.floor_z);
+      }
       follow();
     }
     function follow() {
       if (mode !== "follow tool") return;
       const tip = toolTip(viewer, cfg.tools || []);
-      if (tip) apply(viewer, tip, cfg.presets.follow.offset, cfg.presets.follow.zoom);
+      if (tip) apply(viewer, tip, cfg.presets.follow.offset, cfg.presets.follow.zoom, cfg.floor_z);
     }
     buttons.forEach((b) => b.addEventListener("click", () => choose(b.dataset.camera)));
     choose("overview");

@@ -72,7 +72,7 @@ class SceneListener:
         placement = getattr(arm, "placement", None)
         truck = None if placement is None else (placement.x_m, placement.y_m)
         self.camera = camera_presets(scenario.site.bounds, truck)
-        set_camera(self.scene.sink.vis, self.camera["presets"]["overview"])
+        set_camera(self.scene.sink.vis, self.camera["presets"]["live"])
         self._refresh_soil(0.0)
         self.truth = dict(ground.true_object_bounds())
         self.scene.draw_truth(self.truth)
@@ -104,7 +104,7 @@ class SceneListener:
                     self._mark_motion(motion)
                     self.play(motion)
             case ReportEvent(kind="work", strikes=int(struck)) if struck > 0:
-                self.markers.strike(t_s)
+                self._strike(t_s)
             case OutcomeEvent() as outcome:
                 self.outcome = outcome.to_json()
         self._refresh_soil(t_s)
@@ -127,6 +127,9 @@ class SceneListener:
             self.scene.operating(None, t_s)
             if self._activity != "scan" and change.region is not None:
                 self.scene.working(change.name, change.region, t_s)
+
+    def _strike(self, t_s: float) -> None:
+        self.markers.strike(t_s)
 
     def _mark_motion(self, event: MotionEvent) -> None:
         robot, motion = self.scene.robot, event.motion

@@ -55,6 +55,8 @@ class Markers:
         self.closest_m = math.inf
         self.strikes = 0
         self._last_primary: Cuboid | None = None
+        # what the scene's labels say: (simulated s, meshcat path, text, site position [m])
+        self.labels: list[tuple[float, str, str, list[float]]] = []
 
     def motion(self, tips_m: npt.NDArray[np.float64], t_s: float) -> None:
         """A motion's tool-tip path (N x 3, site frame): the trail now ends with it."""
@@ -79,8 +81,10 @@ class Markers:
         points = np.array([a, b], dtype=np.float32)
         self.sink.replace(CLOSEST_PATH, _line(points, palette.CLOSEST, pairs=True),
                           None, t_s)
+        mid = [round((u + v) / 2, 4) for u, v in zip(a, b, strict=True)]
+        self.labels.append((t_s, CLOSEST_PATH, f"closest approach {distance:.3f} m", mid))
 
-    def strike(self, t_s: float) -> None:
+    def strike(self, t_s: float, what: str = "buried object") -> None:
         """The last primary pass struck a true object: leave its swept box in red."""
         if self._last_primary is None:
             return
@@ -90,3 +94,7 @@ class Markers:
                                   palette.translucent(palette.STRIKE, 0.55), palette.ORDER_DOMAIN)
         self.sink.define(path, box, None, t_s)
         self.sink.pose(path, box_matrix(self._last_primary), t_s)
+        top = [*self._last_primary.center[:2], self._last_primary.hi[2]]
+        minutes, seconds = divmod(round(t_s), 60)
+        self.labels.append((t_s, path, f"strike: {what} at {minutes // 60}:{minutes % 60:02d}:"
+                                       f"{seconds:02d}", [round(v, 4) for v in top]))

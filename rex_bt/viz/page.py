@@ -121,6 +121,7 @@ var viewer = new MeshCat.Viewer(document.getElementById("meshcat-pane"));
 const REX_DATA = {data_js};
 {window.commands_js()}
 {asset("camera.js")}
+{asset("scene_labels.js")}
 {asset("replay.js")}
 </script>
 </body></html>

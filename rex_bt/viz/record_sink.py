@@ -26,12 +26,14 @@ from rex_bt.viz.recording import RecordingWindow, pack
 
 Matrix = npt.NDArray[np.float64]
 HOLD_S = 1e-3  # a jump is drawn as two keys this far apart [animation s]
+Stamp = tuple[float, int]  # (simulated s, tick): a tick's beat at one instant places the key
+AnimTime = Callable[[Stamp], float]
 
 
 @dataclass
 class _Tracks:
-    visible: list[tuple[float, bool]] = field(default_factory=list)
-    poses: list[tuple[float, Matrix, bool]] = field(default_factory=list)
+    visible: list[tuple[Stamp, bool]] = field(default_factory=list)
+    poses: list[tuple[Stamp, Matrix, bool]] = field(default_factory=list)
 
 
 def decompose(matrix: Matrix) -> tuple[list[float], list[float], list[float]]:
@@ -51,7 +53,11 @@ class RecordSink:
         self.window = RecordingWindow()
         self.vis = meshcat.Visualizer(window=self.window)
         self._tracks: dict[str, _Tracks] = {}
-        self._versions: dict[str, list[tuple[float, str | None]]] = {}
+        self._versions: dict[str, list[tuple[Stamp, str | None]]] = {}
+        self.tick = -1  # the tick of the event being drawn (-1: before the run, or unknown)
+
+    def _stamp(self, t_s: float) -> Stamp:
+        return (t_s, self.tick)
 
     def _t(self, path: str) -> _Tracks:
         return self._tracks.setdefault(path, _Tracks())
@@ -61,9 +67,9 @@ class RecordSink:
         """Create the object; hidden before `t_s`."""
         self.vis[path].set_object(geometry, material)
         tracks = self._t(path)
-        if t_s > 0 and not tracks.visible:
-            tracks.visible.append((0.0, False))
-        tracks.visible.append((t_s, True))
+        if (t_s > 0 or self.tick > 0) and not tracks.visible:
+            tracks.visible.append(((0.0, -1), False))
+        tracks.visible.append((self._stamp(t_s), True))
 
     def replace(self, path: str, geometry: g.Geometry | g.Object | None,
                 material: g.Material | None, t_s: float) -> None:
@@ -77,9 +83,9 @@ class RecordSink:
         if geometry is not None:
             command = SetObject(geometry, material, self.vis[path].path).lower()
             packed = base64.b64encode(pack(command)).decode("ascii")
-        versions.append((t_s, packed))
+        versions.append((self._stamp(t_s), packed))
 
-    def versions_json(self, anim_time: Callable[[float], float]) -> dict[str, list[Any]]:
+    def versions_json(self, anim_time: AnimTime) -> dict[str, list[Any]]:
         """{meshcat path: [[animation s, base64 set_object or None], ...]} for replaced objects."""
         out: dict[str, list[Any]] = {}
         for path, versions in self._versions.items():
@@ -94,13 +100,13 @@ class RecordSink:
         tracks = self._t(path)
         if not tracks.poses:
             self.vis[path].set_transform(matrix)
-        tracks.poses.append((t_s, np.array(matrix, dtype=float), hold))
+        tracks.poses.append((self._stamp(t_s), np.array(matrix, dtype=float), hold))
 
     def visible(self, path: str, on: bool, t_s: float) -> None:
         """Keep the visibility change."""
-        self._t(path).visible.append((t_s, on))
+        self._t(path).visible.append((self._stamp(t_s), on))
 
-    def bake(self, anim_time: Callable[[float], float]) -> Animation:
+    def bake(self, anim_time: AnimTime) -> Animation:
         """Keyframe tracks for every node that changes, times mapped by `anim_time` [s -> s]."""
         animation = Animation(default_framerate=1)  # fps 1: a key's "frame" is in seconds
         for path, tracks in self._tracks.items():
@@ -112,7 +118,7 @@ class RecordSink:
         return animation
 
     def _bake_visible(self, path: str, tracks: _Tracks, clip: AnimationClip,
-                      anim_time: Callable[[float], float]) -> None:
+                      anim_time: AnimTime) -> None:
         keys = sorted(tracks.visible, key=lambda k: k[0])  # stable: later calls win at one time
         values = {on for _, on in keys}
         if values == {False}:
@@ -126,7 +132,7 @@ class RecordSink:
                 last = on
 
     def _bake_poses(self, tracks: _Tracks, clip: AnimationClip,
-                    anim_time: Callable[[float], float]) -> None:
+                    anim_time: AnimTime) -> None:
         if len(tracks.poses) < 2:
             return
         keys = sorted(tracks.poses, key=lambda k: k[0])
@@ -157,8 +163,8 @@ def _key(clip: AnimationClip, t: float, parts: _Parts, varies: list[bool]) -> No
             clip.set_property(t, name, jstype, value)
 
 
-def _last_per_time(keys: list[tuple[float, Any]],
-                   anim_time: Callable[[float], float]) -> list[tuple[float, Any]]:
+def _last_per_time(keys: list[tuple[Stamp, Any]],
+                   anim_time: AnimTime) -> list[tuple[float, Any]]:
     """Keys in animation time, keeping only the last of those that land on one instant."""
     out: list[tuple[float, Any]] = []
     for t_s, value in keys:

@@ -5,7 +5,8 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from rex_bt.run.event_kinds import MotionEvent
+from rex_bt.interface import TimedMotion
+from rex_bt.run.event_kinds import HaltEvent, MotionEvent
 from rex_bt.run.events import Event
 from rex_bt.run.results import RunResult
 from rex_bt.viz.listener import SceneListener
@@ -26,11 +27,41 @@ class Recorder(SceneListener):
         self.motions: list[MotionEvent] = []
         self.last_t_s = 0.0
         self.replay = ReplayData()
+        self._marked = False
+        self._strikes: list[float] = []
 
     def __call__(self, event: Event) -> None:
         """Draw the event, and keep what the panel replays of it."""
+        self.sink.tick = event.tick
         super().__call__(event)
         self.replay.take(event)
+        if isinstance(event.payload, HaltEvent) and event.payload.q is not None:
+            self._cut_motions(event.t_s, event.payload.q)
+
+    def _cut_motions(self, t_s: float, q: tuple[float, ...]) -> None:
+        """A halt stopped the arm at `q`: no motion under way plays on past `t_s`."""
+        cut = []
+        for event in self.motions:  # a command's passes were all sent ahead, with later starts
+            if event.t0_s < t_s:
+                cut.append(cut_motion(event, t_s, q) if t_s < event.end_s else event)
+        self.motions = cut
+        self.last_t_s = max([t_s, *(m.end_s for m in cut)])
+
+    def _mark_motion(self, event: MotionEvent) -> None:
+        """Markers wait for `html`: a later halt may cut the motion short (or drop it)."""
+
+    def _strike(self, t_s: float) -> None:
+        self._strikes.append(t_s)
+
+    def _draw_markers(self, struck: str) -> None:
+        """The trail, the closest approach and the strikes, in time order, once."""
+        strikes = sorted(self._strikes)
+        for event in self.motions:
+            while strikes and strikes[0] < event.t0_s:
+                self.markers.strike(strikes.pop(0), struck)
+            SceneListener._mark_motion(self, event)
+        for t_s in strikes:
+            self.markers.strike(t_s, struck)
 
     def advance_to(self, t_s: float) -> None:
         """Remember how far the run got."""
@@ -48,7 +79,17 @@ class Recorder(SceneListener):
 
     def html(self, result: RunResult | None = None, site: Any = None) -> str:
         """The page: the scene, its animation, and the panel (listing, statistics, tree)."""
+        self.sink.tick = -1  # the arm's keyframes below belong to no tick's beat
         time_map = self.time_map()
+        beat = self.replay.beat_of
+
+        def anim(stamp: tuple[float, int]) -> float:
+            return time_map(round(stamp[0], 6), beat(*stamp))  # on the beats' knots
+        if not self._marked:
+            self._marked = True
+            strike = result.strike if result is not None else None
+            self._draw_markers(strike.true_object or "buried object" if strike else
+                               "buried object")
         for event in self.motions:
             last = -1.0
             motion, t0_s = event.motion, event.t0_s
@@ -58,9 +99,14 @@ class Recorder(SceneListener):
                 if i in (0, n - 1) or a - last >= KEY_SPACING_S:
                     self.scene.robot_pose(q, t0_s + t)
                     last = a
-        self.sink.vis.set_animation(self.sink.bake(time_map), play=True, repetitions=1)
+        self.sink.vis.set_animation(self.sink.bake(anim), play=True, repetitions=1)
+        if result is not None and result.strike is not None:
+            self.replay.name_strike(result.strike)
         replay = self.replay.as_json(time_map)
-        replay["versions"] = self.sink.versions_json(time_map)
+        replay["versions"] = self.sink.versions_json(anim)
+        replay["labels"] = [{"a": round(anim((t_s, -1)), 4), "path": f"/meshcat/{path}",
+                             "text": text, "pos": pos}
+                            for t_s, path, text, pos in sorted(self.markers.labels)]
         return render_page(self.sink.window, self._panel(result, site), time_map, replay,
                            self.camera)
 
@@ -82,3 +128,12 @@ class Recorder(SceneListener):
 
         title = f"REX run: {result.world}, strategy {result.strategy}, rulebook {result.rulebook}"
         return Panel(title, steps, format_stats(result, site), format_outcome(result))
+
+
+def cut_motion(event: MotionEvent, t_s: float, q: tuple[float, ...]) -> MotionEvent:
+    """`event`'s motion up to simulated time `t_s`, ending at the halt's pose `q`."""
+    m, upto = event.motion, t_s - event.t0_s
+    kept = [(t, qq) for t, qq in zip(m.times_s, m.q, strict=True) if t < upto]
+    times = (*(t for t, _ in kept), upto)
+    poses = (*(qq for _, qq in kept), tuple(q))
+    return MotionEvent(TimedMotion(m.tool, upto, times, poses), event.t0_s, event.swept)

@@ -7,6 +7,8 @@
   const an = viewer.animator;
   an.pause();
   if (an.folder && an.folder.domElement) an.folder.domElement.style.display = "none";
+  // meshcat's "Open Controls" bar would cover the top of the view (our bar has the controls)
+  if (viewer.gui && viewer.gui.domElement) viewer.gui.domElement.style.display = "none";
   const $ = (id) => document.getElementById(id);
   const slider = $("rex-slider"), clock = $("rex-clock"), play = $("rex-play");
   const stepsEls = Array.from(document.querySelectorAll(".rex-step"));
@@ -15,6 +17,8 @@
     {collapse: (n) => /fallback$/.test(n.name), fitWidth: true});
   slider.max = D.duration;
   const cam = RexCamera.install(viewer, D.camera, $("rex-cameras"));
+  const labels = RexLabels.create(viewer, R.labels, $("rex-view"));
+  labels.onTop();
   let a = 0, playing = true, speed = 1, loop = false, last = null, shownA = -1;
 
   function fmt(t) {  // h:mm:ss, rounded to the second as the listing and the statistics are
@@ -55,17 +59,17 @@
     let swapped = false;
     for (const path in versions) {
       const list = versions[path];
-      let i = lastAt(versionTimes[path], x);
-      if (i < 0) i = 0;
+      const i = lastAt(versionTimes[path], x);  // -1: before its first version, nothing shows
       if (shownVersion[path] === i) continue;
       shownVersion[path] = i;
       swapped = true;
-      const b64 = list[i][1];
+      const b64 = i >= 0 ? list[i][1] : null;
       if (b64 !== null) viewer.handle_command_bytearray(bytesOf(b64));
       viewer.handle_command({type: "set_property", path: path, property: "visible",
         value: b64 !== null});
     }
     if (swapped && xrayBox.checked) RexCamera.xray(viewer, true, D.camera.xray || 0.45);
+    if (swapped) labels.onTop();
   }
   xrayBox.addEventListener("change", () => RexCamera.xray(viewer, xrayBox.checked,
     D.camera.xray || 0.45));
@@ -154,9 +158,12 @@
       el.classList.toggle("future", markA[i] > a + 1e-6);
     });
     renderState(a);
-    const tick = snap >= 0 ? R.snaps[snap].tick : 0;
+    labels.update(a);
+    // ticks counted as the statistics count them: the tick shown is the n-th of `ticks`
+    const tick = snap >= 0 ? R.snaps[snap].tick + 1 : 0;
     clock.textContent = fmt(t) + " / " + fmt(D.sim[D.sim.length - 1]) + "  step "
-      + (step >= 0 ? D.steps[step].n : "-") + " of " + D.steps.length + "  tick " + tick;
+      + (step >= 0 ? D.steps[step].n : "-") + " of " + D.steps.length + "  tick " + tick
+      + " of " + R.ticks;
     if (document.activeElement !== slider) slider.value = a;
     play.textContent = playing ? "\u275a\u275a pause" : "\u25b6 play";
   }
@@ -175,6 +182,7 @@
     last = now;
     render(false);
     if (cam) cam.follow();
+    labels.place();
     requestAnimationFrame(frame);
   }
   slider.addEventListener("input", () => seek(parseFloat(slider.value), false));

@@ -7,6 +7,7 @@ instant get one beat each (`beats()`), in tick order, so the panel can show them
 
 from __future__ import annotations
 
+import bisect
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -16,6 +17,7 @@ from rex_bt.run.event_kinds import (
     GuardEvent,
     HaltEvent,
     OutcomeEvent,
+    ReportEvent,
     ResumeEvent,
     StepEvent,
     ToolChangeEvent,
@@ -25,6 +27,7 @@ from rex_bt.run.event_kinds import (
 )
 from rex_bt.run.events import Event
 from rex_bt.viz.timeline import TimeMap
+from rex_bt.viz.words import guard_text, tool_change_text, value_text
 from rex_bt.world.geometry import Cuboid
 
 _EPS_DIGITS = 6  # simulated instants closer than a microsecond are one instant
@@ -55,9 +58,12 @@ class ReplayData:
     marks: list[_Item] = field(default_factory=list)
     state: list[_Item] = field(default_factory=list)
     _guards: dict[str, str] = field(default_factory=dict)
+    ticks: int = 0  # ticks run (the statistics' count: the last tick's number + 1)
+    _order: dict[float, list[int]] | None = None  # per instant, its shown ticks (cached)
 
     def take(self, event: Event) -> None:
         """Keep what the panel needs of one event."""
+        self.ticks = max(self.ticks, event.tick + 1)
         match event.payload:
             case TreeShapeEvent(nodes=nodes):
                 self.shape = [dict(node) for node in nodes]
@@ -65,21 +71,30 @@ class ReplayData:
                 self._add(self.snapshots, event, st=letters, fb=dict(feedback))
             case StepEvent(n=n):
                 self._add(self.steps, event, n=n)
+                self._add(self.state, event, f="command", v="")  # the new step's own, once sent
             case GuardEvent() as guard:
                 self._guard(event, guard)
-            case HaltEvent() as halt if halt.of_run:  # not the halt of a command under way
-                self._add(self.marks, event, kind="halt", text=f"halt: {halt.reason}")
+            case HaltEvent() as halt:
+                self._add(self.state, event, f="command", v="")  # nothing is under way after it
+                if halt.of_run:  # not only the halt of a command under way
+                    self._add(self.marks, event, kind="halt", text=f"halt: {halt.reason}")
+            case ReportEvent(kind="work", strikes=int(struck)) if struck > 0:
+                self._add(self.marks, event, kind="strike",
+                          text=f"strike: {struck} buried object{'s' if struck > 1 else ''} struck")
+                self._add(self.state, event, f="command", v="")
+            case ReportEvent():
+                self._add(self.state, event, f="command", v="")  # the command has reported
             case ResumeEvent(reason=reason):
                 self._add(self.marks, event, kind="resume", text=f"resume: {reason}")
             case ToolChangeEvent() as change:
                 self._add(self.marks, event, kind="tool",
-                          text=f"tool change: {change.from_tool} -> {change.to_tool}")
+                          text=tool_change_text(change.from_tool, change.to_tool))
                 self._add(self.state, event, f="tool", v=change.to_tool)
             case OutcomeEvent() as outcome:
                 self._add(self.marks, event, kind="outcome",
                           text=f"outcome: {outcome.outcome} - {outcome.reason}")
             case BlackboardEvent() as write:
-                self._add(self.state, event, f=f"bb:{write.key}", v=str(write.value))
+                self._add(self.state, event, f=f"bb:{write.key}", v=value_text(write.value))
             case CommandEvent() as command:
                 self._add(self.state, event, f="command",
                           v=f"{command.tool} heading {command.heading}, {command.passes} passes "
@@ -88,19 +103,20 @@ class ReplayData:
                 self._world_model(event, change)
 
     def _add(self, items: list[_Item], event: Event, **data: Any) -> None:
+        self._order = None
         items.append(_Item(event.tick, event.t_s, data))
 
     def _guard(self, event: Event, guard: GuardEvent) -> None:
         name, state = guard.guard, guard.state
         before = self._guards.get(name, "ok")
         self._guards[name] = state
-        text = f"{name}: {state}" + (f" ({guard.detail})" if guard.detail else "")
+        text = f"{name}: {guard_text(state, guard.detail)}"
         if state in _MARKED_GUARD_STATES:
             self._add(self.marks, event, kind="pause" if state == "paused" else "fault",
                       text=text)
         elif before in _MARKED_GUARD_STATES:
             self._add(self.marks, event, kind="clear", text=text)
-        self._add(self.state, event, f=f"guard:{name}", v=f"{state} {guard.detail}".strip())
+        self._add(self.state, event, f=f"guard:{name}", v=guard_text(state, guard.detail))
 
     def _world_model(self, event: Event, change: WorldModelEvent) -> None:
         if change.change in _OBJECT_CHANGES and change.bounds is not None:
@@ -113,6 +129,16 @@ class ReplayData:
         elif change.change == "domain_completed":
             self._add(self.state, event, f="domain", v="(none)")
 
+    def name_strike(self, strike: Any) -> None:
+        """Name the struck object on its mark, once the run's result knows it (issue 28)."""
+        for item in self.marks:
+            if item.data["kind"] == "strike":
+                what = strike.true_object or "a buried object"
+                item.data["text"] = (f"strike: {what} struck by the {strike.command}; "
+                                     f"believed there: {strike.believed}")
+                item.data["object"] = what
+                return
+
     # --- the clock ------------------------------------------------------------------------
     def _shown(self) -> list[_Item]:
         return self.snapshots + self.steps + self.marks
@@ -124,27 +150,39 @@ class ReplayData:
             ticks.setdefault(round(item.t_s, _EPS_DIGITS), set()).add(item.tick)
         return {t: len(v) for t, v in ticks.items()}
 
+    def beat_of(self, t_s: float, tick: int) -> int:
+        """Which beat at instant `t_s` shows `tick` (a tick not shown: the last one before it)."""
+        if self._order is None:
+            by_instant: dict[float, set[int]] = {}
+            for item in self._shown():
+                by_instant.setdefault(round(item.t_s, _EPS_DIGITS), set()).add(item.tick)
+            self._order = {t: sorted(ticks) for t, ticks in by_instant.items()}
+        ticks = self._order.get(round(t_s, _EPS_DIGITS), [])
+        return max(0, bisect.bisect_right(ticks, tick) - 1)
+
     def as_json(self, time_map: TimeMap) -> dict[str, Any]:
         """Everything on the animation clock: key `a` [animation s] on every item."""
-        order: dict[tuple[float, int], int] = {}
-        by_instant: dict[float, list[int]] = {}
-        for item in self._shown():
-            by_instant.setdefault(round(item.t_s, _EPS_DIGITS), []).append(item.tick)
-        for t, ticks in by_instant.items():
-            for k, tick in enumerate(sorted(set(ticks))):
-                order[(t, tick)] = k
+        beat = self.beat_of
 
         def place(items: list[_Item]) -> list[dict[str, Any]]:
-            out = []
-            for item in items:
-                t = round(item.t_s, _EPS_DIGITS)
-                k = order.get((t, item.tick))
-                if k is None:  # state changes: at the first beat of a later-shown tick
-                    k = max((o for (tt, tick), o in order.items()
-                             if tt == t and tick <= item.tick), default=0)
-                out.append({"a": round(time_map(item.t_s, k), 4), "t": round(item.t_s, 3),
-                            "tick": item.tick, **item.data})
-            return out
+            return [{"a": round(time_map(round(item.t_s, _EPS_DIGITS),  # the beats' knots
+                                         beat(item.t_s, item.tick)), 4),
+                     "t": round(item.t_s, 3), "tick": item.tick, **item.data} for item in items]
 
-        return {"shape": self.shape, "snaps": place(self.snapshots), "marks": place(self.marks),
-                "state": place(self.state), "step_a": [x["a"] for x in place(self.steps)]}
+        steps, marks = place(self.steps), place(self.marks)
+        return {"shape": self.shape, "snaps": _at_tick_start(place(self.snapshots), steps + marks),
+                "marks": marks, "state": place(self.state), "step_a": [x["a"] for x in steps],
+                "ticks": self.ticks}
+
+
+def _at_tick_start(snaps: list[dict[str, Any]],
+                   others: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """Each tick's tree shown from the tick's first mark or step on, not from its end.
+
+    A tick announces its step when it starts and its statuses when it ends, a tick period
+    later: clicking the step must show that tick's RUNNING nodes, not the previous tick's.
+    """
+    first: dict[int, float] = {}
+    for item in others:
+        first[item["tick"]] = min(first.get(item["tick"], item["a"]), item["a"])
+    return [{**s, "a": min(s["a"], first.get(s["tick"], s["a"]))} for s in snaps]

@@ -257,7 +257,7 @@ def _box(material: g.Material, order: int) -> g.Mesh:
 
 def place_camera(vis: meshcat.Visualizer, site: Cuboid) -> None:
     """The overview camera on the site (the listener re-aims it once it knows the truck)."""
-    set_camera(vis, camera_presets(site)["presets"]["overview"])
+    set_camera(vis, camera_presets(site)["presets"]["live"])
     vis["/Background"].set_property("top_color", list(palette.BACKGROUND_TOP))
     vis["/Background"].set_property("bottom_color", list(palette.BACKGROUND_BOTTOM))
     vis["/Grid"].set_property("visible", False)

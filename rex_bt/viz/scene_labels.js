@@ -1,0 +1,62 @@
+// Labels over the 3-D view (RViz-style markers with text): REX_DATA.replay.labels is a list of
+// {a, path, text, pos} (animation s, meshcat path, words, site position [m]); at clock `a` each
+// path shows its latest label, projected onto the view every frame. `onTop` draws the markers
+// over the earth (no depth test), so the closest-approach line is never hidden by a wall.
+var RexLabels = (function () {
+  "use strict";
+  function onTop(viewer) {
+    let node;
+    try { node = viewer.scene_tree.find(["meshcat", "markers"]); } catch (e) { return; }
+    if (!node || !node.object) return;
+    node.object.traverse((o) => {
+      if (!o.material) return;
+      o.material.depthTest = false;
+      o.material.needsUpdate = true;
+      o.renderOrder = 50;
+    });
+    viewer.set_dirty();
+  }
+  function create(viewer, labels, box) {
+    const layer = document.createElement("div");
+    layer.id = "rex-labels";
+    box.appendChild(layer);
+    const byPath = {};
+    (labels || []).forEach((l) => { (byPath[l.path] = byPath[l.path] || []).push(l); });
+    const els = {};
+    Object.keys(byPath).forEach((p) => {
+      const d = document.createElement("div");
+      d.className = "rex-label" + (p.indexOf("strikes") >= 0 ? " strike" : "");
+      d.dataset.path = p;
+      d.hidden = true;
+      layer.appendChild(d);
+      els[p] = d;
+    });
+    let shown = {};
+    function update(a) {
+      shown = {};
+      Object.keys(byPath).forEach((p) => {
+        let cur = null;
+        for (const l of byPath[p]) if (l.a <= a + 1e-6) cur = l;
+        els[p].hidden = cur === null;
+        if (cur) { els[p].textContent = cur.text; shown[p] = cur; }
+      });
+      place();
+    }
+    function place() {
+      const cam = viewer.camera;
+      cam.updateMatrixWorld(true);
+      const w = box.clientWidth, h = box.clientHeight;
+      Object.keys(shown).forEach((p) => {
+        const [x, y, z] = shown[p].pos;
+        const v = new cam.position.constructor(x, z, -y).project(cam);
+        const el = els[p];
+        const off = v.z > 1 || v.z < -1;
+        el.style.display = off ? "none" : "";
+        el.style.left = ((v.x + 1) / 2 * w).toFixed(1) + "px";
+        el.style.top = ((1 - v.y) / 2 * h).toFixed(1) + "px";
+      });
+    }
+    return {update, place, onTop: () => onTop(viewer)};
+  }
+  return {create, onTop};
+})();
