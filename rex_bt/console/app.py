@@ -36,9 +36,11 @@ class GuardedHandler(tornado.web.RequestHandler):
 
     DNS rebinding: a Host other than 127.0.0.1 / localhost / [::1] with our port is refused on
     every method. Reads and writes need the per-launch token, in the X-REX-Token header or
-    ?token= (a read also takes the page's SameSite=Strict cookie). CSRF: anything but GET/HEAD
-    also needs a same-origin Origin (or none) and the token in the header or the query, which a
-    foreign page can neither know nor send without a preflight we never grant. Bodies: with
+    ?token= (a read also takes the page's SameSite=Strict cookie, set only by loading the page
+    with the token: a GET with neither is refused, issue 26; /favicon.ico alone needs none).
+    CSRF: anything but GET/HEAD also needs a same-origin Origin (or none) and the token in the
+    header or the query, which a foreign page can neither know nor send without a preflight we
+    never grant. Bodies: with
     `stream_request_body` tornado calls prepare() before reading the body, so a refused request
     is answered without its body being read, and an accepted one may carry at most
     API_BODY_MAX_BYTES (413 above; the server caps every connection at that size too).
@@ -128,25 +130,56 @@ class _Stop(GuardedHandler):
 class _Resume(GuardedHandler):
     def post(self) -> None:
         self.console.operator.resume()
+        self.console.pacer.release()  # a resumed run runs (a Pause while halted is undone)
         self.write({"ok": True})
 
 
-class _Start(_Page):
+class _Pacing(_Page):
+    """Start, Pause and Tick pace a run that can tick: refused (409) while it is halted."""
+
+    def prepare(self) -> None:
+        """The guards' checks, then: a halted run waits for Resume, not for the pacer."""
+        super().prepare()
+        if self.request.method == "POST" and self.console.state.snapshot()["status"] == "halted":
+            raise tornado.web.HTTPError(409, "the run is halted: Resume or Restart it")
+
+
+class _Start(_Pacing):
     def post(self) -> None:
         self.console.pacer.release()
         self.write({"ok": True})
 
 
-class _Pause(_Page):
+class _Pause(_Pacing):
     def post(self) -> None:
         self.console.pacer.hold()
         self.write({"ok": True})
 
 
-class _Tick(_Page):
+class _Tick(_Pacing):
     def post(self) -> None:
         self.console.pacer.single_tick()
         self.write({"ok": True})
+
+
+# the page's icon (a yellow excavator bucket on a dark square), so /favicon.ico is no 404
+FAVICON_SVG = ('<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 16 16">'
+               '<rect width="16" height="16" rx="3" fill="#333"/>'
+               '<path d="M3 4h7l3 4-3 4H6z" fill="#f0b020"/></svg>')
+
+
+class _Favicon(GuardedHandler):
+    """The icon needs no token (it says nothing of the run); foreign hosts are still refused."""
+
+    def prepare(self) -> None:
+        """Only the Host check: a browser asks for the icon without the page's token."""
+        if self.request.host not in self.console.allowed_hosts():
+            raise tornado.web.HTTPError(403, "foreign Host %s", self.request.host)
+
+    def get(self) -> None:
+        self.set_header("Content-Type", "image/svg+xml")
+        self.set_header("Cache-Control", "max-age=86400")
+        self.write(FAVICON_SVG)
 
 
 class _Speed(_Page):
@@ -184,6 +217,7 @@ class ConsoleRun:
         self.scenario = scenario
         self.viewer_url = viewer_url
         self.speed = speed
+        self.paused = paused  # launched held (`--paused`): a Restart starts held again
         self.pacer = Pacer(speed, held=paused)
         self.state = ConsoleState()
         self.operator = Operator()
@@ -229,6 +263,7 @@ class ConsoleRun:
             (r"/api/tick", _Tick, args), (r"/api/speed", _Speed, args),
             (r"/api/restart", _Restart, args),
             (r"/download/(log|recording)", _Download, args),
+            (r"/favicon.ico", _Favicon, args),
         ])
 
     def _pace(self, ctx: RunContext) -> None:
@@ -268,7 +303,7 @@ class ConsoleRun:
         self.pacer.close()
         if run is not None:
             run.join(timeout=30)
-        held = not self.pacer.started
+        held = self.paused or not self.pacer.started
         self.pacer = Pacer(self.pacer.speed, held=held)
         self.operator, self.state, self.result = Operator(), ConsoleState(), None
         self.record = self._new_record()

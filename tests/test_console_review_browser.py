@@ -1,0 +1,104 @@
+"""The console's second review (issue 26) in headless Chromium: halts, Restart, speed, icon."""
+
+from __future__ import annotations
+
+import json
+import urllib.error
+import urllib.request
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from rex_bt.console.app import ConsoleRun
+from tests.safety_fixtures import paper
+
+playwright_sync = pytest.importorskip("playwright.sync_api")
+CHROMIUM = Path("/usr/bin/chromium")
+pytestmark = [pytest.mark.browser,
+              pytest.mark.skipif(not CHROMIUM.exists(), reason="needs Debian's chromium")]
+ARGS = ["--no-sandbox", "--disable-gpu", "--enable-unsafe-swiftshader",
+        "--disable-background-networking", "--disable-component-update", "--disable-sync",
+        "--no-first-run"]
+
+
+def _status(run: ConsoleRun, path: str, *, token: bool = True, post: bool = False) -> int:
+    query = f"?token={run.token}" if token else ""
+    request = urllib.request.Request(f"http://127.0.0.1:{run.port}{path}{query}",
+                                     method="POST" if post else "GET")
+    try:
+        with urllib.request.urlopen(request) as resp:
+            return int(resp.status)
+    except urllib.error.HTTPError as err:
+        return int(err.code)
+
+
+def _state(run: ConsoleRun) -> dict[str, Any]:
+    with urllib.request.urlopen(f"http://127.0.0.1:{run.port}/api/state?token={run.token}") as resp:
+        return dict(json.load(resp))
+
+
+@pytest.fixture(scope="module")
+def console() -> Iterator[tuple[ConsoleRun, Any]]:
+    """One console run launched held (`--paused`) at `--speed 600`, and one page on it."""
+    run = ConsoleRun(paper(), speed=600.0, paused=True)
+    run.start(0)
+    with playwright_sync.sync_playwright() as pw:
+        browser = pw.chromium.launch(executable_path=str(CHROMIUM), args=ARGS)
+        page = browser.new_page(viewport={"width": 1280, "height": 720})
+        page.goto(run.url)
+        page.wait_for_function("document.querySelectorAll('g.rex-node').length > 40",
+                               timeout=20000)
+        try:
+            yield run, page
+        finally:
+            browser.close()
+            run.stop()
+
+
+def test_speed_selector_shows_the_launch_speed(console: tuple[ConsoleRun, Any]) -> None:
+    """Launched at 600x, the speed selector reads 600, not its default 60."""
+    _, page = console
+    page.wait_for_function("document.getElementById('speed').value === '600'", timeout=5000)
+
+
+def test_icon_is_served_and_state_needs_token_or_cookie(console: tuple[ConsoleRun, Any]) -> None:
+    """/favicon.ico is served; /api/state needs the token or the page's cookie, a POST the token."""
+    run, page = console
+    assert _status(run, "/favicon.ico", token=False) == 200
+    assert _status(run, "/api/state", token=False) == 403
+    assert page.request.get(f"http://127.0.0.1:{run.port}/api/state").status == 200
+    assert page.request.post(f"http://127.0.0.1:{run.port}/api/start").status == 403
+
+
+def test_halt_disables_pacing_and_resume_runs(console: tuple[ConsoleRun, Any]) -> None:
+    """Halted: Pause/Tick/Stop/Start are off and refused, it reads "halted"; Resume runs it."""
+    run, page = console
+    page.click("#start")
+    page.wait_for_function("+document.getElementById('tickno').textContent > 3", timeout=20000)
+    page.click("#stop")
+    page.wait_for_function("document.getElementById('status').textContent === 'halted'",
+                           timeout=20000)
+    for button in ("#pause", "#tick", "#stop", "#start"):
+        assert page.is_disabled(button), button
+    assert page.is_enabled("#resume")
+    assert _status(run, "/api/pause", post=True) == 409
+    assert _status(run, "/api/tick", post=True) == 409
+    page.wait_for_timeout(600)
+    assert page.text_content("#status") == "halted"
+    page.click("#resume")
+    page.wait_for_function("document.getElementById('status').textContent === 'running'",
+                           timeout=20000)
+    assert not _state(run)["held"]
+
+
+def test_restart_keeps_the_launch_paused(console: tuple[ConsoleRun, Any]) -> None:
+    """A console launched with --paused restarts held: nothing ticks until Start."""
+    run, page = console
+    page.click("#restart")
+    page.wait_for_function("document.getElementById('reason').textContent.includes('not started')",
+                           timeout=20000)
+    page.wait_for_timeout(800)
+    assert _state(run)["held"] and _state(run)["tick"] == 0
+    assert sum(e.kind == "tick" for e in run.record.events) == 0
