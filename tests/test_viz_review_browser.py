@@ -1,0 +1,220 @@
+"""The recording's second review (issue 26) in headless Chromium: halts, cameras, markers, words."""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from rex_bt.run.config import RunConfig
+from rex_bt.run.runner import PAPER_EXAMPLE, run_scenario
+from rex_bt.safety.faults import with_faults
+from rex_bt.viz.chromium import chromium_path
+from rex_bt.viz.recorder import Recorder
+from rex_bt.world.scenario import load_scenario
+from tests.test_viz_browser import recording  # noqa: F401  (the shared element recording)
+
+playwright_sync = pytest.importorskip("playwright.sync_api")
+pytestmark = [pytest.mark.browser,
+              pytest.mark.skipif(chromium_path() is None, reason="needs Debian's Chromium")]
+ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--enable-unsafe-swiftshader",
+        "--disable-background-networking", "--disable-component-update", "--no-first-run",
+        "--disable-sync"]
+WORLDS = Path(__file__).resolve().parents[1] / "worlds"
+# the camera in the site frame (three.js is Y-up: site (x, y, z) is (x, -z, y) back)
+CAMERA_JS = """() => { const c = viewer.camera; c.updateMatrixWorld(true);
+  const V = c.position.constructor, p = new V(), d = new V();
+  c.getWorldPosition(p); c.getWorldDirection(d);
+  const u = new V(0, 1, 0).applyQuaternion(c.getWorldQuaternion(new c.quaternion.constructor()));
+  return {pos: [p.x, -p.z, p.y], dir: [d.x, -d.z, d.y], up: [u.x, -u.z, u.y]}; }"""
+
+
+def _record(tmp: Path, world: Path, name: str, faults: tuple[str, ...] = (),
+            **config: Any) -> tuple[Path, Any, Any]:
+    scenario = load_scenario(world)
+    if faults:
+        scenario = with_faults(scenario, list(faults))
+    recorder = Recorder()
+    result = run_scenario(scenario, RunConfig(**config), listeners=[recorder])
+    path = tmp / f"{name}.html"
+    recorder.write(path, result, scenario.site)
+    return path, result, scenario
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory: pytest.TempPathFactory) -> dict[str, tuple[Path, Any, Any]]:
+    """The issue's runs, recorded once: a Stop after a pause and a fault, a strike, the field."""
+    tmp = tmp_path_factory.mktemp("review")
+    return {
+        "halted": _record(tmp, PAPER_EXAMPLE, "halted",
+                          ("person@300s-400s", "primary_fault@900s", "stop@1500s")),
+        "struck": _record(tmp, WORLDS / "strike_unseen_bar.yaml", "struck"),
+        "field": _record(tmp, WORLDS / "rex_field.yaml", "field", rules="keyhole"),
+    }
+
+
+@pytest.fixture(scope="module")
+def browser() -> Iterator[Any]:
+    """One Chromium for the module."""
+    with playwright_sync.sync_playwright() as pw:
+        chromium = pw.chromium.launch(executable_path=chromium_path(), args=ARGS)
+        yield chromium
+        _PAGES.clear()
+        chromium.close()
+
+
+_PAGES: dict[Path, Any] = {}
+
+
+def _open(browser: Any, path: Path, at: str = "0") -> Any:
+    """The recording's one page in this module (loading 6 MB takes seconds), sought to `at`."""
+    if path not in _PAGES:
+        page = browser.new_page(viewport={"width": 1600, "height": 1000})
+        page.goto(path.as_uri() + "#t=" + at)
+        page.wait_for_function("window.rexReplay !== undefined", timeout=30000)
+        page.close = lambda: None  # kept open for the next test; the browser closes it
+        _PAGES[path] = page
+    page = _PAGES[path]
+    page.evaluate(f"rexReplay.seek({float(at)}, false)")
+    page.click("[data-camera='overview']")
+    return page
+
+
+def _fmt(t_s: float) -> str:
+    s = round(t_s)
+    return f"{s // 3600}:{s // 60 % 60:02d}:{s % 60:02d}"
+
+
+def test_halt_ends_the_recording_at_the_statistics_time(runs: dict[str, Any],
+                                                        browser: Any) -> None:
+    """After an operator Stop the clock ends at the statistics' time, the arm still after it."""
+    path, result, _ = runs["halted"]
+    page = _open(browser, path)
+    page.keyboard.press("End")
+    end = _fmt(result.stats.sim_time_s)
+    assert page.text_content("#rex-clock").startswith(f"{end} / {end}")
+    halt_a = page.evaluate("REX_DATA.replay.marks.filter(m => m.kind === 'halt')[0].a")
+    assert page.evaluate("REX_DATA.duration") - halt_a < 8.0  # the stow, then the end hold
+    page.close()
+
+
+def test_nothing_shows_before_it_exists(recording: tuple[Path, float],  # noqa: F811
+                                        browser: Any) -> None:
+    """At t = 0 the trail, the closest approach and the believed target are not drawn."""
+    page = _open(browser, recording[0], "0")
+    page.wait_for_timeout(300)
+    visible = page.evaluate("""(paths) => paths.map((p) => {
+      const n = viewer.scene_tree.find(p.split('/').filter(s => s));
+      let on = false; n.object.traverse(o => { if (o.visible && o.geometry) on = true; });
+      return n.object.visible && on; })""",
+        ["/meshcat/markers/trail", "/meshcat/markers/closest",
+         "/meshcat/world_model/objects/gas_main"])
+    assert visible == [False, False, False]
+    assert "believed objects (0)" in page.text_content("#rex-state")
+    page.close()
+
+
+def test_strike_is_on_the_timeline_and_labelled(runs: dict[str, Any], browser: Any) -> None:
+    """A strike has a mark on the timeline and a label in the scene naming the object and time."""
+    path, result, _ = runs["struck"]
+    page = _open(browser, path)
+    page.keyboard.press("End")
+    page.wait_for_timeout(200)
+    marks = page.eval_on_selector_all("#rex-marks .m.ev.strike", "els => els.map(e => e.title)")
+    assert len(marks) == 1 and "tie_bar" in marks[0]
+    label = page.text_content(".rex-label.strike")
+    assert "tie_bar" in label and _fmt(result.strike.at_s) in label
+    assert page.is_visible(".rex-label.strike")
+    page.close()
+
+
+def test_closest_approach_is_drawn_over_the_earth_with_its_distance(
+        recording: tuple[Path, float], browser: Any) -> None:  # noqa: F811
+    """The closest-approach line skips the depth test and carries its distance in metres."""
+    page = _open(browser, recording[0], "0")
+    page.keyboard.press("End")
+    page.wait_for_timeout(300)
+    depth = page.evaluate("""() => { const out = [];
+      viewer.scene_tree.find(['meshcat', 'markers', 'closest']).object.traverse(o => {
+        if (o.material) out.push(o.material.depthTest); }); return out; }""")
+    assert depth and not any(depth)
+    label = page.text_content(".rex-label[data-path='/meshcat/markers/closest']")
+    assert label.startswith("closest approach ") and label.endswith(" m")
+    page.close()
+
+
+def test_cameras_are_above_ground_and_top_looks_straight_down(runs: dict[str, Any],
+                                                              browser: Any) -> None:
+    """Side and follow-tool (tool deep, field case) are above the ground; top is a plan view."""
+    path, _, scenario = runs["field"]
+    ground = scenario.site.bounds.hi[2]
+    page = _open(browser, path)
+    deepest = page.evaluate("REX_DATA.replay.step_a[9]")  # step 10, the tool under keyhole
+    page.evaluate(f"rexReplay.seek({deepest}, false)")
+    for name in ("side", "follow tool", "overview"):
+        page.click(f"[data-camera='{name}']")
+        page.wait_for_timeout(200)
+        assert page.evaluate(CAMERA_JS)["pos"][2] > ground, name
+    page.click("[data-camera='top']")
+    page.wait_for_timeout(200)
+    cam = page.evaluate(CAMERA_JS)
+    assert cam["dir"][2] < -0.999  # straight down
+    assert abs(cam["up"][0]) < 0.01 and cam["up"][1] > 0.99  # site y up the screen, not 45 deg
+    page.close()
+
+
+def test_clicking_a_step_shows_its_running_nodes(recording: tuple[Path, float],  # noqa: F811
+                                                 browser: Any) -> None:
+    """A click on a step shows that tick's tree: a node of it is RUNNING at once."""
+    page = _open(browser, recording[0])
+    for n in (4, 6, 9):
+        page.click(f".rex-step[data-n='{n}']")
+        assert page.locator("g.rex-node[data-status='RUNNING']").count() > 0, n
+    page.close()
+
+
+def test_words_no_python_no_bare_ok_no_run_together(runs: dict[str, Any],
+                                                    browser: Any) -> None:
+    """No "None" anywhere, guards say "clear", and a pause reads "paused: a person ..."."""
+    path, _, _ = runs["halted"]
+    page = _open(browser, path)
+    person = page.evaluate("REX_DATA.replay.marks.filter(m => m.kind === 'pause')[0].a")
+    page.evaluate(f"rexReplay.seek({person}, false)")
+    state = page.text_content("#rex-state")
+    assert "paused: " in state and "paused a person" not in state
+    for at in ("0", str(person), "1e9"):
+        page.evaluate(f"rexReplay.seek({at}, false)")
+        text = page.inner_text("body")
+        assert "None" not in text, at
+        rows = page.eval_on_selector_all("#rex-state dd", "els => els.map(e => e.textContent)")
+        assert not any(r.endswith(": ok") for r in rows), rows
+    page.close()
+
+
+def test_command_under_way_is_never_stale(runs: dict[str, Any], browser: Any) -> None:
+    """After the halt nothing is under way; at the secondary's step not the primary's command."""
+    path, _, _ = runs["halted"]
+    page = _open(browser, path)
+    page.keyboard.press("End")
+    state = page.inner_text("#rex-state")
+    assert "command under way\n(none)" in state, state
+    steps = page.evaluate("REX_DATA.steps.map(s => s.activity)")
+    after_fault = steps.index("fault") + 1
+    page.click(f".rex-step[data-n='{after_fault + 1}']")
+    state = page.inner_text("#rex-state")
+    assert "primary heading" not in state, state
+    page.close()
+
+
+def test_clock_counts_ticks_as_the_statistics_and_no_meshcat_bar(runs: dict[str, Any],
+                                                                 browser: Any) -> None:
+    """At the end the clock's tick is the statistics' tick count; meshcat's bar is hidden."""
+    path, result, _ = runs["halted"]
+    page = _open(browser, path)
+    page.keyboard.press("End")
+    ticks = result.stats.ticks
+    assert f"tick {ticks} of {ticks}" in page.text_content("#rex-clock")
+    assert not page.locator(".dg.main").first.is_visible()
+    page.close()
