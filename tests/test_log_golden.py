@@ -28,7 +28,7 @@ from typing import Any
 REPO = Path(__file__).resolve().parents[1]
 RECORD = Path(__file__).with_name("golden") / "paper1985_volume.log.jsonl.gz"
 # The sha256 of the record (header version blanked), on the machine that wrote it
-RECORD_SHA256 = "dbe99af3e041a2555d80c7128fe3f3846cdf2d5d8d1b1c7d182fc8d4f9c458a5"
+RECORD_SHA256 = "c09d11be177b75bab4c2c367464e2961dd94cef71b521e2b8fe055a86b6836af"
 FLOAT_TOL = 1e-4  # machine-dependent last digits of IK and BLAS sums, after the log's rounding
 
 

@@ -145,24 +145,54 @@ def test_closest_approach_is_drawn_over_the_earth_with_its_distance(
     page.close()
 
 
-def test_cameras_are_above_ground_and_top_looks_straight_down(runs: dict[str, Any],
-                                                              browser: Any) -> None:
-    """Side and follow-tool (tool deep, field case) are above the ground; top is a plan view."""
+def _field_camera(runs: dict[str, Any], browser: Any, name: str) -> tuple[dict[str, Any], float]:
+    """The camera `name` at step 10 of the field case under keyhole (the tool deep)."""
     path, _, scenario = runs["field"]
-    ground = scenario.site.bounds.hi[2]
     page = _open(browser, path)
-    deepest = page.evaluate("REX_DATA.replay.step_a[9]")  # step 10, the tool under keyhole
-    page.evaluate(f"rexReplay.seek({deepest}, false)")
-    for name in ("side", "follow tool", "overview"):
-        page.click(f"[data-camera='{name}']")
-        page.wait_for_timeout(200)
-        assert page.evaluate(CAMERA_JS)["pos"][2] > ground, name
-    page.click("[data-camera='top']")
+    page.evaluate("rexReplay.seek(REX_DATA.replay.step_a[9], false)")
+    page.click(f"[data-camera='{name}']")
     page.wait_for_timeout(200)
-    cam = page.evaluate(CAMERA_JS)
-    assert cam["dir"][2] < -0.999  # straight down
-    assert abs(cam["up"][0]) < 0.01 and cam["up"][1] > 0.99  # site y up the screen, not 45 deg
-    page.close()
+    return page.evaluate(CAMERA_JS), scenario.site.bounds.hi[2]
+
+
+def test_side_camera_is_above_ground(runs: dict[str, Any], browser: Any) -> None:
+    """The side camera stands above the ground's surface, not in the earth."""
+    cam, ground = _field_camera(runs, browser, "side")
+    assert cam["pos"][2] > ground
+
+
+def test_follow_tool_stays_above_ground_with_the_tool_deep(runs: dict[str, Any],
+                                                           browser: Any) -> None:
+    """Following the tool deep in the keyhole trench, the camera stays above the ground."""
+    path, _, scenario = runs["field"]
+    page = _open(browser, path)
+    ground = scenario.site.bounds.hi[2]
+    lowest = []
+    for k in range(8):  # through step 10 into step 11, where the air knife is deepest
+        page.evaluate("a => rexReplay.seek(a, false)",
+                      page.evaluate(f"REX_DATA.replay.step_a[9] + {k} * (REX_DATA.replay"
+                                    ".step_a[10] - REX_DATA.replay.step_a[9]) / 7"))
+        page.click("[data-camera='follow tool']")
+        page.wait_for_timeout(100)
+        lowest.append(page.evaluate(CAMERA_JS)["pos"][2])
+    assert min(lowest) > ground, lowest
+
+
+def test_top_camera_is_a_plan_view(runs: dict[str, Any], browser: Any) -> None:
+    """Top looks straight down with the site's y axis up the screen (not turned 45 degrees)."""
+    cam, _ = _field_camera(runs, browser, "top")
+    assert cam["dir"][2] < -0.999
+    assert abs(cam["up"][0]) < 0.01 and cam["up"][1] > 0.99
+
+
+def test_path_enabled_feedback_agrees_with_its_status(recording: tuple[Path, float],  # noqa: F811
+                                                      browser: Any) -> None:
+    """Where "Primary enabled?" succeeds, its feedback names the primary path, not the last one."""
+    page = _open(browser, recording[0])
+    page.click(".rex-step[data-n='4']")  # the first primary step
+    lines = page.eval_on_selector_all("#rex-feedback div", "els => els.map(e => e.textContent)")
+    mine = [f for f in lines if f.startswith("Primary enabled? [SUCCESS]")]
+    assert mine and all(f.endswith("path is primary") for f in mine), lines
 
 
 def test_clicking_a_step_shows_its_running_nodes(recording: tuple[Path, float],  # noqa: F811

@@ -23,10 +23,9 @@ class PathEnabled(RexBehaviour):
         """Compare the enabled path with this branch's activity."""
         assert self.blackboard is not None
         path = self.blackboard.path
-        if path == self.activity:
-            return Status.SUCCESS
+        # the message is set on both outcomes: one left from a failure would contradict a success
         self.feedback_message = f"path is {path}"
-        return Status.FAILURE
+        return Status.SUCCESS if path == self.activity else Status.FAILURE
 
 
 class Failed(RexBehaviour):
