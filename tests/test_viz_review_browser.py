@@ -71,7 +71,7 @@ _PAGES: dict[Path, Any] = {}
 def _open(browser: Any, path: Path, at: str = "0") -> Any:
     """The recording's one page in this module (loading 6 MB takes seconds), sought to `at`."""
     if path not in _PAGES:
-        page = browser.new_page(viewport={"width": 1600, "height": 1000})
+        page = browser.new_page(viewport={"width": 1280, "height": 720})
         page.goto(path.as_uri() + "#t=" + at)
         page.wait_for_function("window.rexReplay !== undefined", timeout=30000)
         page.close = lambda: None  # kept open for the next test; the browser closes it

@@ -1,6 +1,6 @@
 """The console's page and its 3-D view (the viz package's scene drawn live into meshcat).
 
-`console_page` inlines the vendored dagre and the SVG tree script into `page.html`, so the page
+`console_page` inlines the SVG tree script (its own layout) into `page.html`, so the page
 needs nothing from the network. `ConsoleView` draws the run as events arrive; the arm glides
 along each planned motion in a thread of its own at the console's pace (never blocking the
 run), and every meshcat message goes through one lock (a zmq socket is not thread-safe).
@@ -28,7 +28,7 @@ def console_page(viewer_url: str) -> str:
     """The console's HTML with the viewer's URL and its scripts inline."""
     viz = resources.files("rex_bt.viz")
     scripts = "\n".join(f"<script>{viz.joinpath(name).read_text(encoding='utf-8')}</script>"
-                        for name in ("vendor/dagre.min.js", "tree_view.js"))
+                        for name in ("tree_view.js",))
     page = resources.files("rex_bt.console").joinpath("page.html").read_text(encoding="utf-8")
     return (page.replace("{{ viewer_url }}", html.escape(viewer_url, quote=True))
             .replace("{{ scripts }}", scripts))

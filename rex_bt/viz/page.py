@@ -1,6 +1,6 @@
 """The recording's page: meshcat's viewer (inlined) with a timeline under it, the panel beside.
 
-The panel shows the tree as SVG boxes (laid out by the vendored dagre), the state at the
+The panel shows the tree as SVG boxes (Groot2-style: zoom, pan, search, history), the state at the
 clock (enabled path, active domain, command, believed objects), the numbered steps and the
 events. `replay.js` owns the clock and seeks meshcat's animation to it; `#t=SECONDS` in the URL
 seeks there and pauses. Everything is inline: the file needs no network and no server.
@@ -16,6 +16,7 @@ from typing import Any
 
 from rex_bt.report.text import format_duration
 from rex_bt.viz import palette
+from rex_bt.viz.blackboard_keys import blackboard_keys
 from rex_bt.viz.recording import VIEWER_JS, RecordingWindow
 from rex_bt.viz.timeline import TimeMap
 
@@ -34,7 +35,7 @@ class Panel:
 
 
 def asset(name: str) -> str:
-    """A file shipped with `rex_bt.viz` (scripts, styles, the vendored dagre)."""
+    """A file shipped with `rex_bt.viz` (scripts, styles)."""
     return resources.files("rex_bt.viz").joinpath(name).read_text(encoding="utf-8")
 
 
@@ -85,11 +86,11 @@ def render_page(window: RecordingWindow, panel: Panel, time_map: TimeMap,
     """One self-contained HTML document: no network, no server."""
     data = {"sim": list(time_map.sim_s), "anim": list(time_map.anim_s),
             "duration": time_map.duration_s, "steps": panel.steps, "replay": replay,
-            "camera": camera or {}}
+            "camera": camera or {}, "blackboard": blackboard_keys()}
     data_js = json.dumps(data, separators=(",", ":")).replace("</", "<\\/")
     viewer_js = VIEWER_JS.read_text(encoding="utf-8")
     scripts = "\n".join(f"<script>{asset(n)}</script>"
-                        for n in ("vendor/dagre.min.js", "tree_view.js"))
+                        for n in ("tree_view.js", "node_info.js"))
     return f"""<!DOCTYPE html>
 <html><head><meta charset="utf-8"><title>{html.escape(panel.title)}</title>
 <style>{asset("replay.css")}</style></head>
@@ -104,6 +105,7 @@ def render_page(window: RecordingWindow, panel: Panel, time_map: TimeMap,
 <div id="rex-head"><h1>{html.escape(panel.title)}</h1><div>{html.escape(panel.outcome)}</div></div>
 <div id="rex-tree-box"><div id="rex-tree"></div></div>
 <div id="rex-feedback"></div>
+<div id="rex-node-info" hidden></div>
 <div id="rex-lower">
 <div id="rex-now"><h2>At this time</h2><dl id="rex-state"></dl></div>
 <div id="rex-steps-box"><h2>Steps</h2>

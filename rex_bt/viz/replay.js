@@ -14,7 +14,7 @@
   const stepsEls = Array.from(document.querySelectorAll(".rex-step"));
   const eventEls = Array.from(document.querySelectorAll(".rex-event"));
   const tree = RexTree.create($("rex-tree"), R.shape,
-    {collapse: (n) => /fallback$/.test(n.name), fitWidth: true});
+    {onSelect: (n) => RexNodeInfo.show($("rex-node-info"), n, R, D.blackboard, fmt, seek)});
   slider.max = D.duration;
   const cam = RexCamera.install(viewer, D.camera, $("rex-cameras"));
   const labels = RexLabels.create(viewer, R.labels, $("rex-view"));
@@ -87,13 +87,37 @@
     b.addEventListener("click", () => seek(x, false));
     marks.appendChild(b);
   });
+  const EV_WORD = {halt: "halt", pause: "pause", fault: "fault", clear: "clear", resume: "resume",
+    tool: "tool", outcome: "end", strike: "STRIKE"};
   R.marks.forEach((m) => {
     const b = document.createElement("button");
     b.className = "m ev " + m.kind; b.style.left = pct(m.a); b.title = fmt(m.t) + " " + m.text;
+    b.textContent = m.kind === "tool" ? m.text.split(/-> |: /).pop() : (EV_WORD[m.kind] || m.kind);
     b.addEventListener("click", () => seek(m.a, false));
     marks.appendChild(b);
   });
   const stepMarks = Array.from(marks.querySelectorAll(".m.step"));
+  // labels that would overlap go to the next row (steps 1-3 at t = 0; events close together)
+  function stack() {
+    const rowH = 13;
+    function rows(els, top) {
+      const ends = [];
+      els.forEach((el) => {
+        el.style.top = top + "px";
+        const left = el.offsetLeft - (el.classList.contains("ev") ? el.offsetWidth / 2 : 0);
+        let r = ends.findIndex((end) => end < left - 2);
+        if (r < 0) { r = ends.length; ends.push(0); }
+        ends[r] = left + el.offsetWidth;
+        el.style.top = (top + r * rowH) + "px";
+      });
+      return Math.max(1, ends.length) * rowH;
+    }
+    const stepH = rows(stepMarks, 0);
+    const evH = rows(Array.from(marks.querySelectorAll(".m.ev")), stepH + 1);
+    marks.style.height = (stepH + evH + 2) + "px";
+  }
+  stack();
+  window.addEventListener("resize", stack);
   stepsEls.forEach((el, i) => el.addEventListener("click", () => seek(R.step_a[i], false)));
   eventEls.forEach((el, i) => el.addEventListener("click", () => seek(markA[i], false)));
 
