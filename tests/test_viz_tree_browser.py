@@ -155,3 +155,21 @@ def test_timeline_labels_do_not_overlap_and_events_are_labelled(page: Any) -> No
                                        "[e.textContent, e.getBoundingClientRect().toJSON()])")
     assert events and all(text.strip() for text, _ in events)
     assert not _overlaps([box for _, box in events])
+
+
+def test_plots_follow_the_clock_and_a_click_seeks(page: Any) -> None:
+    """The clearance, gas, volume and tool plots read the clock's values; a click seeks there."""
+    keys = page.eval_on_selector_all("#rex-plots .rex-plot", "els => els.map(e => e.dataset.key)")
+    assert keys == ["clearance_m", "gas_ppm", "removed_m3", "tool"]
+    page.click(".rex-step[data-n='6']")
+    label = lambda key: page.text_content(f".rex-plot[data-key='{key}'] .rex-plot-label")  # noqa: E731
+    assert label("tool") == "tool in use: primary"
+    assert label("gas_ppm") == "gas: 0 ppm"
+    page.keyboard.press("End")
+    assert float(label("removed_m3").split(": ")[1].split()[0]) > 0.5
+    svg = page.locator(".rex-plot[data-key='removed_m3'] svg").bounding_box()
+    page.mouse.click(svg["x"] + svg["width"] / 2, svg["y"] + svg["height"] / 2)
+    duration = page.evaluate("REX_DATA.duration")
+    assert page.evaluate("rexReplay.time") == pytest.approx(duration / 2, rel=0.02)
+    cursor = page.get_attribute(".rex-plot[data-key='removed_m3'] line", "x1")
+    assert float(cursor) == pytest.approx(500, abs=10)

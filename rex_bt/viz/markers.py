@@ -57,6 +57,7 @@ class Markers:
         self._last_primary: Cuboid | None = None
         # what the scene's labels say: (simulated s, meshcat path, text, site position [m])
         self.labels: list[tuple[float, str, str, list[float]]] = []
+        self.clearances: list[tuple[float, float]] = []  # each primary pass's, to the truth [m]
 
     def motion(self, tips_m: npt.NDArray[np.float64], t_s: float) -> None:
         """A motion's tool-tip path (N x 3, site frame): the trail now ends with it."""
@@ -74,6 +75,7 @@ class Markers:
             return
         box = min(truth.values(), key=swept.distance_to)
         distance = swept.distance_to(box)
+        self.clearances.append((t_s, distance))
         if distance >= self.closest_m:
             return
         self.closest_m = distance

@@ -73,7 +73,8 @@ def _bar_html() -> str:
             f'<label><input id="rex-loop" type="checkbox"> loop</label>'
             f'<span id="rex-clock"></span></div>'
             f'<div id="rex-marks"></div>'
-            f'<input id="rex-slider" type="range" min="0" step="0.01" value="0">')
+            f'<input id="rex-slider" type="range" min="0" step="0.01" value="0">'
+            f'<div id="rex-plots"></div>')
 
 
 def _cameras_html() -> str:
@@ -124,6 +125,7 @@ const REX_DATA = {data_js};
 {window.commands_js()}
 {asset("camera.js")}
 {asset("scene_labels.js")}
+{asset("plots.js")}
 {asset("replay.js")}
 </script>
 </body></html>

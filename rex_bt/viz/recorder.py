@@ -13,6 +13,7 @@ from rex_bt.viz.listener import SceneListener
 from rex_bt.viz.page import Panel, render_page
 from rex_bt.viz.record_sink import RecordSink
 from rex_bt.viz.replay_data import ReplayData
+from rex_bt.viz.series import SeriesData
 from rex_bt.viz.timeline import TimeMap
 
 KEY_SPACING_S = 0.1  # at most ten arm keyframes per animation second
@@ -27,6 +28,7 @@ class Recorder(SceneListener):
         self.motions: list[MotionEvent] = []
         self.last_t_s = 0.0
         self.replay = ReplayData()
+        self.series = SeriesData()
         self._marked = False
         self._strikes: list[float] = []
 
@@ -35,6 +37,7 @@ class Recorder(SceneListener):
         self.sink.tick = event.tick
         super().__call__(event)
         self.replay.take(event)
+        self.series.take(event)
         if isinstance(event.payload, HaltEvent) and event.payload.q is not None:
             self._cut_motions(event.t_s, event.payload.q)
 
@@ -90,6 +93,8 @@ class Recorder(SceneListener):
             strike = result.strike if result is not None else None
             self._draw_markers(strike.true_object or "buried object" if strike else
                                "buried object")
+            for t_s, distance_m in self.markers.clearances:
+                self.series.clearance(-1, t_s, distance_m)
         for event in self.motions:
             last = -1.0
             motion, t0_s = event.motion, event.t0_s
@@ -104,6 +109,7 @@ class Recorder(SceneListener):
             self.replay.name_strike(result.strike)
         replay = self.replay.as_json(time_map)
         replay["versions"] = self.sink.versions_json(anim)
+        replay["series"] = self.series.as_json(lambda t_s, tick: anim((t_s, tick)))
         replay["labels"] = [{"a": round(anim((t_s, -1)), 4), "path": f"/meshcat/{path}",
                              "text": text, "pos": pos}
                             for t_s, path, text, pos in sorted(self.markers.labels)]

@@ -18,6 +18,7 @@
   slider.max = D.duration;
   const cam = RexCamera.install(viewer, D.camera, $("rex-cameras"));
   const labels = RexLabels.create(viewer, R.labels, $("rex-view"));
+  const plots = RexPlots.create($("rex-plots"), R.series, D.duration, (x) => seek(x, false));
   labels.onTop();
   let a = 0, playing = true, speed = 1, loop = false, last = null, shownA = -1;
 
@@ -183,6 +184,7 @@
     });
     renderState(a);
     labels.update(a);
+    plots.update(a);
     // ticks counted as the statistics count them: the tick shown is the n-th of `ticks`
     const tick = snap >= 0 ? R.snaps[snap].tick + 1 : 0;
     clock.textContent = fmt(t) + " / " + fmt(D.sim[D.sim.length - 1]) + "  step "
