@@ -248,3 +248,27 @@ def test_clock_counts_ticks_as_the_statistics_and_no_meshcat_bar(runs: dict[str,
     assert f"tick {ticks} of {ticks}" in page.text_content("#rex-clock")
     assert not page.locator(".dg.main").first.is_visible()
     page.close()
+
+
+VISIBLE_JS = """(p) => { const n = viewer.scene_tree.find(p.split('/').filter(s => s));
+  let on = false; n.object.traverse(o => { if (o.geometry) { let v = true;
+    for (let q = o; q; q = q.parent) v = v && q.visible; on = on || v; } }); return on; }"""
+
+
+def test_danger_zone_and_person_show_while_the_perimeter_fault_holds(runs: dict[str, Any],
+                                                                    browser: Any) -> None:
+    """While a person is in the zone the zone and the person are drawn and labelled; not before."""
+    path, _, _ = runs["halted"]
+    page = _open(browser, path)
+    assert not page.evaluate(VISIBLE_JS, "/meshcat/danger/zone")
+    person = page.evaluate("REX_DATA.replay.marks.filter(m => m.kind === 'pause')[0].a")
+    page.evaluate(f"rexReplay.seek({person} + 0.01, false)")
+    page.wait_for_timeout(100)
+    assert page.evaluate(VISIBLE_JS, "/meshcat/danger/zone")
+    assert page.evaluate(VISIBLE_JS, "/meshcat/danger/person")
+    assert page.text_content(".rex-label.danger") == "person in the danger zone"
+    cleared = page.evaluate("REX_DATA.replay.marks.filter(m => m.kind === 'clear')[0].a")
+    page.evaluate(f"rexReplay.seek({cleared} + 0.01, false)")
+    page.wait_for_timeout(100)
+    assert not page.evaluate(VISIBLE_JS, "/meshcat/danger/person")
+    assert not page.is_visible(".rex-label.danger")

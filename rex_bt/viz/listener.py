@@ -14,6 +14,7 @@ import numpy as np
 
 from rex_bt.interface import DESTRUCTIVE_TOOLS
 from rex_bt.run.event_kinds import (
+    GuardEvent,
     MotionEvent,
     OutcomeEvent,
     ReportEvent,
@@ -24,6 +25,7 @@ from rex_bt.run.event_kinds import (
 )
 from rex_bt.run.events import Event
 from rex_bt.viz.camera import camera_presets, set_camera
+from rex_bt.viz.danger_view import DangerView
 from rex_bt.viz.markers import Markers
 from rex_bt.viz.robot_view import RobotView
 from rex_bt.viz.scene import Scene, Sink
@@ -62,6 +64,7 @@ class SceneListener:
         self.camera: dict[str, Any] = {}
         self.truth: dict[str, Cuboid] = {}
         self.markers = Markers(sink)
+        self.danger: DangerView | None = None
 
     def attach(self, *, scenario: Any, ground: Any, arm: Any) -> None:
         """Draw the site, the soil, the ghost and the robot before the run starts."""
@@ -72,6 +75,9 @@ class SceneListener:
         placement = getattr(arm, "placement", None)
         truck = None if placement is None else (placement.x_m, placement.y_m)
         self.camera = camera_presets(scenario.site.bounds, truck)
+        zone = getattr(scenario, "danger_zone", None)
+        if zone is not None:
+            self.danger = DangerView(self.scene.sink, zone, scenario.site.bounds, truck)
         set_camera(self.scene.sink.vis, self.camera["presets"]["live"])
         self._refresh_soil(0.0)
         self.truth = dict(ground.true_object_bounds())
@@ -107,6 +113,10 @@ class SceneListener:
                 self._strike(t_s)
             case OutcomeEvent() as outcome:
                 self.outcome = outcome.to_json()
+            case GuardEvent(guard="Danger zone clear", state=state) if self.danger is not None:
+                self.danger.show(state != "ok", t_s)
+                self.markers.labels.append((t_s, "danger/person", "person in the danger zone"
+                                            if state != "ok" else "", self.danger.head_m))
         self._refresh_soil(t_s)
 
     # --- hooks ----------------------------------------------------------------------------

@@ -17,6 +17,8 @@ WORKING = 0x30B0E0  # completed working domains
 TRAIL = 0x1050FF  # the tool tip's recent path
 CLOSEST = 0xFF0000  # the primary's closest approach to a true object
 STRIKE = 0xFF2020  # a primary pass that struck a true object
+DANGER = 0xFFD000  # the danger zone while someone is in it (yellow: a warning, not a strike)
+PERSON = 0xFF8000  # a person in the danger zone (high-visibility orange)
 LEGEND = (("soil", SOIL), ("target (believed)", TARGET), ("obstruction (believed)", OBSTRUCTION),
           ("operating domain", OPERATING), ("working domain", WORKING),
           ("truth (wireframe)", TRUTH), ("tool trail", TRAIL),

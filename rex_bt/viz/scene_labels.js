@@ -25,7 +25,8 @@ var RexLabels = (function () {
     const els = {};
     Object.keys(byPath).forEach((p) => {
       const d = document.createElement("div");
-      d.className = "rex-label" + (p.indexOf("strikes") >= 0 ? " strike" : "");
+      d.className = "rex-label" + (p.indexOf("strikes") >= 0 ? " strike" : "")
+        + (p.indexOf("danger") >= 0 ? " danger" : "");
       d.dataset.path = p;
       d.hidden = true;
       layer.appendChild(d);
@@ -37,6 +38,7 @@ var RexLabels = (function () {
       Object.keys(byPath).forEach((p) => {
         let cur = null;
         for (const l of byPath[p]) if (l.a <= a + 1e-6) cur = l;
+        if (cur && !cur.text) cur = null;  // an empty label: nothing to say from then on
         els[p].hidden = cur === null;
         if (cur) { els[p].textContent = cur.text; shown[p] = cur; }
       });

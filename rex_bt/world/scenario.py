@@ -124,7 +124,7 @@ def load_scenario_text(text: str, source: str = "<text>") -> Scenario:
     top = Section.of(
         doc, "", doc.data, ("site", "objects"),
         ("name", "units", "soil_resolution", "tools", "truck", "faults", "description",
-         "map_only", "ground"),
+         "map_only", "ground", "danger_zone"),
     )
     if top.has("units"):
         doc.default_unit = top.string("units", tuple(LENGTH_UNITS_M))
@@ -158,8 +158,15 @@ def load_scenario_text(text: str, source: str = "<text>") -> Scenario:
                         "cable, or a plastic line with tracer_wire: true)",
                         f"'{target.name}', {target.material.replace('_', ' ')} with no tracer "
                         "wire")
+    zone = top.section("danger_zone", (), ("margin",))  # absent: {} (the default margin)
+    margin = check_length_at_most(
+        doc, "danger_zone.margin", zone.length("margin", DANGER_ZONE_MARGIN_M, positive=False),
+        MAX_SITE_M, "a danger zone margin")
     return Scenario(name, source, site, tools, truck, objects, faults, resolution,
-                    doc.default_unit, map_only, physics)
+                    doc.default_unit, map_only, physics, margin)
+
+
+DANGER_ZONE_MARGIN_M = 2.0  # a person this near the site's edge is in the arm's reach [m]
 
 
 def _site(sec: Section) -> Site:

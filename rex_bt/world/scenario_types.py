@@ -216,6 +216,16 @@ class Scenario:
     length_unit: str | None = None  # the file's `units:` (lengths are shown in it); None: ft/in
     map_only: tuple[MapRecord, ...] = ()  # records with nothing in the ground (phantoms)
     physics: GroundPhysics = field(default_factory=GroundPhysics)
+    # the danger zone a `person` fault puts someone in: the site's footprint widened by this on
+    # every side, from the surface up (the world's `danger_zone: {margin: ...}`) [m]
+    danger_zone_margin_m: float = 2.0
+
+    @property
+    def danger_zone(self) -> Cuboid:
+        """The danger zone as a box in the site frame (2.5 m high: a person standing in it)."""
+        m, (x0, y0, _), (x1, y1, z1) = self.danger_zone_margin_m, self.site.bounds.lo, \
+            self.site.bounds.hi
+        return Cuboid((x0 - m, y0 - m, z1), (x1 + m, y1 + m, z1 + 2.5))
 
     @property
     def target(self) -> BuriedObject:
