@@ -272,3 +272,31 @@ def test_danger_zone_and_person_show_while_the_perimeter_fault_holds(runs: dict[
     page.wait_for_timeout(100)
     assert not page.evaluate(VISIBLE_JS, "/meshcat/danger/person")
     assert not page.is_visible(".rex-label.danger")
+
+
+def test_a_marker_drawn_once_is_hidden_before_its_time(runs: dict[str, Any],
+                                                       browser: Any) -> None:
+    """The closest approach drawn by one pass only (the Stop run) does not show at t = 0."""
+    path, _, _ = runs["halted"]
+    page = _open(browser, path)
+    page.wait_for_timeout(100)
+    assert not page.evaluate(VISIBLE_JS, "/meshcat/markers/closest")
+    page.evaluate("rexReplay.seek(1e9, false)")
+    page.wait_for_timeout(100)
+    assert page.evaluate(VISIBLE_JS, "/meshcat/markers/closest")
+
+
+def test_the_legend_names_what_shows_now(runs: dict[str, Any], browser: Any) -> None:
+    """At t = 0 the legend has soil and truth only; with a person in the zone, zone and person."""
+    path, _, _ = runs["halted"]
+    page = _open(browser, path)
+    shown = lambda: page.eval_on_selector_all(  # noqa: E731
+        "#rex-legend [data-key]", "els => els.filter(e => !e.hidden).map(e => e.dataset.key)")
+    page.wait_for_timeout(200)
+    assert shown() == ["soil", "truth"]
+    person = page.evaluate("REX_DATA.replay.marks.filter(m => m.kind === 'pause')[0].a")
+    page.evaluate(f"rexReplay.seek({person} + 0.01, false)")
+    page.wait_for_function("!document.querySelector('#rex-legend [data-key=person]').hidden",
+                           timeout=5000)
+    assert {"danger", "person", "target", "trail"} <= set(shown())
+    assert "strike" not in shown()

@@ -62,3 +62,21 @@ class DangerView:
         self.shown = on
         for path in (ZONE_PATH, PERSON_PATH):
             self.sink.visible(path, on, t_s)
+
+
+def legend_paths(nodes: dict[str, str], target: str | None) -> dict[str, list[str]]:
+    """{legend key: meshcat paths that draw it}, from the scene's bookkeeping (`Scene.nodes`)."""
+    out: dict[str, list[str]] = {"soil": ["/meshcat/site/soil"],
+                                 "trail": ["/meshcat/markers/trail"],
+                                 "closest": ["/meshcat/markers/closest"],
+                                 "strike": ["/meshcat/markers/strikes"],
+                                 "danger": [f"/meshcat/{ZONE_PATH}"],
+                                 "person": [f"/meshcat/{PERSON_PATH}"]}
+    kinds = {"operating": "operating", "working": "working", "truth": "truth"}
+    for path, kind in nodes.items():
+        if kind == "belief":
+            key = "target" if target and path.endswith("/" + target) else "obstruction"
+            out.setdefault(key, []).append(f"/meshcat/{path}")
+        elif kind in kinds:
+            out.setdefault(kinds[kind], []).append(f"/meshcat/{path}")
+    return out

@@ -40,9 +40,9 @@ def asset(name: str) -> str:
 
 
 def legend_html() -> str:
-    """The colour key of the scene, from the palette the scene draws with."""
-    return "".join(f'<span><i style="background:#{c:06x}"></i>{html.escape(n)}</span>'
-                   for n, c in palette.LEGEND)
+    """The colour key of the scene, from the palette the scene draws with (one span per key)."""
+    return "".join(f'<span data-key="{k}"><i style="background:#{c:06x}"></i>{html.escape(n)}'
+                   f'</span>' for k, n, c in palette.LEGEND)
 
 
 def _steps_html(steps: list[dict[str, object]]) -> str:

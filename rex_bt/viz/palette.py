@@ -19,10 +19,13 @@ CLOSEST = 0xFF0000  # the primary's closest approach to a true object
 STRIKE = 0xFF2020  # a primary pass that struck a true object
 DANGER = 0xFFD000  # the danger zone while someone is in it (yellow: a warning, not a strike)
 PERSON = 0xFF8000  # a person in the danger zone (high-visibility orange)
-LEGEND = (("soil", SOIL), ("target (believed)", TARGET), ("obstruction (believed)", OBSTRUCTION),
-          ("operating domain", OPERATING), ("working domain", WORKING),
-          ("truth (wireframe)", TRUTH), ("tool trail", TRAIL),
-          ("closest approach / strike", CLOSEST))
+# the legend: key (what the scene draws: `legend_paths`), words, colour
+LEGEND = (("soil", "soil", SOIL), ("target", "target (believed)", TARGET),
+          ("obstruction", "obstruction (believed)", OBSTRUCTION),
+          ("operating", "operating domain", OPERATING), ("working", "working domain", WORKING),
+          ("truth", "truth (wireframe)", TRUTH), ("trail", "tool trail", TRAIL),
+          ("closest", "closest approach", CLOSEST), ("strike", "strike", STRIKE),
+          ("danger", "danger zone", DANGER), ("person", "person", PERSON))
 BACKGROUND_TOP = (0.92, 0.94, 0.98)
 BACKGROUND_BOTTOM = (0.70, 0.74, 0.80)
 

@@ -89,8 +89,9 @@ class RecordSink:
         """{meshcat path: [[animation s, base64 set_object or None], ...]} for replaced objects."""
         out: dict[str, list[Any]] = {}
         for path, versions in self._versions.items():
-            if len(versions) < 2 and versions and versions[0][1] is not None:
-                continue
+            if (len(versions) == 1 and versions[0][1] is not None
+                    and anim_time(versions[0][0]) <= 0.0):
+                continue  # there from the start, as the scene defines it: nothing to swap
             keyed = _last_per_time(sorted(versions, key=lambda k: k[0]), anim_time)
             out[self.vis[path].path.lower()] = [[t, v] for t, v in keyed]
         return out

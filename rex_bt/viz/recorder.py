@@ -109,6 +109,11 @@ class Recorder(SceneListener):
             self.replay.name_strike(result.strike)
         replay = self.replay.as_json(time_map)
         replay["versions"] = self.sink.versions_json(anim)
+        from rex_bt.viz.danger_view import legend_paths
+        from rex_bt.viz.scene import safe_name
+
+        target = self.scene.target_name
+        replay["legend"] = legend_paths(self.scene.nodes, safe_name(target) if target else None)
         replay["series"] = self.series.as_json(lambda t_s, tick: anim((t_s, tick)))
         replay["labels"] = [{"a": round(anim((t_s, -1)), 4), "path": f"/meshcat/{path}",
                              "text": text, "pos": pos}

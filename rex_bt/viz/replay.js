@@ -20,7 +20,7 @@
   const labels = RexLabels.create(viewer, R.labels, $("rex-view"));
   const plots = RexPlots.create($("rex-plots"), R.series, D.duration, (x) => seek(x, false));
   labels.onTop();
-  let a = 0, playing = true, speed = 1, loop = false, last = null, shownA = -1;
+  let a = 0, playing = true, speed = 1, loop = false, last = null, shownA = -1, legendDue = true;
 
   function fmt(t) {  // h:mm:ss, rounded to the second as the listing and the statistics are
     const s = Math.round(Math.max(0, t)), h = Math.floor(s / 3600), m = Math.floor(s / 60) % 60;
@@ -185,6 +185,7 @@
     renderState(a);
     labels.update(a);
     plots.update(a);
+    legendDue = true;
     // ticks counted as the statistics count them: the tick shown is the n-th of `ticks`
     const tick = snap >= 0 ? R.snaps[snap].tick + 1 : 0;
     clock.textContent = fmt(t) + " / " + fmt(D.sim[D.sim.length - 1]) + "  step "
@@ -209,6 +210,10 @@
     render(false);
     if (cam) cam.follow();
     labels.place();
+    if (legendDue) {  // after meshcat has applied the animation's visibility at the new time
+      legendDue = false;
+      requestAnimationFrame(() => RexLabels.legend(viewer, $("rex-legend"), R.legend));
+    }
     requestAnimationFrame(frame);
   }
   slider.addEventListener("input", () => seek(parseFloat(slider.value), false));

@@ -60,5 +60,27 @@ var RexLabels = (function () {
     }
     return {update, place, onTop: () => onTop(viewer)};
   }
-  return {create, onTop};
+  // is anything under one of `paths` drawn (itself and all its parents visible)?
+  function drawn(viewer, paths) {
+    for (const p of paths) {
+      let node;
+      try { node = viewer.scene_tree.find(p.split("/").filter((s) => s)); } catch (e) { continue; }
+      let on = false;
+      if (node && node.object) node.object.traverse((o) => {
+        if (on || !o.geometry) return;
+        let v = true;
+        for (let q = o; q; q = q.parent) v = v && q.visible;
+        on = v;
+      });
+      if (on) return true;
+    }
+    return false;
+  }
+  // the legend names only what the scene shows at this moment
+  function legend(viewer, box, keys) {
+    box.querySelectorAll("[data-key]").forEach((el) => {
+      el.hidden = !drawn(viewer, (keys || {})[el.dataset.key] || []);
+    });
+  }
+  return {create, onTop, drawn, legend};
 })();
