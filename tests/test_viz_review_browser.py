@@ -52,6 +52,7 @@ def runs(tmp_path_factory: pytest.TempPathFactory) -> dict[str, tuple[Path, Any,
                           ("person@300s-400s", "primary_fault@900s", "stop@1500s")),
         "struck": _record(tmp, WORLDS / "strike_unseen_bar.yaml", "struck"),
         "field": _record(tmp, WORLDS / "rex_field.yaml", "field", rules="keyhole"),
+        "ambiguous": _record(tmp, WORLDS / "twin_lines.yaml", "ambiguous"),
     }
 
 
@@ -300,3 +301,19 @@ def test_the_legend_names_what_shows_now(runs: dict[str, Any], browser: Any) -> 
                            timeout=5000)
     assert {"danger", "person", "target", "trail"} <= set(shown())
     assert "strike" not in shown()
+
+
+@pytest.mark.parametrize(("run", "row"), [("struck", "struck"), ("ambiguous", "evidence")])
+def test_new_outcomes_and_their_evidence_show(runs: dict[str, Any], browser: Any, run: str,
+                                             row: str) -> None:
+    """A struck or ambiguous end is named on the timeline and, with its evidence, in the panel."""
+    path, result, _ = runs[run]
+    assert result.outcome == run
+    page = _open(browser, path)
+    page.evaluate("rexReplay.seek(1e9, false)")
+    assert page.text_content("#rex-marks .m.ev.outcome") == run
+    state = page.inner_text("#rex-state")
+    assert f"outcome\n{run} - " in state, state
+    assert f"\n{row}\n" in state, state
+    if run == "struck":
+        assert "tie_bar" in state

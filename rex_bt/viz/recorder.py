@@ -30,6 +30,7 @@ class Recorder(SceneListener):
         self.replay = ReplayData()
         self.series = SeriesData()
         self._marked = False
+        self._evidenced = False
         self._strikes: list[float] = []
 
     def __call__(self, event: Event) -> None:
@@ -107,6 +108,11 @@ class Recorder(SceneListener):
         self.sink.vis.set_animation(self.sink.bake(anim), play=True, repetitions=1)
         if result is not None and result.strike is not None:
             self.replay.name_strike(result.strike)
+        if result is not None and not self._evidenced:
+            from rex_bt.report import format_outcome
+
+            self._evidenced = True
+            self.replay.evidence(format_outcome(result).splitlines()[1:])
         replay = self.replay.as_json(time_map)
         replay["versions"] = self.sink.versions_json(anim)
         from rex_bt.viz.danger_view import legend_paths

@@ -93,7 +93,9 @@
   R.marks.forEach((m) => {
     const b = document.createElement("button");
     b.className = "m ev " + m.kind; b.style.left = pct(m.a); b.title = fmt(m.t) + " " + m.text;
-    b.textContent = m.kind === "tool" ? m.text.split(/-> |: /).pop() : (EV_WORD[m.kind] || m.kind);
+    b.textContent = m.kind === "tool" ? m.text.split(/-> |: /).pop()
+      : m.kind === "outcome" ? (m.outcome || "end") : (EV_WORD[m.kind] || m.kind);
+    if (m.outcome) b.classList.add(m.outcome);
     b.addEventListener("click", () => seek(m.a, false));
     marks.appendChild(b);
   });
@@ -146,6 +148,15 @@
     }
     Object.keys(now).filter((k) => k.startsWith("bb:") && k !== path).forEach((k) =>
       add("blackboard " + k.slice(3), now[k]));
+    if (now.outcome) {  // issue 28's outcomes and what they rest on
+      const kind = now.outcome.split(" - ")[0];
+      rows.push('<dt class="rex-outcome ' + esc(kind) + '">outcome</dt><dd class="rex-outcome '
+        + esc(kind) + '">' + esc(now.outcome) + "</dd>");
+    }
+    if (now.evidence) now.evidence.split("\n").forEach((line) => {
+      const cut = line.indexOf(": ");
+      add(cut > 0 ? line.slice(0, cut) : "evidence", cut > 0 ? line.slice(cut + 2) : line);
+    });
     $("rex-state").innerHTML = rows.join("");
   }
   function esc(s) {

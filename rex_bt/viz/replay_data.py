@@ -91,8 +91,10 @@ class ReplayData:
                           text=tool_change_text(change.from_tool, change.to_tool))
                 self._add(self.state, event, f="tool", v=change.to_tool)
             case OutcomeEvent() as outcome:
-                self._add(self.marks, event, kind="outcome",
+                self._add(self.marks, event, kind="outcome", outcome=str(outcome.outcome),
                           text=f"outcome: {outcome.outcome} - {outcome.reason}")
+                self._add(self.state, event, f="outcome",
+                          v=f"{outcome.outcome} - {outcome.reason}")
             case BlackboardEvent() as write:
                 self._add(self.state, event, f=f"bb:{write.key}", v=value_text(write.value))
             case CommandEvent() as command:
@@ -128,6 +130,14 @@ class ReplayData:
             self._add(self.state, event, f="domain", v=change.name)
         elif change.change == "domain_completed":
             self._add(self.state, event, f="domain", v="(none)")
+
+    def evidence(self, lines: list[str]) -> None:
+        """The result's evidence and strike lines (issue 28), shown from the outcome on."""
+        outcome = next((m for m in self.marks if m.data["kind"] == "outcome"), None)
+        if outcome is not None and lines:
+            self.state.append(_Item(outcome.tick, outcome.t_s, {"f": "evidence",
+                                                                "v": "\n".join(lines)}))
+            self._order = None
 
     def name_strike(self, strike: Any) -> None:
         """Name the struck object on its mark, once the run's result knows it (issue 28)."""
