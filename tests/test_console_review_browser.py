@@ -93,6 +93,18 @@ def test_halt_disables_pacing_and_resume_runs(console: tuple[ConsoleRun, Any]) -
     assert not _state(run)["held"]
 
 
+def test_the_run_so_far_has_a_timeline_and_plots(console: tuple[ConsoleRun, Any]) -> None:
+    """The console shows the marks and the four plots of the run so far; a click looks back."""
+    _, page = console
+    page.wait_for_function("document.querySelectorAll('#marks .m').length >= 1", timeout=20000)
+    keys = page.eval_on_selector_all("#plots .rex-plot", "els => els.map(e => e.dataset.key)")
+    assert keys == ["clearance_m", "gas_ppm", "removed_m3", "tool"]
+    assert "scanner" in page.eval_on_selector_all("#marks .m", "els => els.map(e => e.textContent)")
+    box = page.locator("#plots .rex-plot[data-key='tool'] svg").bounding_box()
+    page.mouse.click(box["x"] + 5, box["y"] + 10)
+    assert page.text_content("#lookback").startswith("at 0:00:")
+
+
 def test_restart_keeps_the_launch_paused(console: tuple[ConsoleRun, Any]) -> None:
     """A console launched with --paused restarts held: nothing ticks until Start."""
     run, page = console

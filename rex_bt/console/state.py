@@ -16,6 +16,8 @@ from rex_bt.run.event_kinds import (
     TreeStatusEvent,
 )
 from rex_bt.run.events import Event
+from rex_bt.viz.replay_data import ReplayData
+from rex_bt.viz.series import SeriesData
 
 # outcomes that leave the next move to a person, and what the page says of each (issue 28)
 DECIDE = {
@@ -50,11 +52,16 @@ class ConsoleState:
         self.feedback: dict[str, str] = {}
         self.stats = ""  # outcome and statistics once the run has ended
         self.decide = ""  # what the outcome leaves to a person (issue 28), or ""
+        # the recording's timeline marks and time series, as far as the run has got
+        self._replay = ReplayData()
+        self._series = SeriesData()
 
     def __call__(self, event: Event) -> None:
         """Take one event."""
         with self._lock:
             self.t_s, self.tick = event.t_s, event.tick
+            self._replay.take(event)
+            self._series.take(event)
             match event.payload:
                 case TreeEvent() as tree:
                     self.tree, self.tip = tree.ascii, tree.tip
@@ -114,4 +121,6 @@ class ConsoleState:
                     "t_s": round(self.t_s, 1), "tick": self.tick, "stop_tick": self.stop_tick,
                     "halt_tick": self.halt_tick, "shape": self.shape, "letters": self.letters,
                     "feedback": dict(self.feedback), "stats": self.stats,
-                    "decide": self.decide}
+                    "decide": self.decide,
+                    "marks": [{"t": round(m.t_s, 2), **m.data} for m in self._replay.marks],
+                    "series": self._series.as_json(lambda t_s, tick: t_s)}

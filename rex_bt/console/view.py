@@ -28,7 +28,7 @@ def console_page(viewer_url: str) -> str:
     """The console's HTML with the viewer's URL and its scripts inline."""
     viz = resources.files("rex_bt.viz")
     scripts = "\n".join(f"<script>{viz.joinpath(name).read_text(encoding='utf-8')}</script>"
-                        for name in ("tree_view.js",))
+                        for name in ("tree_view.js", "plots.js"))
     page = resources.files("rex_bt.console").joinpath("page.html").read_text(encoding="utf-8")
     return (page.replace("{{ viewer_url }}", html.escape(viewer_url, quote=True))
             .replace("{{ scripts }}", scripts))
