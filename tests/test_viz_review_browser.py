@@ -292,7 +292,8 @@ def test_the_legend_names_what_shows_now(runs: dict[str, Any], browser: Any) -> 
     path, _, _ = runs["halted"]
     page = _open(browser, path)
     shown = lambda: page.eval_on_selector_all(  # noqa: E731
-        "#rex-legend [data-key]", "els => els.filter(e => !e.hidden).map(e => e.dataset.key)")
+        "#rex-legend [data-key]",
+        "els => els.filter(e => getComputedStyle(e).display !== 'none').map(e => e.dataset.key)")
     page.wait_for_timeout(200)
     assert shown() == ["soil", "truth"]
     person = page.evaluate("REX_DATA.replay.marks.filter(m => m.kind === 'pause')[0].a")
