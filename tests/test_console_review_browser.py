@@ -9,9 +9,13 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
+import meshcat
+import msgpack
 import pytest
 
 from rex_bt.console.app import ConsoleRun
+from rex_bt.console.view import ConsoleView
+from rex_bt.viz.recording import RecordingWindow
 from tests.safety_fixtures import paper
 
 playwright_sync = pytest.importorskip("playwright.sync_api")
@@ -42,7 +46,8 @@ def _state(run: ConsoleRun) -> dict[str, Any]:
 @pytest.fixture(scope="module")
 def console() -> Iterator[tuple[ConsoleRun, Any]]:
     """One console run launched held (`--paused`) at `--speed 600`, and one page on it."""
-    run = ConsoleRun(paper(), speed=600.0, paused=True)
+    view = ConsoleView(meshcat.Visualizer(window=RecordingWindow()))  # a 3-D view, no server
+    run = ConsoleRun(paper(), speed=600.0, paused=True, listeners=(view,))
     run.start(0)
     with playwright_sync.sync_playwright() as pw:
         browser = pw.chromium.launch(executable_path=str(CHROMIUM), args=ARGS)
@@ -103,6 +108,36 @@ def test_the_run_so_far_has_a_timeline_and_plots(console: tuple[ConsoleRun, Any]
     box = page.locator("#plots .rex-plot[data-key='tool'] svg").bounding_box()
     page.mouse.click(box["x"] + 5, box["y"] + 10)
     assert page.text_content("#lookback").startswith("at 0:00:")
+
+
+def _sent(view: ConsoleView, path: list[str]) -> list[Any]:
+    window = view.vis.window
+    node = window._find(path)
+    out = [msgpack.unpackb(c) for c in node.properties]
+    if node.transform is not None:
+        out.append(msgpack.unpackb(node.transform))
+    return out
+
+
+def test_the_view_has_camera_presets_x_ray_and_a_legend(console: tuple[ConsoleRun, Any]) -> None:
+    """Top moves the scene under a camera above it; x-ray makes the soil see-through; a legend."""
+    run, page = console
+    view = next(v for v in run.listeners if isinstance(v, ConsoleView))
+    page.click("#viewbar [data-camera='top']")
+    page.wait_for_function("document.querySelector('#viewbar .on').dataset.camera === 'top'")
+    page.wait_for_timeout(300)
+    assert view.camera_mode == "top"
+    top = view.camera["presets"]["top"]
+    shift = [c for c in _sent(view, ["meshcat"]) if c["type"] == "set_transform"][-1]["matrix"]
+    assert [round(-v, 4) for v in shift[12:15]] == [round(v, 4) for v in top["target"]]
+    camera = [c for c in _sent(view, ["Cameras", "default", "rotated", "<object>"])
+              if c.get("property") == "position"][-1]["value"]
+    assert camera[1] > 1.0  # above the ground, looking down at the site
+    page.check("#xray")
+    page.wait_for_timeout(300)
+    soil = [c for c in _sent(view, ["meshcat", "site", "soil"]) if c.get("property") == "color"]
+    assert soil and soil[-1]["value"][3] < 1.0
+    assert "soil" in page.text_content("#legend") and "target" in page.text_content("#legend")
 
 
 def test_restart_keeps_the_launch_paused(console: tuple[ConsoleRun, Any]) -> None:

@@ -191,6 +191,26 @@ class _Speed(_Page):
         self.write({"ok": True, "speed": self.console.pacer.speed})
 
 
+class _View(_Page):
+    """The 3-D view's camera preset (?camera=) and soil x-ray (?xray=0|1)."""
+
+    def post(self) -> None:
+        from rex_bt.viz.live_camera import PRESETS
+
+        camera = self.get_query_argument("camera", None)
+        xray = self.get_query_argument("xray", None)
+        if camera is not None and camera not in PRESETS:
+            raise tornado.web.HTTPError(400, "camera: one of %s", ", ".join(PRESETS))
+        if xray not in (None, "0", "1"):
+            raise tornado.web.HTTPError(400, "xray: 0 or 1")
+        views = [v for v in self.console.listeners if callable(getattr(v, "view", None))]
+        if not views:
+            raise tornado.web.HTTPError(409, "this console has no 3-D view")
+        for view in views:
+            getattr(view, "view")(camera, None if xray is None else xray == "1")  # noqa: B009
+        self.write({"ok": True})
+
+
 class _Restart(_Page):
     def post(self) -> None:
         self.console.restart()
@@ -261,7 +281,7 @@ class ConsoleRun:
             (r"/api/stop", _Stop, args), (r"/api/resume", _Resume, args),
             (r"/api/start", _Start, args), (r"/api/pause", _Pause, args),
             (r"/api/tick", _Tick, args), (r"/api/speed", _Speed, args),
-            (r"/api/restart", _Restart, args),
+            (r"/api/restart", _Restart, args), (r"/api/view", _View, args),
             (r"/download/(log|recording)", _Download, args),
             (r"/favicon.ico", _Favicon, args),
         ])

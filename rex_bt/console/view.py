@@ -22,6 +22,8 @@ import numpy.typing as npt
 from rex_bt.run.event_kinds import MotionEvent
 from rex_bt.viz.listener import SceneListener
 from rex_bt.viz.live import FRAME_S, LiveSink
+from rex_bt.viz.live_camera import live_preset, live_xray
+from rex_bt.viz.page import legend_html
 
 
 def console_page(viewer_url: str) -> str:
@@ -31,15 +33,16 @@ def console_page(viewer_url: str) -> str:
                         for name in ("tree_view.js", "plots.js"))
     page = resources.files("rex_bt.console").joinpath("page.html").read_text(encoding="utf-8")
     return (page.replace("{{ viewer_url }}", html.escape(viewer_url, quote=True))
-            .replace("{{ scripts }}", scripts))
+            .replace("{{ scripts }}", scripts).replace("{{ legend }}", legend_html()))
 
 
 class LockedSink(LiveSink):
-    """A live sink whose every drawing call holds `lock`."""
+    """A live sink whose every drawing call holds `lock`; soil re-sent keeps the x-ray."""
 
     def __init__(self, vis: meshcat.Visualizer, lock: threading.RLock) -> None:
         super().__init__(vis)
         self.lock = lock
+        self.xray = False
 
     def define(self, path: str, geometry: g.Geometry | g.Object,
                material: g.Material | None, t_s: float) -> None:
@@ -52,6 +55,8 @@ class LockedSink(LiveSink):
         """Overwrite the object now."""
         with self.lock:
             super().replace(path, geometry, material, t_s)
+            if self.xray and path.startswith("site/soil"):
+                live_xray(self.vis, True)  # a re-sent column comes with its opaque material
 
     def pose(self, path: str, matrix: npt.NDArray[np.float64], t_s: float, *,
              hold: bool = True) -> None:
@@ -73,11 +78,23 @@ class ConsoleView(SceneListener):
         self._lock = threading.RLock()  # replace() calls define()
         super().__init__(LockedSink(vis, self._lock))
         self.speed_of: Callable[[], float] = lambda: 60.0
+        self.camera_mode = "live"
         self._pending: MotionEvent | None = None
         self._wake = threading.Condition()
         self._closed = False
         self._thread = threading.Thread(target=self._animate, daemon=True, name="console-arm")
         self._thread.start()
+
+    def view(self, camera: str | None = None, xray: bool | None = None) -> None:
+        """The operator's camera preset (`PRESETS`) and soil x-ray, as the recording has them."""
+        sink = self.scene.sink
+        with self._lock:
+            if camera is not None and self.camera:
+                live_preset(self.vis, self.camera["presets"], camera, self.camera.get("floor_z"))
+                self.camera_mode = camera
+            if xray is not None and isinstance(sink, LockedSink):
+                sink.xray = xray
+                live_xray(self.vis, xray)
 
     def reset(self) -> None:
         """Clear the scene for a new run (the next `attach` draws it again)."""
