@@ -105,8 +105,11 @@ def test_the_run_so_far_has_a_timeline_and_plots(console: tuple[ConsoleRun, Any]
     keys = page.eval_on_selector_all("#plots .rex-plot", "els => els.map(e => e.dataset.key)")
     assert keys == ["clearance_m", "gas_ppm", "removed_m3", "tool"]
     assert "scanner" in page.eval_on_selector_all("#marks .m", "els => els.map(e => e.textContent)")
-    box = page.locator("#plots .rex-plot[data-key='tool'] svg").bounding_box()
-    page.mouse.click(box["x"] + 5, box["y"] + 10)
+    page.evaluate("""() => {  // in one turn: the plots are redrawn as the run goes on
+      const svg = document.querySelector("#plots .rex-plot[data-key='tool'] svg");
+      const r = svg.getBoundingClientRect();
+      svg.dispatchEvent(new MouseEvent("click", {clientX: r.left + 2, clientY: r.top + 10,
+                                                 bubbles: true})); }""")
     assert page.text_content("#lookback").startswith("at 0:00:")
 
 
