@@ -30,7 +30,7 @@ from typing import Any
 REPO = Path(__file__).resolve().parents[1]
 RECORD = Path(__file__).with_name("golden") / "paper1985_volume.log.jsonl.gz"
 # The sha256 of the record (header version blanked), on the machine that wrote it
-RECORD_SHA256 = "2f7aaee7389bb3200601aafc2123604a54598c27c6119ef10b68a75e852a0a34"
+RECORD_SHA256 = "f7536a33ad79b9c9b257ee8616fd9eba6f20a5f2a6d4946cb8199000026b42e8"
 FLOAT_TOL = 1e-4  # machine-dependent last digits of IK and BLAS sums, after the log's rounding
 
 

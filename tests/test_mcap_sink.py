@@ -217,7 +217,8 @@ def test_a_resumed_run_records_the_saved_motions_too(tmp_path: Path) -> None:
     saved = [e for e in log.events if e.kind == "resume"]
     assert saved and motions[0].t0_s < saved[0].t_s  # some motions came from the saved run
     samples = sum(len(m.motion.times_s) for m in motions)
-    halts = sum(isinstance(e.payload, HaltEvent) and e.payload.arm_q is not None for e in log.events)
+    halts = sum(isinstance(e.payload, HaltEvent) and e.payload.arm_q is not None
+                for e in log.events)
     frames = [m for m in decode_mcap(mcap) if m.topic == "/tf"]
     # the stowed arm at 0, each sample, each halted command's arm, where the saved run left it
     assert len(frames) == 1 + samples + halts + 1

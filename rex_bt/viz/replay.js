@@ -7,15 +7,20 @@
   const an = viewer.animator;
   an.pause();
   if (an.folder && an.folder.domElement) an.folder.domElement.style.display = "none";
+  // meshcat's "Open Controls" bar would cover the top of the view (our bar has the controls)
+  if (viewer.gui && viewer.gui.domElement) viewer.gui.domElement.style.display = "none";
   const $ = (id) => document.getElementById(id);
   const slider = $("rex-slider"), clock = $("rex-clock"), play = $("rex-play");
   const stepsEls = Array.from(document.querySelectorAll(".rex-step"));
   const eventEls = Array.from(document.querySelectorAll(".rex-event"));
   const tree = RexTree.create($("rex-tree"), R.shape,
-    {collapse: (n) => /fallback$/.test(n.name), fitWidth: true});
+    {onSelect: (n) => RexNodeInfo.show($("rex-node-info"), n, R, D.blackboard, fmt, seek)});
   slider.max = D.duration;
   const cam = RexCamera.install(viewer, D.camera, $("rex-cameras"));
-  let a = 0, playing = true, speed = 1, loop = false, last = null, shownA = -1;
+  const labels = RexLabels.create(viewer, R.labels, $("rex-view"));
+  const plots = RexPlots.create($("rex-plots"), R.series, D.duration, (x) => seek(x, false));
+  labels.onTop();
+  let a = 0, playing = true, speed = 1, loop = false, last = null, shownA = -1, legendDue = true;
 
   function fmt(t) {  // h:mm:ss, rounded to the second as the listing and the statistics are
     const s = Math.round(Math.max(0, t)), h = Math.floor(s / 3600), m = Math.floor(s / 60) % 60;
@@ -55,17 +60,17 @@
     let swapped = false;
     for (const path in versions) {
       const list = versions[path];
-      let i = lastAt(versionTimes[path], x);
-      if (i < 0) i = 0;
+      const i = lastAt(versionTimes[path], x);  // -1: before its first version, nothing shows
       if (shownVersion[path] === i) continue;
       shownVersion[path] = i;
       swapped = true;
-      const b64 = list[i][1];
+      const b64 = i >= 0 ? list[i][1] : null;
       if (b64 !== null) viewer.handle_command_bytearray(bytesOf(b64));
       viewer.handle_command({type: "set_property", path: path, property: "visible",
         value: b64 !== null});
     }
     if (swapped && xrayBox.checked) RexCamera.xray(viewer, true, D.camera.xray || 0.45);
+    if (swapped) labels.onTop();
   }
   xrayBox.addEventListener("change", () => RexCamera.xray(viewer, xrayBox.checked,
     D.camera.xray || 0.45));
@@ -83,13 +88,39 @@
     b.addEventListener("click", () => seek(x, false));
     marks.appendChild(b);
   });
+  const EV_WORD = {halt: "halt", pause: "pause", fault: "fault", clear: "clear", resume: "resume",
+    tool: "tool", outcome: "end", strike: "STRIKE"};
   R.marks.forEach((m) => {
     const b = document.createElement("button");
     b.className = "m ev " + m.kind; b.style.left = pct(m.a); b.title = fmt(m.t) + " " + m.text;
+    b.textContent = m.kind === "tool" ? m.text.split(/-> |: /).pop()
+      : m.kind === "outcome" ? (m.outcome || "end") : (EV_WORD[m.kind] || m.kind);
+    if (m.outcome) b.classList.add(m.outcome);
     b.addEventListener("click", () => seek(m.a, false));
     marks.appendChild(b);
   });
   const stepMarks = Array.from(marks.querySelectorAll(".m.step"));
+  // labels that would overlap go to the next row (steps 1-3 at t = 0; events close together)
+  function stack() {
+    const rowH = 13;
+    function rows(els, top) {
+      const ends = [];
+      els.forEach((el) => {
+        el.style.top = top + "px";
+        const left = el.offsetLeft - (el.classList.contains("ev") ? el.offsetWidth / 2 : 0);
+        let r = ends.findIndex((end) => end < left - 2);
+        if (r < 0) { r = ends.length; ends.push(0); }
+        ends[r] = left + el.offsetWidth;
+        el.style.top = (top + r * rowH) + "px";
+      });
+      return Math.max(1, ends.length) * rowH;
+    }
+    const stepH = rows(stepMarks, 0);
+    const evH = rows(Array.from(marks.querySelectorAll(".m.ev")), stepH + 1);
+    marks.style.height = (stepH + evH + 2) + "px";
+  }
+  stack();
+  window.addEventListener("resize", stack);
   stepsEls.forEach((el, i) => el.addEventListener("click", () => seek(R.step_a[i], false)));
   eventEls.forEach((el, i) => el.addEventListener("click", () => seek(markA[i], false)));
 
@@ -117,6 +148,15 @@
     }
     Object.keys(now).filter((k) => k.startsWith("bb:") && k !== path).forEach((k) =>
       add("blackboard " + k.slice(3), now[k]));
+    if (now.outcome) {  // issue 28's outcomes and what they rest on
+      const kind = now.outcome.split(" - ")[0];
+      rows.push('<dt class="rex-outcome ' + esc(kind) + '">outcome</dt><dd class="rex-outcome '
+        + esc(kind) + '">' + esc(now.outcome) + "</dd>");
+    }
+    if (now.evidence) now.evidence.split("\n").forEach((line) => {
+      const cut = line.indexOf(": ");
+      add(cut > 0 ? line.slice(0, cut) : "evidence", cut > 0 ? line.slice(cut + 2) : line);
+    });
     $("rex-state").innerHTML = rows.join("");
   }
   function esc(s) {
@@ -154,9 +194,14 @@
       el.classList.toggle("future", markA[i] > a + 1e-6);
     });
     renderState(a);
-    const tick = snap >= 0 ? R.snaps[snap].tick : 0;
+    labels.update(a);
+    plots.update(a);
+    legendDue = true;
+    // ticks counted as the statistics count them: the tick shown is the n-th of `ticks`
+    const tick = snap >= 0 ? R.snaps[snap].tick + 1 : 0;
     clock.textContent = fmt(t) + " / " + fmt(D.sim[D.sim.length - 1]) + "  step "
-      + (step >= 0 ? D.steps[step].n : "-") + " of " + D.steps.length + "  tick " + tick;
+      + (step >= 0 ? D.steps[step].n : "-") + " of " + D.steps.length + "  tick " + tick
+      + " of " + R.ticks;
     if (document.activeElement !== slider) slider.value = a;
     play.textContent = playing ? "\u275a\u275a pause" : "\u25b6 play";
   }
@@ -175,6 +220,11 @@
     last = now;
     render(false);
     if (cam) cam.follow();
+    labels.place();
+    if (legendDue) {  // after meshcat has applied the animation's visibility at the new time
+      legendDue = false;
+      requestAnimationFrame(() => RexLabels.legend(viewer, $("rex-legend"), R.legend));
+    }
     requestAnimationFrame(frame);
   }
   slider.addEventListener("input", () => seek(parseFloat(slider.value), false));
