@@ -44,7 +44,8 @@ T = TypeVar("T")
 
 SHIPPED = ("paper1985", "modern_18in", "improved", "keyhole")  # shipped rulebooks, by name
 PLANNERS = ("paper1985", "keyhole")  # which planning knowledge a rulebook's `planner:` picks
-_SECTION = {"rex_section": True}  # marks a Rulebook field as a YAML section of the same name
+_SECTION_KEY = "rex_section"
+_SECTION = {_SECTION_KEY: True}  # marks a Rulebook field as a YAML section of the same name
 
 
 @dataclass(frozen=True)
@@ -76,7 +77,7 @@ class Rulebook:
 
 def _section_fields() -> tuple[Any, ...]:
     """The Rulebook's section fields, required ones first (the order a file is checked in)."""
-    sections = [f for f in fields(Rulebook) if f.metadata.get("rex_section")]
+    sections = [f for f in fields(Rulebook) if f.metadata.get(_SECTION_KEY)]
     return tuple(sorted(sections, key=lambda f: not is_required(f)))
 
 
