@@ -62,10 +62,21 @@ def test_a_field_declared_without_rule_is_no_rule() -> None:
 @pytest.mark.parametrize(("kind", "value"), [
     ("length", 0.1524), ("corners", ("along_target", "origin")), ("bool", True),
     ("int", 7), ("number", 1000.0), ("fraction", 0.01), ("density", 0.0),
-    ("action", "secondary"),
+    ("choice", "vacuum"),
 ])
 def test_what_is_written_back_reads_back_the_same(kind: str, value: object) -> None:
     """Every kind written as a metres file writes it is read back to the same value."""
-    spec = RuleSpec("x", kind, "", *{"length": (0.0, 100.0), "int": (0, 100),
-                                     "number": (0.0, 1e6)}.get(kind, (0.0, 1.0)))
+    choices = ("air_knife", "vacuum") if kind == "choice" else ()
+    spec = rule("x", kind, choices=choices)["rex_rule"]
     assert check_value(DOC, "s.x", written_value(value, spec), spec, "m") == value
+
+
+def test_a_choice_names_what_it_expects_and_its_values() -> None:
+    """A choice declared with its values refuses any other in one line listing them."""
+    spec = rule("tool", "choice", choices=("air_knife", "vacuum"), what="a gentle tool, ")
+    with pytest.raises(RulebookError) as err:
+        check_value(DOC, "probe.tool", "auger", spec["rex_rule"], "m")
+    assert str(err.value).endswith(
+        "probe.tool: expected a gentle tool, one of air_knife, vacuum, found the string 'auger'")
+    with pytest.raises(ValueError, match="choices are for the kind 'choice'"):
+        rule("tool", "choice")

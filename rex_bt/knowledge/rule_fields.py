@@ -18,7 +18,6 @@ from rex_bt.world.schema_check import Doc, describe_value
 from rex_bt.world.units import LENGTH_UNITS_M, UnitError, parse_length
 
 CORNERS = ("origin", "along_target")
-HEALTH_ACTIONS = ("continue", "secondary", "stop")  # what follows a tool's fault (issue 6)
 
 # The default range of every kind of number (lengths in metres): a rulebook length beyond 100 m,
 # a scan count beyond 100 or a gas alarm above 1e6 ppm (all gas) is a typo, not a rule. NaN and
@@ -28,7 +27,7 @@ RANGES: dict[str, tuple[float, float]] = {
     "density": (0.0, 100.0),
 }
 UNITS = {"length": "m", "density": "per m2", "fraction": "1", "int": "count"}  # by kind
-KINDS = ("length", "int", "number", "fraction", "density", "bool", "action", "corners")
+KINDS = ("length", "int", "number", "fraction", "density", "bool", "choice", "corners")
 _KEY = "rex_rule"  # the dataclass field metadata key that holds a RuleSpec
 
 
@@ -41,10 +40,13 @@ class RuleSpec:
     unit: str  # what the value is measured in ("" for a choice or a flag)
     lo: float
     hi: float
+    choices: tuple[str, ...] = ()  # a choice's values
+    what: str = ""  # a choice's expected text before "one of ..." ("a tool, ")
 
 
 def rule(key: str, kind: str, *, unit: str | None = None, lo: float | None = None,
-         hi: float | None = None) -> Mapping[str, RuleSpec]:
+         hi: float | None = None, choices: tuple[str, ...] = (),
+         what: str = "") -> Mapping[str, RuleSpec]:
     """Dataclass field metadata declaring a rule: `field(default=..., metadata=rule(...))`.
 
     Args:
@@ -53,18 +55,24 @@ def rule(key: str, kind: str, *, unit: str | None = None, lo: float | None = Non
         unit: what the value is measured in; None takes the kind's (`UNITS`).
         lo: the lowest value allowed; None takes the kind's (`RANGES`).
         hi: the highest value allowed; None takes the kind's.
+        choices: the values a `choice` may take (required for that kind only).
+        what: a choice's expected text before "one of ...", e.g. "a tool, ".
 
     Returns:
         The metadata mapping for `dataclasses.field`.
 
     Raises:
-        ValueError: an unknown kind (a declaration's typo, found at import).
+        ValueError: an unknown kind, or a choice without choices (a declaration's typo, found
+            at import).
     """
     if kind not in KINDS:
         raise ValueError(f"rule {key!r}: unknown kind {kind!r}, expected one of {KINDS}")
+    if (kind == "choice") != bool(choices):
+        raise ValueError(f"rule {key!r}: choices are for the kind 'choice' and it needs them")
     low, high = RANGES.get(kind, (0.0, math.inf))
     return {_KEY: RuleSpec(key, kind, UNITS.get(kind, "") if unit is None else unit,
-                           low if lo is None else lo, high if hi is None else hi)}
+                           low if lo is None else lo, high if hi is None else hi,
+                           tuple(choices), what)}
 
 
 def spec_of(field: dataclasses.Field[Any]) -> RuleSpec:
@@ -118,9 +126,9 @@ def check_value(doc: Doc, field: str, raw: object, spec: RuleSpec, unit: str) ->
         if number is None or not math.isfinite(number) or not lo <= number <= hi:
             raise error(doc, field, f"a finite number from {lo:g} to {hi:g} per m2", found)
         return float(number)
-    if kind == "action":
-        if raw not in HEALTH_ACTIONS:
-            raise error(doc, field, f"one of {', '.join(HEALTH_ACTIONS)}", found)
+    if kind == "choice":
+        if not isinstance(raw, str) or raw not in spec.choices:
+            raise error(doc, field, f"{spec.what}one of {', '.join(spec.choices)}", found)
         return raw
     if kind == "int":
         if isinstance(raw, bool) or not isinstance(raw, int) or not lo <= raw <= hi:

@@ -10,9 +10,17 @@ Lengths are in metres, whatever unit the file is written in.
 from __future__ import annotations
 
 import sys
+from collections.abc import Mapping
 from dataclasses import dataclass, field, is_dataclass
 
-from rex_bt.knowledge.rule_fields import rule
+from rex_bt.knowledge.rule_fields import RuleSpec, rule
+
+HEALTH_ACTIONS = ("continue", "secondary", "stop")  # what follows a tool's fault (issue 6)
+
+
+def _action(key: str) -> Mapping[str, RuleSpec]:
+    """A health rule: what follows the fault of the tool `key` names."""
+    return rule(key, "choice", choices=HEALTH_ACTIONS)
 
 
 @dataclass(frozen=True)
@@ -72,12 +80,12 @@ class HealthRules:
     gas_alarm_ppm: float = field(default=1000.0, metadata=rule("gas_alarm_ppm", "number",
                                                                unit="ppm"))
     on_scanner_sensor_fault: str = field(default="continue",  # scan with the other sensors
-                                         metadata=rule("scanner_sensor", "action"))
-    on_scanner_fault: str = field(default="stop", metadata=rule("scanner", "action"))
+                                         metadata=_action("scanner_sensor"))
+    on_scanner_fault: str = field(default="stop", metadata=_action("scanner"))
     on_primary_fault: str = field(default="secondary",  # the air knife alone, more slowly
-                                  metadata=rule("primary", "action"))
+                                  metadata=_action("primary"))
     on_secondary_fault: str = field(default="stop",  # work is left near an object
-                                    metadata=rule("secondary", "action"))
+                                    metadata=_action("secondary"))
 
 
 @dataclass(frozen=True)

@@ -12,7 +12,6 @@ from typing import Any, TypeVar, get_type_hints
 from rex_bt.errors import RulebookError, WorldFileError
 from rex_bt.knowledge.rule_fields import (
     CORNERS,
-    HEALTH_ACTIONS,
     check_value,
     error,
     is_required,
@@ -20,6 +19,7 @@ from rex_bt.knowledge.rule_fields import (
     written_value,
 )
 from rex_bt.knowledge.rule_sections import (
+    HEALTH_ACTIONS,
     CornerRules,
     HealthRules,
     IdentityRules,
