@@ -1,10 +1,15 @@
 """The rulebook's sections, one frozen dataclass per YAML section, each rule declared once.
 
 A field without a default is required in every rulebook (and so is its section); a field with
-one may be left out. To add a rule: one field here, `name: type = field(default=...,
-metadata=rule("yaml_key", "kind"))`, then its key in the YAML files that set it. The loader,
-the checks (kind and range), the error messages and the saved run's write-back follow.
-Lengths are in metres, whatever unit the file is written in.
+one may be left out. Lengths are in metres, whatever unit the file is written in.
+
+To add a rule: one field in its section, `name_m: float = field(default=0.0,
+metadata=rule("yaml_key", "length"))` (kinds and default ranges: `rule_fields.KINDS`, `RANGES`;
+narrow with `lo=`/`hi=`, list a choice's values with `choices=`), then its key in the YAML
+files that set it; its consumer reads `rules.<section>.name_m`. The loader, the checks, the
+one-line errors and the saved run's write-back (`rulebook_document`) follow from the field.
+To add a section: a frozen dataclass here and one `Rulebook` field named as its YAML section,
+`field(default_factory=NewRules, metadata=_SECTION)`; the state allow-list follows.
 """
 
 from __future__ import annotations

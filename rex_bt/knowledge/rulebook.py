@@ -1,4 +1,8 @@
-"""Rulebooks: every threshold and choice of the knowledge, loaded from YAML (`--rules FILE`)."""
+"""Rulebooks: every threshold and choice of the knowledge, loaded from YAML (`--rules FILE`).
+
+The rules are declared in `rule_sections` (one field each); this module reads, checks and
+writes back a rulebook from those declarations alone, and `load_rulebook` is its one loader.
+"""
 
 from __future__ import annotations
 
