@@ -1,18 +1,31 @@
 """The rulebook's sections, one frozen dataclass per YAML section, each rule declared once.
 
 A field without a default is required in every rulebook (and so is its section); a field with
-one may be left out. To add a rule: one field here, `name: type = field(default=...,
-metadata=rule("yaml_key", "kind"))`, then its key in the YAML files that set it. The loader,
-the checks (kind and range), the error messages and the saved run's write-back follow.
-Lengths are in metres, whatever unit the file is written in.
+one may be left out. Lengths are in metres, whatever unit the file is written in.
+
+To add a rule: one field in its section, `name_m: float = field(default=0.0,
+metadata=rule("yaml_key", "length"))` (kinds and default ranges: `rule_fields.KINDS`, `RANGES`;
+narrow with `lo=`/`hi=`, list a choice's values with `choices=`), then its key in the YAML
+files that set it; its consumer reads `rules.<section>.name_m`. The loader, the checks, the
+one-line errors and the saved run's write-back (`rulebook_document`) follow from the field.
+To add a section: a frozen dataclass here and one `Rulebook` field named as its YAML section,
+`field(default_factory=NewRules, metadata=_SECTION)`; the state allow-list follows.
 """
 
 from __future__ import annotations
 
 import sys
+from collections.abc import Mapping
 from dataclasses import dataclass, field, is_dataclass
 
-from rex_bt.knowledge.rule_fields import rule
+from rex_bt.knowledge.rule_fields import RuleSpec, rule
+
+HEALTH_ACTIONS = ("continue", "secondary", "stop")  # what follows a tool's fault (issue 6)
+
+
+def _action(key: str) -> Mapping[str, RuleSpec]:
+    """A health rule: what follows the fault of the tool `key` names."""
+    return rule(key, "choice", choices=HEALTH_ACTIONS)
 
 
 @dataclass(frozen=True)
@@ -72,12 +85,12 @@ class HealthRules:
     gas_alarm_ppm: float = field(default=1000.0, metadata=rule("gas_alarm_ppm", "number",
                                                                unit="ppm"))
     on_scanner_sensor_fault: str = field(default="continue",  # scan with the other sensors
-                                         metadata=rule("scanner_sensor", "action"))
-    on_scanner_fault: str = field(default="stop", metadata=rule("scanner", "action"))
+                                         metadata=_action("scanner_sensor"))
+    on_scanner_fault: str = field(default="stop", metadata=_action("scanner"))
     on_primary_fault: str = field(default="secondary",  # the air knife alone, more slowly
-                                  metadata=rule("primary", "action"))
+                                  metadata=_action("primary"))
     on_secondary_fault: str = field(default="stop",  # work is left near an object
-                                    metadata=rule("secondary", "action"))
+                                    metadata=_action("secondary"))
 
 
 @dataclass(frozen=True)

@@ -1,4 +1,8 @@
-"""Rulebooks: every threshold and choice of the knowledge, loaded from YAML (`--rules FILE`)."""
+"""Rulebooks: every threshold and choice of the knowledge, loaded from YAML (`--rules FILE`).
+
+The rules are declared in `rule_sections` (one field each); this module reads, checks and
+writes back a rulebook from those declarations alone, and `load_rulebook` is its one loader.
+"""
 
 from __future__ import annotations
 
@@ -12,7 +16,6 @@ from typing import Any, TypeVar, get_type_hints
 from rex_bt.errors import RulebookError, WorldFileError
 from rex_bt.knowledge.rule_fields import (
     CORNERS,
-    HEALTH_ACTIONS,
     check_value,
     error,
     is_required,
@@ -20,6 +23,7 @@ from rex_bt.knowledge.rule_fields import (
     written_value,
 )
 from rex_bt.knowledge.rule_sections import (
+    HEALTH_ACTIONS,
     CornerRules,
     HealthRules,
     IdentityRules,
@@ -44,7 +48,8 @@ T = TypeVar("T")
 
 SHIPPED = ("paper1985", "modern_18in", "improved", "keyhole")  # shipped rulebooks, by name
 PLANNERS = ("paper1985", "keyhole")  # which planning knowledge a rulebook's `planner:` picks
-_SECTION = {"rex_section": True}  # marks a Rulebook field as a YAML section of the same name
+_SECTION_KEY = "rex_section"
+_SECTION = {_SECTION_KEY: True}  # marks a Rulebook field as a YAML section of the same name
 
 
 @dataclass(frozen=True)
@@ -76,7 +81,7 @@ class Rulebook:
 
 def _section_fields() -> tuple[Any, ...]:
     """The Rulebook's section fields, required ones first (the order a file is checked in)."""
-    sections = [f for f in fields(Rulebook) if f.metadata.get("rex_section")]
+    sections = [f for f in fields(Rulebook) if f.metadata.get(_SECTION_KEY)]
     return tuple(sorted(sections, key=lambda f: not is_required(f)))
 
 
