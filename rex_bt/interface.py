@@ -10,15 +10,17 @@ from dataclasses import dataclass
 from typing import Literal, Protocol
 
 from rex_bt.world.geometry import Cuboid
+from robot.tools import registry
+from robot.tools.registry import ToolName
 
-ToolName = Literal["scanner", "primary", "secondary"]
 Heading = Literal["down", "+x", "-x", "+y", "-y"]
 # the axis each heading advances along (0 x, 1 y, 2 z)
 HEADING_AXIS: dict[Heading, int] = {"down": 2, "+x": 0, "-x": 0, "+y": 1, "-y": 1}
-FAULT_OF_TOOL: dict[ToolName, str] = {  # the fault kind (world file, `--fault`) failing each tool
-    "scanner": "scanner_fault",  # a detail names one sensor; none fails the whole scanner
-    "primary": "primary_fault", "secondary": "secondary_fault"}
-DESTRUCTIVE_TOOLS: frozenset[str] = frozenset({"primary"})  # tools that damage what they touch
+# The tools, from their registry (robot.tools.registry): the fault kind (world file, `--fault`)
+# failing each (the scanner's detail names one sensor; none fails the whole scanner), and the
+# tools that damage what they touch.
+FAULT_OF_TOOL: dict[str, str] = dict(registry.FAULT_OF_TOOL)
+DESTRUCTIVE_TOOLS: frozenset[str] = registry.DESTRUCTIVE
 
 
 @dataclass(frozen=True)

@@ -22,11 +22,11 @@ from robot.clearance import Box
 from robot.model import RexArm, TruckPlacement
 from robot.motion import MotionFailure, MotionPlan, ToolTarget, limits_of, plan_motion
 from robot.spacing import even_steps
-from robot.tools import primary, scanner, secondary
 from robot.tools.passes import PassPlan
+from robot.tools.planners import local_planner
+from robot.tools.registry import NON_DESTRUCTIVE_EXCAVATORS
 from robot.trajectory import JointTrajectory, plan_segments
 
-_PLANNERS = {"scanner": scanner, "primary": primary, "secondary": secondary}
 MOTION_SAMPLES_PER_S = 2.0  # how densely motions are recorded for a viewer [1/s]
 STOW_LIFT_Z_M = 0.3  # the tool rises to this height above the ground before stowing [m]
 
@@ -111,8 +111,7 @@ class Machine:
         self.site_box = to_box(scenario.site.bounds, "site")
         self.tool_change_s = scenario.tools.tool_change_s
         self.sweep_speed_m_s = scenario.tools.scanner.sweep_speed_m_s
-        self.rates = {"primary": scenario.tools.primary.rate_m3_s,
-                      "secondary": scenario.tools.secondary.rate_m3_s}
+        self.rates = {name: spec.rate_m3_s for name, spec in scenario.tools.excavators().items()}
         self.q = np.array(self.arm.q_stow, dtype=float)
         self.blend_waypoints = blend_waypoints  # passes go through their waypoints moving
         self.tool: ToolName | None = None
@@ -167,7 +166,7 @@ class Machine:
             the heading really worked and the arm's configuration at the end), or `Unworkable`
             with why not (unreachable, clearance, joint limit).
         """
-        planner = _PLANNERS[tool]
+        planner = local_planner(tool)
         boxes = [to_box(c, n, tol) for n, c, tol in obstacles]
         free = [to_box(c) for c in free_space]
         self.free_space = free
@@ -179,7 +178,8 @@ class Machine:
                 plans = [PassPlan(p.swept, tuple(replace(t, axis=lean_axis) for t in p.targets))
                          for p in plans]
             result = self._time_passes(tool, plans, boxes, free, heading)
-        if isinstance(result, Unworkable) and tool == "secondary" and heading != "down":
+        lance = tool in NON_DESTRUCTIVE_EXCAVATORS  # a non-destructive lance may plunge instead
+        if isinstance(result, Unworkable) and lance and heading != "down":
             self._no_fit.add(pocket)  # the same pocket will not fit the lance next time either
             plunged = [
                 p for piece in _slices(volume, heading, element_m[2])

@@ -1,6 +1,6 @@
 """The REX arm: URDF -> Pinocchio model + collision geometry, placed on the truck in the site frame.
 
-One URDF carries the three tools as fixed children of the flange; `RexArm` treats only the
+One URDF carries every registered tool as fixed children of the flange; `RexArm` treats only the
 mounted tool's geometry as real (the others are in the rack), so a tool change is a name swap
 plus the tool change time the world file gives. Joint order: slew, boom_lift, stick_fold,
 telescope_extend, wrist_pitch, wrist_yaw, tool_roll.
@@ -21,6 +21,7 @@ import pinocchio as pin
 from robot.arm_context import ArmContext
 from robot.boxes import Lru
 from robot.errors import FrameNotFound, ShapeError, UnknownTool, UrdfError
+from robot.tools.registry import LINKS, TOOLS
 
 _HERE = Path(__file__).resolve().parent
 # the repository's urdf/ (a checkout or an editable install), else the copy a wheel carries
@@ -32,7 +33,7 @@ URDF_PATH: Final = next(
 # RexArm.load's built models by (URDF text, the placement's reprs: what the XML is given)
 _BUILT: Final[Lru[tuple[bytes, str], tuple[pin.Model, pin.GeometryModel]]] = Lru(8)
 _BUILT_LOCK: Final = threading.Lock()  # the console and Dask's threads may load arms at once
-TOOL_NAMES: Final = ("scanner", "primary", "secondary")
+TOOL_NAMES: Final = tuple(TOOLS)  # every registered tool (robot.tools.registry)
 HEADINGS: Final[dict[str, tuple[float, float, float]]] = {
     "down": (0.0, 0.0, -1.0),
     "+x": (1.0, 0.0, 0.0),
@@ -44,11 +45,7 @@ HEADINGS: Final[dict[str, tuple[float, float, float]]] = {
 ACCEL_PER_VEL: Final = 1.0  # max acceleration = velocity limit * this [1/s]
 JERK_PER_ACCEL: Final = 4.0  # max jerk = acceleration limit * this [1/s]
 # Geometry of each tool: the shank (must stay in free space) and the cutting zone (may cut soil).
-TOOL_LINKS: Final[dict[str, tuple[tuple[str, ...], tuple[str, ...]]]] = {
-    "scanner": (("scanner", "scanner_head"), ()),
-    "primary": (("primary",), ("primary_cutter",)),
-    "secondary": (("secondary",), ("secondary_cutter",)),
-}
+TOOL_LINKS: Final[dict[str, tuple[tuple[str, ...], tuple[str, ...]]]] = LINKS
 ARM_LINKS: Final = (
     "turret",
     "boom",

@@ -26,7 +26,7 @@ def test_each_working_activity_has_its_object_and_tool() -> None:
     """scan, primary and secondary each map to an object of that name planning its own tool."""
     assert sorted(ACTIVITIES) == ["primary", "scan", "secondary"]
     for name, work in ACTIVITIES.items():
-        assert work.name == name and work.planned_tool == TOOL_OF[name]
+        assert work.name == name and work.default_tool == TOOL_OF[name]
 
 
 @pytest.mark.parametrize("leaf", GENERIC_LEAVES)

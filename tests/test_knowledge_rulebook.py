@@ -86,6 +86,8 @@ def test_a_length_with_its_own_unit_wins_over_the_files() -> None:
         ("health", "gas_alarm_ppm", True),
         ("health", "gas_alarm_ppm", "high"),
         ("health", "primary", "panic"),
+        ("keyhole", "non_destructive_tool", "primary"),  # the auger harms what it touches
+        ("keyhole", "non_destructive_tool", "drill"),
     ],
 )
 def test_a_bad_value_is_refused_naming_its_field(section: str, key: str, value: object) -> None:
@@ -164,3 +166,11 @@ def test_bare_numbers_are_inches_when_the_file_names_no_unit() -> None:
     doc = _paper_doc()
     doc.pop("units")
     assert _parse(doc).top_slice_min_depth_m == 18 * IN_M
+
+
+def test_the_non_destructive_tool_defaults_to_the_air_knife() -> None:
+    """keyhole.non_destructive_tool is the air knife unless a rulebook names another."""
+    doc = _paper_doc()
+    assert _parse(doc).keyhole_non_destructive_tool == "secondary"
+    doc["keyhole"] = {"non_destructive_tool": "secondary"}
+    assert _parse(doc).keyhole_non_destructive_tool == "secondary"

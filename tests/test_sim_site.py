@@ -221,6 +221,7 @@ def test_scanner_cannot_dig() -> None:
     site = SimulatedSite(paper_example(), 0)
     box = Cuboid((0.0, 0.0, -6 * IN), (6 * IN, 6 * IN, 0.0))
     with pytest.raises(
-        SimulationError, match="work needs tool 'primary' or 'secondary', got 'scanner'"
+        SimulationError,
+        match=r"work needs an excavating tool on the truck \(primary, secondary\), got 'scanner'",
     ):
         site.send(work("scanner", box))

@@ -107,5 +107,6 @@ class DeclareUnreachable(RexBehaviour):
         slew = self.ctx.machine.arm.model.jointPlacements[1].translation
         corners = [(x, y) for b in boxes for x in (b.lo[0], b.hi[0]) for y in (b.lo[1], b.hi[1])]
         far = max(corners, key=lambda p: (p[0] - slew[0]) ** 2 + (p[1] - slew[1]) ** 2)
-        advice = parking_advice(self.ctx.machine.arm, work.planned_tool, (far[0], far[1], z))
+        advice = parking_advice(self.ctx.machine.arm, work.planned_tool(self.ctx),
+                                (far[0], far[1], z))
         return advice.sentence(what) if advice is not None else ""

@@ -44,12 +44,12 @@ from rex_bt.safety.interrupted import (
     zone_violation,
 )
 from rex_bt.strategies import Piece
-from rex_bt.vocabulary import ActivityName
+from rex_bt.vocabulary import ActivityName, tool_of
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world_model.looks import Look
+from robot.tools.registry import label_of
 
 EPS_S = 1e-9
-NON_DESTRUCTIVE: ToolName = "secondary"  # the tool a command over the risk budget goes to
 
 
 @dataclass
@@ -83,7 +83,7 @@ class Operate(ActivityLeaf):
 
     def __init__(self, activity: ActivityName) -> None:
         super().__init__("Operate", activity)
-        self.tool: ToolName = self.work.planned_tool
+        self.tool: ToolName = self.work.default_tool
         self._queue: list[Piece] = []
         self._job: _Job | None = None
         self._sent = 0
@@ -101,8 +101,9 @@ class Operate(ActivityLeaf):
         self._resend, self._current = None, None
         change_left_s = 0.0
         held = ctx.interrupted
-        if (held is not None and held.activity == self.activity and held.tool == NON_DESTRUCTIVE
-                and self.tool in DESTRUCTIVE_TOOLS and self.activity not in ctx.tool_override):
+        if (held is not None and held.activity == self.activity
+                and held.tool not in DESTRUCTIVE_TOOLS and self.tool in DESTRUCTIVE_TOOLS
+                and self.activity not in ctx.tool_override):
             self.tool = held.tool  # the risk budget had handed this work to the air knife
         if ctx.interrupted is not None and ctx.interrupted.activity == self.activity:
             self._queue, self._resend = ctx.interrupted.take(self.tool)  # re-entry after a halt
@@ -224,14 +225,16 @@ class Operate(ActivityLeaf):
         predicted = -math.expm1(-max(ctx.risk.rate + rate, 0.0))
         if predicted <= budget:
             return planned
-        safe = NON_DESTRUCTIVE
+        safe = tool_of("secondary", ctx.knowledge.rules.keyhole_non_destructive_tool,
+                       ctx.scenario.tools.excavators())  # the air knife, or the rule's tool
         if self.tool != safe:
             decision = self.board.decision
             ctx.add_step(self.activity, decision.region if decision else "",
                          f"the {planned} here would take the predicted strike risk to "
                          f"{100 * predicted:.1f} %, over the "
-                         f"budget of {100 * budget:g} % (risk.max_strike_probability): the air "
-                         "knife works it, and what follows it until the auger fits the budget",
+                         f"budget of {100 * budget:g} % (risk.max_strike_probability): the "
+                         f"{label_of(safe)} works it, and what follows it until the "
+                         f"{label_of(planned)} fits the budget",
                          "risk::budget")
         return safe
     def _start(self, piece: Piece) -> str | None:

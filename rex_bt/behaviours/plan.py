@@ -11,6 +11,7 @@ from rex_bt.knowledge.decisions import Decision
 from rex_bt.knowledge.fallbacks import Attempt
 from rex_bt.vocabulary import ActivityName
 from rex_bt.world_model.objects import Domain
+from robot.tools.registry import label_of
 
 
 class Plan(ActivityLeaf):
@@ -26,11 +27,11 @@ class Plan(ActivityLeaf):
     def _region_with_tool(self, region: str) -> str:
         """The step's region, naming the tool really used when a health rule swapped it in."""
         ctx = self.ctx
-        used, planned = self.work.tool(ctx), self.work.planned_tool
-        if used == planned:
-            return region
-        spec = {"primary": ctx.scenario.tools.primary,
-                "secondary": ctx.scenario.tools.secondary}
+        used, planned = self.work.tool(ctx), self.work.planned_tool(ctx)
+        if used == planned:  # the rulebook's own choice of tool is named too (issue 23)
+            default = used == self.work.default_tool
+            return region if default else f"{region}, by the {label_of(used)}"
+        spec = ctx.scenario.tools.excavators()
         failed, doing = (spec[t].kind.replace("_", " ") if t in spec else t
                          for t in (planned, used))
         return f"{region}, by the {doing} ({failed} failed)"

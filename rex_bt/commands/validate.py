@@ -83,8 +83,7 @@ def summarise(s: Scenario) -> str:
         f"{format_ft_in(site.depth_m)} deep, soil grid {format_ft_in(s.soil_resolution_m)}",
         "tools:",
         f"  scanner: {sensors}",
-        _excavator("primary", s.tools.primary),
-        _excavator("secondary", s.tools.secondary),
+        *(_excavator(name, spec) for name, spec in s.tools.excavators().items()),
         f"  tool change: {s.tools.tool_change_s:g} s",
         f"truck: x {format_ft_in(s.truck.x_m)}, y {format_ft_in(s.truck.y_m)}, "
         f"yaw {math.degrees(s.truck.yaw_rad):g} deg",

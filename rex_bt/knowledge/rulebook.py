@@ -13,6 +13,7 @@ from rex_bt.errors import RulebookError, WorldFileError
 from rex_bt.world.input_files import MAX_RULEBOOK_BYTES, InputFileError, read_input_bytes
 from rex_bt.world.schema_check import Doc, Section, describe_value
 from rex_bt.world.units import LENGTH_UNITS_M, UnitError, parse_length
+from robot.tools.registry import NON_DESTRUCTIVE_EXCAVATORS
 
 T = TypeVar("T")
 
@@ -59,6 +60,8 @@ class Rulebook:
     map_clear_after_looks: int = 0  # empty looks from different heights that clear a record
     keyhole_slit: bool = False  # the air knife slits the trench's middle before the auger
     keyhole_rescan_step_m: float = 0.0  # rescan after a layer this much deeper (0: once, at end)
+    # issue 23: the non-destructive tool that does the secondary work, where the truck carries it
+    keyhole_non_destructive_tool: str = "secondary"  # a registry tool; default the air knife
     # issue 28: what was uncovered must be the target (its close view matches the work order)
     identity_min_confidence: float = 0.9  # an uncovered object is the target above this
     identity_search: bool = False  # a mismatch: trial slits across the drawn line, then wider
@@ -88,7 +91,7 @@ _OPTIONAL: dict[str, dict[str, str]] = {  # sections a rulebook may leave out (d
     "motion": {"blend_waypoints": "bool"},
     "keyhole": {"margin_beyond_target": "length", "zone_margin": "length",
                 "probe_above_uncertainty": "length", "rescan_min_gain": "length",
-                "slit": "bool", "rescan_step": "length"},
+                "slit": "bool", "rescan_step": "length", "non_destructive_tool": "tool"},
     # issue 13: trust a scan over a map that is off; clear a record only after empty looks
     "map": {"search_radius": "length", "trusted_range": "length",
             "clear_after_empty_looks": "int"},
@@ -127,7 +130,8 @@ _OPTIONAL_FIELDS = {  # optional rule -> Rulebook field
     "keyhole": {"margin_beyond_target": "keyhole_margin_m", "zone_margin": "keyhole_zone_margin_m",
                 "probe_above_uncertainty": "keyhole_probe_uncertainty_m",
                 "rescan_min_gain": "keyhole_rescan_gain_m", "slit": "keyhole_slit",
-                "rescan_step": "keyhole_rescan_step_m"},
+                "rescan_step": "keyhole_rescan_step_m",
+                "non_destructive_tool": "keyhole_non_destructive_tool"},
 }
 # The range of every kind of number (lengths in metres): a rulebook length beyond 100 m, a scan
 # count beyond 100 or a gas alarm above 1e6 ppm (all gas) is a typo, not a rule. NaN and inf are
@@ -279,6 +283,11 @@ def _value(doc: Doc, field: str, raw: object, kind: str, unit: str) -> Any:
         if number is None or not math.isfinite(number) or not lo <= number <= hi:
             raise _error(doc, field, f"a finite number from {lo:g} to {hi:g} per m2", found)
         return float(number)
+    if kind == "tool":  # a registered excavator that harms nothing it touches
+        if raw not in NON_DESTRUCTIVE_EXCAVATORS:
+            raise _error(doc, field, "a non-destructive excavating tool, one of "
+                         f"{', '.join(NON_DESTRUCTIVE_EXCAVATORS)}", found)
+        return raw
     if kind == "action":
         if raw not in HEALTH_ACTIONS:
             raise _error(doc, field, f"one of {', '.join(HEALTH_ACTIONS)}", found)

@@ -6,8 +6,10 @@ import math
 from dataclasses import asdict, dataclass
 from typing import Any, Literal
 
+from rex_bt.vocabulary import WORK_ACTIVITIES
+
 Outcome = Literal["exposed", "not_found", "unreachable", "halted", "ambiguous", "struck"]
-ACTIVITIES = ("start", "preplan", "scan", "primary", "secondary", "evaluate", "stop")
+ACTIVITIES = ("start", "preplan", *WORK_ACTIVITIES, "evaluate", "stop")  # a step's activity
 
 
 def _finite(value: Any) -> Any:

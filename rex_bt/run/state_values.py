@@ -35,6 +35,7 @@ from rex_bt.run.config import RunConfig, check_seed, check_strategy, check_tick_
 from rex_bt.run.state_classes import StateError
 from rex_bt.run.state_world import scenario_document
 from rex_bt.sim.site import SimulatedSite
+from rex_bt.sim.soil import TOOL_CODES
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world.scenario import load_scenario_text
 from rex_bt.world.scenario_types import Scenario
@@ -288,11 +289,12 @@ def _check_ground(saved: SavedRun, ground: SimulatedSite, site: Any) -> None:
         _same(getattr(new, name), getattr(soil, name), f"run.ground.soil.{name}")
     removed = soil._removed_by
     if removed.dtype != new._removed_by.dtype or removed.shape != new._removed_by.shape or (
-            removed.size and int(removed.max()) > 2):
+            removed.size and int(removed.max()) > max(TOOL_CODES.values())):
+        codes = ", ".join(str(c) for c in (0, *TOOL_CODES.values()))
         raise StateError(f"run.ground.soil._removed_by: expected a {new._removed_by.dtype} "
-                         f"array {list(new._removed_by.shape)} of 0, 1 and 2, found "
+                         f"array {list(new._removed_by.shape)} of {codes}, found "
                          f"{_short(removed)}")
-    counts = {code: int(np.count_nonzero(removed == code)) for code in (1, 2)}
+    counts = {code: int(np.count_nonzero(removed == code)) for code in TOOL_CODES.values()}
     if soil._removed_cells != counts:  # the grid's own tally of what each tool removed
         raise StateError(f"run.ground.soil._removed_cells: expected {counts} (the grid's "
                          f"removed cells by tool), found {_short(soil._removed_cells)}")

@@ -67,8 +67,7 @@ def _tools(tools: Tools) -> dict[str, object]:
             "standoff": _m(scanner.standoff_m),
             "sweep_speed": _unit(scanner.sweep_speed_m_s, "m/s"),
         },
-        "primary": _excavator(tools.primary),
-        "secondary": _excavator(tools.secondary),
+        **{name: _excavator(spec) for name, spec in tools.excavators().items()},
         "tool_change": _unit(tools.tool_change_s, "s"),
     }
 

@@ -16,7 +16,7 @@ from rex_bt.record.event_kinds import GuardEvent
 from rex_bt.safety.monitor import GuardState, SafetyMonitor
 from rex_bt.safety.operator import Operator
 from rex_bt.safety.run_view import GuardedRun
-from rex_bt.vocabulary import TOOL_OF, is_activity
+from rex_bt.vocabulary import is_activity, tool_of
 
 
 class Guard(Behaviour):
@@ -128,7 +128,8 @@ class ToolHealth(Guard):
         if not is_activity(activity) or not faults:
             self.report("ok" if not faults else "degraded", ", ".join(sorted(faults)))
             return Status.SUCCESS
-        tool = ctx.tool_override.get(activity, TOOL_OF[activity])
+        tool = ctx.tool_override.get(activity, tool_of(
+            activity, rules.keyhole_non_destructive_tool, ctx.scenario.tools.excavators()))
         sensors = {s.kind for s in ctx.scenario.tools.scanner.sensors}
         if tool == "scanner":
             failed = {f.split(":", 1)[1] for f in faults if f.startswith("scanner:")}

@@ -109,9 +109,11 @@ class SimulatedSite:
         if self._report is not None:
             raise SimulationError("the previous command's report has not been polled yet")
         if isinstance(command, WorkCommand):
-            if command.tool not in ("primary", "secondary"):
+            carried = self.scenario.tools.excavators()
+            if command.tool not in carried:
                 raise SimulationError(
-                    f"work needs tool 'primary' or 'secondary', got {command.tool!r}"
+                    f"work needs an excavating tool on the truck ({', '.join(carried)}), "
+                    f"got {command.tool!r}"
                 )
             bad = [p.duration_s for p in command.passes if not p.duration_s >= 0.0]
             if bad:
@@ -328,7 +330,8 @@ class SimulatedSite:
         by_tool = self.soil.excavated_m3_by_tool()
         return GroundMetrics(
             excavated_pct=100.0 * removed / self.soil.site_volume_m3,
-            primary_pct=100.0 * by_tool["primary"] / removed if removed > 0 else 0.0,
+            primary_pct=100.0 * sum(v for t, v in by_tool.items() if t in DESTRUCTIVE_TOOLS)
+            / removed if removed > 0 else 0.0,
             removed_m3_by_tool=by_tool,
             strikes=self._strikes,
             strikes_by_object=dict(self._strikes_by_object),

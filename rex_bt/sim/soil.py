@@ -2,8 +2,9 @@
 
 Cell (i, j, k) covers `origin + (i, j, k) * resolution` to one resolution further; it belongs to a
 box when its centre lies in the box (half-open, so adjacent boxes never share a cell). Each cell
-holds the tool that removed it (0 none, 1 primary, 2 secondary) and the true object occupying it
-(0 none, else 1 + the object's index in name order); object cells are never removed.
+holds the tool that removed it (0 none, else its `TOOL_CODES`: 1 primary, 2 secondary, ...) and
+the true object occupying it (0 none, else 1 + the object's index in name order); object cells
+are never removed.
 """
 
 from __future__ import annotations
@@ -16,8 +17,9 @@ import numpy.typing as npt
 from rex_bt.sim.errors import SimulationError
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world.scenario_types import BuriedObject
+from robot.tools.registry import REMOVED_BY_CODE
 
-TOOL_CODES: dict[str, int] = {"primary": 1, "secondary": 2}
+TOOL_CODES: dict[str, int] = dict(REMOVED_BY_CODE)  # excavator -> its code (the registry's)
 IndexBox = tuple[slice, slice, slice]
 
 
@@ -35,7 +37,7 @@ class SoilGrid:
         self.cell_volume_m3 = self.resolution_m**3
         self._removed_by = np.zeros(self.shape, dtype=np.uint8)
         self._object_id = np.zeros(self.shape, dtype=np.int16)
-        self._removed_cells = {1: 0, 2: 0}
+        self._removed_cells = dict.fromkeys(TOOL_CODES.values(), 0)
         for index, obj in enumerate(objects):
             sl = self.index_box(obj.bounds)
             if sl is not None:

@@ -8,7 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from rex_bt.interface import DESTRUCTIVE_TOOLS, Contact, Detection, Observation, ToolName
-from rex_bt.sim.soil import SoilGrid
+from rex_bt.sim.soil import TOOL_CODES, SoilGrid
 from rex_bt.sim.truth import TrueObjects
 from rex_bt.world.geometry import Cuboid
 
@@ -28,7 +28,7 @@ class PassResult:
 
 def execute_pass(soil: SoilGrid, truth: TrueObjects, tool: ToolName, swept: Cuboid) -> PassResult:
     """Remove the soil in `swept` (clipped to the site) with `tool`, never an object's cells."""
-    if tool not in ("primary", "secondary"):
+    if tool not in TOOL_CODES:
         raise ValueError(f"work passes need an excavating tool, got {tool!r}")
     clipped = swept.clipped(soil.bounds)
     clearance = truth.min_distance(swept)

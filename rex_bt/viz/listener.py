@@ -135,7 +135,7 @@ class SceneListener:
             tip = f"robot/{(links[1] or links[0])[-1]}"
             poses = [robot.poses(q) for q in motion.q]
             tips = np.array([pose[tip][:3, 3] for pose in poses if tip in pose])
-            self.markers.motion(tips, event.end_s)
+            self.markers.motion(tips, event.end_s, motion.tool)
         if motion.tool in DESTRUCTIVE_TOOLS and event.swept is not None and self.truth:
             self.markers.primary_pass(event.swept, self.truth, event.t0_s)
 

@@ -56,13 +56,17 @@ class Markers:
         self.strikes = 0
         self._last_primary: Cuboid | None = None
 
-    def motion(self, tips_m: npt.NDArray[np.float64], t_s: float) -> None:
-        """A motion's tool-tip path (N x 3, site frame): the trail now ends with it."""
+    def motion(self, tips_m: npt.NDArray[np.float64], t_s: float, tool: str = "") -> None:
+        """A motion's tool-tip path (N x 3, site frame): the trail now ends with it.
+
+        The trail takes the colour of the tool that made its latest motion (the registry's).
+        """
         if len(tips_m) < 2:
             return
         self.trail.append(tips_m)
         segments = np.concatenate([np.repeat(p, 2, axis=0)[1:-1] for p in self.trail])
-        self.sink.replace(TRAIL_PATH, _line(segments.astype(np.float32), palette.TRAIL,
+        colour = palette.TOOL_TRAIL.get(tool, palette.TRAIL)
+        self.sink.replace(TRAIL_PATH, _line(segments.astype(np.float32), colour,
                                             pairs=True), None, t_s)
 
     def primary_pass(self, swept: Cuboid, truth: dict[str, Cuboid], t_s: float) -> None:

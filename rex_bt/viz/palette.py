@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import meshcat.geometry as g
 
+from robot.tools.registry import COLOURS, label_of
+
 SOIL = 0x9A5B34  # reddish brown
 SITE_OUTLINE = 0x202020
 GROUND = 0xB8B8A8  # the surface around the site
@@ -14,12 +16,14 @@ OBSTRUCTION = 0xC020E0  # purple: anything else buried
 TRUTH = 0xFFFFFF  # the ghost of the real objects
 OPERATING = 0xFF6020  # the domain being worked
 WORKING = 0x30B0E0  # completed working domains
-TRAIL = 0x1050FF  # the tool tip's recent path
+TRAIL = 0x1050FF  # the tool tip's recent path, when its tool is not registered (an old log)
+TOOL_TRAIL = {name: int(colour[1:], 16) for name, colour in COLOURS.items()}  # registry colours
 CLOSEST = 0xFF0000  # the primary's closest approach to a true object
 STRIKE = 0xFF2020  # a primary pass that struck a true object
 LEGEND = (("soil", SOIL), ("target (believed)", TARGET), ("obstruction (believed)", OBSTRUCTION),
           ("operating domain", OPERATING), ("working domain", WORKING),
-          ("truth (wireframe)", TRUTH), ("tool trail", TRAIL),
+          ("truth (wireframe)", TRUTH),
+          *((f"tool trail: {label_of(name)}", c) for name, c in TOOL_TRAIL.items()),
           ("closest approach / strike", CLOSEST))
 BACKGROUND_TOP = (0.92, 0.94, 0.98)
 BACKGROUND_BOTTOM = (0.70, 0.74, 0.80)

@@ -18,9 +18,16 @@ from rex_bt.record.event_kinds import MotionEvent, ReportEvent, StepEvent
 from rex_bt.record.events import Event
 from rex_bt.report.text import format_duration
 from rex_bt.world.geometry import Cuboid
+from robot.tools.registry import COLOURS, TOOLS, label_of
 
-TOOL_ROWS = ("scanner", "primary", "secondary")
-TOOL_COLOURS = {"scanner": "#3070d0", "primary": "#d04020", "secondary": "#20a060"}
+TOOL_ROWS = tuple(n for n, s in TOOLS.items() if s.fitted)  # every truck's tools, always shown
+TOOL_COLOURS = COLOURS  # the registry's (robot.tools.registry)
+
+
+def tool_rows(spans: list[tuple[str, float, float]]) -> tuple[str, ...]:
+    """The timeline's rows: every truck's tools, then each other registered tool that worked."""
+    used = {t for t, _, _ in spans}
+    return (*TOOL_ROWS, *(n for n in TOOLS if n not in TOOL_ROWS and n in used))
 
 
 @dataclass
@@ -62,15 +69,16 @@ def write_plot(path: str | Path, data: PlotListener, title: str = "REX run") -> 
     fig, (ax_tool, ax_vol, ax_clear) = plt.subplots(3, 1, figsize=(10, 6.5), sharex=True,
                                                      height_ratios=(1, 1.4, 1.4))
     minutes = 60.0
-    for row, tool in enumerate(TOOL_ROWS):
+    rows = tool_rows(data.spans)
+    for row, tool in enumerate(rows):
         bars = [(a / minutes, (b - a) / minutes) for t, a, b in data.spans if t == tool]
         ax_tool.broken_barh(bars, (row - 0.4, 0.8), color=TOOL_COLOURS[tool])
-    ax_tool.set_yticks(range(len(TOOL_ROWS)), TOOL_ROWS)
+    ax_tool.set_yticks(range(len(rows)), [label_of(t) for t in rows])
     ax_tool.set_title(title, fontsize=11, pad=14)
     for t, n in data.steps:
         for ax in (ax_tool, ax_vol, ax_clear):
             ax.axvline(t / minutes, color="#999", lw=0.6, zorder=0)
-        ax_tool.text(t / minutes, len(TOOL_ROWS) - 0.4, str(n), fontsize=7, ha="center")
+        ax_tool.text(t / minutes, len(rows) - 0.4, str(n), fontsize=7, ha="center")
     if data.removed:
         ts, vs = zip(*data.removed, strict=True)
         ax_vol.step([t / minutes for t in ts], vs, where="post", color="#8a5030")

@@ -115,7 +115,7 @@ def element_count(site: Site, spec: ExcavatorSpec) -> float:
 def check_elements(doc: Doc, site: Site, tools: Tools) -> None:
     """Refuse a tool whose element is so small that the site holds more than MAX_ELEMENTS."""
     unit = doc.default_unit
-    for key, spec in (("primary", tools.primary), ("secondary", tools.secondary)):
+    for key, spec in tools.excavators().items():
         count = element_count(site, spec)
         if count > MAX_ELEMENTS:
             reach = " x ".join(format_length(v, unit)

@@ -1,7 +1,7 @@
 """World files (YAML) -> a validated `Scenario` (the paper's simulator model, section 2.4.3).
 
 Schema (see worlds/paper_example.yaml): `units` (file-wide unit for bare lengths), `name`, `site`,
-`soil_resolution`, `tools` (scanner sensors, primary, secondary, tool_change), `truck`, `objects`
+`soil_resolution`, `tools` (`rex_bt.world.scenario_tools`), `truck`, `objects`
 (two-point or face geometry, depth positive down), `faults`, and the map and ground physics of
 `rex_bt.world.scenario_map` (`map:` offsets, `map_only:` records, `ground:`). Everything but `site`
 and `objects` has a documented default below. Any malformed file raises one `WorldFileError`.
@@ -17,30 +17,27 @@ from typing import Any, get_args
 from rex_bt.errors import GeometryError
 from rex_bt.world.geometry import AXES, Cuboid, TwoPoint, two_point_to_cuboid
 from rex_bt.world.input_limits import (
-    MAX_ELEMENT_M,
     MAX_SITE_M,
-    MAX_TOOL_CHANGE_S,
-    RATE_RANGE_M3_S,
-    SWEEP_SPEED_RANGE_M_S,
     check_elements,
     check_length_at_most,
     check_near_site,
-    check_range,
     check_soil_grid,
     check_truck,
     check_truck_near,
 )
 from rex_bt.world.scenario_map import check_map_only, ground_physics, map_only_record, object_map
+from rex_bt.world.scenario_tools import (  # DEFAULT_SENSORS: the sensors' defaults, read by tests
+    DEFAULT_SENSORS,
+    SENSOR_KINDS,
+    TOOLS_KEYS,
+    parse_tools,
+)
 from rex_bt.world.scenario_types import (
     BuriedObject,
-    ExcavatorSpec,
     Fault,
     Material,
     Role,
-    ScannerSpec,
     Scenario,
-    SensorKind,
-    SensorSpec,
     Site,
     Tools,
     Truck,
@@ -59,22 +56,22 @@ from rex_bt.world.units import (
     format_length,
     parse_angle,
     parse_duration,
-    parse_rate,
-    parse_speed,
 )
+from robot.tools.registry import EXCAVATORS, TOOLS
 
 MATERIALS: tuple[str, ...] = get_args(Material)
 ROLES: tuple[str, ...] = get_args(Role)
-SENSOR_KINDS: tuple[str, ...] = get_args(SensorKind)
-FAULT_KINDS = ("stop", "person", "gas", "primary_fault", "secondary_fault", "scanner_fault")
+# the site's faults, then each tool's (robot.tools.registry): the excavators', the scanner's
+TOOL_FAULT_KINDS: tuple[str, ...] = (*(TOOLS[n].fault_kind for n in EXCAVATORS),
+                                     TOOLS["scanner"].fault_kind)
+FAULT_KINDS = ("stop", "person", "gas", *TOOL_FAULT_KINDS)
 # What each fault kind takes besides its start: an end time (`-T`, while it lasts) and a detail
 # (`:X`); a part a kind does not take is refused rather than ignored.
 FAULT_TAKES: dict[str, tuple[bool, str | None]] = {
     "stop": (False, None),  # one press of Stop
     "person": (True, None),  # someone in the danger zone from T1 to T2 (the end is required)
     "gas": (False, "ppm"),  # a leak; :LEVEL its peak reading [ppm] (default GAS_PEAK_PPM)
-    "primary_fault": (True, None),
-    "secondary_fault": (True, None),
+    **{kind: (True, None) for kind in TOOL_FAULT_KINDS},  # a tool fails from T1 (to T2)
     "scanner_fault": (True, "sensor"),  # :SENSOR one sensor, else the whole scanner
 }
 # Kinds whose end time is required: a person who never leaves would hold the run at its guard
@@ -87,30 +84,11 @@ MAX_PERSON_STAY_S = 900_000.0
 MAX_GAS_PPM = 1e6  # all gas
 _GAS_NUMBER = re.compile(r"^(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][-+]?[0-9]+)?$")
 
-# Sensor defaults, tuned so the paper's example behaves as section 3.3 says: the 4 in steel and
-# cast-iron pipes at 2.5 ft and 4 ft are seen by magnetometer and radar, a 1 in pipe at 4 ft is
-# missed by radar (needs 0.03 m x 1.3 m = 4 cm), and nothing is seen at 12 ft (> 2.5 m range).
-# Detection: range <= max_range_m and section >= min_size_at_1m_m * range; error accuracy_m * range.
-DEFAULT_SENSORS: dict[str, SensorSpec] = {
-    "magnetometer": SensorSpec(
-        "magnetometer", max_range_m=2.5, accuracy_m=0.05, min_size_at_1m_m=0.02
-    ),
-    "radar": SensorSpec("radar", max_range_m=2.5, accuracy_m=0.03, min_size_at_1m_m=0.03),
-    "sonar": SensorSpec("sonar", max_range_m=1.5, accuracy_m=0.04, min_size_at_1m_m=0.05),
-}
-DEFAULT_SCANNER_HEAD_M = (0.6, 0.6)  # array footprint, about 2 ft x 2 ft
-DEFAULT_STANDOFF_M = 0.1
-DEFAULT_SWEEP_SPEED_M_S = 0.1
-# Primary: auger, 1 ft x 1 ft x 6 in element, 6 in tolerance, ~0.003 m3/s (6.4 ft3/min): the REX
-# field goal of 3 x 4 x 4 ft in 30 min needs ~0.0008 m3/s overall. Secondary: air knife, 4 in.
-DEFAULT_PRIMARY = ExcavatorSpec("auger", 12 * IN_M, 12 * IN_M, 6 * IN_M, 0.003, 6 * IN_M)
-DEFAULT_SECONDARY = ExcavatorSpec("air_knife", 4 * IN_M, 4 * IN_M, 4 * IN_M, 0.0005, 0.0)
-DEFAULT_TOOL_CHANGE_S = 90.0
 DEFAULT_TRUCK_X_M = -0.9
 DEFAULT_SOIL_RESOLUTION_M = IN_M
 _FAULT = re.compile(r"^(?P<kind>[a-z_]+)@(?P<at>[^-:]+)(?:-(?P<until>[^:]+))?(?::(?P<detail>.+))?$")
 
-__all__ = ["load_scenario", "load_scenario_text"]
+__all__ = ["DEFAULT_SENSORS", "SENSOR_KINDS", "load_scenario", "load_scenario_text"]
 
 
 def load_scenario(path: str | Path) -> Scenario:
@@ -137,7 +115,7 @@ def load_scenario_text(text: str, source: str = "<text>") -> Scenario:
         raise doc.error("soil_resolution", "a cell no larger than the site",
                         format_length(resolution, doc.default_unit))
     check_soil_grid(doc, site, resolution)
-    tools = _tools(top.section("tools", (), ("scanner", "primary", "secondary", "tool_change")))
+    tools = parse_tools(top.section("tools", (), TOOLS_KEYS))
     check_elements(doc, site, tools)
     truck = _truck(top.section("truck", (), ("x", "y", "yaw")), site)
     check_truck_near(doc, site, truck)
@@ -166,71 +144,6 @@ def _site(sec: Section) -> Site:
     sizes = [check_length_at_most(sec.doc, sec.sub_path(key), sec.length(key), MAX_SITE_M,
                                   "a site side") for key in ("length_x", "width_y", "depth")]
     return Site(*sizes)
-
-
-def _tools(sec: Section) -> Tools:
-    scanner = _scanner(sec.section("scanner", (), ("sensors", "head", "standoff", "sweep_speed")))
-    primary = _excavator(sec, "primary", DEFAULT_PRIMARY)
-    secondary = _excavator(sec, "secondary", DEFAULT_SECONDARY)
-    change = sec.convert("tool_change", parse_duration, DEFAULT_TOOL_CHANGE_S)
-    check_positive(sec.doc, sec.sub_path("tool_change"), change, positive=False, kind="duration")
-    check_range(sec.doc, sec.sub_path("tool_change"), change, 0.0, MAX_TOOL_CHANGE_S, "s")
-    return Tools(scanner, primary, secondary, change)
-
-
-def _scanner(sec: Section) -> ScannerSpec:
-    doc = sec.doc
-    if sec.has("sensors"):
-        sensors: list[SensorSpec] = []
-        for path, value in sec.items("sensors", min_items=1):
-            sensors.append(_sensor(Section.of(
-                doc, path, value, ("kind",), ("max_range", "accuracy", "min_size_at_1m")
-            )))
-            kinds = [s.kind for s in sensors]
-            if len(set(kinds)) < len(kinds):
-                raise doc.error(f"{path}.kind", "each sensor kind once", f"a second {kinds[-1]}")
-    else:
-        sensors = list(DEFAULT_SENSORS.values())
-    head = DEFAULT_SCANNER_HEAD_M
-    if sec.has("head"):
-        hx, hy = vector(doc, sec.sub_path("head"), sec.raw("head"), 2, sec.doc_length)
-        head = (check_positive(doc, sec.sub_path("head"), hx),
-                check_positive(doc, sec.sub_path("head"), hy))
-    standoff = sec.length("standoff", DEFAULT_STANDOFF_M, positive=False)
-    speed = sec.convert("sweep_speed", parse_speed, DEFAULT_SWEEP_SPEED_M_S)
-    check_positive(doc, sec.sub_path("sweep_speed"), speed, kind="speed")
-    check_range(doc, sec.sub_path("sweep_speed"), speed, *SWEEP_SPEED_RANGE_M_S, "m/s")
-    return ScannerSpec(tuple(sensors), head[0], head[1], standoff, speed)
-
-
-def _sensor(sec: Section) -> SensorSpec:
-    kind = sec.string("kind", SENSOR_KINDS)
-    base = DEFAULT_SENSORS[kind]
-    return SensorSpec(
-        base.kind,
-        sec.length("max_range", base.max_range_m),
-        sec.length("accuracy", base.accuracy_m, positive=False),
-        sec.length("min_size_at_1m", base.min_size_at_1m_m, positive=False),
-    )
-
-
-def _excavator(parent: Section, key: str, base: ExcavatorSpec) -> ExcavatorSpec:
-    sec = parent.section(key, (), ("kind", "reach", "rate", "tolerance"))
-    doc = sec.doc
-    kind = sec.string("kind", default=base.kind)
-    reach = (base.reach_x_m, base.reach_y_m, base.reach_z_m)
-    if sec.has("reach"):
-        values = vector(doc, sec.sub_path("reach"), sec.raw("reach"), 3, sec.doc_length)
-        for i, v in enumerate(values):
-            check_positive(doc, f"{sec.sub_path('reach')}[{i}]", v)
-            check_length_at_most(doc, f"{sec.sub_path('reach')}[{i}]", v, MAX_ELEMENT_M,
-                                 "an element side")
-        reach = (values[0], values[1], values[2])
-    rate = sec.convert("rate", parse_rate, base.rate_m3_s)
-    check_positive(doc, sec.sub_path("rate"), rate, kind="rate")
-    check_range(doc, sec.sub_path("rate"), rate, *RATE_RANGE_M3_S, "m3/s")
-    tolerance = sec.length("tolerance", base.tolerance_m, positive=False)
-    return ExcavatorSpec(kind, reach[0], reach[1], reach[2], rate, tolerance)
 
 
 def _truck(sec: Section, site: Site) -> Truck:

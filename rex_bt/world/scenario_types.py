@@ -61,9 +61,9 @@ class ScannerSpec:
 
 @dataclass(frozen=True)
 class ExcavatorSpec:
-    """A primary or secondary excavating tool's gross dimensions and rate (paper 2.4.1)."""
+    """An excavating tool's gross dimensions and rate (paper 2.4.1)."""
 
-    kind: str  # "auger", "bucket_ladder", "air_knife"
+    kind: str  # "auger", "bucket_ladder", "air_knife", ...
     reach_x_m: float  # the element the tool works without moving the arm [m]
     reach_y_m: float
     reach_z_m: float
@@ -73,12 +73,25 @@ class ExcavatorSpec:
 
 @dataclass(frozen=True)
 class Tools:
-    """The three tools and the time one tool change at the rack takes."""
+    """The tools on the truck and the time one tool change at the rack takes.
+
+    Every truck carries the paper's three; `more` holds the registry's optional excavators
+    (`robot.tools.registry`, `fitted=False`) that the world file's `tools:` names.
+    """
 
     scanner: ScannerSpec
     primary: ExcavatorSpec
     secondary: ExcavatorSpec
     tool_change_s: float
+    more: tuple[tuple[str, ExcavatorSpec], ...] = ()  # (tool name, spec), in registry order
+
+    def excavators(self) -> dict[str, ExcavatorSpec]:
+        """Every excavating tool on the truck by name: primary, secondary, then `more`."""
+        return {"primary": self.primary, "secondary": self.secondary, **dict(self.more)}
+
+    def excavator(self, name: str) -> ExcavatorSpec | None:
+        """The excavating tool `name`, or None when the truck does not carry it."""
+        return self.excavators().get(name)
 
 
 @dataclass(frozen=True)

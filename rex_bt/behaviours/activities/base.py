@@ -18,7 +18,7 @@ from rex_bt.knowledge.evaluation import Transition
 from rex_bt.knowledge.fallbacks import element_depth_factor
 from rex_bt.machine import Prepared, Unworkable
 from rex_bt.strategies import Piece
-from rex_bt.vocabulary import TOOL_OF, ActivityName
+from rex_bt.vocabulary import TOOL_OF, ActivityName, tool_of
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world.scenario_types import Tools
 
@@ -30,7 +30,10 @@ def element_of(tools: Tools, tool: ToolName) -> Element:
     if tool == "scanner":
         s = tools.scanner
         return (s.head_x_m, s.head_y_m, 100.0)  # a scan element is a footprint, any depth
-    spec = tools.primary if tool == "primary" else tools.secondary
+    spec = tools.excavator(tool)
+    if spec is None:
+        raise ValueError(f"the truck carries no {tool!r}: its tools are scanner, "
+                         f"{', '.join(tools.excavators())}")
     return (spec.reach_x_m, spec.reach_y_m, spec.reach_z_m)
 
 
@@ -48,13 +51,21 @@ class Activity(ABC):
     takes_pending: ClassVar[bool] = True  # plans from what the last evaluation left for it
 
     @property
-    def planned_tool(self) -> ToolName:
-        """The tool this activity plans for (a health rule may swap in another)."""
+    def default_tool(self) -> ToolName:
+        """The registry's tool for this activity (`TOOL_OF`), whatever the rulebook says."""
         return TOOL_OF[self.name]
+
+    def planned_tool(self, ctx: RunContext) -> ToolName:
+        """The tool this activity plans for: the rulebook's choice among the truck's tools.
+
+        A health rule may swap in another (`tool`).
+        """
+        return tool_of(self.name, ctx.knowledge.rules.keyhole_non_destructive_tool,
+                       ctx.scenario.tools.excavators())
 
     def tool(self, ctx: RunContext) -> ToolName:
         """The tool that works this activity now (`ctx.tool_override`, else the planned one)."""
-        return ctx.tool_override.get(self.name, self.planned_tool)
+        return ctx.tool_override.get(self.name, self.planned_tool(ctx))
 
     @abstractmethod
     def decide(self, ctx: RunContext, pending: Decision | None) -> Decision | None:
@@ -77,7 +88,7 @@ class Activity(ABC):
         assert decision.domain is not None
         return ctx.strategy.commands(
             decision.domain, decision.heading,
-            element_for(ctx.scenario.tools, self.planned_tool, decision),
+            element_for(ctx.scenario.tools, self.planned_tool(ctx), decision),
             ctx.model, self.zones(ctx), ctx.tally, scope=decision.region,
         )
 
