@@ -73,6 +73,10 @@ class TruthMetrics(Protocol):
         """Destructive passes that touched a true object."""
 
     @property
+    def removed_m3_by_tool(self) -> Mapping[str, float]:
+        """Soil removed by each excavating tool [m^3] (issue 23)."""
+
+    @property
     def strikes_by_cause(self) -> Mapping[str, int]:
         """Strikes by cause: `planner`, `misplaced`, `undetected`."""
 

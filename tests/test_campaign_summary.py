@@ -85,3 +85,18 @@ def test_summary_files_carry_the_same_numbers() -> None:
     table = summary_markdown(summarize(rows))
     assert "| excavated_pct | 80 [55.16, 100] |" in table  # clipped to 0..100 %
     assert "Student-t" in table
+
+
+def test_the_tables_show_each_reported_tools_share_by_label() -> None:
+    """Rows with tools' shares give a `<label> % of removed soil` line and CSV columns."""
+    rows = [_row("volume"), _row("volume"), _row("element")]
+    rows[0]["removed_pct_by_tool"] = {"primary": 30.0, "secondary": 70.0}
+    rows[1]["removed_pct_by_tool"] = {"primary": 50.0, "secondary": 50.0}
+    groups = summarize(rows)
+    md = summary_markdown(groups)
+    line = next(x for x in md.splitlines() if x.startswith("| air knife % of removed soil"))
+    assert line.split(" | ")[1] == "–" and line.split(" | ")[2].startswith("60 [")
+    header = summary_csv(groups).splitlines()[0]
+    assert header.endswith("secondary_removed_pct_n,secondary_removed_pct_mean,"
+                           "secondary_removed_pct_lo95,secondary_removed_pct_hi95")
+    assert "of removed soil" not in summary_markdown(summarize([_row("volume")]))

@@ -199,3 +199,32 @@ def test_no_infinity_anywhere_in_the_json() -> None:
     doc = json.loads(json.dumps(result.as_json(), allow_nan=False))
     assert doc["stats"]["model_disagreement_m"] is None
     assert doc["exposure_evidence"] == {"confidence": None, "bare_m": [[0.0, None]]}
+
+
+SHARES = {"primary": 40.0, "secondary": 60.0}
+
+
+def test_each_tools_share_is_listed_by_its_label_only_when_reported() -> None:
+    """A world with a tool beyond the paper's lists each tool's share by label; others do not."""
+    assert "by tool" not in format_stats(paper_result())
+    text = format_stats(paper_result(removed_pct_by_tool=SHARES))
+    assert "by tool             auger 40.0 %, air knife 60.0 %" in text
+
+
+def test_the_json_leaves_the_shares_out_unless_reported() -> None:
+    """The paper's tools alone: no shares in the JSON (its bytes unchanged); else rounded."""
+    assert "removed_pct_by_tool" not in paper_result().as_json()["stats"]
+    shares = paper_result(removed_pct_by_tool={"vacuum": 1 / 3}).as_json()["stats"]
+    assert shares["removed_pct_by_tool"] == {"vacuum": 0.3333}
+    back = result_from_json(paper_result(removed_pct_by_tool=SHARES).as_json())
+    assert back.stats.removed_pct_by_tool == SHARES
+
+
+def test_compare_has_a_column_per_reported_tool() -> None:
+    """Figure 3-1 gains a column per tool by label when a run reports the tools' shares."""
+    plain = format_compare([paper_result(s) for s in ("element", "sequence", "volume")])
+    assert "air knife %" not in plain
+    text = format_compare([paper_result(s, removed_pct_by_tool=SHARES)
+                           for s in ("element", "sequence", "volume")])
+    header = next(line for line in text.splitlines() if line.startswith("strategy"))
+    assert header.endswith("risk %  auger %  air knife %")

@@ -25,9 +25,11 @@ from rex_bt.record.results import RunStats
 from rex_bt.run.lifetime import PARENT_ENV
 
 Row = dict[str, Any]
-# a campaign's runs are never resumed, so halt_overhead_s is no column of theirs
+# a campaign's runs are never resumed, so halt_overhead_s is no column of theirs; the tools'
+# shares are a mapping, kept in a row only when its world carries more than the paper's tools
 STAT_FIELDS: tuple[str, ...] = tuple(f.name for f in fields(RunStats)
-                                     if f.name != "halt_overhead_s")
+                                     if f.name not in ("halt_overhead_s", "removed_pct_by_tool"))
+TOOL_SHARES = "removed_pct_by_tool"
 ROW_FIELDS: tuple[str, ...] = (
     "world", "strategy", "rulebook", "seed", "outcome", "reason",
     *STAT_FIELDS, "target_depth_m", "wall_s", "error",
@@ -80,6 +82,8 @@ def run_task(task: Task, limits: RunLimits | None = None) -> Row:
                target_depth_m=round(-scenario.target.bounds.hi[2], 4),
                wall_s=round(time.perf_counter() - start, 4))
     row.update({name: doc["stats"][name] for name in STAT_FIELDS})
+    if TOOL_SHARES in doc["stats"]:
+        row[TOOL_SHARES] = doc["stats"][TOOL_SHARES]
     return row
 
 

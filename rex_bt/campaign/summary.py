@@ -11,11 +11,12 @@ import csv
 import io
 import math
 from collections.abc import Iterable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from rex_bt.campaign.calibration import Calibration, calibrate, calibration_markdown
-from rex_bt.campaign.execute import ERROR_OUTCOME, STAT_FIELDS, Row
+from rex_bt.campaign.execute import ERROR_OUTCOME, STAT_FIELDS, TOOL_SHARES, Row
+from robot.tools.registry import TOOLS, label_of
 
 OUTCOMES = ("exposed", "not_found", "unreachable", "ambiguous", "struck", "halted", ERROR_OUTCOME)
 CONFIDENCE = 0.95
@@ -114,6 +115,20 @@ class GroupSummary:
     truly_exposed: int = 0  # runs whose target_exposed_pct >= 95 (the truth's verdict)
     claimed_false: int = 0  # runs claimed `exposed` that were not truly exposed (issue 28)
     calibration: Calibration | None = None  # predicted strikes against measured (issue 29)
+    # issue 23: tool name -> its share of the removed soil [%], over the runs that report shares
+    tool_shares: dict[str, Estimate] = field(default_factory=dict)
+
+
+def _tool_shares(done: list[Row]) -> dict[str, Estimate]:
+    """Each tool's share of the removed soil, over the rows whose world carries extra tools."""
+    reported = [r[TOOL_SHARES] for r in done if isinstance(r.get(TOOL_SHARES), dict)]
+    tools = [t for t in TOOLS if any(t in shares for shares in reported)]
+    return {t: estimate([float(s[t]) for s in reported if t in s], (0.0, 100.0)) for t in tools}
+
+
+def _share_tools(summaries: list[GroupSummary]) -> list[str]:
+    """The tools any group reports a share for, in registry order."""
+    return [t for t in TOOLS if any(t in g.tool_shares for g in summaries)]
 
 
 def summarize(rows: Iterable[Row]) -> list[GroupSummary]:
@@ -137,7 +152,8 @@ def summarize(rows: Iterable[Row]) -> list[GroupSummary]:
         false_claims = sum(r["outcome"] == "exposed" and not t for r, t in zip(done, truly,
                                                                                 strict=True))
         summaries.append(GroupSummary(strategy, rulebook, len(members), outcomes, strikes, stats,
-                                      sum(truly), false_claims, calibrate(members)))
+                                      sum(truly), false_claims, calibrate(members),
+                                      _tool_shares(done)))
     return summaries
 
 
@@ -155,7 +171,8 @@ def summary_csv(summaries: list[GroupSummary]) -> str:
     header = ["strategy", "rulebook", "runs", *outcomes, "strikes_total", "truly_exposed",
               "claimed_exposed_not_true", "struck_runs", "predicted_struck_runs",
               "struck_runs_lo95", "struck_runs_hi95"]
-    for name in STAT_FIELDS:
+    shared = _share_tools(summaries)
+    for name in (*STAT_FIELDS, *(f"{t}_removed_pct" for t in shared)):
         header += [f"{name}_n", f"{name}_mean", f"{name}_lo95", f"{name}_hi95"]
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
@@ -167,8 +184,8 @@ def summary_csv(summaries: list[GroupSummary]) -> str:
         cal = g.calibration
         line += ([cal.measured, _num(cal.predicted, 4), cal.lo, cal.hi] if cal is not None
                  else ["", "", "", ""])
-        for name in STAT_FIELDS:
-            e = g.stats[name]
+        for e in (*(g.stats[n] for n in STAT_FIELDS),
+                  *(g.tool_shares.get(t, Estimate(0, None, None, None)) for t in shared)):
             line += [e.n, *(_num(v, 6) for v in (e.mean, e.lo, e.hi))]
         writer.writerow(line)
     return buffer.getvalue()
@@ -212,6 +229,10 @@ def summary_markdown(summaries: list[GroupSummary]) -> str:
     for name in STAT_FIELDS:
         add(name, [_cell(g.stats[name], g.runs - g.outcomes.get(ERROR_OUTCOME, 0))
                    for g in summaries])
+    for tool in _share_tools(summaries):  # by the tool's label (issue 23)
+        add(f"{label_of(tool)} % of removed soil",
+            [_cell(g.tool_shares.get(tool, Estimate(0, None, None, None)),
+                   g.runs - g.outcomes.get(ERROR_OUTCOME, 0)) for g in summaries])
     note = ("\nMean [95% Student-t interval: mean ± t(0.975, n−1)·s/√n, clipped to the statistic's "
             "possible range (0–100 for a %, 0 or more for the rest)] over the runs that did not "
             "fail; (n=…) where a statistic is missing from some runs.\n")

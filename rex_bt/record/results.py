@@ -7,6 +7,7 @@ from dataclasses import asdict, dataclass
 from typing import Any, Literal
 
 from rex_bt.vocabulary import WORK_ACTIVITIES
+from robot.tools.registry import label_of
 
 Outcome = Literal["exposed", "not_found", "unreachable", "halted", "ambiguous", "struck"]
 ACTIVITIES = ("start", "preplan", *WORK_ACTIVITIES, "evaluate", "stop")  # a step's activity
@@ -69,6 +70,13 @@ class RunStats:
     true_exposed: bool | None = False  # None: the truth is unknown
     # issue 29: the chance of at least one strike the supervisor predicted over its commands
     predicted_strike_risk: float = 0.0
+    # issue 23: each excavator's share of the soil removed [%], by tool name; None, and left out
+    # of the JSON, unless the truck carries a tool beyond the paper's (or the truth is unknown)
+    removed_pct_by_tool: dict[str, float] | None = None
+
+    def tool_shares(self) -> list[tuple[str, float]]:
+        """(label, share of the removed soil [%]) of each excavator; empty if not reported."""
+        return [(label_of(t), pct) for t, pct in (self.removed_pct_by_tool or {}).items()]
 
 
 @dataclass(frozen=True)
@@ -112,8 +120,12 @@ class RunResult:
             if doc[key] is None:
                 doc.pop(key)
         stats = doc["stats"]
-        if stats.get("halt_overhead_s") is None:
-            stats.pop("halt_overhead_s", None)
+        for key in ("halt_overhead_s", "removed_pct_by_tool"):
+            if stats.get(key) is None:
+                stats.pop(key, None)
+        if stats.get("removed_pct_by_tool") is not None:
+            stats["removed_pct_by_tool"] = {t: round(v, 4) for t, v in
+                                            stats["removed_pct_by_tool"].items()}
         for key, value in stats.items():
             if isinstance(value, float):  # JSON has no NaN: an unknown value is null
                 stats[key] = round(value, 4) if math.isfinite(value) else None

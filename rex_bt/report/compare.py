@@ -76,9 +76,11 @@ def _cell(ours: str, paper: float | None) -> str:
 def format_compare(results: Sequence[RunResult], *, paper_rows: bool = True) -> str:
     """Figure 3-1 for these runs, the paper's example run in parentheses, then the claims."""
     ordered = _ordered(results)
-    header = ("strategy", "clips", "passed", "extensions", "excavated %", "primary %",
-              "strikes", "exposed %", "sim time", "floor %", "time floor", "outcome",
-              "truly exposed", "risk %")
+    header: tuple[str, ...] = (
+        "strategy", "clips", "passed", "extensions", "excavated %", "primary %", "strikes",
+        "exposed %", "sim time", "floor %", "time floor", "outcome", "truly exposed", "risk %")
+    shares = list(dict.fromkeys(label for r in ordered for label, _ in r.stats.tool_shares()))
+    header += tuple(f"{label} %" for label in shares)  # a world with more than the paper's tools
     rows: list[tuple[str, ...]] = []
     for r in ordered:
         p = PAPER_FIGURE_3_1.get(r.strategy) if paper_rows else None
@@ -98,6 +100,7 @@ def format_compare(results: Sequence[RunResult], *, paper_rows: bool = True) -> 
             r.outcome,
             "yes" if s.true_exposed else "no",
             f"{100.0 * s.predicted_strike_risk:.1f}",
+            *(f"{dict(s.tool_shares()).get(label, 0.0):.1f}" for label in shares),
         ))
     widths = [max(len(row[i]) for row in (header, *rows)) for i in range(len(header))]
 

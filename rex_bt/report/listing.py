@@ -139,6 +139,8 @@ def format_stats(result: RunResult, site: Site | None = None) -> str:
         ("excavated", format_pct(s.excavated_pct) + " of the site"),
         *floor_rows(result),
         ("primary", format_pct(s.primary_pct) + " of the excavated soil"),
+        *([("by tool", ", ".join(f"{label} {format_pct(pct)}" for label, pct in s.tool_shares()))]
+          if s.removed_pct_by_tool is not None else []),
         ("strikes", str(s.strikes)),
         ("strikes by cause", f"{s.strikes_undetected} undetected, {s.strikes_misplaced} "
          f"misplaced, {s.strikes_planner} planner"),

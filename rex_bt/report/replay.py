@@ -59,11 +59,15 @@ def result_from_json(doc: Mapping[str, Any]) -> RunResult:
             floor_pct=_float_or_none(st.get("floor_pct")),
             time_floor_s=_float_or_none(st.get("time_floor_s")),
             halt_overhead_s=_float_or_none(st.get("halt_overhead_s")),
-            **{k: int(st.get(k, 0)) for k in STRIKE_CAUSE_KEYS},
+            strikes_undetected=int(st.get(STRIKE_CAUSE_KEYS[0], 0)),
+            strikes_misplaced=int(st.get(STRIKE_CAUSE_KEYS[1], 0)),
+            strikes_planner=int(st.get(STRIKE_CAUSE_KEYS[2], 0)),
             # a log from before issue 28 has no verdict: the truth's share decides, as it did
             true_exposed=bool(st.get("true_exposed",
                                      float(st["target_exposed_pct"]) >= TRULY_EXPOSED_PCT)),
             predicted_strike_risk=float(st.get("predicted_strike_risk", 0.0)),
+            removed_pct_by_tool=({str(t): float(v) for t, v in st["removed_pct_by_tool"].items()}
+                                 if isinstance(st.get("removed_pct_by_tool"), dict) else None),
         )
         strike = doc.get("strike")
         return RunResult(

@@ -43,12 +43,17 @@ def simulated_ground(scenario: Scenario, seed: int) -> MonitoredGround:
     return SimulatedSite(scenario, seed)
 
 
-def tool_sizes(spec: SiteSpec) -> ToolSizes:
-    """The tools' sizes as the planners need them, from the supervisor's spec."""
+def tool_sizes(spec: SiteSpec, secondary_tool: str = "secondary") -> ToolSizes:
+    """The tools' sizes as the planners need them, from the supervisor's spec.
+
+    `secondary_tool` is the rulebook's non-destructive tool (`keyhole.non_destructive_tool`);
+    its element is the secondary work's when the truck carries it, else the air knife's.
+    """
     t = spec.tools
+    second = t.excavators().get(secondary_tool, t.secondary)
     return ToolSizes(
         (t.primary.reach_x_m, t.primary.reach_y_m, t.primary.reach_z_m),
-        (t.secondary.reach_x_m, t.secondary.reach_y_m, t.secondary.reach_z_m),
+        (second.reach_x_m, second.reach_y_m, second.reach_z_m),
         t.primary.tolerance_m,
         (t.scanner.head_x_m, t.scanner.head_y_m),
         t.scanner.standoff_m,
@@ -81,7 +86,8 @@ def build_context(
     tally = Tally()
     ctx = RunContext(
         scenario=spec,
-        knowledge=make_knowledge(rulebook, tool_sizes(spec), tally),
+        knowledge=make_knowledge(
+            rulebook, tool_sizes(spec, rulebook.keyhole_non_destructive_tool), tally),
         strategy=make_strategy(config.strategy),
         machine=Machine(spec, blend_waypoints=rulebook.blend_waypoints),
         link=CountingLink(ground),

@@ -287,7 +287,15 @@ def _stats(ctx: RunContext, ticks: int, truth: TruthOracle | None) -> RunStats:
         strikes_misplaced=metrics.strikes_by_cause.get("misplaced", 0),
         strikes_planner=metrics.strikes_by_cause.get("planner", 0),
         true_exposed=metrics.target_exposed_pct >= TRULY_EXPOSED_PCT,
+        removed_pct_by_tool=_shares(dict(metrics.removed_m3_by_tool)) if ctx.scenario.tools.more
+        else None,
     )
+
+
+def _shares(removed_m3: dict[str, float]) -> dict[str, float]:
+    """Each tool's share of the soil removed [%] (all 0 when nothing was removed)."""
+    total = sum(removed_m3.values())
+    return {t: 100.0 * v / total if total > 0 else 0.0 for t, v in removed_m3.items()}
 
 
 def strike_risk(risk: StrikeRisk | None) -> dict[str, Any] | None:
