@@ -187,6 +187,11 @@ def build() -> str:
     parts += tool_parts("secondary", cyl_x_link("secondary", 18.0, 0.03, 1.5, 0.06, "steel"),
                         "secondary_cutter",
                         cyl_x_link("secondary_cutter", 0.001, 0.05, 0.12, 1.56, "red"), 1.66)
+    # Vacuum excavator (optional, robot/tools/registry.py): a 1.5 m suction tube 7 in across, its
+    # 8 in nozzle over the last 0.15 m; the lance inside cuts 0.1 m beyond the tube's mouth.
+    parts += tool_parts("vacuum", cyl_x_link("vacuum", 30.0, 0.0889, 1.5, 0.06, "yellow"),
+                        "vacuum_cutter",
+                        cyl_x_link("vacuum_cutter", 0.001, 0.1016, 0.15, 1.56, "yellow"), 1.66)
     parts.append("</robot>\n")
     return "".join(parts)
 

@@ -102,4 +102,18 @@
   <joint name="secondary_cutter_joint" type="fixed"><parent link="secondary"/><child link="secondary_cutter"/><origin xyz="0 0 0" rpy="0 0 0"/></joint>
   <link name="secondary_tcp"/>
   <joint name="secondary_tcp_joint" type="fixed"><parent link="secondary"/><child link="secondary_tcp"/><origin xyz="1.66 0 0" rpy="0 1.5707963267948966 0"/></joint>
+  <link name="vacuum">
+    <inertial><origin xyz="0.8100 0.0000 0.0000"/><mass value="30.0"/><inertia ixx="0.1185" ixy="0" ixz="0" iyy="5.6843" iyz="0" izz="5.6843"/></inertial>
+    <visual><origin xyz="0.8100 0.0000 0.0000" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.0889" length="1.5"/></geometry><material name="yellow"/></visual>
+    <collision><origin xyz="0.8100 0.0000 0.0000" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.0889" length="1.5"/></geometry></collision>
+  </link>
+  <link name="vacuum_cutter">
+    <inertial><origin xyz="1.6350 0.0000 0.0000"/><mass value="0.001"/><inertia ixx="0.0000" ixy="0" ixz="0" iyy="0.0000" iyz="0" izz="0.0000"/></inertial>
+    <visual><origin xyz="1.6350 0.0000 0.0000" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.1016" length="0.15"/></geometry><material name="yellow"/></visual>
+    <collision><origin xyz="1.6350 0.0000 0.0000" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.1016" length="0.15"/></geometry></collision>
+  </link>
+  <joint name="vacuum_mount" type="fixed"><parent link="flange"/><child link="vacuum"/><origin xyz="0 0 0" rpy="0 0 0"/></joint>
+  <joint name="vacuum_cutter_joint" type="fixed"><parent link="vacuum"/><child link="vacuum_cutter"/><origin xyz="0 0 0" rpy="0 0 0"/></joint>
+  <link name="vacuum_tcp"/>
+  <joint name="vacuum_tcp_joint" type="fixed"><parent link="vacuum"/><child link="vacuum_tcp"/><origin xyz="1.66 0 0" rpy="0 1.5707963267948966 0"/></joint>
 </robot>

@@ -21,7 +21,7 @@ from typing import Final, Literal
 
 from robot.errors import UnknownTool
 
-ToolName = Literal["scanner", "primary", "secondary"]  # the keys of TOOLS, for the type checker
+ToolName = Literal["scanner", "primary", "secondary", "vacuum"]  # TOOLS' keys, for type checks
 IN_M: Final = 0.0254  # one inch [m]
 
 
@@ -67,6 +67,17 @@ TOOLS: Final[dict[str, ToolSpec]] = {spec.name: spec for spec in (
     ToolSpec("secondary", "air knife", "#20a060", "supersonic air jet", False, ("secondary",),
              ("secondary_cutter",), "robot.tools.secondary",
              ExcavatorDefaults("air_knife", (4 * IN_M, 4 * IN_M, 4 * IN_M), 0.0005, 0.0)),
+    # A vacuum excavator (issue 23), on a truck whose world names it (`tools: {vacuum: {}}`): an
+    # air lance loosens the soil inside a suction nozzle that carries it off; non-destructive.
+    # Rate: an air-vacuum unit digs a 12 x 12 in pothole 5 ft deep (0.142 m^3) in 3 to 7 min,
+    # 0.00034 to 0.00079 m^3/s (Envirocore, "Soil Vacuuming / Vacuum Excavation Services", the
+    # VACMASTERS 1000 air knife with vacuum); 0.00075 m^3/s, the fast end, 1.5 x the air knife.
+    # Head: the 8 in suction tube of hydro-excavation (Cross & Sons, "Hydro Excavation"); a pass
+    # works 6 in below the nozzle (the lance "only works for several inches below it", ibid.).
+    ToolSpec("vacuum", "vacuum excavator", "#e0a020", "air lance in a suction nozzle", False,
+             ("vacuum",), ("vacuum_cutter",), "robot.tools.vacuum",
+             ExcavatorDefaults("vacuum", (8 * IN_M, 8 * IN_M, 6 * IN_M), 0.00075, 0.0),
+             fitted=False),
 )}
 DEFAULT_TOOL_OF: Final[dict[str, ToolName]] = {  # activity -> the tool it plans for
     "scan": "scanner", "primary": "primary", "secondary": "secondary"}
