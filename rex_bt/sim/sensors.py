@@ -27,6 +27,7 @@ from rex_bt.interface import Detection, ScanCommand
 from rex_bt.sim import realistic
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world.scenario_types import BuriedObject, GroundPhysics, SensorSpec
+from rex_bt.world.sensor_registry import SENSORS
 from rex_bt.world.sensor_sheet import SEES_MATERIALS, ideal_sees
 
 MIN_RANGE_M = 0.05  # the array never sits closer than this to what it senses
@@ -175,21 +176,21 @@ def detect_named(
         ferrous: bool | None = None
         for spec in ordered:
             if real and physics is not None:
-                if echo and spec.kind != "radar":
+                if echo and not SENSORS[spec.kind].false_alarms:
                     continue  # clutter echoes are radar's false alarms
                 response = realistic.CLUTTER_RESPONSE if echo else None
                 seen = observe_realistic(spec, obj, part, command.sensor_z_m, seed, physics,
                                          response)
                 if seen is not None:
                     sightings.append(seen)
-                    ferrous = True if spec.kind == "magnetometer" else ferrous
+                    ferrous = True if SENSORS[spec.kind].tells_ferrous else ferrous
                     continue
             elif can_see(spec, obj, part, command.sensor_z_m):
                 sightings.append(observe(spec, obj, part, command.sensor_z_m, seed))
-                if spec.kind == "magnetometer":
+                if SENSORS[spec.kind].tells_ferrous:
                     ferrous = True
                 continue
-            if spec.kind == "magnetometer" and not obj.ferrous:
+            if SENSORS[spec.kind].tells_ferrous and not obj.ferrous:
                 # A working magnetometer that would see a ferrous object here says "not ferrous".
                 r = range_m(part, command.sensor_z_m)
                 if r <= spec.max_range_m and cross_section_m(part) >= spec.min_size_at_1m_m * r:

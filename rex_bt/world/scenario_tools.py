@@ -7,8 +7,6 @@ only where the world names it, e.g. `tools: {vacuum: {}}` (its registry defaults
 
 from __future__ import annotations
 
-from typing import get_args
-
 from rex_bt.world.input_limits import (
     MAX_ELEMENT_M,
     MAX_TOOL_CHANGE_S,
@@ -17,25 +15,19 @@ from rex_bt.world.input_limits import (
     check_length_at_most,
     check_range,
 )
-from rex_bt.world.scenario_types import ExcavatorSpec, ScannerSpec, SensorKind, SensorSpec, Tools
+from rex_bt.world.scenario_types import ExcavatorSpec, ScannerSpec, SensorSpec, Tools
 from rex_bt.world.schema_check import Section, check_positive, vector
+from rex_bt.world.sensor_registry import SENSORS
 from rex_bt.world.units import parse_duration, parse_rate, parse_speed
 from robot.tools.registry import EXCAVATORS, TOOLS
 
-SENSOR_KINDS: tuple[str, ...] = get_args(SensorKind)
+SENSOR_KINDS: tuple[str, ...] = tuple(SENSORS)
 TOOLS_KEYS: tuple[str, ...] = ("scanner", *EXCAVATORS, "tool_change")  # what `tools:` may hold
 
-# Sensor defaults, tuned so the paper's example behaves as section 3.3 says: the 4 in steel and
-# cast-iron pipes at 2.5 ft and 4 ft are seen by magnetometer and radar, a 1 in pipe at 4 ft is
-# missed by radar (needs 0.03 m x 1.3 m = 4 cm), and nothing is seen at 12 ft (> 2.5 m range).
-# Detection: range <= max_range_m and section >= min_size_at_1m_m * range; error accuracy_m * range.
+# each kind's data-sheet defaults (the sensor registry's, tuned to the paper's section 3.3)
 DEFAULT_SENSORS: dict[str, SensorSpec] = {
-    "magnetometer": SensorSpec(
-        "magnetometer", max_range_m=2.5, accuracy_m=0.05, min_size_at_1m_m=0.02
-    ),
-    "radar": SensorSpec("radar", max_range_m=2.5, accuracy_m=0.03, min_size_at_1m_m=0.03),
-    "sonar": SensorSpec("sonar", max_range_m=1.5, accuracy_m=0.04, min_size_at_1m_m=0.05),
-}
+    k: SensorSpec(s.kind, s.max_range_m, s.accuracy_m, s.min_size_at_1m_m)
+    for k, s in SENSORS.items()}
 DEFAULT_SCANNER_HEAD_M = (0.6, 0.6)  # array footprint, about 2 ft x 2 ft
 DEFAULT_STANDOFF_M = 0.1
 DEFAULT_SWEEP_SPEED_M_S = 0.1

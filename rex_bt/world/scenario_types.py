@@ -12,12 +12,12 @@ from dataclasses import dataclass, field
 from typing import Literal
 
 from rex_bt.world.geometry import Cuboid
+from rex_bt.world.sensor_registry import SensorKind
 
 Role = Literal["target", "obstruction"]
 Material = Literal[
     "steel", "cast_iron", "plastic", "concrete", "rock", "cable", "clay_tile", "wood"
 ]
-SensorKind = Literal["magnetometer", "radar", "sonar"]
 SensingModel = Literal["ideal", "realistic"]
 FERROUS_MATERIALS: frozenset[str] = frozenset({"steel", "cast_iron"})
 # what carries a locator's signal put on the line: metal, and a cable's conductors

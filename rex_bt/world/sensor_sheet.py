@@ -15,24 +15,10 @@ from __future__ import annotations
 
 import math
 
-from rex_bt.world.scenario_types import FERROUS_MATERIALS, SensorSpec
+from rex_bt.world.scenario_types import SensorSpec
+from rex_bt.world.sensor_registry import MATERIAL_RESPONSE, SEES_MATERIALS, SENSORS
 
-SEES_MATERIALS: dict[str, frozenset[str]] = {
-    "magnetometer": FERROUS_MATERIALS,
-    "radar": frozenset(
-        {"steel", "cast_iron", "plastic", "concrete", "rock", "cable", "clay_tile", "wood"}
-    ),
-    "sonar": frozenset({"steel", "cast_iron", "concrete", "rock", "clay_tile"}),
-}
-# Radar: strong for metal, medium-strong for plastic and concrete, medium-low for cables (FHWA,
-# GPR for underground utilities, table 1); the plastic and cable figures are also the materials
-# utility surveys most often miss. Magnetometer: ferrous only.
-MATERIAL_RESPONSE: dict[str, dict[str, float]] = {
-    "radar": {"steel": 0.95, "cast_iron": 0.95, "concrete": 0.85, "clay_tile": 0.8,
-              "plastic": 0.7, "cable": 0.6, "rock": 0.75, "wood": 0.5},
-    "magnetometer": {"steel": 0.95, "cast_iron": 0.95},
-    "sonar": {"steel": 0.85, "cast_iron": 0.85, "concrete": 0.8, "rock": 0.8, "clay_tile": 0.7},
-}
+# what each kind answers to: the sensor registry's (rex_bt.world.sensor_registry)
 RADAR_MARGIN_DB = 30.0  # two-way soil loss at which radar detects half of what it otherwise would
 RADAR_MARGIN_WIDTH_DB = 4.0  # how sharply detection falls off around that loss
 SIZE_KNEE = 0.8  # cross-section / resolvable size at which half of the objects are seen
@@ -60,7 +46,7 @@ def detection_probability(
     size = _logistic((section_m / (spec.min_size_at_1m_m * range_m) - SIZE_KNEE) / SIZE_WIDTH) \
         if spec.min_size_at_1m_m > 0 else 1.0
     soil = 1.0
-    if spec.kind == "radar":
+    if SENSORS[spec.kind].soil_loss:
         loss_db = 2.0 * attenuation_db_per_m * range_m
         soil = _logistic((RADAR_MARGIN_DB - loss_db) / RADAR_MARGIN_WIDTH_DB)
     return base * size * soil
