@@ -224,6 +224,17 @@ def test_reach_shows_progress_and_the_world_s_units(capsys: pytest.CaptureFixtur
                           "2 ft 6 in), grid 3 ft 3.4 in")
 
 
+def test_reach_covers_the_tools_the_world_carries(capsys: pytest.CaptureFixture[str],
+                                                   monkeypatch: pytest.MonkeyPatch) -> None:
+    """A world with a vacuum gets its five headings too; the paper's world does not (above)."""
+    from rex_bt.commands import reach
+
+    monkeypatch.setattr(reach, "PROGRESS_AFTER_S", -1.0)
+    world = PAPER.parent / "vacuum_keyhole.yaml"
+    status, _, err = _rex(capsys, "reach", str(world), "--resolution", "1.0")
+    assert status == 0 and "rex reach: 15/16 done, now vacuum -y" in err
+
+
 @pytest.mark.parametrize("argv", [("run", "--seed", "\u0661"),
                                   ("new-world", "--seed", "1", "--site-ft", "\u0665", "5", "5")])
 def test_option_numbers_take_only_ascii_digits(capsys: pytest.CaptureFixture[str],

@@ -7,6 +7,7 @@ import json
 import math
 import sys
 import time
+from collections.abc import Sequence
 from typing import Any
 
 from rex_bt.commands.arg_types import positive
@@ -106,9 +107,9 @@ class _Bar:
             sys.stderr.flush()
 
 
-def _table(arm: RexArm, box: Box, resolution_m: float) -> list[ReachShare]:
-    """Every tool and heading (the scanner only looks down), with progress on stderr."""
-    jobs = [(tool, heading) for tool in arm.tool_names
+def _table(arm: RexArm, box: Box, resolution_m: float, tools: Sequence[str]) -> list[ReachShare]:
+    """Every tool the truck carries and heading (the scanner only looks down), with progress."""
+    jobs = [(tool, heading) for tool in tools
             for heading in (HEADINGS if tool != "scanner" else ("down",))]
     sizes = [hi - lo for lo, hi in zip(box.lo, box.hi, strict=True)]
     cells = math.prod(max(1, round(s / resolution_m)) for s in sizes)
@@ -134,7 +135,8 @@ def run(args: argparse.Namespace) -> int:
     truck = scenario.truck
     try:
         arm = RexArm.load(TruckPlacement(truck.x_m, truck.y_m, truck.yaw_rad))
-        table = _table(arm, box, args.resolution)
+        tools = ("scanner", *scenario.tools.excavators())  # the world's, not every registered
+        table = _table(arm, box, args.resolution, tools)
     except RobotError as err:
         print(f"rex: {printable(' '.join(str(err).split()))}", file=sys.stderr)
         return 2
