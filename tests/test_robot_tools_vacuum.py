@@ -18,6 +18,8 @@ from rex_bt.record.results import RunResult
 from rex_bt.report import format_report
 from rex_bt.run.config import RunConfig
 from rex_bt.run.runner import run_scenario
+from rex_bt.run.state import load_state
+from rex_bt.safety.faults import with_faults
 from rex_bt.viz.markers import TRAIL_PATH, Markers
 from rex_bt.viz.page import legend_html
 from rex_bt.viz.plot import tool_rows
@@ -107,3 +109,18 @@ class _TrailSink:
     def replace(self, path: str, geometry: Any, material: Any, t_s: float) -> None:
         if path == TRAIL_PATH:
             self.colours.append(geometry.material.color)
+
+
+def test_a_run_halted_while_the_vacuum_works_resumes_from_its_state_file(
+        tmp_path: Path, vacuum_run: RunResult) -> None:
+    """Stopped with the vacuum mounted (17 min in), saved and resumed: it ends as unbroken."""
+    state = tmp_path / "run.state"
+    scenario = with_faults(load_scenario(WORLD), ["stop@1020s"])
+    halted = run_scenario(scenario, RunConfig(rules=RULES, state_path=state))
+    assert halted.outcome == "halted"
+    saved = load_state(state)
+    assert saved.ctx.machine.tool == "vacuum"
+    resumed = run_scenario(saved.ground.scenario, RunConfig.resuming(saved))
+    assert (resumed.outcome, resumed.stats.strikes) == ("exposed", 0)
+    assert resumed.stats.removed_pct_by_tool == vacuum_run.stats.removed_pct_by_tool
+    assert [s.rule for s in resumed.steps] == [s.rule for s in vacuum_run.steps]

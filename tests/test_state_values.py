@@ -297,3 +297,14 @@ def test_mutated_real_states_load_or_are_refused_in_one_line(real_state: Path,
             strategy=saved.strategy, seed=saved.seed, resume=saved, max_ticks=saved.ticks + 2000))
         json.dumps(result.as_json(), allow_nan=False)
     assert 0 < loaded < MUTATIONS
+
+
+def test_a_realistic_grounds_state_file_loads(tmp_path: Path) -> None:
+    """A run on a realistic ground (its seed keyed by the world's name) saves and loads back."""
+    from rex_bt.run.runner import run_scenario
+    from rex_bt.safety.faults import with_faults
+
+    state = tmp_path / "twin.state"
+    scenario = with_faults(load_scenario(ROOT / "worlds" / "twin_lines.yaml"), ["stop@300s"])
+    assert run_scenario(scenario, RunConfig(state_path=state)).outcome == "halted"
+    assert load_state(state).ground._seed != 0  # not the run's seed, and still accepted

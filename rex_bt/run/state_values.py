@@ -274,9 +274,9 @@ def _inside(volume: Cuboid, site: Cuboid) -> bool:
 
 def _check_ground(saved: SavedRun, ground: SimulatedSite, site: Any) -> None:
     """The saved ground's world-made parts equal a new ground's; its progress fits its grid."""
-    if ground._seed != saved.seed:
-        raise StateError(f"run.ground._seed: expected the run's seed {saved.seed}, "
-                         f"found {ground._seed}")
+    if ground._seed != site._seed:  # a realistic ground keys its seed by the world's name too
+        raise StateError(f"run.ground._seed: expected {site._seed} (from the run's seed "
+                         f"{saved.seed}), found {ground._seed}")
     for name in ("physics", "clutter", "floor"):
         _same(getattr(site, name), getattr(ground, name), f"run.ground.{name}")
     _same(site.truth.objects, ground.truth.objects, "run.ground.truth.objects")
