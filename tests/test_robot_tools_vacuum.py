@@ -124,3 +124,14 @@ def test_a_run_halted_while_the_vacuum_works_resumes_from_its_state_file(
     assert (resumed.outcome, resumed.stats.strikes) == ("exposed", 0)
     assert resumed.stats.removed_pct_by_tool == vacuum_run.stats.removed_pct_by_tool
     assert [s.rule for s in resumed.steps] == [s.rule for s in vacuum_run.steps]
+
+
+def test_when_the_auger_fails_the_rules_non_destructive_tool_carries_on() -> None:
+    """health.primary: secondary hands the auger's work to the vacuum where the rule names it."""
+    scenario = with_faults(load_scenario(WORLD), ["primary_fault@670s-5000s"])
+    result = run_scenario(scenario, RunConfig(rules=RULES))
+    fault = next(s for s in result.steps if s.activity == "fault")
+    assert fault.reason.startswith("the auger reported a fault; the vacuum carries on")
+    assert result.outcome == "exposed" and result.stats.strikes == 0
+    assert result.stats.removed_pct_by_tool is not None
+    assert result.stats.removed_pct_by_tool["secondary"] == 0.0

@@ -12,11 +12,13 @@ from typing import Any
 from py_trees.behaviour import Behaviour
 from py_trees.common import Status
 
+from rex_bt.interface import DESTRUCTIVE_TOOLS
 from rex_bt.record.event_kinds import GuardEvent
 from rex_bt.safety.monitor import GuardState, SafetyMonitor
 from rex_bt.safety.operator import Operator
 from rex_bt.safety.run_view import GuardedRun
 from rex_bt.vocabulary import is_activity, tool_of
+from robot.tools.registry import label_of
 
 
 class Guard(Behaviour):
@@ -128,8 +130,10 @@ class ToolHealth(Guard):
         if not is_activity(activity) or not faults:
             self.report("ok" if not faults else "degraded", ", ".join(sorted(faults)))
             return Status.SUCCESS
+        carried = ctx.scenario.tools.excavators()
         tool = ctx.tool_override.get(activity, tool_of(
-            activity, rules.keyhole_non_destructive_tool, ctx.scenario.tools.excavators()))
+            activity, rules.keyhole_non_destructive_tool, carried))
+        fallback = tool_of("secondary", rules.keyhole_non_destructive_tool, carried)
         sensors = {s.kind for s in ctx.scenario.tools.scanner.sensors}
         if tool == "scanner":
             failed = {f.split(":", 1)[1] for f in faults if f.startswith("scanner:")}
@@ -137,8 +141,9 @@ class ToolHealth(Guard):
             action = rules.on_scanner_fault if whole else (
                 rules.on_scanner_sensor_fault if failed else "continue")
         elif tool in faults:
-            action = rules.on_primary_fault if tool == "primary" else rules.on_secondary_fault
-            if action == "secondary" and (tool != "primary" or "secondary" in faults):
+            destructive = tool in DESTRUCTIVE_TOOLS
+            action = rules.on_primary_fault if destructive else rules.on_secondary_fault
+            if action == "secondary" and (not destructive or fallback in faults):
                 action = "stop"  # no healthy tool to fall back on
         else:
             action = "continue"
@@ -146,13 +151,13 @@ class ToolHealth(Guard):
             self.report("degraded" if faults else "ok", ", ".join(sorted(faults)))
             return Status.SUCCESS
         if action == "secondary":
-            ctx.tool_override[activity] = "secondary"
-            kinds = (ctx.scenario.tools.primary.kind, ctx.scenario.tools.secondary.kind)
+            ctx.tool_override[activity] = fallback  # the air knife, or the rule's tool
+            kinds = (carried[tool].kind, carried[fallback].kind)
             ctx.add_step("fault", tool, f"the {kinds[0].replace('_', ' ')} reported a fault; the "
                          f"{kinds[1].replace('_', ' ')} carries on the {activity} work alone, "
                          "more slowly", f"health::{tool}")
-            self.report("degraded", f"{tool} failed: the air knife carries on the {activity} work "
-                        "(health.primary: secondary)")
+            self.report("degraded", f"{tool} failed: the {label_of(fallback)} carries on the "
+                        f"{activity} work (health.primary: secondary)")
             return Status.RUNNING  # this tick halts the failed tool's command
         why = f"{tool} failed during {activity} (health.{tool}: stop)"
         self.monitor.halt("health", why)
