@@ -91,3 +91,14 @@ def test_floor_is_in_the_run_statistics() -> None:
     ratio = result.stats.excavated_pct / result.stats.floor_pct
     assert f"  floor               14.3 % of the site (excavated {ratio:.1f}x)" in text
     assert "  time floor          0:05:5" in text
+
+
+def test_a_vacuum_on_the_truck_makes_the_floor_no_slower() -> None:
+    """The floor's zone soil goes at the fastest non-destructive rate: the vacuum's, if carried."""
+    text = (REPO / "worlds" / "vacuum_keyhole.yaml").read_text()
+    with_vacuum = SimulatedSite(load_scenario_text(text, "v.yaml"), 0).floor
+    without = SimulatedSite(load_scenario_text(text.replace("tools:\n  vacuum: {}", ""),
+                                               "v.yaml"), 0).floor
+    assert with_vacuum.volume_m3 == without.volume_m3 and with_vacuum.secondary_m3 > 0
+    saved_s = with_vacuum.secondary_m3 * (1 / 0.0005 - 1 / 0.00075)  # air knife, vacuum rates
+    assert without.time_s - with_vacuum.time_s == pytest.approx(saved_s)

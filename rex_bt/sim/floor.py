@@ -1,10 +1,10 @@
 """The floor: the least soil and time any plan needs to expose the target (report layer only).
 
 The narrowest vertical-walled trench that uncovers the exposure shell: over the target's length
-inside the site, as wide as the shell or the secondary tool's element (whichever is wider), from
-the surface down to the shell's bottom, without any object's cells. Its time is that soil at the
-tools' rates (inside any true object's primary tolerance zone at the secondary's, the rest at the
-primary's), plus the fewest tool changes any plan needs (from the scanner to each excavator
+inside the site, as wide as the shell or the narrowest non-destructive tool's element (whichever
+is wider), from the surface down to the shell's bottom, without any object's cells. Its time is
+that soil at the tools' rates (inside any true object's primary tolerance zone at the fastest
+non-destructive tool's on the truck, the rest at the primary's), plus the fewest tool changes any plan needs (from the scanner to each excavator
 the trench needs) and one scan of the site. Computed from
 the truth; the supervisor never sees it.
 """
@@ -16,6 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from rex_bt.interface import DESTRUCTIVE_TOOLS
 from rex_bt.sim.soil import SoilGrid
 from rex_bt.world.scenario_types import BuriedObject, Tools
 
@@ -78,7 +79,9 @@ def exposure_floor(
     target_id = objects.index(target) + 1
     size = target.bounds.size
     along = 0 if size[0] >= size[1] else 1  # as the exposure shell: along the longer plan edge
-    width = min(tools.secondary.reach_x_m, tools.secondary.reach_y_m)
+    gentle = [s for n, s in tools.excavators().items() if n not in DESTRUCTIVE_TOOLS]
+    width = min(min(s.reach_x_m, s.reach_y_m) for s in gentle)  # a lower bound: the narrowest
+    gentle_rate_m3_s = max(s.rate_m3_s for s in gentle)  # ... and the fastest
     mask = trench_mask(soil, target_id, along, width)
     in_zone = np.zeros(soil.shape, dtype=bool)
     for obj in objects:
@@ -92,7 +95,7 @@ def exposure_floor(
     # a plan scans first (the scanner is fetched, not changed), then each excavator it needs
     changes = (primary > 0) + (secondary > 0)
     scan = scan_time_s(soil, tools)
-    time = (primary / tools.primary.rate_m3_s + secondary / tools.secondary.rate_m3_s
+    time = (primary / tools.primary.rate_m3_s + secondary / gentle_rate_m3_s
             + changes * tools.tool_change_s + scan)
     return Floor(total, 100.0 * total / soil.site_volume_m3, primary, secondary, changes, scan,
                  time)
