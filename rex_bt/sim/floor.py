@@ -4,9 +4,9 @@ The narrowest vertical-walled trench that uncovers the exposure shell: over the 
 inside the site, as wide as the shell or the narrowest non-destructive tool's element (whichever
 is wider), from the surface down to the shell's bottom, without any object's cells. Its time is
 that soil at the tools' rates (inside any true object's primary tolerance zone at the fastest
-non-destructive tool's on the truck, the rest at the primary's), plus the fewest tool changes any plan needs (from the scanner to each excavator
-the trench needs) and one scan of the site. Computed from
-the truth; the supervisor never sees it.
+non-destructive tool's on the truck, the rest at the primary's), plus the fewest tool changes
+any plan needs (from the scanner to each excavator the trench needs) and one scan of the site.
+Computed from the truth; the supervisor never sees it.
 """
 
 from __future__ import annotations
