@@ -68,11 +68,14 @@ def test_keyhole_with_the_vacuum_truly_exposes_the_target_without_a_strike(
 
 
 def test_the_listing_names_the_vacuum_by_its_label(vacuum_run: RunResult) -> None:
-    """Secondary steps say the vacuum excavator does them; the statistics give its share."""
+    """Secondary steps and their reasons name the vacuum excavator; the statistics its share."""
     text = format_report(vacuum_run)
     assert "Secondary Excavation - trench zone 1, by the vacuum excavator" in text
     by_tool = next(line for line in text.splitlines() if line.startswith("  by tool"))
     assert "air knife 0.0 %" in by_tool and "vacuum excavator" in by_tool
+    keyhole = [s.reason for s in vacuum_run.steps if s.rule.startswith("keyhole::")
+               and s.activity == "secondary"]
+    assert keyhole and all(r.startswith("vacuum excavator ") for r in keyhole)
 
 
 def test_without_the_rule_the_air_knife_does_the_secondary_work() -> None:

@@ -160,7 +160,8 @@ class KeyholePlanner(Planner):
             _, _, knife = self._widths(frame)
             bottom = max(model.site.lo[2], frame.target.hi[2] + self.zone_m)
             along = self._along(model, frame)
-            self._slit = unseen.slit_decision(model, frame, along, knife, bottom)
+            self._slit = unseen.slit_decision(model, frame, along, knife, bottom,
+                                              self.tools.secondary_label)
             self._slit_sent = self._slit is None
         return not self._slit_sent
 
@@ -250,8 +251,8 @@ class KeyholePlanner(Planner):
         bottom = max(model.site.lo[2], frame.target.lo[2])
         target = model.target
         assert target is not None
-        why = (f"air knife a probe across the target's whole envelope (it is known to "
-               f"{_in(target.uncertainty_m)}), {_in(probe[0])} to {_in(probe[1])} along "
+        why = (f"{self.tools.secondary_label} a probe across the target's whole envelope (it is "
+               f"known to {_in(target.uncertainty_m)}), {_in(probe[0])} to {_in(probe[1])} along "
                f"{frame.along_name}, {_depths((bottom, floor), model.floor_z_m())}: a full "
                "cross-section uncovered tightens the target along its length")
         return Decision("secondary", "probe", "keyhole::probe", why,
@@ -391,7 +392,8 @@ class KeyholePlanner(Planner):
         inside = (f"inside the tolerance zone of {', '.join(zones)}" if zones
                   else "where the auger cannot reach")
         if not obstacles:
-            why = f"air knife {inside}, {where}, {_depths((piece.lo[2], piece.hi[2]), top)}"
+            why = (f"{self.tools.secondary_label} {inside}, {where}, "
+                   f"{_depths((piece.lo[2], piece.hi[2]), top)}")
             return [Decision("secondary", f"trench zone {k}", "keyhole::zone_air_knife", why,
                              piece, "down")]
         groups = _merge_and_number(obstacles, self.rules.merge_distance_m, self.tally)
@@ -402,13 +404,13 @@ class KeyholePlanner(Planner):
         if not around.is_degenerate(MIN_PIECE_M):
             out.append(Decision(
                 "secondary", f"trench zone {k} / around", "keyhole::selp_around",
-                f"air knife around {names} over the target, {where}, "
+                f"{self.tools.secondary_label} around {names} over the target, {where}, "
                 f"{_depths((around.lo[2], around.hi[2]), top)} (SELP: {len(groups)} obstacle "
                 "group(s) in the path)", around, "down"))
         beneath = piece.with_face(2, 1, split)
         if not beneath.is_degenerate(MIN_PIECE_M):
             out.append(Decision(
                 "secondary", f"trench zone {k} / beneath", "keyhole::selp_beneath",
-                f"air knife beneath {names} toward the target, {where}, "
+                f"{self.tools.secondary_label} beneath {names} toward the target, {where}, "
                 f"{_depths((beneath.lo[2], beneath.hi[2]), top)}", beneath, "down"))
         return out

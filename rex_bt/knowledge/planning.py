@@ -25,6 +25,7 @@ class ToolSizes:
     scanner_standoff_m: float = 0.1  # its height above the soil while sweeping [m]
     sensor_accuracy_per_m: float = 0.03  # the best sensor's one-sigma error per metre of range
     sensors_may_miss: bool = False  # the data sheet admits misses in range (issue 13)
+    secondary_label: str = "air knife"  # the tool the secondary work names (issue 23)
 
 
 def _inches(length_m: float) -> str:

@@ -35,8 +35,11 @@ def _in(length_m: float) -> str:
 
 
 def slit_decision(model: WorldModel, frame: TargetFrame, along: tuple[float, float],
-                  width_m: float, bottom_z_m: float) -> Decision | None:
-    """The air-knife slit along the trench's middle, from the floor down to `bottom_z_m`."""
+                  width_m: float, bottom_z_m: float, tool: str = "air knife") -> Decision | None:
+    """The non-destructive tool's slit along the trench's middle, down to `bottom_z_m`.
+
+    `tool` is the tool's label, as the listing names it.
+    """
     target = model.target
     if target is None:
         return None
@@ -48,7 +51,7 @@ def slit_decision(model: WorldModel, frame: TargetFrame, along: tuple[float, flo
     s_lo, s_hi = frame.across_range(model.site)
     centre = min(max(centre, s_lo + width_m / 2), s_hi - width_m / 2)
     across = (centre - width_m / 2, centre + width_m / 2)
-    why = (f"air knife a slit {_in(width_m)} wide along the trench's middle, {_in(along[0])} "
+    why = (f"{tool} a slit {_in(width_m)} wide along the trench's middle, {_in(along[0])} "
            f"to {_in(along[1])} along {frame.along_name}, {_in(abs(top))} to "
            f"{_in(-bottom_z_m)} deep, before the auger: a line the scans missed that crosses "
            "the trench is uncovered here, not struck")

@@ -26,6 +26,7 @@ from rex_bt.sim.site import SimulatedSite
 from rex_bt.strategies import make_strategy
 from rex_bt.world.scenario_types import Scenario, SiteSpec
 from rex_bt.world_model.model import WorldModel
+from robot.tools.registry import label_of
 
 GroundFactory = Callable[[Scenario, int], MonitoredGround]  # (world, seed) -> the ground
 
@@ -59,6 +60,7 @@ def tool_sizes(spec: SiteSpec, secondary_tool: str = "secondary") -> ToolSizes:
         t.scanner.standoff_m,
         min(s.accuracy_m for s in t.scanner.sensors),
         spec.sensors_may_miss,
+        label_of(secondary_tool if secondary_tool in t.excavators() else "secondary"),
     )
 
 
