@@ -138,3 +138,15 @@ def test_when_the_auger_fails_the_rules_non_destructive_tool_carries_on() -> Non
     assert result.outcome == "exposed" and result.stats.strikes == 0
     assert result.stats.removed_pct_by_tool is not None
     assert result.stats.removed_pct_by_tool["secondary"] == 0.0
+
+
+def test_work_over_the_risk_budget_goes_to_the_rules_non_destructive_tool(
+        tmp_path: Path) -> None:
+    """An auger command over a 0.1 % strike-risk budget is handed to the vacuum, and said so."""
+    rules = tmp_path / "tight.yaml"
+    text = Path(RULES).read_text()
+    rules.write_text(text.replace("max_strike_probability: 0.01", "max_strike_probability: 0.001"))
+    result = run_scenario(load_scenario(WORLD), RunConfig(rules=str(rules)))
+    handed = [s for s in result.steps if s.rule == "risk::budget"]
+    assert handed and "the vacuum excavator works it" in handed[0].reason
+    assert result.outcome == "exposed" and result.stats.strikes == 0
