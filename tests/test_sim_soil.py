@@ -7,7 +7,7 @@ import pytest
 from sim_fixtures import FT, IN, paper_example
 
 from rex_bt.sim.errors import SimulationError
-from rex_bt.sim.soil import SoilGrid
+from rex_bt.sim.soil import TOOL_CODES, SoilGrid
 from rex_bt.sim.truth import TrueObjects
 from rex_bt.world.geometry import Cuboid
 
@@ -47,7 +47,7 @@ def test_removing_twice_removes_nothing_more() -> None:
     first = soil.remove(box, "primary")
     assert first > 0
     assert soil.remove(box, "secondary") == 0.0
-    assert soil.excavated_m3_by_tool() == {"primary": first, "secondary": 0.0}
+    assert soil.excavated_m3_by_tool() == {**dict.fromkeys(TOOL_CODES, 0.0), "primary": first}
 
 
 def test_per_tool_volumes_add_up() -> None:
