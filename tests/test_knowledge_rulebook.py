@@ -89,6 +89,8 @@ def test_a_length_with_its_own_unit_wins_over_the_files() -> None:
         ("health", "gas_alarm_ppm", True),
         ("health", "gas_alarm_ppm", "high"),
         ("health", "primary", "panic"),
+        ("keyhole", "non_destructive_tool", "primary"),  # the auger harms what it touches
+        ("keyhole", "non_destructive_tool", "drill"),
     ],
 )
 def test_a_bad_value_is_refused_naming_its_field(section: str, key: str, value: object) -> None:
@@ -197,3 +199,11 @@ def test_commands_load_rulebooks_through_the_one_loader() -> None:
                       if isinstance(node, ast.Call) and isinstance(node.func, ast.Name)
                       and node.func.id == "parse_rulebook"})
     assert parsing == ["rex_bt/knowledge/rulebook.py", "rex_bt/run/state_values.py"]
+
+
+def test_the_non_destructive_tool_defaults_to_the_air_knife() -> None:
+    """keyhole.non_destructive_tool is the air knife unless a rulebook names another."""
+    doc = _paper_doc()
+    assert _parse(doc).keyhole.non_destructive_tool == "secondary"
+    doc["keyhole"] = {"non_destructive_tool": "secondary"}
+    assert _parse(doc).keyhole.non_destructive_tool == "secondary"

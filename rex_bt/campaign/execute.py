@@ -28,14 +28,16 @@ if TYPE_CHECKING:
     from rex_bt.world.scenario_types import Scenario
 
 Row = dict[str, Any]
-# a campaign's runs are never resumed, so halt_overhead_s is no column of theirs
+# a campaign's runs are never resumed, so halt_overhead_s is no column of theirs; the tools'
+# shares are a mapping, kept in a row only when its world carries more than the paper's tools
 STAT_FIELDS: tuple[str, ...] = tuple(f.name for f in fields(RunStats)
-                                     if f.name != "halt_overhead_s")
+                                     if f.name not in ("halt_overhead_s", "removed_pct_by_tool"))
 # the world's own columns: its ground's sensing model, its obstructions and its generator seed
 # (`seed` is the run's sensor-noise seed, the campaign's on every row)
 WORLD_FIELDS: tuple[str, ...] = ("world_seed", "ground", "obstructions")
 # beside `outcome`: the true object a strike hit, and the identity confidence of the exposure
 OUTCOME_FIELDS: tuple[str, ...] = ("struck_object", "exposure_confidence")
+TOOL_SHARES = "removed_pct_by_tool"
 ROW_FIELDS: tuple[str, ...] = (
     "world", *WORLD_FIELDS, "strategy", "rulebook", "seed", "outcome", "reason",
     *STAT_FIELDS, *OUTCOME_FIELDS, "target_depth_m", "wall_s", "error",
@@ -104,6 +106,8 @@ def run_task(task: Task, limits: RunLimits | None = None) -> Row:
                target_depth_m=round(-scenario.target.bounds.hi[2], 4),
                wall_s=round(time.perf_counter() - start, 4))
     row.update({name: doc["stats"][name] for name in STAT_FIELDS})
+    if TOOL_SHARES in doc["stats"]:
+        row[TOOL_SHARES] = doc["stats"][TOOL_SHARES]
     return row
 
 

@@ -19,6 +19,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field, is_dataclass
 
 from rex_bt.knowledge.rule_fields import RuleSpec, rule
+from robot.tools.registry import NON_DESTRUCTIVE_EXCAVATORS
 
 HEALTH_ACTIONS = ("continue", "secondary", "stop")  # what follows a tool's fault (issue 6)
 
@@ -117,6 +118,10 @@ class KeyholeRules:
                        metadata=rule("slit", "bool"))
     rescan_step_m: float = field(default=0.0,  # rescan after a layer this much deeper (0: at end)
                                  metadata=rule("rescan_step", "length"))
+    # the non-destructive tool that does the secondary work, where the truck carries it
+    non_destructive_tool: str = field(default="secondary", metadata=rule(
+        "non_destructive_tool", "choice", choices=NON_DESTRUCTIVE_EXCAVATORS,
+        what="a non-destructive excavating tool, "))
 
 
 @dataclass(frozen=True)

@@ -26,6 +26,7 @@ from rex_bt.sim.site import SimulatedSite
 from rex_bt.strategies import make_strategy
 from rex_bt.world.scenario_types import Scenario, SiteSpec
 from rex_bt.world_model.model import WorldModel
+from robot.tools.registry import label_of
 
 GroundFactory = Callable[[Scenario, int], MonitoredGround]  # (world, seed) -> the ground
 
@@ -43,24 +44,28 @@ def simulated_ground(scenario: Scenario, seed: int) -> MonitoredGround:
     return SimulatedSite(scenario, seed)
 
 
-def tool_sizes(spec: SiteSpec) -> ToolSizes:
+def tool_sizes(spec: SiteSpec, secondary_tool: str = "secondary") -> ToolSizes:
     """The tools' sizes as the planners need them, from the supervisor's spec.
 
     Args:
         spec: the supervisor's part of the world.
+        secondary_tool: the rulebook's non-destructive tool (`keyhole.non_destructive_tool`);
+            its element is the secondary work's when the truck carries it, else the air knife's.
 
     Returns:
         The `ToolSizes` the planners use.
     """
     t = spec.tools
+    second = t.excavators().get(secondary_tool, t.secondary)
     return ToolSizes(
         (t.primary.reach_x_m, t.primary.reach_y_m, t.primary.reach_z_m),
-        (t.secondary.reach_x_m, t.secondary.reach_y_m, t.secondary.reach_z_m),
+        (second.reach_x_m, second.reach_y_m, second.reach_z_m),
         t.primary.tolerance_m,
         (t.scanner.head_x_m, t.scanner.head_y_m),
         t.scanner.standoff_m,
         min(s.accuracy_m for s in t.scanner.sensors),
         spec.sensors_may_miss,
+        label_of(secondary_tool if secondary_tool in t.excavators() else "secondary"),
     )
 
 
@@ -86,7 +91,8 @@ def build_context(
     tally = Tally()
     ctx = RunContext(
         scenario=spec,
-        knowledge=make_knowledge(rulebook, tool_sizes(spec), tally),
+        knowledge=make_knowledge(
+            rulebook, tool_sizes(spec, rulebook.keyhole.non_destructive_tool), tally),
         strategy=make_strategy(config.strategy),
         machine=Machine(spec, blend_waypoints=rulebook.motion.blend_waypoints),
         link=CountingLink(ground),

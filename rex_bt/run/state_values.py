@@ -35,6 +35,7 @@ from rex_bt.run.config import RunConfig, check_seed, check_strategy, check_tick_
 from rex_bt.run.state_classes import StateError
 from rex_bt.run.state_world import scenario_document
 from rex_bt.sim.site import SimulatedSite
+from rex_bt.sim.soil import TOOL_CODES
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world.scenario import load_scenario_text
 from rex_bt.world.scenario_types import Scenario
@@ -308,9 +309,9 @@ def _inside(volume: Cuboid, site: Cuboid) -> bool:
 
 def _check_ground(saved: SavedRun, ground: SimulatedSite, site: Any) -> None:
     """The saved ground's world-made parts equal a new ground's; its progress fits its grid."""
-    if ground._seed != saved.seed:
-        raise StateError(f"run.ground._seed: expected the run's seed {saved.seed}, "
-                         f"found {ground._seed}")
+    if ground._seed != site._seed:  # a realistic ground keys its seed by the world's name too
+        raise StateError(f"run.ground._seed: expected {site._seed} (from the run's seed "
+                         f"{saved.seed}), found {ground._seed}")
     for name in ("physics", "clutter", "floor"):
         _same(getattr(site, name), getattr(ground, name), f"run.ground.{name}")
     _same(site.truth.objects, ground.truth.objects, "run.ground.truth.objects")
@@ -323,11 +324,12 @@ def _check_ground(saved: SavedRun, ground: SimulatedSite, site: Any) -> None:
         _same(getattr(new, name), getattr(soil, name), f"run.ground.soil.{name}")
     removed = soil._removed_by
     if removed.dtype != new._removed_by.dtype or removed.shape != new._removed_by.shape or (
-            removed.size and int(removed.max()) > 2):
+            removed.size and int(removed.max()) > max(TOOL_CODES.values())):
+        codes = ", ".join(str(c) for c in (0, *TOOL_CODES.values()))
         raise StateError(f"run.ground.soil._removed_by: expected a {new._removed_by.dtype} "
-                         f"array {list(new._removed_by.shape)} of 0, 1 and 2, found "
+                         f"array {list(new._removed_by.shape)} of {codes}, found "
                          f"{_short(removed)}")
-    counts = {code: int(np.count_nonzero(removed == code)) for code in (1, 2)}
+    counts = {code: int(np.count_nonzero(removed == code)) for code in TOOL_CODES.values()}
     if soil._removed_cells != counts:  # the grid's own tally of what each tool removed
         raise StateError(f"run.ground.soil._removed_cells: expected {counts} (the grid's "
                          f"removed cells by tool), found {_short(soil._removed_cells)}")
