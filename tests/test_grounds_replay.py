@@ -96,3 +96,19 @@ def test_this_module_imports_no_simulator() -> None:
     from test_layers import imported_modules
 
     assert not [m for m in imported_modules(Path(__file__)) if m.startswith("rex_bt.sim")]
+
+
+def test_a_viewer_on_a_ground_with_no_truth_draws_no_ghost() -> None:
+    """The recording of a replayed run draws the site and the belief, but no true objects."""
+    from rex_bt.viz.recorder import Recorder
+
+    scenario = load_scenario(ROOT / "worlds" / "paper_example.yaml")
+    config = RunConfig(rules="paper1985")
+    _, transcript = _record(scenario, config)
+    recorder = Recorder()
+    replayed = run_scenario(scenario, replace(config, ground=lambda *_: ReplayGround(transcript)),
+                            listeners=(recorder,))
+    assert replayed.outcome == "exposed"
+    nodes = set(recorder.scene.nodes)
+    assert "site/outline" in nodes and any(p.startswith("world_model/") for p in nodes)
+    assert not [p for p in nodes if p.startswith("truth/objects/")]

@@ -33,7 +33,7 @@ def test_plot_keeps_tools_volume_and_clearance_and_writes_a_png(tmp_path: Path) 
     """Primary passes' clearance is the swept box's distance to the truth; the PNG is written."""
     plot = PlotListener()
     truth = {"pipe": Cuboid((1.0, 0.0, -0.5), (1.2, 1.0, -0.4))}
-    plot.attach(ground=SimpleNamespace(true_object_bounds=lambda: truth))
+    plot.attach(truth=SimpleNamespace(true_object_bounds=lambda: truth))  # type: ignore[arg-type]
     plot(Event.of(0.0, 0, "step", {"n": 1, "activity": "start", "region": "", "reason": "",
                                    "rule": "", "domain": None, "heading": None}))
     plot(_motion("scanner", 10.0, 0.0))

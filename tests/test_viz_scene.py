@@ -48,7 +48,7 @@ def test_world_model_nodes_come_only_from_world_model_events(paper) -> None:  # 
     """Attaching draws truth, soil and robot; belief appears with its event and its envelope."""
     ground = SimulatedSite(paper, 0)
     recorder = Recorder()
-    recorder.attach(scenario=paper, ground=ground, arm=Machine(paper.spec).arm)
+    recorder.attach(scenario=paper, ground=ground, truth=ground, arm=Machine(paper.spec).arm)
     assert not [p for p in recorder.scene.nodes if p.startswith("world_model/")]
     assert {"truth/objects/gas_main", "truth/objects/water_line", "site/outline"} <= set(
         recorder.scene.nodes)

@@ -14,9 +14,15 @@ import sys
 from collections.abc import Iterable, Iterator, Mapping
 from contextlib import contextmanager
 from dataclasses import dataclass
-from typing import Any, Protocol, runtime_checkable
+from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 
 from rex_bt.record.event_kinds import JSON, ListenerFailedEvent, Payload, payload_of
+
+if TYPE_CHECKING:
+    from rex_bt.interface import MonitoredGround
+    from rex_bt.oracle import TruthOracle
+    from rex_bt.world.scenario_types import Scenario
+    from robot.model import RexArm
 
 __all__ = ["JSON", "AttachingListener", "Event", "EventBus", "Listener", "listener_name"]
 
@@ -54,7 +60,7 @@ class Listener(Protocol):
 
 @runtime_checkable
 class AttachingListener(Protocol):
-    """A listener that also wants read-only access to the site, the ground and the arm (viewers).
+    """A listener that also wants read-only views of the site, the ground and the arm (viewers).
 
     The runner calls `attach` once, before the first tick (on a resume, after the saved run's
     events so far were replayed to it).
@@ -63,8 +69,16 @@ class AttachingListener(Protocol):
     def __call__(self, event: Event) -> None:
         """Take one event."""
 
-    def attach(self, *, scenario: Any, ground: Any, arm: Any) -> None:
-        """Read what the view needs before the run starts."""
+    def attach(self, *, scenario: Scenario, ground: MonitoredGround, truth: TruthOracle | None,
+               arm: RexArm) -> None:
+        """Read what the view needs before the run starts.
+
+        Args:
+            scenario: the whole world (the view may draw what the supervisor does not know).
+            ground: the run's ground, for its monitoring readings (the gas detector).
+            truth: the ground's truth (true objects, soil), or None when it tells none.
+            arm: the arm's model, for its links and its stowed configuration.
+        """
 
 
 def listener_name(listener: object) -> str:

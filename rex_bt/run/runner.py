@@ -149,7 +149,7 @@ def _start(scenario: Scenario, config: RunConfig, listeners: Sequence[Listener],
         ctx, ground, ticks = resume_context(config.resume, bus)
     watch_beliefs(ground, ctx)
     # viewers (`AttachingListener`s) get read-only access to the soil and the arm model
-    bus.attach(scenario=scenario, ground=ground, arm=ctx.machine.arm)
+    bus.attach(scenario=scenario, ground=ground, truth=oracle_of(ground), arm=ctx.machine.arm)
     return ctx, ground, ticks
 
 

@@ -8,11 +8,11 @@ the ground's grid whenever the excavated volume has changed.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from rex_bt.interface import DESTRUCTIVE_TOOLS
+from rex_bt.interface import DESTRUCTIVE_TOOLS, MonitoredGround
 from rex_bt.record.event_kinds import (
     GuardEvent,
     MotionEvent,
@@ -30,7 +30,11 @@ from rex_bt.viz.markers import Markers
 from rex_bt.viz.robot_view import RobotView
 from rex_bt.viz.scene import Scene, Sink
 from rex_bt.world.geometry import Cuboid
-from robot.model import TOOL_LINKS
+from robot.model import TOOL_LINKS, RexArm
+
+if TYPE_CHECKING:
+    from rex_bt.oracle import TruthOracle
+    from rex_bt.world.scenario_types import Scenario
 
 _OBJECT_CHANGES = {"object_added", "object_updated", "object_extended", "target_identified"}
 
@@ -53,7 +57,7 @@ class SceneListener:
 
     def __init__(self, sink: Sink) -> None:
         self.scene = Scene(sink)
-        self.ground: Any = None
+        self.oracle: TruthOracle | None = None  # the soil and the true objects, when told
         self.site: Any = None  # the scenario's Site, for the statistics' field-goal line
         self.steps: list[StepMark] = []
         self.tree = ""
@@ -66,9 +70,17 @@ class SceneListener:
         self.markers = Markers(sink)
         self.danger: DangerView | None = None
 
-    def attach(self, *, scenario: Any, ground: Any, arm: Any) -> None:
-        """Draw the site, the soil, the ghost and the robot before the run starts."""
-        self.ground = ground
+    def attach(self, *, scenario: Scenario, ground: MonitoredGround, truth: TruthOracle | None,
+               arm: RexArm) -> None:
+        """Draw the site, the soil, the ghost and the robot before the run starts.
+
+        Args:
+            scenario: the whole world.
+            ground: the run's ground (unused here: the view reads the truth).
+            truth: the soil and the true objects (the ghost); None draws neither.
+            arm: the arm's model.
+        """
+        self.oracle = truth
         self.site = scenario.site
         self.scene.target_name = scenario.target.name
         self.scene.draw_site(scenario.site.bounds)
@@ -80,7 +92,7 @@ class SceneListener:
             self.danger = DangerView(self.scene.sink, zone, scenario.site.bounds, truck)
         set_camera(self.scene.sink.vis, self.camera["presets"]["live"])
         self._refresh_soil(0.0)
-        self.truth = dict(ground.true_object_bounds())
+        self.truth = dict(truth.true_object_bounds()) if truth is not None else {}
         self.scene.draw_truth(self.truth)
         self.tool = getattr(arm, "tool", None)
         self.scene.draw_robot(RobotView(arm), getattr(arm, "q_stow", np.zeros(arm.model.nq)),
@@ -153,9 +165,9 @@ class SceneListener:
             self.markers.primary_pass(event.swept, self.truth, event.t0_s)
 
     def _refresh_soil(self, t_s: float) -> None:
-        if self.ground is None:
+        if self.oracle is None:
             return
-        soil = self.ground.soil
+        soil = self.oracle.soil
         if soil.excavated_m3 != self._excavated_m3:
             self._excavated_m3 = soil.excavated_m3
             self.scene.soil(soil, t_s)

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
-from typing import IO, Any
+from typing import IO, TYPE_CHECKING, Any
 
 import foxglove
 import numpy as np
@@ -22,7 +22,7 @@ from foxglove.mcap import MCAPWriteOptions
 from foxglove.messages import SceneUpdate
 
 from rex_bt.errors import RexError
-from rex_bt.interface import DESTRUCTIVE_TOOLS
+from rex_bt.interface import DESTRUCTIVE_TOOLS, MonitoredGround
 from rex_bt.record.event_kinds import (
     HaltEvent,
     MotionEvent,
@@ -43,6 +43,11 @@ from rex_bt.viz.mcap_scene import ns_of, update
 from rex_bt.viz.mcap_topics import RECORD_TOPIC, Topics
 from rex_bt.viz.mcap_world import WorldScene
 from rex_bt.world.geometry import Cuboid
+
+if TYPE_CHECKING:
+    from rex_bt.oracle import TruthOracle
+    from rex_bt.world.scenario_types import Scenario
+    from robot.model import RexArm
 
 CHUNK_BYTES = 64 * 1024  # a killed run loses at most this much (uncompressed) of the end
 TOOLS = ("scanner", "primary", "secondary")  # tool_index on /rex/plot/tool (-1: none)
@@ -69,7 +74,8 @@ class McapSink:
         self.topics = Topics.open(self.context)
         self.scene = WorldScene(self._publish_scene)
         self.arm: ArmFrames | None = None
-        self.ground: Any = None
+        self.ground: MonitoredGround | None = None
+        self.truth: TruthOracle | None = None
         self.tool: str | None = None
         self._q: Any = None
         self._t_s = 0.0
@@ -87,13 +93,14 @@ class McapSink:
         self._record(header, 0.0)
 
     # --- the listener ------------------------------------------------------------------------
-    def attach(self, *, scenario: Any, ground: Any, arm: Any) -> None:
-        """Draw the site, the truth, the soil and the arm as they are now."""
+    def attach(self, *, scenario: Scenario, ground: MonitoredGround, truth: TruthOracle | None,
+               arm: RexArm) -> None:
+        """Draw the site, the truth (when the ground tells it), the soil and the arm as they are."""
         t = self._t_s
-        self.ground = ground
+        self.ground, self.truth = ground, truth
         self._target = scenario.target.name
         self.scene.draw_site(scenario.site.bounds, t)
-        self.scene.draw_truth(dict(ground.true_object_bounds()), t)
+        self.scene.draw_truth(dict(truth.true_object_bounds()) if truth is not None else {}, t)
         self.arm = ArmFrames(arm)
         resumed = self._q is not None or bool(self._unplayed)
         self._pose(arm.q_stow, 0.0)
@@ -214,16 +221,16 @@ class McapSink:
                                                   "working": working}, ns_of(t))
 
     def _sample_gas(self, t: float) -> None:
-        read = getattr(self.ground, "gas_ppm", None)
-        if read is None or t == self._gas_at:
+        if self.ground is None or t == self._gas_at:
             return
         self._gas_at = t
-        self.topics.write_json("/rex/plot/gas", {"gas_ppm": round(float(read(t)), 6)}, ns_of(t))
+        self.topics.write_json("/rex/plot/gas", {"gas_ppm": round(float(self.ground.gas_ppm(t)),
+                                                                   6)}, ns_of(t))
 
     def _refresh_soil(self, t: float) -> None:
-        if self.ground is None:
+        if self.truth is None:
             return
-        soil = self.ground.soil
+        soil = self.truth.soil
         if soil.excavated_m3 != self._excavated_m3:
             self._excavated_m3 = soil.excavated_m3
             self.scene.soil(soil, t)

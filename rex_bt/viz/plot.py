@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING
 
 from rex_bt.interface import DESTRUCTIVE_TOOLS
 from rex_bt.record.event_kinds import MotionEvent, ReportEvent, StepEvent
@@ -19,6 +19,9 @@ from rex_bt.record.events import Event
 from rex_bt.report.text import format_duration
 from rex_bt.world.geometry import Cuboid
 from robot.tools.registry import COLOURS, TOOLS, label_of
+
+if TYPE_CHECKING:
+    from rex_bt.oracle import TruthOracle
 
 TOOL_ROWS = tuple(n for n, s in TOOLS.items() if s.fitted)  # every truck's tools, always shown
 TOOL_COLOURS = COLOURS  # the registry's (robot.tools.registry)
@@ -40,9 +43,9 @@ class PlotListener:
     steps: list[tuple[float, int]] = field(default_factory=list)
     truth: dict[str, Cuboid] = field(default_factory=dict)
 
-    def attach(self, *, ground: Any, **_: Any) -> None:
-        """Read the true objects once (the clearance is measured against them)."""
-        self.truth = dict(ground.true_object_bounds())
+    def attach(self, *, truth: TruthOracle | None, **_: object) -> None:
+        """Read the true objects once (the clearance is measured against them; none: no truth)."""
+        self.truth = dict(truth.true_object_bounds()) if truth is not None else {}
 
     def __call__(self, event: Event) -> None:
         """Take one event."""
