@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from rex_bt.run.runner import model_disagreement
+from rex_bt.run.result import model_disagreement
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world_model.model import WorldModel
 from rex_bt.world_model.objects import KnownObject
