@@ -1,6 +1,6 @@
 """Every public function of the seams documents its Args, Returns and Raises (py_trees' style).
 
-The seams: the interface and its neighbours, the wiring (`run/`), the grounds. A function with
+The seams: the interface and its neighbours, the wiring (`run/`), the grounds, the registries. A function with
 parameters says what each is; one that returns something says what; one with a `raise` says
 which errors and when.
 """
@@ -12,7 +12,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 SEAMS = ("rex_bt/interface.py", "rex_bt/oracle.py", "rex_bt/trajectory.py", "rex_bt/run",
-         "rex_bt/grounds")
+         "rex_bt/grounds", "robot/tools/registry.py", "rex_bt/world/sensor_registry.py")
 
 
 def _files() -> list[Path]:
