@@ -36,9 +36,9 @@ class Watcher:
     swept_now: list[Cuboid] = field(default_factory=list)
     removed: Any = None
 
-    def attach(self, scenario: Any, ground: Any, arm: Any) -> None:
-        """Read-only handles on the ground (for the soil) and the arm model (for FK)."""
-        self.ground, self.arm = ground, arm
+    def attach(self, scenario: Any, ground: Any, truth: Any, arm: Any) -> None:
+        """Read-only handles on the ground's truth (for the soil) and the arm model (for FK)."""
+        self.ground, self.arm = truth, arm
 
     def __call__(self, event: Event) -> None:
         """Take one event."""
