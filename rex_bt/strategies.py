@@ -10,13 +10,15 @@ from __future__ import annotations
 import math
 from abc import ABC, abstractmethod
 from dataclasses import dataclass
-from typing import ClassVar
+from typing import TYPE_CHECKING, ClassVar
 
 from rex_bt.interface import HEADING_AXIS, Heading
 from rex_bt.run.tally import Tally
 from rex_bt.world.geometry import Cuboid, ends_on_site_faces, extend_out_of_site, principal_axis
-from rex_bt.world_model import WorldModel
 from robot.box_slabs import slabs_around
+
+if TYPE_CHECKING:  # only annotations: `rex --help` reads STRATEGIES without numpy
+    from rex_bt.world_model import WorldModel
 
 EXTENSION_M = 1.0  # how far a continuous pipeline is carried past the site face [m]
 

@@ -322,7 +322,7 @@ def stubbed_work() -> Iterator[None]:
     """Cap the runs; stub the console, meshcat, a reach table and a campaign's pool."""
     import rex_bt.campaign.run as campaign_run
     import rex_bt.cli as cli
-    import rex_bt.commands.reach as reach
+    import rex_bt.commands.reach_table as reach_table
     import rex_bt.console.app as console_app
     import rex_bt.run.runner as runner
     import rex_bt.viz.live as live
@@ -337,8 +337,8 @@ def stubbed_work() -> Iterator[None]:
             raise Accepted
 
     saved = [(console_app, "ConsoleRun"), (live, "LiveServer"),
-             (reach, "RexArm"), (campaign_run, "run_tasks"), (campaign_run, "generate_worlds"),
-             (cli, "build_parser"), (runner, "run_scenario")]
+             (reach_table, "RexArm"), (campaign_run, "run_tasks"),
+             (campaign_run, "generate_worlds"), (cli, "build_parser"), (runner, "run_scenario")]
     before = [getattr(module, name) for module, name in saved]
     REAL.update({name: value for (_, name), value in zip(saved, before, strict=True)})
     parser = cli.build_parser()  # built once: argparse's set-up is most of a refused case's time

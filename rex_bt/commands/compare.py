@@ -7,7 +7,6 @@ import json
 from typing import Any
 
 from rex_bt.commands.run import add_run_options, exit_status, resolve_world, shown_result
-from rex_bt.report import check_claims, compare_as_json, format_compare
 
 
 def register(subparsers: Any) -> None:
@@ -20,6 +19,7 @@ def register(subparsers: Any) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run every strategy; 0 when all expose the target and the paper's claims hold, else 1."""
+    from rex_bt.report import check_claims, compare_as_json, format_compare
     from rex_bt.run.config import STRATEGY_NAMES, RunConfig
     from rex_bt.run.runner import run_scenario
     from rex_bt.world.scenario import load_scenario

@@ -8,7 +8,6 @@ from typing import Any
 
 from rex_bt.commands.arg_types import SEED, positive, whole
 from rex_bt.errors import WorldFileError
-from rex_bt.world.worldgen import generate_world_text
 
 
 def register(subparsers: Any) -> None:
@@ -39,6 +38,8 @@ def register(subparsers: Any) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Generate the world and print or write it."""
+    from rex_bt.world.worldgen import generate_world_text  # numpy: only when a world is made
+
     text = generate_world_text(args.seed, args.obstructions, tuple(args.site_ft), args.ground)
     if args.out is None:
         print(text, end="")

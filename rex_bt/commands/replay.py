@@ -8,8 +8,6 @@ import sys
 from typing import Any
 
 from rex_bt.errors import RexError, printable
-from rex_bt.report import format_report, result_from_events, result_from_json, site_of_log
-from rex_bt.run.log import LogError, read_log
 
 NAME = "report"
 
@@ -27,6 +25,8 @@ def register(subparsers: Any) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Print what the log says; 0 if the target was exposed, 1 otherwise."""
+    from rex_bt.run.log import LogError, read_log
+
     log = read_log(args.log)
     try:
         return _report(args, log)
@@ -35,6 +35,9 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _report(args: argparse.Namespace, log: Any) -> int:
+    from rex_bt.report import format_report, result_from_events, result_from_json, site_of_log
+    from rex_bt.run.log import LogError
+
     shown = printable(str(args.log))  # the path as typed, its control characters escaped
     if log.result is not None:
         try:

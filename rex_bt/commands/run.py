@@ -10,17 +10,18 @@ import sys
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, replace
 from pathlib import Path
-from typing import Any, TextIO
+from typing import TYPE_CHECKING, Any, TextIO
 
 from rex_bt.commands import replay
 from rex_bt.commands.arg_types import SEED, rules_help
 from rex_bt.errors import WorldFileError
-from rex_bt.report import format_report, result_from_json
 from rex_bt.run.config import DEFAULT_STRATEGY, check_strategy
-from rex_bt.run.log import LogWriter, make_header
-from rex_bt.run.results import RunResult
 from rex_bt.safety.cli_options import add_safety_arguments, apply_safety_arguments
 from rex_bt.viz.cli_options import ResultHolder, add_viz_arguments, viz_session
+
+if TYPE_CHECKING:  # the report and the log load YAML and more: `rex --help` needs neither
+    from rex_bt.run.log import LogWriter
+    from rex_bt.run.results import RunResult
 
 DEFAULT_RULEBOOK = "paper1985"
 
@@ -96,6 +97,8 @@ def _finite_or_none(value: float | None) -> float | None:
 
 def shown_result(result: RunResult, world: str) -> RunResult:
     """Return the result as printed and logged: world as given, numbers rounded as in JSON."""
+    from rex_bt.report import result_from_json
+
     stats = replace(result.stats,
                     min_clearance_m=_finite_or_none(result.stats.min_clearance_m),
                     model_disagreement_m=_finite_or_none(result.stats.model_disagreement_m))
@@ -122,6 +125,8 @@ def check_run_outputs(args: argparse.Namespace, world: WorldChoice | None) -> No
 
 def run(args: argparse.Namespace) -> int:
     """Run one world with one strategy and print (or log) what happened."""
+    from rex_bt.report import format_report
+    from rex_bt.run.log import LogWriter, make_header
     from rex_bt.run.runner import run_scenario
     from rex_bt.world.scenario import load_scenario
 

@@ -11,12 +11,12 @@ import argparse
 import shutil
 import subprocess
 from pathlib import Path
-from typing import Any
-
-import py_trees
+from typing import TYPE_CHECKING, Any
 
 from rex_bt.errors import RexError
-from rex_bt.viz.tree_export import btcpp_xml, dot_text
+
+if TYPE_CHECKING:  # py_trees only when a tree is built, not for `rex --help`
+    import py_trees
 
 IMAGE_FORMATS = ("png", "svg", "pdf")
 
@@ -52,6 +52,8 @@ def _write_text(path: Path, text: str) -> None:
 
 def write_dot(root: py_trees.behaviour.Behaviour, path: Path) -> None:
     """Write dot text, or render it with Graphviz's `dot` for image suffixes."""
+    from rex_bt.viz.tree_export import dot_text
+
     text = dot_text(root)
     fmt = path.suffix.lower().lstrip(".")
     try:
@@ -73,6 +75,10 @@ def write_dot(root: py_trees.behaviour.Behaviour, path: Path) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Print the tree and optionally write it as Graphviz and BehaviorTree.CPP XML."""
+    import py_trees
+
+    from rex_bt.viz.tree_export import btcpp_xml
+
     root = ticked_tree(guards=not args.no_guards)
     render = py_trees.display.ascii_tree if args.ascii else py_trees.display.unicode_tree
     print(render(root))

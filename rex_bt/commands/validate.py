@@ -4,13 +4,14 @@ from __future__ import annotations
 
 import argparse
 import math
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from rex_bt.errors import printable
 from rex_bt.world.geometry import AXES, principal_axis
-from rex_bt.world.scenario import load_scenario
-from rex_bt.world.scenario_types import BuriedObject, ExcavatorSpec, GroundPhysics, Scenario
 from rex_bt.world.units import FT_M, format_ft_in
+
+if TYPE_CHECKING:  # the loader (YAML, the schema) only when a world is read, not for `--help`
+    from rex_bt.world.scenario_types import BuriedObject, ExcavatorSpec, GroundPhysics, Scenario
 
 
 def register(subparsers: Any) -> None:
@@ -28,6 +29,8 @@ def register(subparsers: Any) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Load `args.world` (errors propagate as WorldFileError) and print its summary."""
+    from rex_bt.world.scenario import load_scenario
+
     print(summarise(load_scenario(args.world)))  # a closed pipe is handled by rex_bt.cli
     return 0
 

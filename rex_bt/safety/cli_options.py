@@ -6,11 +6,9 @@ import argparse
 from dataclasses import replace
 from typing import TYPE_CHECKING, Any
 
-from rex_bt.safety.faults import with_faults
-from rex_bt.world.scenario_types import Scenario
-
-if TYPE_CHECKING:
+if TYPE_CHECKING:  # faults and the world's types only when a run is made, not for `--help`
     from rex_bt.run.config import RunConfig
+    from rex_bt.world.scenario_types import Scenario
 
 
 def add_safety_arguments(parser: argparse.ArgumentParser) -> None:
@@ -38,6 +36,7 @@ def apply_safety_arguments(
     from rex_bt.errors import RexError
     from rex_bt.run.config import DEFAULT_STRATEGY, RunConfig
     from rex_bt.run.state import load_state
+    from rex_bt.safety.faults import with_faults
 
     state_path = args.state or None
     if args.resume:
