@@ -9,12 +9,13 @@ from py_trees.common import Access
 
 from rex_bt.behaviours.activities import ACTIVITIES
 from rex_bt.behaviours.context import RunContext
+from rex_bt.behaviours.quiet import QuietLeaf
 from rex_bt.knowledge.fallbacks import Attempt
 from rex_bt.knowledge.vocabulary import ActivityName, PathName
 from rex_bt.run.event_kinds import BlackboardEvent
 
 
-class RexBehaviour(py_trees.behaviour.Behaviour):
+class RexBehaviour(QuietLeaf):
     """A leaf that reads and writes the run context (bound at `setup`, so trees render offline).
 
     The enabled path lives on the blackboard, in the run's own namespace; a leaf registers the

@@ -12,6 +12,7 @@ from typing import Any
 from py_trees.behaviour import Behaviour
 from py_trees.common import Status
 
+from rex_bt.behaviours.quiet import QuietLeaf
 from rex_bt.knowledge.vocabulary import TOOL_OF, is_activity
 from rex_bt.run.event_kinds import GuardEvent
 from rex_bt.safety.monitor import GuardState, SafetyMonitor
@@ -19,7 +20,7 @@ from rex_bt.safety.operator import Operator
 from rex_bt.safety.run_view import GuardedRun
 
 
-class Guard(Behaviour):
+class Guard(QuietLeaf):
     """A guard: reads the safety monitor, publishes its state when it changes."""
 
     def __init__(self, name: str) -> None:

@@ -1,0 +1,51 @@
+"""py_trees' leaf `tick` and `stop` without the debug strings nobody reads (issue 27).
+
+py_trees formats a debug message on every leaf's tick and stop (the stop's names two status
+enums), and only then asks its logger whether debug is on; that was about 6 % of a run's CPU.
+With py_trees' logging level at INFO or above (its default) these do exactly what py_trees'
+`Behaviour.tick` and `Behaviour.stop` do, in the same order, less the message; below INFO they
+are py_trees' own, messages included.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+
+import py_trees
+from py_trees.common import Status
+
+_STATUSES = tuple(Status)  # py_trees tests `new_status not in list(common.Status)` each tick
+
+
+def _debugging() -> bool:
+    return bool(py_trees.logging.level < py_trees.logging.Level.INFO)
+
+
+class QuietLeaf(py_trees.behaviour.Behaviour):
+    """A leaf whose tick and stop skip py_trees' debug strings unless debug logging is on."""
+
+    def tick(self) -> Iterator[py_trees.behaviour.Behaviour]:
+        """py_trees' `Behaviour.tick`: initialise unless running, update, stop when done."""
+        if _debugging():
+            yield from super().tick()
+            return
+        if self.status != Status.RUNNING:
+            self.initialise()
+        new_status = self.update()
+        if new_status not in _STATUSES:
+            self.logger.error(f"A behaviour returned an invalid status, setting to INVALID "
+                              f"[{new_status}][{self.name}]")
+            new_status = Status.INVALID
+        if new_status != Status.RUNNING:
+            self.stop(new_status)
+        self.status = new_status
+        yield self
+
+    def stop(self, new_status: Status) -> None:
+        """py_trees' `Behaviour.stop`: terminate, take the status, renew the tick iterator."""
+        if _debugging():
+            super().stop(new_status)
+            return
+        self.terminate(new_status)
+        self.status = new_status
+        self.iterator = self.tick()
