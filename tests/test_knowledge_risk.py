@@ -99,3 +99,24 @@ def test_the_shipped_rulebooks_state_the_prior() -> None:
     """Every shipped rulebook has the prior's default, 0.6 lines per m2 not where believed."""
     for name in ("paper1985", "improved", "keyhole", "modern_18in"):
         assert load_rulebook(name).risk_lines_per_m2 == pytest.approx(0.6)
+
+
+def test_the_data_sheet_is_read_once_per_sensor_height_and_kind(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    """A run's later commands seen from the same heights read no new detection chances."""
+    import rex_bt.knowledge.risk as risk_module
+
+    calls: list[float] = []
+    real = risk_module.detection_probability
+
+    def counted(*args: object) -> float:
+        calls.append(1.0)
+        return real(*args)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(risk_module, "detection_probability", counted)
+    risk = _risk(attenuation=7.654321)  # a loss no other test uses: nothing read before
+    first = risk.command_rate(TRENCH, [], [], [_surface_look()])
+    read = len(calls)
+    other = Cuboid((0.3, 0.0, -0.6), (0.6, 1.524, -0.3))  # another place, the same looks
+    assert read > 0 and first > 0.0 and risk.command_rate(other, [], [], [_surface_look()]) > 0.0
+    assert len(calls) == read

@@ -24,6 +24,7 @@ the model uses the world model, the scans as sent and the data sheet only.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
@@ -110,57 +111,89 @@ class StrikeRisk:
         for axis in (0, 1):
             across = 1 - axis
             c = np.arange(site.lo[across] + GRID_STEP_M / 2, site.hi[across], GRID_STEP_M)
-            cc, zz = np.meshgrid(c, z, indexing="ij")
+            cc, _ = np.meshgrid(c, z, indexing="ij")
+            # a place's hit depends on the section only: worked out once for its six materials
+            hits = {section: _unclaimed(c, z, section / 2, volume, (*known, *dug), across)
+                    for section in PRIOR_SECTIONS_M}
+            covered: dict[tuple[str, float], npt.NDArray[np.bool_]] | None = None
             share = 0.0
             for material, section in PRIOR_KINDS:
-                half = section / 2
-                hit = _overlaps(cc, zz, half, volume, across)
-                if not hit.any():
+                hit = hits[section]
+                if hit is None:
                     continue
-                for box in (*known, *dug):
-                    hit &= ~_overlaps(cc, zz, half, box, across)
-                if not hit.any():
-                    continue
-                miss = self._missed(cc, zz, half, material, section, across, looks)
+                if covered is None:
+                    covered = _covered(cc, across, looks)
+                miss = self._missed(cc, z, section / 2, material, section, covered)
                 share += float((hit * miss).sum()) / hit.size
             total += 0.5 * share / len(PRIOR_KINDS)
         return self.lines_per_m2 * area_m2 * total
 
-    def _missed(self, cc: npt.NDArray[np.float64], zz: npt.NDArray[np.float64], half: float,
-                material: str, section: float, across: int,
-                looks: Sequence[Look]) -> npt.NDArray[np.float64]:
+    def _missed(self, cc: npt.NDArray[np.float64], z: npt.NDArray[np.float64], half: float,
+                material: str, section: float,
+                covered: dict[tuple[str, float], npt.NDArray[np.bool_]]
+                ) -> npt.NDArray[np.float64]:
         """The chance every scan missed a line of this kind at each grid place."""
         miss = np.ones_like(cc)
         specs: dict[str, SensorSpec] = {s.kind: s for s in self.sensors}
-        # one draw per sensor kind and height (a second look from there repeats the first),
-        # over every place any look from there passed over
-        covered: dict[tuple[str, float], npt.NDArray[np.bool_]] = {}
-        for look in looks:
-            under = (cc >= look.footprint.lo[across]) & (cc <= look.footprint.hi[across])
-            for kind in look.sensors:
-                key = (kind, round(look.sensor_z_m, 3))
-                covered[key] = covered[key] | under if key in covered else under
         for (kind, z_m), under in sorted(covered.items()):
             spec = specs.get(kind)
             if spec is None or not under.any():
                 continue
-            ranges = np.maximum(z_m - (zz + half), 0.05)
-            p = self._detect(spec, material, section, ranges)
+            ranges = np.maximum(z_m - (z + half), 0.05)  # the range depends on the depth only
+            row = _detection_row(spec, material, section, tuple(ranges.tolist()),
+                                 self.attenuation_db_per_m, self.may_miss)
+            p = np.broadcast_to(row, cc.shape)
             miss = np.where(under, miss * (1.0 - p), miss)
         return miss
 
-    def _detect(self, spec: SensorSpec, material: str, section: float,
-                ranges: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
-        """The data sheet's chance of a detection at each range (one per depth, broadcast)."""
-        depths = ranges[0].tolist()  # the range depends on the depth only
-        row = [detection_probability(spec, material, section, r, self.attenuation_db_per_m)
-               if self.may_miss else float(ideal_sees(spec, material, section, r))
-               for r in depths]
-        return np.broadcast_to(np.array(row), ranges.shape)
+
+def _covered(cc: npt.NDArray[np.float64], across: int,
+             looks: Sequence[Look]) -> dict[tuple[str, float], npt.NDArray[np.bool_]]:
+    """Where each sensor kind and height looked: one draw for every place any look passed over.
+
+    A second look from the same height repeats the first, so the places are joined per key.
+    """
+    covered: dict[tuple[str, float], npt.NDArray[np.bool_]] = {}
+    for look in looks:
+        under = (cc >= look.footprint.lo[across]) & (cc <= look.footprint.hi[across])
+        for kind in look.sensors:
+            key = (kind, round(look.sensor_z_m, 3))
+            covered[key] = covered[key] | under if key in covered else under
+    return covered
 
 
-def _overlaps(cc: npt.NDArray[np.float64], zz: npt.NDArray[np.float64], half: float,
+@functools.lru_cache(maxsize=4096)
+def _detection_row(spec: SensorSpec, material: str, section: float, ranges: tuple[float, ...],
+                   attenuation_db_per_m: float, may_miss: bool) -> npt.NDArray[np.float64]:
+    """The data sheet's chance of a detection at each range (a depth's), kept: commands repeat.
+
+    The same sensor height and grid give the same ranges for every command of a run.
+    """
+    row = np.array([detection_probability(spec, material, section, r, attenuation_db_per_m)
+                    if may_miss else float(ideal_sees(spec, material, section, r))
+                    for r in ranges])
+    row.flags.writeable = False
+    return row
+
+
+def _unclaimed(c: npt.NDArray[np.float64], z: npt.NDArray[np.float64], half: float,
+               volume: Cuboid, claimed: Sequence[Cuboid],
+               across: int) -> npt.NDArray[np.bool_] | None:
+    """Where a line of half-section `half` crosses `volume` and no claimed box; None: nowhere."""
+    hit = _overlaps(c, z, half, volume, across)
+    if not hit.any():
+        return None
+    for box in claimed:
+        hit &= ~_overlaps(c, z, half, box, across)
+    return hit if hit.any() else None
+
+
+def _overlaps(c: npt.NDArray[np.float64], z: npt.NDArray[np.float64], half: float,
               box: Cuboid, across: int) -> npt.NDArray[np.bool_]:
-    """Where a line of half-section `half` at (across, depth) runs through `box`."""
-    return ((cc + half > box.lo[across]) & (cc - half < box.hi[across])
-            & (zz + half > box.lo[2]) & (zz - half < box.hi[2]))
+    """Where a line of half-section `half` at (c[i], z[j]) runs through `box`, as [i, j].
+
+    Across and depth are independent, so it is the outer product of one test along each.
+    """
+    in_c = (c + half > box.lo[across]) & (c - half < box.hi[across])
+    in_z = (z + half > box.lo[2]) & (z - half < box.hi[2])
+    return in_c[:, None] & in_z[None, :]
