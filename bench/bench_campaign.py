@@ -1,7 +1,10 @@
 """Campaign throughput: the issue's command on the local pool and on a two-worker Dask LocalCluster.
 
     python bench/bench_campaign.py [--random 100] [--seed 31] [--strategies volume]
+                                   [--ground ideal] [--rules FILE]
                                    [--workers 2] [--repeats 1] [--before DIR] [--no-dask]
+
+Issue 27's realistic campaign: `--random 40 --seed 21 --ground realistic --rules keyhole`.
 
 Each campaign is a whole `rex campaign ... --no-plots` process (start-up, world generation,
 rows and summary included), timed by wall clock and by the CPU time (user + sys) of every
@@ -78,6 +81,7 @@ def _campaign(tree: Path, out: Path, args: argparse.Namespace, *extra: str) -> T
     """Run one `rex campaign` from source tree `tree`; wall and CPU of its own processes."""
     cmd = [sys.executable, "-m", "rex_bt.cli", "campaign", "--random", str(args.random),
            "--seed", str(args.seed), "--strategies", args.strategies, "--no-plots",
+           "--ground", args.ground, *(("--rules", args.rules) if args.rules else ()),
            "--out", str(out), *extra]
     known = {p.pid for p in psutil.Process().children()}
     cpu0, start = _children_cpu_s(), time.perf_counter()
@@ -120,6 +124,8 @@ def main() -> int:
     parser.add_argument("--random", type=int, default=100)
     parser.add_argument("--seed", type=int, default=31)
     parser.add_argument("--strategies", default="volume")
+    parser.add_argument("--ground", default="ideal", help="ideal or realistic (issue 27)")
+    parser.add_argument("--rules", default=None, help="a rulebook, e.g. keyhole (issue 27)")
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--repeats", type=int, default=1)
     parser.add_argument("--before", type=Path, metavar="DIR")
@@ -128,8 +134,9 @@ def main() -> int:
     libc = ctypes.CDLL(None, use_errno=True)
     if libc.prctl(PR_SET_CHILD_SUBREAPER, 1, 0, 0, 0) != 0:
         sys.exit(f"prctl(PR_SET_CHILD_SUBREAPER): errno {ctypes.get_errno()}")
+    rules = f" --rules {args.rules}" if args.rules else ""
     print(f"rex campaign --random {args.random} --seed {args.seed} --strategies "
-          f"{args.strategies} --workers {args.workers} --no-plots; "
+          f"{args.strategies} --ground {args.ground}{rules} --workers {args.workers} --no-plots; "
           f"load average {os.getloadavg()[0]:.2f}")
     print(f"{'':22}{'wall [s]':>9}{'CPU [s]':>9}{'runs/s/core':>12}{'runs/CPU s':>12}")
     best: dict[str, Timing] = {}
