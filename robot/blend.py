@@ -24,7 +24,7 @@ import numpy as np
 from ruckig import InputParameter, Result, Ruckig, RuckigError, Synchronization, Trajectory
 
 from robot.clearance import ClearanceChecker, ClearanceReport
-from robot.spacing import even_steps
+from robot.spacing import even_floats, even_steps
 from robot.trajectory import JointLimits, JointTrajectory, plan_segments
 
 # A via's heuristic velocity is tried at these multiples, and a stop, quickest first: the mean
@@ -255,16 +255,17 @@ def segment_samples(
     """
     duration = float(seg.duration)
     n = max(2, int(np.ceil(duration / COARSE_DT_S)) + 1)
-    coarse = even_steps(0.0, duration, n)
-    speed = np.abs(np.array([seg.at_time(float(t))[1] for t in coarse], dtype=float))
+    edges = even_steps(0.0, duration, n).tolist()
+    at_time = seg.at_time
+    speed = np.abs(np.array([at_time(t)[1] for t in edges], dtype=float))
     dt = duration / (n - 1)
     moved = dt * (0.5 * (speed[:-1] + speed[1:]) + 0.25 * a_max * dt)
     splits = np.maximum(1, np.ceil(moved @ radii / step_m)).astype(int)
-    edges = coarse.tolist()
-    times = np.concatenate(
-        [even_steps(edges[i], edges[i + 1], m + 1)[1:] for i, m in enumerate(splits.tolist())]
-    )
-    return np.array([seg.at_time(float(t))[0] for t in times], dtype=float)
+    # the times as floats (even_floats is even_steps bit for bit): a few per coarse interval
+    times: list[float] = []
+    for i, m in enumerate(splits.tolist()):
+        times += even_floats(edges[i], edges[i + 1], m + 1)[1:]
+    return np.array([at_time(t)[0] for t in times], dtype=float)
 
 
 def deviation_m(qs: np.ndarray, q0: np.ndarray, q1: np.ndarray, radii: np.ndarray) -> float:

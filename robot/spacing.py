@@ -29,3 +29,20 @@ def even_steps(start: float, stop: float, num: int) -> np.ndarray:
     out += start
     out[-1] = stop
     return out
+
+
+def even_floats(start: float, stop: float, num: int) -> list[float]:
+    """even_steps(start, stop, num) as a list of floats, bit for bit, for num >= 2.
+
+    The same operations on the same doubles (k times the step, plus start; the last is stop),
+    without an array: a blend's samples need a few of these per coarse interval.
+    """
+    div = num - 1
+    delta = float(stop) - float(start)
+    step = delta / div
+    if step == 0.0:
+        out = [k / div * delta + start for k in range(num)]
+    else:
+        out = [k * step + start for k in range(num)]
+    out[-1] = stop
+    return out

@@ -8,7 +8,7 @@ import numpy as np
 from hypothesis import given
 from hypothesis import strategies as st
 
-from robot.spacing import even_steps
+from robot.spacing import even_floats, even_steps
 
 ENDS = st.floats(min_value=-1e6, max_value=1e6, allow_nan=False, allow_infinity=False)
 
@@ -33,3 +33,12 @@ def test_numpy_float_ends_are_taken_as_linspace_takes_them() -> None:
     edges = np.linspace(0.0, 7.3, 12)
     for a, b in itertools.pairwise(edges):
         assert even_steps(a, b, 5).tobytes() == np.linspace(a, b, 5).tobytes()
+
+
+@given(ENDS, ENDS, st.integers(min_value=2, max_value=300))
+def test_even_floats_is_linspace_bit_for_bit(start: float, stop: float, num: int) -> None:
+    """even_floats gives np.linspace(start, stop, num)'s doubles, as a list, for num >= 2."""
+    assert np.array(even_floats(start, stop, num)).tobytes() == \
+        np.linspace(start, stop, num).tobytes()
+    assert np.array(even_floats(start, start, num)).tobytes() == \
+        np.linspace(start, start, num).tobytes()
