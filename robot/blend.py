@@ -116,13 +116,15 @@ def _ranked(
     """
     zero = np.zeros_like(v0)
     found: list[tuple[float, int, Trajectory, np.ndarray]] = []
+    starts_moving = bool(v0.any())  # asked once, not per candidate (numpy's any is slow)
     for i, v1 in enumerate([*ends, zero]):
-        seg = (rest[k] if not v0.any() and not v1.any()
+        ends_moving = i < len(ends) and bool(v1.any())  # the last, zero, is rest
+        seg = (rest[k] if not starts_moving and not ends_moving
                else solver.segment(wps[k], v0, wps[k + 1], v1))
         if seg is None:
             continue
         cost = float(seg.duration)
-        if k + 2 < len(wps) and v1.any():
+        if k + 2 < len(wps) and ends_moving:
             ahead = solver.segment(wps[k + 1], v1, wps[k + 2], zero)
             cost += float(ahead.duration) if ahead is not None else np.inf
         elif k + 2 < len(wps):
@@ -181,6 +183,7 @@ def plan_blended(
     solver = _Solver(limits, wps.shape[1])
     rest_segments = rest.segments
     cap = V_MARGIN * limits.v_max
+    low_cap = -cap
     segments: list[Trajectory] = []
     pending: list[_Pending] = []
     resume: tuple[list[tuple[Trajectory, np.ndarray]], int] | None = None
@@ -207,8 +210,9 @@ def plan_blended(
             ranked, first = resume
             resume = None
         else:
-            ends = [] if stopped[k + 1] else [np.clip(s * wanted[k + 1], -cap, cap)
-                                              for s in VIA_SCALES]
+            # np.minimum(np.maximum(...)) is np.clip's definition, without its dispatch
+            ends = [] if stopped[k + 1] else [
+                np.minimum(np.maximum(s * wanted[k + 1], low_cap), cap) for s in VIA_SCALES]
             ranked, first = _ranked(solver, wps, k, used[k], ends, rest_segments), 0
         chosen: tuple[Trajectory, np.ndarray] | None = None
         for i in range(first, len(ranked)):
