@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -120,3 +121,41 @@ def test_the_data_sheet_is_read_once_per_sensor_height_and_kind(
     other = Cuboid((0.3, 0.0, -0.6), (0.6, 1.524, -0.3))  # another place, the same looks
     assert read > 0 and first > 0.0 and risk.command_rate(other, [], [], [_surface_look()]) > 0.0
     assert len(calls) == read
+
+
+def _box_by_box(c: np.ndarray, z: np.ndarray, half: float, volume: Cuboid,
+                claimed: list[Cuboid], across: int) -> np.ndarray:
+    """The places a line crosses `volume` and no claimed box, testing one box after another."""
+    cc, zz = np.meshgrid(c, z, indexing="ij")
+
+    def over(b: Cuboid) -> np.ndarray:
+        return ((cc + half > b.lo[across]) & (cc - half < b.hi[across])
+                & (zz + half > b.lo[2]) & (zz - half < b.hi[2]))
+
+    hit = over(volume)
+    for b in claimed:
+        hit &= ~over(b)
+    return hit
+
+
+CORNER = st.tuples(st.floats(0.0, 1.5), st.floats(0.0, 1.5), st.floats(-1.5, 0.0))
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.tuples(CORNER, CORNER), min_size=0, max_size=30), st.integers(0, 1),
+       st.sampled_from([0.0254, 0.0508, 0.1016]))
+def test_claimed_boxes_at_once_are_box_after_box(
+        corners: list[tuple[tuple[float, float, float], tuple[float, float, float]]],
+        across: int, half: float) -> None:
+    """All claimed boxes tested at once leave exactly the places testing them one by one does."""
+    from rex_bt.knowledge.risk import _unclaimed
+
+    boxes = [Cuboid(tuple(map(min, a, b)), tuple(map(max, a, b)))  # type: ignore[arg-type]
+             for a, b in corners]
+    c = np.arange(0.0127, 1.524, 0.0254)
+    z = np.arange(-1.524 + 0.0127, -0.1524, 0.0254)
+    lo = np.array([b.lo for b in boxes], dtype=float).reshape(-1, 3)
+    hi = np.array([b.hi for b in boxes], dtype=float).reshape(-1, 3)
+    want = _box_by_box(c, z, half, TRENCH, boxes, across)
+    got = _unclaimed(c, z, half, TRENCH, lo, hi, across)
+    assert (got if got is not None else np.zeros_like(want)).tolist() == want.tolist()

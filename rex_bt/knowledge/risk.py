@@ -107,13 +107,17 @@ class StrikeRisk:
         if z.size == 0:
             return 0.0
         area_m2 = site.size[0] * site.size[1]
+        claimed = (*known, *dug)
+        claimed_lo = np.array([b.lo for b in claimed], dtype=float).reshape(-1, 3)
+        claimed_hi = np.array([b.hi for b in claimed], dtype=float).reshape(-1, 3)
         total = 0.0
         for axis in (0, 1):
             across = 1 - axis
             c = np.arange(site.lo[across] + GRID_STEP_M / 2, site.hi[across], GRID_STEP_M)
             cc, _ = np.meshgrid(c, z, indexing="ij")
             # a place's hit depends on the section only: worked out once for its six materials
-            hits = {section: _unclaimed(c, z, section / 2, volume, (*known, *dug), across)
+            hits = {section: _unclaimed(c, z, section / 2, volume, claimed_lo, claimed_hi,
+                                        across)
                     for section in PRIOR_SECTIONS_M}
             covered: dict[tuple[str, float], npt.NDArray[np.bool_]] | None = None
             share = 0.0
@@ -177,14 +181,23 @@ def _detection_row(spec: SensorSpec, material: str, section: float, ranges: tupl
 
 
 def _unclaimed(c: npt.NDArray[np.float64], z: npt.NDArray[np.float64], half: float,
-               volume: Cuboid, claimed: Sequence[Cuboid],
-               across: int) -> npt.NDArray[np.bool_] | None:
-    """Where a line of half-section `half` crosses `volume` and no claimed box; None: nowhere."""
+               volume: Cuboid, claimed_lo: npt.NDArray[np.float64],
+               claimed_hi: npt.NDArray[np.float64], across: int) -> npt.NDArray[np.bool_] | None:
+    """Where a line of half-section `half` crosses `volume` and no claimed box; None: nowhere.
+
+    The claimed boxes (known, dug, charged: hundreds late in an element run) are tested all at
+    once: a place is claimed when some box holds it across and in depth, a count of the boxes
+    doing both (one product of their two 0/1 tables), the same places as box after box.
+    """
     hit = _overlaps(c, z, half, volume, across)
     if not hit.any():
         return None
-    for box in claimed:
-        hit &= ~_overlaps(c, z, half, box, across)
+    if len(claimed_lo):
+        in_c = ((c[None, :] + half > claimed_lo[:, across, None])
+                & (c[None, :] - half < claimed_hi[:, across, None]))  # (boxes, across)
+        in_z = ((z[None, :] + half > claimed_lo[:, 2, None])
+                & (z[None, :] - half < claimed_hi[:, 2, None]))  # (boxes, depth)
+        hit &= (in_c.T.astype(float) @ in_z.astype(float)) == 0.0
     return hit if hit.any() else None
 
 
