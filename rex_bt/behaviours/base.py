@@ -9,9 +9,9 @@ from py_trees.common import Access
 
 from rex_bt.behaviours.activities import ACTIVITIES
 from rex_bt.behaviours.context import RunContext
-from rex_bt.behaviours.quiet import QuietLeaf
 from rex_bt.knowledge.fallbacks import Attempt
 from rex_bt.knowledge.vocabulary import ActivityName, PathName
+from rex_bt.quiet_leaf import QuietLeaf
 from rex_bt.run.event_kinds import BlackboardEvent
 
 

@@ -12,8 +12,8 @@ from typing import Any
 from py_trees.behaviour import Behaviour
 from py_trees.common import Status
 
-from rex_bt.behaviours.quiet import QuietLeaf
 from rex_bt.knowledge.vocabulary import TOOL_OF, is_activity
+from rex_bt.quiet_leaf import QuietLeaf
 from rex_bt.run.event_kinds import GuardEvent
 from rex_bt.safety.monitor import GuardState, SafetyMonitor
 from rex_bt.safety.operator import Operator
