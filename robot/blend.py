@@ -24,7 +24,7 @@ import numpy as np
 from ruckig import InputParameter, Result, Ruckig, RuckigError, Synchronization, Trajectory
 
 from robot.clearance import ClearanceChecker, ClearanceReport
-from robot.spacing import even_steps
+from robot.spacing import even_floats, even_steps
 from robot.trajectory import JointLimits, JointTrajectory, plan_segments
 
 # A via's heuristic velocity is tried at these multiples, and a stop, quickest first: the mean
@@ -116,13 +116,15 @@ def _ranked(
     """
     zero = np.zeros_like(v0)
     found: list[tuple[float, int, Trajectory, np.ndarray]] = []
+    starts_moving = bool(v0.any())  # asked once, not per candidate (numpy's any is slow)
     for i, v1 in enumerate([*ends, zero]):
-        seg = (rest[k] if not v0.any() and not v1.any()
+        ends_moving = i < len(ends) and bool(v1.any())  # the last, zero, is rest
+        seg = (rest[k] if not starts_moving and not ends_moving
                else solver.segment(wps[k], v0, wps[k + 1], v1))
         if seg is None:
             continue
         cost = float(seg.duration)
-        if k + 2 < len(wps) and v1.any():
+        if k + 2 < len(wps) and ends_moving:
             ahead = solver.segment(wps[k + 1], v1, wps[k + 2], zero)
             cost += float(ahead.duration) if ahead is not None else np.inf
         elif k + 2 < len(wps):
@@ -181,6 +183,7 @@ def plan_blended(
     solver = _Solver(limits, wps.shape[1])
     rest_segments = rest.segments
     cap = V_MARGIN * limits.v_max
+    low_cap = -cap
     segments: list[Trajectory] = []
     pending: list[_Pending] = []
     resume: tuple[list[tuple[Trajectory, np.ndarray]], int] | None = None
@@ -207,8 +210,9 @@ def plan_blended(
             ranked, first = resume
             resume = None
         else:
-            ends = [] if stopped[k + 1] else [np.clip(s * wanted[k + 1], -cap, cap)
-                                              for s in VIA_SCALES]
+            # np.minimum(np.maximum(...)) is np.clip's definition, without its dispatch
+            ends = [] if stopped[k + 1] else [
+                np.minimum(np.maximum(s * wanted[k + 1], low_cap), cap) for s in VIA_SCALES]
             ranked, first = _ranked(solver, wps, k, used[k], ends, rest_segments), 0
         chosen: tuple[Trajectory, np.ndarray] | None = None
         for i in range(first, len(ranked)):
@@ -255,16 +259,17 @@ def segment_samples(
     """
     duration = float(seg.duration)
     n = max(2, int(np.ceil(duration / COARSE_DT_S)) + 1)
-    coarse = even_steps(0.0, duration, n)
-    speed = np.abs(np.array([seg.at_time(float(t))[1] for t in coarse], dtype=float))
+    edges = even_steps(0.0, duration, n).tolist()
+    at_time = seg.at_time
+    speed = np.abs(np.array([at_time(t)[1] for t in edges], dtype=float))
     dt = duration / (n - 1)
     moved = dt * (0.5 * (speed[:-1] + speed[1:]) + 0.25 * a_max * dt)
     splits = np.maximum(1, np.ceil(moved @ radii / step_m)).astype(int)
-    edges = coarse.tolist()
-    times = np.concatenate(
-        [even_steps(edges[i], edges[i + 1], m + 1)[1:] for i, m in enumerate(splits.tolist())]
-    )
-    return np.array([seg.at_time(float(t))[0] for t in times], dtype=float)
+    # the times as floats (even_floats is even_steps bit for bit): a few per coarse interval
+    times: list[float] = []
+    for i, m in enumerate(splits.tolist()):
+        times += even_floats(edges[i], edges[i + 1], m + 1)[1:]
+    return np.array([at_time(t)[0] for t in times], dtype=float)
 
 
 def deviation_m(qs: np.ndarray, q0: np.ndarray, q1: np.ndarray, radii: np.ndarray) -> float:

@@ -224,9 +224,9 @@ def test_default_world_is_shown_as_the_path_loaded(monkeypatch: pytest.MonkeyPat
 def test_reach_shows_progress_and_the_world_s_units(capsys: pytest.CaptureFixture[str],
                                                     monkeypatch: pytest.MonkeyPatch) -> None:
     """A slow reach table reports progress on stderr; the table speaks feet and inches."""
-    from rex_bt.commands import reach
+    from rex_bt.commands import reach_grid
 
-    monkeypatch.setattr(reach, "PROGRESS_AFTER_S", -1.0)
+    monkeypatch.setattr(reach_grid, "PROGRESS_AFTER_S", -1.0)
     status, out, err = _rex(capsys, "reach", str(PAPER), "--resolution", "1.0")
     assert status == 0
     assert "rex reach: 10/11 done, now secondary -y" in err
@@ -237,9 +237,9 @@ def test_reach_shows_progress_and_the_world_s_units(capsys: pytest.CaptureFixtur
 def test_reach_covers_the_tools_the_world_carries(capsys: pytest.CaptureFixture[str],
                                                    monkeypatch: pytest.MonkeyPatch) -> None:
     """A world with a vacuum gets its five headings too; the paper's world does not (above)."""
-    from rex_bt.commands import reach
+    from rex_bt.commands import reach_grid
 
-    monkeypatch.setattr(reach, "PROGRESS_AFTER_S", -1.0)
+    monkeypatch.setattr(reach_grid, "PROGRESS_AFTER_S", -1.0)
     world = PAPER.parent / "vacuum_keyhole.yaml"
     status, _, err = _rex(capsys, "reach", str(world), "--resolution", "1.0")
     assert status == 0 and "rex reach: 15/16 done, now vacuum -y" in err

@@ -1,8 +1,8 @@
 """Every public function of the seams documents its Args, Returns and Raises (py_trees' style).
 
-The seams: the interface and its neighbours, the wiring (`run/`), the grounds, the registries. A function with
-parameters says what each is; one that returns something says what; one with a `raise` says
-which errors and when.
+The seams: the interface and its neighbours, the wiring (`run/`), the grounds and the
+registries. A function with parameters says what each is; one that returns something says
+what; one with a `raise` says which errors and when.
 """
 
 from __future__ import annotations

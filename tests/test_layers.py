@@ -45,7 +45,8 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("robot",),
     ("rex_bt.version", "rex_bt.errors"),
     ("rex_bt.world",),
-    ("rex_bt.interface", "rex_bt.vocabulary", "rex_bt.oracle", "rex_bt.trajectory"),
+    ("rex_bt.interface", "rex_bt.vocabulary", "rex_bt.oracle", "rex_bt.trajectory",
+     "rex_bt.quiet_leaf"),
     ("rex_bt.record",),  # the run's record: events, kinds, tally, results, the log, ticks
     ("rex_bt.sim", "rex_bt.grounds"),  # the grounds: the simulator, a replay of a recording
     ("rex_bt.machine",),

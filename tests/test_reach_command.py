@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from rex_bt.commands.reach import depth_m, missed_text
+from rex_bt.commands.reach_table import depth_m, missed_text
 from robot.reach import DepthBand, ReachShare
 
 

@@ -10,11 +10,12 @@ from py_trees.common import Access
 from rex_bt.behaviours.activities import ACTIVITIES
 from rex_bt.behaviours.context import RunContext
 from rex_bt.knowledge.fallbacks import Attempt
+from rex_bt.quiet_leaf import QuietLeaf
 from rex_bt.record.event_kinds import BlackboardEvent
 from rex_bt.vocabulary import ActivityName, PathName
 
 
-class RexBehaviour(py_trees.behaviour.Behaviour):
+class RexBehaviour(QuietLeaf):
     """A leaf that reads and writes the run context (bound at `setup`, so trees render offline).
 
     The enabled path lives on the blackboard, in the run's own namespace; a leaf registers the

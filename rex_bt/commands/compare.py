@@ -6,11 +6,12 @@ import argparse
 import json
 import sys
 import time
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from rex_bt.commands.run import add_run_options, exit_status, resolve_world, shown_result
-from rex_bt.report import check_claims, compare_as_json, format_compare, format_duration
-from rex_bt.report.heartbeat import Heartbeat
+
+if TYPE_CHECKING:
+    from rex_bt.report.heartbeat import Heartbeat
 
 
 def register(subparsers: Any) -> None:
@@ -23,11 +24,14 @@ def register(subparsers: Any) -> None:
 
 def _started(strategy: str, k: int, of: int) -> Heartbeat:
     """A strategy's progress on stderr: a line as it starts, every few seconds, at the end."""
+    from rex_bt.report.heartbeat import Heartbeat
+
     return Heartbeat(sys.stderr, f"rex compare: {strategy} ({k}/{of})", first="running")
 
 
 def run(args: argparse.Namespace) -> int:
     """Run every strategy, progress on stderr; 0 when all expose and the claims hold, else 1."""
+    from rex_bt.report import check_claims, compare_as_json, format_compare, format_duration
     from rex_bt.run.config import STRATEGY_NAMES, RunConfig
     from rex_bt.run.runner import run_scenario
     from rex_bt.world.scenario import load_scenario

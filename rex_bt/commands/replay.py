@@ -8,9 +8,6 @@ import sys
 from typing import Any
 
 from rex_bt.errors import RexError, printable
-from rex_bt.record.log import LogError
-from rex_bt.report import format_report, result_from_events, result_from_json, site_of_log
-from rex_bt.viz.mcap_read import read_run_log
 
 NAME = "report"
 
@@ -29,6 +26,9 @@ def register(subparsers: Any) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Print what the log says; 0 if the target was exposed, 1 otherwise."""
+    from rex_bt.record.log import LogError
+    from rex_bt.viz.mcap_read import read_run_log
+
     log = read_run_log(args.log)  # JSON lines or MCAP
     try:
         return _report(args, log)
@@ -37,6 +37,9 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _report(args: argparse.Namespace, log: Any) -> int:
+    from rex_bt.record.log import LogError
+    from rex_bt.report import format_report, result_from_events, result_from_json, site_of_log
+
     shown = printable(str(args.log))  # the path as typed, its control characters escaped
     if log.result is not None:
         try:

@@ -11,18 +11,16 @@ import sys
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, replace
 from pathlib import Path
-from typing import Any, TextIO
+from typing import TYPE_CHECKING, Any, TextIO
 
 from rex_bt.commands import replay
 from rex_bt.commands.arg_types import SEED, rules_help
-from rex_bt.commands.run_output import live_output
 from rex_bt.commands.safety_options import add_safety_arguments, apply_safety_arguments
 from rex_bt.commands.viz_options import ResultHolder, add_viz_arguments, viz_session
-from rex_bt.record.log import LogWriter, make_header
-from rex_bt.record.results import RunResult
-from rex_bt.report import result_from_json
 from rex_bt.run.config import DEFAULT_STRATEGY, check_strategy
-from rex_bt.world.shipped import world_file
+
+if TYPE_CHECKING:  # the report and the log load YAML and more: `rex --help` needs neither
+    from rex_bt.record.results import RunResult
 
 DEFAULT_RULEBOOK = "paper1985"
 
@@ -45,6 +43,8 @@ def resolve_world(arg: str | None) -> WorldChoice:
         relative = os.path.relpath(path)
         shown = str(path) if relative.startswith("..") else relative
     else:
+        from rex_bt.world.shipped import world_file
+
         path, shown = Path(world_file(arg)), arg
     return WorldChoice(path, shown, path.resolve() == Path(PAPER_EXAMPLE).resolve())
 
@@ -104,6 +104,8 @@ def _finite_or_none(value: float | None) -> float | None:
 
 def shown_result(result: RunResult, world: str) -> RunResult:
     """Return the result as printed and logged: world as given, numbers rounded as in JSON."""
+    from rex_bt.report import result_from_json
+
     stats = replace(result.stats,
                     min_clearance_m=_finite_or_none(result.stats.min_clearance_m),
                     model_disagreement_m=_finite_or_none(result.stats.model_disagreement_m))
@@ -134,6 +136,8 @@ def check_run_outputs(args: argparse.Namespace, world: WorldChoice | None) -> No
 
 def open_records(args: argparse.Namespace, header: dict[str, Any]) -> list[Any]:
     """The run's records asked for: the JSON-lines log (--log) and the MCAP (--mcap)."""
+    from rex_bt.record.log import LogWriter
+
     records: list[Any] = [LogWriter(args.log, header)] if args.log else []
     if getattr(args, "mcap", None):
         from rex_bt.viz.mcap_sink import open_mcap_sink
@@ -149,6 +153,8 @@ def open_records(args: argparse.Namespace, header: dict[str, Any]) -> list[Any]:
 
 def run(args: argparse.Namespace) -> int:
     """Run one world with one strategy and print (or log) what happened."""
+    from rex_bt.commands.run_output import live_output
+    from rex_bt.record.log import make_header
     from rex_bt.run.runner import run_scenario
     from rex_bt.world.scenario import load_scenario
 

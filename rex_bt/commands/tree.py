@@ -12,12 +12,12 @@ import shutil
 import subprocess
 import sys
 from pathlib import Path
-from typing import Any
-
-import py_trees
+from typing import TYPE_CHECKING, Any
 
 from rex_bt.errors import RexError
-from rex_bt.viz.tree_export import btcpp_xml, dot_text
+
+if TYPE_CHECKING:  # py_trees only when a tree is built, not for `rex --help`
+    import py_trees
 
 IMAGE_FORMATS = ("png", "svg", "pdf")
 
@@ -54,6 +54,8 @@ def _write_text(path: Path, text: str) -> None:
 
 def write_dot(root: py_trees.behaviour.Behaviour, path: Path) -> None:
     """Write dot text, or render it with Graphviz's `dot` for image suffixes."""
+    from rex_bt.viz.tree_export import dot_text
+
     text = dot_text(root)
     fmt = path.suffix.lower().lstrip(".")
     try:
@@ -81,6 +83,10 @@ def run(args: argparse.Namespace) -> int:
     """
     if args.dot == "-" and args.xml == "-":
         raise RexError("rex tree: --dot - and --xml - cannot both write to stdout")
+    import py_trees
+
+    from rex_bt.viz.tree_export import btcpp_xml, dot_text
+
     root = ticked_tree(guards=not args.no_guards)
     if args.dot == "-":
         sys.stdout.write(dot_text(root))

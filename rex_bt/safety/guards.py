@@ -13,6 +13,7 @@ from py_trees.behaviour import Behaviour
 from py_trees.common import Status
 
 from rex_bt.interface import DESTRUCTIVE_TOOLS
+from rex_bt.quiet_leaf import QuietLeaf
 from rex_bt.record.event_kinds import GuardEvent
 from rex_bt.safety.monitor import GuardState, SafetyMonitor
 from rex_bt.safety.operator import Operator
@@ -21,7 +22,7 @@ from rex_bt.vocabulary import is_activity, tool_of
 from robot.tools.registry import label_of
 
 
-class Guard(Behaviour):
+class Guard(QuietLeaf):
     """A guard: reads the safety monitor, publishes its state when it changes."""
 
     def __init__(self, name: str) -> None:
