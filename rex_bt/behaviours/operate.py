@@ -90,6 +90,7 @@ class Operate(ActivityLeaf):
         self._current: UnderWay | None = None  # the command under way, first sent or re-sent
         self._resend: Resend | None = None  # the undone rest of a halted command
         self._scan: ScanCommand | None = None  # the last scan sent (its look, once reported)
+        self._over_budget = (0.0, 1.0)  # the last piece over the risk budget: predicted, budget
 
     def initialise(self) -> None:
         """Take the planned commands; mount the tool (a change at the rack takes time)."""
@@ -125,12 +126,14 @@ class Operate(ActivityLeaf):
                     return Status.SUCCESS
                 piece = self._queue.pop(0)
                 tool = self._tool_for(piece)
-                if tool != self.tool:  # the risk budget hands this command to another tool
+                failure = self._refused_by(tool, piece) if tool != self.tool else None
+                if tool != self.tool and failure is None:  # the risk budget hands it over
                     self.tool = tool
                     self._queue.insert(0, piece)
                     self._mount(tool)
                     continue
-                failure = self._start(piece)
+                if failure is None:
+                    failure = self._start(piece)
                 if failure is not None:
                     decision = self.board.decision
                     assert decision is not None
@@ -224,16 +227,32 @@ class Operate(ActivityLeaf):
         predicted = -math.expm1(-max(ctx.risk.rate + rate, 0.0))
         if predicted <= budget:
             return planned
-        safe = NON_DESTRUCTIVE
-        if self.tool != safe:
-            decision = self.board.decision
-            ctx.add_step(self.activity, decision.region if decision else "",
-                         f"the {planned} here would take the predicted strike risk to "
-                         f"{100 * predicted:.1f} %, over the "
-                         f"budget of {100 * budget:g} % (risk.max_strike_probability): the air "
-                         "knife works it, and what follows it until the auger fits the budget",
-                         "risk::budget")
-        return safe
+        self._over_budget = (predicted, budget)
+        return NON_DESTRUCTIVE
+
+    def _refused_by(self, tool: ToolName, piece: Piece) -> str | None:
+        """Why `tool` cannot take over the next piece (None: it can), before its tool change.
+
+        The air knife the budget hands a piece to is tried first: a change to a tool that then
+        cannot work the piece costs two changes for nothing, once per alternative the failure
+        leads to (seed 21's world 98 lost 32 min that way).
+        """
+        if tool != NON_DESTRUCTIVE or self.tool not in DESTRUCTIVE_TOOLS:
+            return None
+        ctx, decision = self.ctx, self.board.decision
+        assert decision is not None
+        predicted, budget = self._over_budget
+        prepared = self.work.prepare(ctx, tool, piece, decision)
+        if isinstance(prepared, Unworkable):
+            return (f"{tool} cannot work the {decision.region} ({prepared.reason}), which the "
+                    f"risk budget gives it: {prepared.message}")
+        ctx.add_step(self.activity, decision.region,
+                     f"the {self.tool} here would take the predicted strike risk to "
+                     f"{100 * predicted:.1f} %, over the budget of {100 * budget:g} % "
+                     "(risk.max_strike_probability): the air knife works it, and what follows "
+                     "it until the auger fits the budget", "risk::budget")
+        return None
+
     def _start(self, piece: Piece) -> str | None:
         """Prepare and send one command; the reason when the machine cannot do it."""
         ctx = self.ctx

@@ -1,0 +1,40 @@
+"""Operate and the risk budget (issue 29): what the budget hands the air knife, and its cost."""
+
+from __future__ import annotations
+
+import functools
+import re
+from importlib import resources
+
+from rex_bt.knowledge.rulebook import Rulebook, parse_rulebook
+from rex_bt.run.config import RunConfig
+from rex_bt.run.results import RunResult
+from rex_bt.run.runner import run_scenario
+from rex_bt.world.scenario import load_scenario_text
+from rex_bt.world.worldgen import generate_world_text
+
+
+def _keyhole(budget: float) -> Rulebook:
+    text = resources.files("rex_bt.knowledge").joinpath("keyhole.yaml").read_text()
+    text = re.sub(r"max_strike_probability: [0-9.]+", f"max_strike_probability: {budget!r}", text)
+    return parse_rulebook(text, f"keyhole, budget {budget:g}")
+
+
+@functools.cache
+def _run(world_seed: int, budget: float) -> RunResult:
+    scenario = load_scenario_text(generate_world_text(world_seed, ground="realistic"),
+                                  f"<random realistic world {world_seed}>")
+    return run_scenario(scenario, RunConfig(rules=_keyhole(budget), seed=21, strategy="volume"))
+
+
+def test_the_budget_mounts_the_air_knife_only_for_work_it_can_do() -> None:
+    """Seed 39's top slice, which the air knife cannot work either, costs no tool change more.
+
+    Without the check every alternative the failure led to changed tools twice (8 changes, 12
+    min); with nothing to gain (the risk is 0 with or without the budget) the run is the same.
+    """
+    free, kept = _run(39, 1.0), _run(39, 0.01)
+    assert kept.stats.predicted_strike_risk == free.stats.predicted_strike_risk
+    assert (kept.stats.tool_changes, kept.stats.sim_time_s) == (
+        free.stats.tool_changes, free.stats.sim_time_s)
+    assert not any(s.rule == "risk::budget" for s in kept.steps)
