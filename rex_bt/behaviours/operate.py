@@ -6,14 +6,15 @@ halt (`terminate(INVALID)`) stops the command under way where it is.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import ClassVar
 
 import numpy as np
 from py_trees.common import Access, Status
 
+from rex_bt.behaviours import risk_budget
 from rex_bt.behaviours.base import ActivityLeaf
+from rex_bt.behaviours.risk_budget import NON_DESTRUCTIVE
 from rex_bt.interface import (
     DESTRUCTIVE_TOOLS,
     Command,
@@ -49,7 +50,6 @@ from rex_bt.strategies import Piece
 from rex_bt.world.geometry import Cuboid
 
 EPS_S = 1e-9
-NON_DESTRUCTIVE: ToolName = "secondary"  # the tool a command over the risk budget goes to
 
 
 @dataclass
@@ -126,6 +126,11 @@ class Operate(ActivityLeaf):
                     return Status.SUCCESS
                 piece = self._queue.pop(0)
                 tool = self._tool_for(piece)
+                if tool != self.tool and self.tool in DESTRUCTIVE_TOOLS:
+                    shares = self._budget_shares(piece)
+                    if shares:  # the auger the top that fits the budget, the air knife the rest
+                        self._queue[0:0] = shares
+                        continue
                 failure = self._refused_by(tool, piece) if tool != self.tool else None
                 if tool != self.tool and failure is None:  # the risk budget hands it over
                     self.tool = tool
@@ -209,49 +214,32 @@ class Operate(ActivityLeaf):
         return change_s
 
     def _tool_for(self, piece: Piece) -> ToolName:
-        """The tool for the next command: the activity's, or the air knife over the risk budget.
-
-        A destructive command whose predicted strike risk (issue 29) would take the run's over
-        the rulebook's `risk.max_strike_probability` goes to the non-destructive tool instead,
-        and the listing says so.
-        """
-        ctx = self.ctx
-        planned = self.work.tool(ctx)
-        budget = ctx.knowledge.rules.risk_max_strike_probability
-        if planned not in DESTRUCTIVE_TOOLS or ctx.risk is None or budget >= 1.0:
-            return planned
-        model = ctx.model
-        rate = ctx.risk.command_rate(piece.volume, [o.bounds for o in model.objects.values()],
-                                     [*model.working_regions(), *ctx.risk.charged],
-                                     list(model.looks))
-        predicted = -math.expm1(-max(ctx.risk.rate + rate, 0.0))
-        if predicted <= budget:
-            return planned
-        self._over_budget = (predicted, budget)
+        """The tool for the next command: the activity's, or the air knife over the risk budget."""
+        over = risk_budget.over_budget(self.ctx, self.work.tool(self.ctx), piece)
+        if over is None:
+            return self.work.tool(self.ctx)
+        self._over_budget = over
         return NON_DESTRUCTIVE
 
     def _refused_by(self, tool: ToolName, piece: Piece) -> str | None:
-        """Why `tool` cannot take over the next piece (None: it can), before its tool change.
+        """Why the air knife cannot take over the next piece (None: it can), before the change.
 
-        The air knife the budget hands a piece to is tried first: a change to a tool that then
-        cannot work the piece costs two changes for nothing, once per alternative the failure
-        leads to (seed 21's world 98 lost 32 min that way).
+        A change to a tool that then cannot work the piece costs two changes for nothing, once
+        per alternative the failure leads to (seed 21's world 98 lost 32 min that way).
         """
         if tool != NON_DESTRUCTIVE or self.tool not in DESTRUCTIVE_TOOLS:
             return None
-        ctx, decision = self.ctx, self.board.decision
+        decision = self.board.decision
         assert decision is not None
-        predicted, budget = self._over_budget
-        prepared = self.work.prepare(ctx, tool, piece, decision)
-        if isinstance(prepared, Unworkable):
-            return (f"{tool} cannot work the {decision.region} ({prepared.reason}), which the "
-                    f"risk budget gives it: {prepared.message}")
-        ctx.add_step(self.activity, decision.region,
-                     f"the {self.tool} here would take the predicted strike risk to "
-                     f"{100 * predicted:.1f} %, over the budget of {100 * budget:g} % "
-                     "(risk.max_strike_probability): the air knife works it, and what follows "
-                     "it until the auger fits the budget", "risk::budget")
-        return None
+        return risk_budget.refused_by(self.ctx, self.activity, self.tool, piece, decision,
+                                      self.work, self._over_budget)
+
+    def _budget_shares(self, piece: Piece) -> list[Piece]:
+        """The auger's top slab within the budget and the air knife's rest (or nothing)."""
+        decision = self.board.decision
+        if decision is None:
+            return []
+        return risk_budget.shares(self.ctx, self.activity, self.tool, piece, decision)
 
     def _start(self, piece: Piece) -> str | None:
         """Prepare and send one command; the reason when the machine cannot do it."""

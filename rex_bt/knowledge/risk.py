@@ -82,7 +82,8 @@ class StrikeRisk:
     @property
     def probability(self) -> float:
         """The chance of at least one strike over them (Poisson)."""
-        return -math.expm1(-max(self.rate, 0.0))  # a rate is never negative; no overflow
+        rate = self.rate  # never negative; not -0.0 either (the CSV printed "-0.0")
+        return -math.expm1(-rate) if rate > 0.0 else 0.0
 
     def largest(self, n: int = TOP_CONTRIBUTORS) -> list[Contribution]:
         """The `n` commands that carry most of the risk, largest first."""

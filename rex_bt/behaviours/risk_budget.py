@@ -1,0 +1,95 @@
+"""The per-site strike-risk budget (issue 29) as Operate applies it, piece by piece.
+
+A destructive command whose predicted strike risk would take the run's over the rulebook's
+`risk.max_strike_probability` is not sent: the auger keeps the top of it that fits
+(`knowledge.risk_split`), and the non-destructive tool takes the rest, once it is known to be
+able to (a tool change to a tool that cannot costs two changes).
+The listing says each of these.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from rex_bt.behaviours.activities import Activity
+from rex_bt.behaviours.context import RunContext
+from rex_bt.interface import DESTRUCTIVE_TOOLS, ToolName
+from rex_bt.knowledge.decisions import Decision
+from rex_bt.knowledge.risk_split import chance, top_within_budget
+from rex_bt.knowledge.vocabulary import ActivityName
+from rex_bt.machine import Prepared, Unworkable
+from rex_bt.strategies import Piece
+from rex_bt.world.geometry import Cuboid
+from rex_bt.world.units import m_to_in
+
+NON_DESTRUCTIVE: ToolName = "secondary"  # the tool a command over the risk budget goes to
+RULE = "risk::budget"
+
+
+def _known_and_dug(ctx: RunContext) -> tuple[list[Cuboid], list[Cuboid]]:
+    """What the risk model excludes: the known objects, and what is dug or already charged."""
+    assert ctx.risk is not None
+    model = ctx.model
+    return ([o.bounds for o in model.objects.values()],
+            [*model.working_regions(), *ctx.risk.charged])
+
+
+def over_budget(ctx: RunContext, planned: ToolName, piece: Piece) -> tuple[float, float] | None:
+    """(predicted, budget) when `planned` working `piece` would take the risk over the budget."""
+    budget = ctx.knowledge.rules.risk_max_strike_probability
+    if planned not in DESTRUCTIVE_TOOLS or ctx.risk is None or budget >= 1.0:
+        return None
+    known, dug = _known_and_dug(ctx)
+    rate = ctx.risk.command_rate(piece.volume, known, dug, list(ctx.model.looks))
+    predicted = chance(ctx.risk.rate + rate)
+    return (predicted, budget) if predicted > budget else None
+
+
+def shares(ctx: RunContext, activity: ActivityName, tool: ToolName, piece: Piece,
+           decision: Decision) -> list[Piece]:
+    """A piece over the budget as `tool`'s top slab within it and the rest beneath (or [])."""
+    if piece.heading != "down" or ctx.risk is None:
+        return []
+    known, dug = _known_and_dug(ctx)
+    top = top_within_budget(ctx.risk, piece.volume, known, dug, list(ctx.model.looks),
+                            ctx.knowledge.rules.risk_max_strike_probability)
+    if top is None:
+        return []
+    rest = piece.volume.with_face(2, 1, top.lo[2])
+    deep = m_to_in(ctx.model.floor_z_m() - top.lo[2])
+    ctx.add_step(activity, decision.region,
+                 f"the {tool} takes the top {m_to_in(top.size[2]):.0f} in of it, to {deep:.0f} "
+                 f"in deep, within the strike-risk budget; the {m_to_in(rest.size[2]):.0f} in "
+                 "beneath would take the predicted risk over it", RULE)
+    return [Piece(top, piece.heading), Piece(rest, piece.heading)]
+
+
+def prepare_after_change(ctx: RunContext, rules: Activity, piece: Piece,
+                         decision: Decision) -> Prepared | Unworkable:
+    """The non-destructive tool's plan for `piece` as it would start: stowed, after the change.
+
+    Only plans: the arm's configuration and the machine's free space are left as they were.
+    """
+    machine = ctx.machine
+    q, free = machine.q, machine.free_space
+    machine.q = np.array(machine.arm.q_stow, dtype=float)
+    try:
+        return rules.prepare(ctx, NON_DESTRUCTIVE, piece, decision)
+    finally:
+        machine.q, machine.free_space = q, free
+
+
+def refused_by(ctx: RunContext, activity: ActivityName, tool: ToolName, piece: Piece,
+               decision: Decision, rules: Activity, over: tuple[float, float]) -> str | None:
+    """Why the non-destructive tool cannot take `piece` over from `tool` (None: it can)."""
+    prepared = prepare_after_change(ctx, rules, piece, decision)
+    if isinstance(prepared, Unworkable):
+        return (f"{NON_DESTRUCTIVE} cannot work the {decision.region} ({prepared.reason}), "
+                f"which the risk budget gives it: {prepared.message}")
+    predicted, budget = over
+    ctx.add_step(activity, decision.region,
+                 f"the {tool} here would take the predicted strike risk to "
+                 f"{100 * predicted:.1f} %, over the budget of {100 * budget:g} % "
+                 "(risk.max_strike_probability): the air knife works it, and what follows "
+                 "it until the auger fits the budget", RULE)
+    return None
