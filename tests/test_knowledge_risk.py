@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -9,8 +11,12 @@ from hypothesis import strategies as st
 from rex_bt.errors import RulebookError
 from rex_bt.knowledge.risk import Look, StrikeRisk
 from rex_bt.knowledge.rulebook import load_rulebook, parse_rulebook
+from rex_bt.run.config import RunConfig
+from rex_bt.run.results import RunResult
+from rex_bt.run.runner import run_scenario
+from rex_bt.safety.faults import with_faults
 from rex_bt.world.geometry import Cuboid
-from rex_bt.world.scenario import DEFAULT_SENSORS
+from rex_bt.world.scenario import DEFAULT_SENSORS, load_scenario
 
 SITE = Cuboid((0.0, 0.0, -1.524), (1.524, 1.524, 0.0))
 SENSORS = tuple(DEFAULT_SENSORS.values())
@@ -99,3 +105,45 @@ def test_the_shipped_rulebooks_state_the_prior() -> None:
     """Every shipped rulebook has the prior's default, 0.6 lines per m2 not where believed."""
     for name in ("paper1985", "improved", "keyhole", "modern_18in"):
         assert load_rulebook(name).risk_lines_per_m2 == pytest.approx(0.6)
+
+
+PARALLEL = Path(__file__).resolve().parents[1] / "worlds" / "parallel_plastic_wet_clay.yaml"
+
+
+def _run_parallel(seed: int, *faults: str) -> RunResult:
+    scenario = with_faults(load_scenario(PARALLEL), faults)
+    return run_scenario(scenario, RunConfig(rules=load_rulebook("keyhole"), seed=seed,
+                                            strategy="volume"))
+
+
+def test_the_same_seed_gives_the_same_risk() -> None:
+    """Two runs of one world and seed predict the same risk, contributor by contributor."""
+    first, again = _run_parallel(2), _run_parallel(2)
+    assert first.stats.predicted_strike_risk > 0.0
+    assert (first.stats.predicted_strike_risk, first.strike_risk) == (
+        again.stats.predicted_strike_risk, again.strike_risk)
+
+
+def test_a_run_only_the_air_knife_dug_has_no_risk() -> None:
+    """The auger failed at 0 s, the air knife dug it all: the run's predicted risk is 0."""
+    run = _run_parallel(2, "primary_fault@0s")
+    assert run.stats.excavated_pct > 0.0 and run.stats.primary_pct == 0.0
+    assert run.stats.predicted_strike_risk == 0.0 and run.strike_risk is not None
+    assert run.strike_risk["largest"] == []
+
+
+@pytest.mark.parametrize(("key", "value"), [
+    ("max_strike_probability", "-0.5"), ("unmapped_lines_per_m2", ".nan")])
+def test_the_cli_refuses_a_bad_budget_or_prior_with_status_2(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str], key: str, value: str) -> None:
+    """`rex run --rules` with a bad risk value: one line naming the field, exit 2."""
+    import importlib.resources
+
+    from rex_bt.cli import main
+
+    text = importlib.resources.files("rex_bt.knowledge").joinpath("improved.yaml").read_text()
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(text + f"risk:\n  {key}: {value}\n")
+    assert main(["run", "--rules", str(bad)]) == 2
+    out, err = capsys.readouterr()
+    assert out == "" and err.count("\n") == 1 and f"risk.{key}" in err, err
