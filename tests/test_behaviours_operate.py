@@ -37,14 +37,3 @@ def test_the_budget_mounts_the_air_knife_only_for_work_it_can_do() -> None:
     assert kept.stats.predicted_strike_risk <= 0.01
     assert kept.stats.tool_changes <= free.stats.tool_changes
     assert kept.stats.sim_time_s <= free.stats.sim_time_s
-
-
-def test_an_over_budget_layer_keeps_its_top_for_the_auger() -> None:
-    """Seed 90's deep layer: the auger takes its top within the budget, the air knife the rest.
-
-    The whole layer went to the air knife before (80 min); the run's risk stays in the budget.
-    """
-    run = _run(90, 0.01)
-    splits = [s for s in run.steps if s.rule == "risk::budget" and "takes the top" in s.reason]
-    assert splits and run.stats.predicted_strike_risk <= 0.01
-    assert run.stats.sim_time_s < 80 * 60

@@ -9,7 +9,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from rex_bt.errors import RulebookError
-from rex_bt.knowledge.risk import Look, StrikeRisk
+from rex_bt.knowledge.risk import Look, StrikeRisk, chance
 from rex_bt.knowledge.rulebook import load_rulebook, parse_rulebook
 from rex_bt.run.config import RunConfig
 from rex_bt.run.results import RunResult
@@ -118,7 +118,7 @@ def _run_parallel(seed: int, *faults: str) -> RunResult:
 
 def test_the_same_seed_gives_the_same_risk() -> None:
     """Two runs of one world and seed predict the same risk, contributor by contributor."""
-    first, again = _run_parallel(2), _run_parallel(2)
+    first, again = _run_parallel(1), _run_parallel(1)
     assert first.stats.predicted_strike_risk > 0.0
     assert (first.stats.predicted_strike_risk, first.strike_risk) == (
         again.stats.predicted_strike_risk, again.strike_risk)
@@ -147,3 +147,10 @@ def test_the_cli_refuses_a_bad_budget_or_prior_with_status_2(
     assert main(["run", "--rules", str(bad)]) == 2
     out, err = capsys.readouterr()
     assert out == "" and err.count("\n") == 1 and f"risk.{key}" in err, err
+
+
+def test_a_chance_is_never_negative_zero() -> None:
+    """No rate gives -0.0 (it printed as '-0.0' in the campaign CSV), the ledger's neither."""
+    assert str(chance(0.0)) == "0.0" and chance(-1e-18) == 0.0
+    assert chance(1.0) == pytest.approx(0.6321205588)
+    assert str(_risk().probability) == "0.0"

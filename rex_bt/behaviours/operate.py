@@ -126,11 +126,6 @@ class Operate(ActivityLeaf):
                     return Status.SUCCESS
                 piece = self._queue.pop(0)
                 tool = self._tool_for(piece)
-                if tool != self.tool and self.tool in DESTRUCTIVE_TOOLS:
-                    shares = self._budget_shares(piece)
-                    if shares:  # the auger the top that fits the budget, the air knife the rest
-                        self._queue[0:0] = shares
-                        continue
                 failure = self._refused_by(tool, piece) if tool != self.tool else None
                 if tool != self.tool and failure is None:  # the risk budget hands it over
                     self.tool = tool
@@ -233,13 +228,6 @@ class Operate(ActivityLeaf):
         assert decision is not None
         return risk_budget.refused_by(self.ctx, self.activity, self.tool, piece, decision,
                                       self.work, self._over_budget)
-
-    def _budget_shares(self, piece: Piece) -> list[Piece]:
-        """The auger's top slab within the budget and the air knife's rest (or nothing)."""
-        decision = self.board.decision
-        if decision is None:
-            return []
-        return risk_budget.shares(self.ctx, self.activity, self.tool, piece, decision)
 
     def _start(self, piece: Piece) -> str | None:
         """Prepare and send one command; the reason when the machine cannot do it."""

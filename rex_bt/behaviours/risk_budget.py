@@ -1,9 +1,8 @@
 """The per-site strike-risk budget (issue 29) as Operate applies it, piece by piece.
 
 A destructive command whose predicted strike risk would take the run's over the rulebook's
-`risk.max_strike_probability` is not sent: the auger keeps the top of it that fits
-(`knowledge.risk_split`), and the non-destructive tool takes the rest, once it is known to be
-able to (a tool change to a tool that cannot costs two changes).
+`risk.max_strike_probability` goes to the non-destructive tool, once that tool is known to be
+able to work it (a tool change to a tool that cannot costs two changes).
 The listing says each of these.
 """
 
@@ -15,12 +14,11 @@ from rex_bt.behaviours.activities import Activity
 from rex_bt.behaviours.context import RunContext
 from rex_bt.interface import DESTRUCTIVE_TOOLS, ToolName
 from rex_bt.knowledge.decisions import Decision
-from rex_bt.knowledge.risk_split import chance, top_within_budget
+from rex_bt.knowledge.risk import chance
 from rex_bt.knowledge.vocabulary import ActivityName
 from rex_bt.machine import Prepared, Unworkable
 from rex_bt.strategies import Piece
 from rex_bt.world.geometry import Cuboid
-from rex_bt.world.units import m_to_in
 
 NON_DESTRUCTIVE: ToolName = "secondary"  # the tool a command over the risk budget goes to
 RULE = "risk::budget"
@@ -43,25 +41,6 @@ def over_budget(ctx: RunContext, planned: ToolName, piece: Piece) -> tuple[float
     rate = ctx.risk.command_rate(piece.volume, known, dug, list(ctx.model.looks))
     predicted = chance(ctx.risk.rate + rate)
     return (predicted, budget) if predicted > budget else None
-
-
-def shares(ctx: RunContext, activity: ActivityName, tool: ToolName, piece: Piece,
-           decision: Decision) -> list[Piece]:
-    """A piece over the budget as `tool`'s top slab within it and the rest beneath (or [])."""
-    if piece.heading != "down" or ctx.risk is None:
-        return []
-    known, dug = _known_and_dug(ctx)
-    top = top_within_budget(ctx.risk, piece.volume, known, dug, list(ctx.model.looks),
-                            ctx.knowledge.rules.risk_max_strike_probability)
-    if top is None:
-        return []
-    rest = piece.volume.with_face(2, 1, top.lo[2])
-    deep = m_to_in(ctx.model.floor_z_m() - top.lo[2])
-    ctx.add_step(activity, decision.region,
-                 f"the {tool} takes the top {m_to_in(top.size[2]):.0f} in of it, to {deep:.0f} "
-                 f"in deep, within the strike-risk budget; the {m_to_in(rest.size[2]):.0f} in "
-                 "beneath would take the predicted risk over it", RULE)
-    return [Piece(top, piece.heading), Piece(rest, piece.heading)]
 
 
 def prepare_after_change(ctx: RunContext, rules: Activity, piece: Piece,

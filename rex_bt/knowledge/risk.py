@@ -82,8 +82,7 @@ class StrikeRisk:
     @property
     def probability(self) -> float:
         """The chance of at least one strike over them (Poisson)."""
-        rate = self.rate  # never negative; not -0.0 either (the CSV printed "-0.0")
-        return -math.expm1(-rate) if rate > 0.0 else 0.0
+        return chance(self.rate)
 
     def largest(self, n: int = TOP_CONTRIBUTORS) -> list[Contribution]:
         """The `n` commands that carry most of the risk, largest first."""
@@ -158,6 +157,14 @@ class StrikeRisk:
                if self.may_miss else float(ideal_sees(spec, material, section, r))
                for r in depths]
         return np.broadcast_to(np.array(row), ranges.shape)
+
+
+def chance(rate: float) -> float:
+    """The chance of at least one strike at this expected number of them (Poisson).
+
+    Never -0.0 (the campaign CSV printed "-0.0"), and no overflow for a huge rate.
+    """
+    return -math.expm1(-rate) if rate > 0.0 else 0.0
 
 
 def _overlaps(cc: npt.NDArray[np.float64], zz: npt.NDArray[np.float64], half: float,
