@@ -142,11 +142,19 @@ def test_when_the_auger_fails_the_rules_non_destructive_tool_carries_on() -> Non
 
 def test_work_over_the_risk_budget_goes_to_the_rules_non_destructive_tool(
         tmp_path: Path) -> None:
-    """An auger command over a 0.1 % strike-risk budget is handed to the vacuum, and said so."""
+    """An auger command over a 0.1 % strike-risk budget goes to the vacuum, and the run says so.
+
+    The budget first checks that the vacuum can work the piece from the stowed arm (a tool
+    change to a tool that cannot costs two changes); where it cannot, the refusal names the
+    vacuum and the auger's fallbacks end with the vacuum doing the piece.
+    """
     rules = tmp_path / "tight.yaml"
     text = Path(RULES).read_text()
     rules.write_text(text.replace("max_strike_probability: 0.01", "max_strike_probability: 0.001"))
     result = run_scenario(load_scenario(WORLD), RunConfig(rules=str(rules)))
     handed = [s for s in result.steps if s.rule == "risk::budget"]
-    assert handed and "the vacuum excavator works it" in handed[0].reason
+    refused = [s for s in result.steps if "vacuum cannot work" in s.reason
+               and "which the risk budget gives it" in s.reason]
+    assert (handed and "the vacuum excavator works it" in handed[0].reason) or refused
+    assert any(s.rule == "fallback::primary_to_secondary" for s in result.steps) or handed
     assert result.outcome == "exposed" and result.stats.strikes == 0

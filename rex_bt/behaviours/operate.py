@@ -13,6 +13,7 @@ from typing import ClassVar
 import numpy as np
 from py_trees.common import Access, Status
 
+from rex_bt.behaviours import risk_budget
 from rex_bt.behaviours.base import ActivityLeaf
 from rex_bt.errors import GroundError
 from rex_bt.interface import (
@@ -45,10 +46,9 @@ from rex_bt.safety.interrupted import (
     zone_violation,
 )
 from rex_bt.strategies import Piece
-from rex_bt.vocabulary import ActivityName, tool_of
+from rex_bt.vocabulary import ActivityName
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world_model.looks import Look
-from robot.tools.registry import label_of
 
 EPS_S = 1e-9
 
@@ -94,6 +94,7 @@ class Operate(ActivityLeaf):
         self._current: UnderWay | None = None  # the command under way, first sent or re-sent
         self._resend: Resend | None = None  # the undone rest of a halted command
         self._scan: ScanCommand | None = None  # the last scan sent (its look, once reported)
+        self._over_budget = (0.0, 1.0)  # the last piece over the risk budget: predicted, budget
 
     def initialise(self) -> None:
         """Take the planned commands; mount the tool (a change at the rack takes time)."""
@@ -130,12 +131,14 @@ class Operate(ActivityLeaf):
                     return Status.SUCCESS
                 piece = self._queue.pop(0)
                 tool = self._tool_for(piece)
-                if tool != self.tool:  # the risk budget hands this command to another tool
+                failure = self._refused_by(tool, piece) if tool != self.tool else None
+                if tool != self.tool and failure is None:  # the risk budget hands it over
                     self.tool = tool
                     self._queue.insert(0, piece)
                     self._mount(tool)
                     continue
-                failure = self._start(piece)
+                if failure is None:
+                    failure = self._start(piece)
                 if failure is not None:
                     decision = self.board.decision
                     assert decision is not None
@@ -212,36 +215,26 @@ class Operate(ActivityLeaf):
         return change_s
 
     def _tool_for(self, piece: Piece) -> ToolName:
-        """The tool for the next command: the activity's, or the air knife over the risk budget.
+        """The tool for the next command: the activity's, or the air knife over the risk budget."""
+        over = risk_budget.over_budget(self.ctx, self.work.tool(self.ctx), piece)
+        if over is None:
+            return self.work.tool(self.ctx)
+        self._over_budget = over
+        return risk_budget.safe_tool(self.ctx)
 
-        A destructive command whose predicted strike risk (issue 29) would take the run's over
-        the rulebook's `risk.max_strike_probability` goes to the non-destructive tool instead,
-        and the listing says so.
+    def _refused_by(self, tool: ToolName, piece: Piece) -> str | None:
+        """Why the air knife cannot take over the next piece (None: it can), before the change.
+
+        A change to a tool that then cannot work the piece costs two changes for nothing, once
+        per alternative the failure leads to (seed 21's world 98 lost 32 min that way).
         """
-        ctx = self.ctx
-        planned = self.work.tool(ctx)
-        budget = ctx.knowledge.rules.risk.max_strike_probability
-        if planned not in DESTRUCTIVE_TOOLS or ctx.risk is None or budget >= 1.0:
-            return planned
-        model = ctx.model
-        rate = ctx.risk.command_rate(piece.volume, [o.bounds for o in model.objects.values()],
-                                     [*model.working_regions(), *ctx.risk.charged],
-                                     list(model.looks))
-        predicted = -math.expm1(-max(ctx.risk.rate + rate, 0.0))
-        if predicted <= budget:
-            return planned
-        safe = tool_of("secondary", ctx.knowledge.rules.keyhole.non_destructive_tool,
-                       ctx.scenario.tools.excavators())  # the air knife, or the rule's tool
-        if self.tool != safe:
-            decision = self.board.decision
-            ctx.add_step(self.activity, decision.region if decision else "",
-                         f"the {planned} here would take the predicted strike risk to "
-                         f"{100 * predicted:.1f} %, over the "
-                         f"budget of {100 * budget:g} % (risk.max_strike_probability): the "
-                         f"{label_of(safe)} works it, and what follows it until the "
-                         f"{label_of(planned)} fits the budget",
-                         "risk::budget")
-        return safe
+        if tool != risk_budget.safe_tool(self.ctx) or self.tool not in DESTRUCTIVE_TOOLS:
+            return None
+        decision = self.board.decision
+        assert decision is not None
+        return risk_budget.refused_by(self.ctx, self.activity, self.tool, piece, decision,
+                                      self.work, self._over_budget)
+
     def _start(self, piece: Piece) -> str | None:
         """Prepare and send one command; the reason when the machine cannot do it."""
         ctx = self.ctx

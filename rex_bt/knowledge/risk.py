@@ -75,7 +75,7 @@ class StrikeRisk:
     @property
     def probability(self) -> float:
         """The chance of at least one strike over them (Poisson)."""
-        return -math.expm1(-max(self.rate, 0.0))  # a rate is never negative; no overflow
+        return chance(self.rate)
 
     def largest(self, n: int = TOP_CONTRIBUTORS) -> list[Contribution]:
         """The `n` commands that carry most of the risk, largest first."""
@@ -156,6 +156,14 @@ def _covered(cc: npt.NDArray[np.float64], across: int,
             key = (kind, round(look.sensor_z_m, 3))
             covered[key] = covered[key] | under if key in covered else under
     return covered
+
+
+def chance(rate: float) -> float:
+    """The chance of at least one strike at this expected number of them (Poisson).
+
+    Never -0.0 (the campaign CSV printed "-0.0"), and no overflow for a huge rate.
+    """
+    return -math.expm1(-rate) if rate > 0.0 else 0.0
 
 
 @functools.lru_cache(maxsize=4096)
