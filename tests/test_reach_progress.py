@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 
 from rex_bt import cli
-from rex_bt.commands import reach
+from rex_bt.commands import reach_grid
 
 PAPER = Path(__file__).resolve().parent.parent / "worlds" / "paper_example.yaml"
 
@@ -27,7 +27,7 @@ def test_bar_on_a_terminal_and_json_stays_parseable(capsys: pytest.CaptureFixtur
                                                     monkeypatch: pytest.MonkeyPatch) -> None:
     """On a terminal the bar is redrawn in place to 100 %, and stdout is exactly the JSON."""
     terminal = _Terminal()
-    monkeypatch.setattr(reach, "PROGRESS_AFTER_S", -1.0)
+    monkeypatch.setattr(reach_grid, "PROGRESS_AFTER_S", -1.0)
     monkeypatch.setattr(sys, "stderr", terminal)
     status = cli.main(["reach", str(PAPER), "--resolution", "1.0", "--json"])
     out = capsys.readouterr().out
@@ -35,5 +35,5 @@ def test_bar_on_a_terminal_and_json_stays_parseable(capsys: pytest.CaptureFixtur
     assert status == 0
     assert json.loads(out)["world"] == "paper_example"
     assert err.count("\r") >= 11 and err.endswith("\n")
-    assert f"[{'#' * reach.BAR_WIDTH}] 100 %" in err
+    assert f"[{'#' * reach_grid.BAR_WIDTH}] 100 %" in err
     assert "done, now" not in err  # the line-per-table form is for pipes only
