@@ -18,11 +18,13 @@ Asked to blend, the checked waypoints are then passed moving (`robot.blend`): ea
 leaves the straight leg, so it is sampled and checked again, and where it fails the arm stops.
 A blend the plan's sampled limit check still refuses (a joint braking onto a via at its limit
 can pass it between the blend's samples) gives way to stopping at every via.
+
+One target's own ways (its IK answer, the detour, the tilted and slid variants) are
+`robot.motion_ways`; this module chains them into one checked path.
 """
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Literal
@@ -31,28 +33,14 @@ import numpy as np
 
 from robot.blend import Blended, plan_checked_blend
 from robot.clearance import Approach, Box, ClearanceChecker, ClearanceReport
-from robot.ik import ToolIk
 from robot.leg_sampling import leg_samples, reach_radii
 from robot.model import RexArm
+from robot.motion_ways import ToolTarget, detour, solve_target, variants
 from robot.spacing import even_steps
 from robot.trajectory import JointLimits, JointTrajectory, check_limits, plan_segments
 
-Vec3 = tuple[float, float, float]
 MAX_STEP_M = 0.05  # largest displacement of any arm point between clearance samples [m]
 MIN_STEP_M = 0.01  # floor, so a zero tolerance does not mean infinitely many samples [m]
-SAFE_HEIGHT_M = 0.3  # detours carry the tool's cutting point this high above ground [m]
-DETOUR_STEP_M = 0.15  # IK waypoint spacing along a detour's straight lines [m]
-TILT_STEP_RAD = math.radians(1.0)  # tilted-axis retries go this far apart [rad]
-
-
-@dataclass(frozen=True)
-class ToolTarget:
-    """Where the tool's cutting point goes (site frame [m]) and its working direction (unit)."""
-
-    position_m: Vec3
-    axis: Vec3
-    axis_tolerance_rad: float = 0.0  # the axis may tilt this far if the exact one cannot plan
-    slide_m: Vec3 = (0.0, 0.0, 0.0)  # and the point may move this far along x, y, z [m]
 
 
 @dataclass(frozen=True, eq=False)
@@ -83,87 +71,6 @@ class MotionFailure:
 def limits_of(arm: RexArm) -> JointLimits:
     """Return the arm's joint limits as a JointLimits record."""
     return JointLimits(arm.q_lower, arm.q_upper, arm.v_max, arm.a_max, arm.j_max)
-
-
-def ik_for(arm: RexArm) -> ToolIk:
-    """Return the arm's IK solver (one per arm, kept on its context; deterministic)."""
-    solver = arm.context.ik
-    if solver is None:
-        solver = arm.context.ik = ToolIk(arm)
-    return solver
-
-
-def _solve(
-    arm: RexArm, tool: str, target: ToolTarget, q_seed: np.ndarray
-) -> tuple[np.ndarray, str]:
-    res = ik_for(arm).solve(tool, np.asarray(target.position_m), np.asarray(target.axis), q_seed)
-    return res.q, ("" if res.converged else str(res.reason))
-
-
-def _bore_mouth(p: np.ndarray, axis: np.ndarray, z_safe: float) -> np.ndarray:
-    """Where the line back along a tool's axis from p meets the ground (p itself if plumb/above)."""
-    if p[2] >= 0.0 or axis[2] > -0.5 or abs(axis[0]) + abs(axis[1]) < 1e-3:
-        return p.copy()
-    return np.asarray(p + axis * (min(0.0, z_safe) - p[2]) / axis[2])
-
-
-def _detour(
-    arm: RexArm, tool: str, q_a: np.ndarray, target: ToolTarget, q_b: np.ndarray
-) -> list[np.ndarray] | None:
-    """IK waypoints lifting the tool from q_a to a safe height, across, and down to q_b."""
-    p_a, axis_a = arm.tool_position(q_a, tool), arm.tool_axis(q_a, tool)
-    p_b = np.asarray(target.position_m, dtype=float)
-    axis_b = np.asarray(target.axis, dtype=float)
-    z_safe = max(SAFE_HEIGHT_M, p_a[2], p_b[2])
-    # A tool leaning off plumb leaves (and enters) the ground along its own axis, so its shank
-    # stays in the bore it came down; a plumb one goes straight up, the same line.
-    out_a, in_b = _bore_mouth(p_a, axis_a, z_safe), _bore_mouth(p_b, axis_b, z_safe)
-    points: list[tuple[np.ndarray, np.ndarray]] = []
-    for start, end, axis in (
-        (p_a, out_a, axis_a),
-        (out_a, np.array([out_a[0], out_a[1], z_safe]), axis_a),
-        (np.array([out_a[0], out_a[1], z_safe]), np.array([in_b[0], in_b[1], z_safe]), axis_b),
-        (np.array([in_b[0], in_b[1], z_safe]), in_b, axis_b),
-        (in_b, p_b, axis_b),
-    ):
-        if np.linalg.norm(end - start) < 1e-9:
-            continue
-        n = max(1, int(np.ceil(np.linalg.norm(end - start) / DETOUR_STEP_M)))
-        points += [(start + (end - start) * k / n, axis) for k in range(1, n + 1)]
-    qs, q = [], q_a
-    for p, axis in points[:-1]:
-        step = ToolTarget((float(p[0]), float(p[1]), float(p[2])),
-                          (float(axis[0]), float(axis[1]), float(axis[2])))
-        q, why = _solve(arm, tool, step, q)
-        if why:
-            return None
-        qs.append(q)
-    return [*qs, q_b]
-
-
-def _tilted_axes(arm: RexArm, target: ToolTarget) -> list[Vec3]:
-    """Axes within the target's tolerance, smallest tilt first: in the arm plane, then across."""
-    a = np.asarray(target.axis, dtype=float)
-    a = a / np.linalg.norm(a)
-    n = math.floor(target.axis_tolerance_rad / TILT_STEP_RAD + 1e-9)
-    if n <= 0:
-        return []
-    slew = arm.model.jointPlacements[1].translation
-    radial = np.asarray(target.position_m, dtype=float) - slew
-    radial[2] = 0.0
-    u = radial - (radial @ a) * a  # the arm plane's direction across the axis
-    if np.linalg.norm(u) < 1e-6:
-        u = np.cross(a, [0.0, 0.0, 1.0]) if abs(a[2]) < 0.9 else np.array([1.0, 0.0, 0.0])
-        u = u - (u @ a) * a
-    u = u / np.linalg.norm(u)
-    v = np.cross(a, u)
-    out: list[Vec3] = []
-    for k in range(1, n + 1):
-        c, s = math.cos(k * TILT_STEP_RAD), math.sin(k * TILT_STEP_RAD)
-        for d in (u, -u, v, -v):
-            t = c * a + s * d
-            out.append((float(t[0]), float(t[1]), float(t[2])))
-    return out
 
 
 @dataclass(frozen=True, eq=False)
@@ -197,7 +104,7 @@ def _reach(
     With `end_clear`, a target whose configuration already breaks a rule is given up at once
     (no way there can be clear): how the tilted and slid variants are tried.
     """
-    q_next, why = _solve(arm, tool, target, q)
+    q_next, why = solve_target(arm, tool, target, q)
     if why:
         return _Way(None, why, ClearanceReport(np.inf, ("", ""), None), [], [])
     if end_clear:
@@ -207,11 +114,11 @@ def _reach(
     legs = [q, q_next]
     rep, leg_qs = _check_legs(arm, tool, checker, legs, step_m)
     if not rep.ok and allow_detour:
-        detour = _detour(arm, tool, q, target, q_next)
-        if detour is not None:
-            rep2, leg_qs2 = _check_legs(arm, tool, checker, [q, *detour], step_m)
+        around = detour(arm, tool, q, target, q_next)
+        if around is not None:
+            rep2, leg_qs2 = _check_legs(arm, tool, checker, [q, *around], step_m)
             if rep2.ok:
-                rep, leg_qs, legs = rep2, leg_qs2, [q, *detour]
+                rep, leg_qs, legs = rep2, leg_qs2, [q, *around]
     return _Way(q_next, "", rep, leg_qs, legs)
 
 
@@ -243,7 +150,7 @@ def _straight_ahead(
     legs: list[np.ndarray] = []
     q_at = q
     for target in targets:
-        q_next, why = _solve(arm, tool, target, q_at)
+        q_next, why = solve_target(arm, tool, target, q_at)
         if why:
             break
         legs.append(leg_samples(arm, tool, q_at, q_next, step_m)[1:])
@@ -256,16 +163,6 @@ def _straight_ahead(
         return _Ahead([], 0, (np.inf, ("", "")))
     return _Ahead(ends[:kept], sum(len(leg) for leg in legs[:kept]), rep.at_marks[kept - 1])
 
-
-def _variants(arm: RexArm, target: ToolTarget) -> list[ToolTarget]:
-    """The target's tilted axes within tolerance, then its slid points (the exact axis kept)."""
-    variants = [ToolTarget(target.position_m, axis) for axis in _tilted_axes(arm, target)]
-    for i, slack in enumerate(target.slide_m):
-        for sign in (-1.0, 1.0) if slack > 0 else ():
-            p = list(target.position_m)
-            p[i] += sign * slack
-            variants.append(ToolTarget((p[0], p[1], p[2]), target.axis))
-    return variants
 
 
 def plan_motion(
@@ -339,7 +236,7 @@ def plan_motion(
                 None,
             )
         if not way.ok:  # the first variant that plans, else the exact target's failure
-            way = next((alt for variant in _variants(arm, target)
+            way = next((alt for variant in variants(arm, target)
                         if (alt := _reach(arm, tool, checker, q, variant, step_m, allow_detour,
                                           end_clear=True)).ok), way)
         q_next, rep, leg_qs, legs = way.q_next, way.report, way.tags, way.legs

@@ -24,9 +24,9 @@ from robot.motion import (
     ToolTarget,
     _reach,
     _straight_ahead,
-    _variants,
     plan_motion,
 )
+from robot.motion_ways import variants
 
 __all__ = ["arm"]
 OBSTACLES = [Box((0.0, 0.9, -1.3), (1.524, 1.0, -1.2), "pipe", 0.0),
@@ -46,7 +46,7 @@ def _one_by_one(arm: RexArm, q: np.ndarray, targets: Sequence[ToolTarget]
         if way.q_next is None:
             return "unreachable", i, None, None, samples
         if not way.ok:
-            way = next((alt for v in _variants(arm, target)
+            way = next((alt for v in variants(arm, target)
                         if (alt := _reach(arm, "primary", checker, q, v, step_m, True,
                                           end_clear=True)).ok), way)
         if not way.report.ok:

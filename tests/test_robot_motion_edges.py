@@ -12,13 +12,12 @@ from robot.ik import AXIS_TOL_RAD, POSITION_TOL_M
 from robot.model import RexArm
 from robot.motion import (
     MAX_STEP_M,
-    TILT_STEP_RAD,
     MotionFailure,
     MotionPlan,
     ToolTarget,
-    _tilted_axes,
     plan_motion,
 )
+from robot.motion_ways import TILT_STEP_RAD, tilted_axes
 
 __all__ = ["arm"]
 # A rock under (0.3, 0.3) whose 0.305 m tolerance reaches 0.205 m above the ground.
@@ -122,7 +121,7 @@ def test_tilted_axes_turn_the_axis_by_whole_steps_first_in_the_arm_plane(arm: Re
     for axis in (DOWN, LEAN, (0.5, 0.5, -0.7071067811865476), (0.0, 1.0, 0.0)):
         target = ToolTarget((0.9, 0.4, -0.3), axis, math.radians(3.0))
         a = np.asarray(axis) / np.linalg.norm(axis)
-        tilted = _tilted_axes(arm, target)
+        tilted = tilted_axes(arm, target)
         assert len(tilted) == 3 * 4
         for k, t in enumerate(tilted):
             tv = np.asarray(t)
