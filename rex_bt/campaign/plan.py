@@ -6,6 +6,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 from rex_bt.errors import RexError
+from rex_bt.world.depth_ranges import DepthRange
 
 STRATEGIES = ("element", "sequence", "volume")  # mirrors rex_bt.run.runner.STRATEGIES
 BUILTIN_RULEBOOK = "paper1985"
@@ -110,10 +111,13 @@ def world_file_name(seed: int) -> str:
 
 
 def generate_worlds(folder: Path, count: int, seed: int, obstructions: int,
-                    ground: str = "ideal") -> tuple[Path, ...]:
+                    ground: str = "ideal",
+                    depths: tuple[DepthRange | None, DepthRange | None] = (None, None),
+                    ) -> tuple[Path, ...]:
     """Write `count` random worlds, from generator seeds seed, seed+1, ..., into `folder`.
 
     An existing file must hold the same text (a resumed campaign regenerates its worlds).
+    `depths` are the site's and the target's depth ranges (issue 24; None: the generator's own).
     """
     from rex_bt.world.worldgen import generate_world_text  # heavy import, only when needed
 
@@ -123,7 +127,8 @@ def generate_worlds(folder: Path, count: int, seed: int, obstructions: int,
     paths: list[Path] = []
     for world_seed in range(seed, seed + count):
         path = folder / world_file_name(world_seed)
-        text = generate_world_text(world_seed, obstructions=obstructions, ground=ground)
+        text = generate_world_text(world_seed, obstructions=obstructions, ground=ground,
+                                   site_depth=depths[0], target_depth=depths[1])
         if path.exists():
             if path.read_text(encoding="utf-8") != text:
                 raise RexError(

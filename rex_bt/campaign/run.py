@@ -23,6 +23,7 @@ from rex_bt.campaign.progress import Progress
 from rex_bt.campaign.store import RowStore, check_manifest, row_key, sort_rows
 from rex_bt.campaign.summary import GroupSummary, summarize, write_summary
 from rex_bt.errors import RexError
+from rex_bt.world.depth_ranges import DepthRange, check_fits
 
 
 @dataclass(frozen=True)
@@ -35,6 +36,8 @@ class CampaignConfig:
     seed: int = 0
     obstructions: int = 2
     ground: str = "ideal"  # random worlds' ground (issue 13)
+    site_depth: DepthRange | None = None  # random worlds' site depths (issue 24)
+    target_depth: DepthRange | None = None  # ... and their targets' axis depths
     strategies: tuple[str, ...] = ("element", "sequence", "volume")
     rules: tuple[str, ...] = ()
     workers: int = field(default_factory=lambda: os.cpu_count() or 1)
@@ -67,6 +70,10 @@ def check_config(config: CampaignConfig) -> None:
         raise RexError(f"--random: expected a number of worlds >= 1, found {config.random}")
     if config.out.exists() and not config.out.is_dir():
         raise RexError(f"--out {config.out}: expected a folder, found an existing file")
+    if config.random is None and (config.site_depth or config.target_depth):
+        raise RexError("--site-depth/--target-depth: expected with --random N, found --worlds")
+    if config.target_depth is not None:
+        check_fits(config.site_depth or DepthRange(60, 60), config.target_depth)
     if config.worlds is not None:
         discover_worlds(config.worlds)
     resolve_rulebooks(list(config.rules))
@@ -80,7 +87,8 @@ def plan_campaign(config: CampaignConfig) -> tuple[Task, ...]:
     else:
         assert config.random is not None
         worlds = generate_worlds(config.out / "worlds", config.random, config.seed,
-                                 config.obstructions, config.ground)
+                                 config.obstructions, config.ground,
+                                 (config.site_depth, config.target_depth))
     return build_plan(worlds, config.strategies, resolve_rulebooks(list(config.rules)),
                       config.seed)
 
@@ -92,6 +100,8 @@ def _manifest(config: CampaignConfig) -> dict[str, Any]:
         "seed": config.seed,
         "obstructions": config.obstructions if config.random is not None else None,
         **({"ground": config.ground} if config.ground != "ideal" else {}),
+        **({"site_depth": str(config.site_depth)} if config.site_depth else {}),
+        **({"target_depth": str(config.target_depth)} if config.target_depth else {}),
         "strategies": list(config.strategies),
         "rules": [str(Path(r).resolve()) if Path(r).is_file() else r for r in config.rules],
     }

@@ -64,3 +64,26 @@ def rules_help() -> str:
 
     return (f"a rulebook YAML file or a shipped name ({', '.join(shipped_names())}; default "
             "paper1985)")
+
+
+def depth_range(option: str) -> Callable[[str], object]:
+    """A depth range option such as `5ft-8ft` (`rex_bt.world.depth_ranges`): min <= max."""
+    from rex_bt.world.depth_ranges import DepthRangeError, parse_depth_range
+
+    def parse(text: str) -> object:
+        try:
+            return parse_depth_range(text, option)
+        except DepthRangeError as err:
+            raise argparse.ArgumentTypeError(str(err).removeprefix(f"{option}: ")) from None
+
+    return parse
+
+
+def add_depth_ranges(parser: argparse.ArgumentParser) -> None:
+    """The random world's --site-depth and --target-depth ranges (issue 24)."""
+    parser.add_argument("--site-depth", type=depth_range("--site-depth"), default=None,
+                        metavar="MIN-MAX", help="draw each site's depth from this range, "
+                        "e.g. 5ft-8ft (bare numbers in feet; overrides --site-ft's Z)")
+    parser.add_argument("--target-depth", type=depth_range("--target-depth"), default=None,
+                        metavar="MIN-MAX", help="draw each target's axis depth from this range, "
+                        "e.g. 3.5ft-6.5ft; it must fit the site with 6 in of soil below")

@@ -10,7 +10,7 @@ from typing import Any
 
 from rex_bt.campaign.limits import HARD_GRACE_S, RunLimits
 from rex_bt.campaign.plan import STRATEGIES, parse_strategies
-from rex_bt.commands.arg_types import SEED, positive, rules_help, whole
+from rex_bt.commands.arg_types import SEED, add_depth_ranges, positive, rules_help, whole
 from rex_bt.errors import RexError
 
 
@@ -45,6 +45,7 @@ def register(subparsers: Any) -> None:
                    help="obstructions per random world (default 2)")
     p.add_argument("--ground", choices=("ideal", "realistic"), default="ideal",
                    help="random worlds' ground: ideal (default) or realistic (issue 13)")
+    add_depth_ranges(p)
     p.add_argument("--strategies", type=_strategies, default=STRATEGIES,
                    metavar="LIST", help="comma-separated, default " + ",".join(STRATEGIES))
     p.add_argument("--rules", nargs="+", action="extend", default=[], metavar="FILE",
@@ -90,7 +91,9 @@ def run(args: argparse.Namespace) -> int:
         os.environ[STRICT_ENV] = "1"
     config = CampaignConfig(
         out=args.out, worlds=args.worlds, random=args.random, seed=args.seed,
-        obstructions=args.obstructions, ground=args.ground, strategies=tuple(args.strategies),
+        obstructions=args.obstructions, ground=args.ground,
+        site_depth=args.site_depth, target_depth=args.target_depth,
+        strategies=tuple(args.strategies),
         rules=tuple(args.rules), workers=args.workers, scheduler=args.scheduler,
         resume=args.resume, progress=args.progress or sys.stderr.isatty(), plots=args.plots,
         limits=RunLimits(args.run_ticks, args.run_wall_s, args.run_memory_mb),

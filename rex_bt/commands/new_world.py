@@ -6,7 +6,7 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from rex_bt.commands.arg_types import SEED, positive, whole
+from rex_bt.commands.arg_types import SEED, add_depth_ranges, positive, whole
 from rex_bt.errors import WorldFileError
 from rex_bt.world.worldgen import generate_world_text
 
@@ -34,12 +34,14 @@ def register(subparsers: Any) -> None:
         default=(5.0, 5.0, 5.0),
         help="site length, width and depth [ft]",
     )
+    add_depth_ranges(parser)
     parser.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
     """Generate the world and print or write it."""
-    text = generate_world_text(args.seed, args.obstructions, tuple(args.site_ft), args.ground)
+    text = generate_world_text(args.seed, args.obstructions, tuple(args.site_ft), args.ground,
+                               args.site_depth, args.target_depth)
     if args.out is None:
         print(text, end="")
         return 0

@@ -14,6 +14,13 @@ from __future__ import annotations
 import numpy as np
 
 from rex_bt.errors import RexError
+from rex_bt.world.depth_ranges import (
+    MAX_HALF_SECTION_IN,
+    SOIL_BELOW_IN,
+    DepthRange,
+    check_fits,
+    site_depth_for,
+)
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world.scenario import load_scenario_text
 from rex_bt.world.worldgen_ground import GROUNDS, MappedLine, realistic_lines
@@ -39,14 +46,20 @@ def _clear(box: Cuboid, placed: list[Cuboid]) -> bool:
 
 
 def _pipe(
-    rng: np.random.Generator, site_in: tuple[int, int, int], min_depth_in: int, max_depth_in: int
+    rng: np.random.Generator, site_in: tuple[int, int, int], min_depth_in: int, max_depth_in: int,
+    axis_in: DepthRange | None = None,
 ) -> tuple[str, Cuboid, dict[str, int]] | None:
-    """Make a random pipe across the whole site along x or y; None when the depth range is empty."""
+    """Make a random pipe across the whole site along x or y; None when the depth range is empty.
+
+    The pipe lies within `min_depth_in`..`max_depth_in` [in]; with `axis_in`, its axis depth too.
+    """
     lx, wy, _ = site_in
     section = int(rng.choice(PIPE_SECTIONS_IN))
     axis = "x" if rng.random() < 0.5 else "y"
     lo_d = min_depth_in + section // 2
     hi_d = max_depth_in - section // 2
+    if axis_in is not None:
+        lo_d, hi_d = max(lo_d, axis_in.min_in), min(hi_d, axis_in.max_in)
     across_len = wy if axis == "x" else lx
     if hi_d < lo_d or across_len < section + 12:
         return None
@@ -87,13 +100,28 @@ def generate_world_text(
     obstructions: int = 2,
     site_ft: tuple[float, float, float] = (5.0, 5.0, 5.0),
     ground: str = "ideal",
+    site_depth: DepthRange | None = None,
+    target_depth: DepthRange | None = None,
 ) -> str:
-    """Return the YAML of a random valid world (one target, `obstructions` others), from `seed`."""
+    """Return the YAML of a random valid world (one target, `obstructions` others), from `seed`.
+
+    With `site_depth` the site's depth, and with `target_depth` the target's axis depth, are
+    drawn from those ranges [in] (issue 24), from a stream of their own: without them the world
+    is the one the seed always made.
+    """
     if ground not in GROUNDS:
         raise WorldgenError(f"ground must be one of {', '.join(GROUNDS)}, got {ground!r}")
     if obstructions < 0:
         raise WorldgenError(f"obstructions must be zero or more, got {obstructions}")
     lx, wy, dz = (round(v * 12) for v in site_ft)
+    depth_rng = np.random.default_rng([seed, 24])
+    if site_depth is not None:
+        if target_depth is not None:
+            check_fits(site_depth, target_depth)
+        span = site_depth_for(site_depth, target_depth)
+        dz = int(depth_rng.integers(span.min_in, span.max_in + 1))
+    elif target_depth is not None:
+        check_fits(DepthRange(dz, dz), target_depth)
     site_in = (lx, wy, dz)
     if min(site_in) < 24:
         raise WorldgenError(f"site must be at least 2 ft on each side, got {site_ft} ft")
@@ -101,8 +129,14 @@ def generate_world_text(
     # target: mostly 2 ft to 5 ft deep (inside sensor range), always 6 in of soil below it
     max_target_depth = min(dz - 6, 60 if rng.random() < 0.9 else dz - 6)
     target = None
+    axis_in = None
+    if target_depth is not None:  # the range, as far as this site's depth holds it
+        max_target_depth = dz - SOIL_BELOW_IN
+        axis_in = DepthRange(target_depth.min_in,
+                             min(target_depth.max_in, dz - SOIL_BELOW_IN - MAX_HALF_SECTION_IN))
     for _ in range(MAX_TRIES):
-        target = _pipe(rng, site_in, 24 if max_target_depth > 30 else 6, max_target_depth)
+        shallowest = 24 if max_target_depth > 30 and axis_in is None else 6
+        target = _pipe(rng, site_in, shallowest, max_target_depth, axis_in)
         if target is not None:
             break
     if target is None:
