@@ -19,6 +19,7 @@ from rex_bt.interface import HEADING_AXIS, Heading, TimedMotion, ToolName, WorkP
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world.scenario_types import SiteSpec
 from robot.clearance import Box
+from robot.graze import GRAZING_LINKS, Graze, swept_grazes
 from robot.model import RexArm, TruckPlacement
 from robot.motion import MotionFailure, MotionPlan, ToolTarget, limits_of, plan_motion
 from robot.spacing import even_steps
@@ -29,6 +30,7 @@ from robot.trajectory import JointTrajectory, plan_segments
 _PLANNERS = {"scanner": scanner, "primary": primary, "secondary": secondary}
 MOTION_SAMPLES_PER_S = 2.0  # how densely motions are recorded for a viewer [1/s]
 STOW_LIFT_Z_M = 0.3  # the tool rises to this height above the ground before stowing [m]
+GRAZE_SLACK_M = 1.0  # links may pass this deep in soil when asked where they would go [m]
 
 
 def timed_motion(tool: ToolName | Literal[""], trajectory: JointTrajectory) -> TimedMotion:
@@ -86,6 +88,7 @@ class Unworkable:
 
     reason: str
     message: str
+    grazes: tuple[Graze, ...] = ()  # a link broke the soil rule: the soil in its way (issue 24)
 
 
 def to_box(c: Cuboid, name: str = "", tolerance_m: float = 0.0) -> Box:
@@ -235,13 +238,14 @@ class Machine:
         min_clear = float("inf")
         total = 0.0
         rate = self.rates.get(tool)
-        for plan in plans:
+        for k, plan in enumerate(plans):
             result = plan_motion(
                 self.arm, tool, q, plan.targets, boxes, [*free, plan.swept], self.site_box,
                 blend=self.blend_waypoints,
             )
             if isinstance(result, MotionFailure):
-                return Unworkable(result.reason, result.message)
+                return Unworkable(result.reason, result.message,
+                                  self._grazes(tool, result, q, plans[k:], boxes, free))
             swept = to_cuboid(plan.swept)
             if tool == "scanner":  # the sensors read while the head sweeps its lane slowly
                 duration = max(result.duration_s, max(swept.size[:2]) / self.sweep_speed_m_s)
@@ -253,6 +257,34 @@ class Machine:
             total += duration
             q = result.q_end
         return Prepared(tuple(passes), tuple(motions), total, min_clear, heading, q)
+
+    def _grazes(self, tool: ToolName, failure: MotionFailure, q: np.ndarray,
+                plans: Sequence[PassPlan], boxes: list[Box], free: list[Box],
+                ) -> tuple[Graze, ...]:
+        """Where the passes from one that broke the soil rule take the links through soil.
+
+        The failed pass and the command's last are planned again with the links free to pass
+        through soil, as if every pass between were dug; their paths, or else the leg that
+        broke the rule, are swept (`robot.graze`). () for any rule but the soil's.
+        """
+        if failure.pair is None or failure.pair[1] != "soil" or failure.leg is None:
+            return ()
+        path: list[np.ndarray] = []
+        done = [*free, *(p.swept for p in plans)]
+        # the failed pass and the command's last (deepest): the links' soil between the two
+        # lies within the boxes of theirs on each side of the opening
+        for plan in (plans[0], plans[-1]) if len(plans) > 1 else plans[:1]:
+            relaxed = plan_motion(self.arm, tool, q, plan.targets, boxes, done, self.site_box,
+                                  soil_slack_m=GRAZE_SLACK_M)
+            if not isinstance(relaxed, MotionPlan):
+                break
+            path += list(relaxed.trajectory.waypoints)
+            q = relaxed.q_end
+        if not path:
+            path = [np.array(failure.leg[0]), np.array(failure.leg[1])]
+        around = plans[0].swept
+        return swept_grazes(self.arm, tool, path, done, self.site_box, around,
+                            (*GRAZING_LINKS, tool))  # the tool's shank, too
 
     def stow(self) -> TimedMotion | None:
         """Lift the tool straight out to above the ground, then go to the stowed configuration."""

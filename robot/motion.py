@@ -32,7 +32,7 @@ from typing import Literal
 import numpy as np
 
 from robot.blend import Blended, plan_checked_blend
-from robot.clearance import Approach, Box, ClearanceChecker, ClearanceReport
+from robot.clearance import SOIL_SLACK_M, Approach, Box, ClearanceChecker, ClearanceReport
 from robot.leg_sampling import leg_samples, reach_radii
 from robot.model import RexArm
 from robot.motion_ways import ToolTarget, detour, solve_target, variants
@@ -66,6 +66,7 @@ class MotionFailure:
     target_index: int | None
     t_s: float | None
     pair: tuple[str, str] | None = None
+    leg: tuple[tuple[float, ...], tuple[float, ...]] | None = None  # where a rule broke: q, q'
 
 
 def limits_of(arm: RexArm) -> JointLimits:
@@ -177,6 +178,7 @@ def plan_motion(
     allow_detour: bool = True,
     limit_dt_s: float = 0.1,
     blend: bool = False,
+    soil_slack_m: float = SOIL_SLACK_M,
 ) -> MotionPlan | MotionFailure:
     """Plan q_start -> targets[0] -> ... as one trajectory, or say which rule prevents it.
 
@@ -199,6 +201,8 @@ def plan_motion(
             height, across, and down to the target.
         limit_dt_s: the sampling step of the joint-limit check along the timed trajectory [s].
         blend: pass waypoints moving where it is safe (`motion.blend_waypoints`), else stop.
+        soil_slack_m: how deep an arm link may graze the soil [m] (deeper: to ask where the
+            links would pass if the hole were wider, `robot.graze`).
 
     Returns:
         A `MotionPlan` (the checked, timed trajectory, its duration [s], q at the end, the
@@ -206,7 +210,7 @@ def plan_motion(
         motion (`unreachable`, `clearance` at t_s, or a joint `limit`) and the target index.
     """
     q_start = arm.check_q(q_start)
-    checker = ClearanceChecker(arm, tool, obstacles, free_space, site)
+    checker = ClearanceChecker(arm, tool, obstacles, free_space, site, soil_slack_m)
     tols = [b.tolerance_m for b in obstacles if b.tolerance_m > 0]
     step_m = max(MIN_STEP_M, min([max_step_m, *tols]))
     waypoints, q = [q_start], q_start
@@ -256,6 +260,7 @@ def plan_motion(
                 i,
                 t_s,
                 v.pair,
+                (tuple(map(float, legs[seg])), tuple(map(float, legs[seg + 1]))),
             )
         if rep.min_clearance_m < worst.min_clearance_m:
             worst = rep

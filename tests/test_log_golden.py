@@ -80,6 +80,23 @@ def write_paper_log(path: Path, strategy: str) -> None:
     assert done.returncode == 0, done.stderr
 
 
+def _without_additive(records: list[Any], want: list[Any]) -> list[Any]:
+    """The result's statistics less the keys declared additive that the record does not have.
+
+    The same list as the paper JSON's (tests/test_paper_golden.py): a declared new key of the
+    result is no change to the run.
+    """
+    from test_paper_golden import ADDITIVE_JSON_KEYS
+
+    for got, kept in zip(records, want, strict=False):
+        stats, kept_stats = (got.get("result") or {}).get("stats"), (
+            kept.get("result") or {}).get("stats")
+        if isinstance(stats, dict) and isinstance(kept_stats, dict):
+            for key in ADDITIVE_JSON_KEYS - set(kept_stats):
+                stats.pop(key, None)
+    return records
+
+
 def test_paper_log_is_the_kept_record(tmp_path: Path) -> None:
     """The volume strategy's paper log is the record, event for event (floats to FLOAT_TOL)."""
     path = tmp_path / "volume.jsonl"
@@ -88,6 +105,7 @@ def test_paper_log_is_the_kept_record(tmp_path: Path) -> None:
         return  # byte for byte, as on the machine that wrote the record
     got = _lines(path.read_text())
     want = _lines(gzip.decompress(RECORD.read_bytes()).decode())
+    got = _without_additive(got, want)
     assert len(got) == len(want), f"{len(got)} log lines, the record has {len(want)}"
     for n, (a, b) in enumerate(zip(got, want, strict=True)):
         difference = first_difference(a, b, f"line {n + 1}")

@@ -25,6 +25,7 @@ ADDITIVE_JSON_KEYS: frozenset[str] = frozenset({
     "strikes_undetected", "strikes_misplaced", "strikes_planner",  # issue 13: strikes by cause
     "exposure_evidence", "true_exposed",  # issue 28: what was seen and matched; the truth's verdict
     "predicted_strike_risk", "strike_risk",  # issue 29: the strike risk believed
+    "benches",  # issue 24: benches cut so an arm link fits its hole
 })
 ADDITIVE_LISTING_LABELS: tuple[str, ...] = ("floor ", "time floor ", "strikes by cause",
                                             "truly exposed", "evidence:", "strike risk")

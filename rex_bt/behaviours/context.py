@@ -63,6 +63,7 @@ class RunContext:
     halt_q: tuple[float, ...] | None = None  # the arm where a halt stowed it from
     strike: Strike | None = None  # the first strike: the run ends `struck` (issue 28)
     risk: StrikeRisk | None = None  # the strike risk believed, command by command (issue 29)
+    benches: int = 0  # benches cut so an arm link fits the hole (issue 24)
     blackboard_ns: str = field(default_factory=lambda: f"/rex/run_{next(_RUN_IDS)}")
 
     def __post_init__(self) -> None:

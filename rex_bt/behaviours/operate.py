@@ -14,6 +14,7 @@ import numpy as np
 from py_trees.common import Access, Status
 
 from rex_bt.behaviours.base import ActivityLeaf
+from rex_bt.behaviours.benching import Benches
 from rex_bt.interface import (
     DESTRUCTIVE_TOOLS,
     Command,
@@ -90,6 +91,8 @@ class Operate(ActivityLeaf):
         self._current: UnderWay | None = None  # the command under way, first sent or re-sent
         self._resend: Resend | None = None  # the undone rest of a halted command
         self._scan: ScanCommand | None = None  # the last scan sent (its look, once reported)
+        self._benches = Benches()  # benches cut where a link grazed the hole (issue 24)
+        self._unworkable: Unworkable | None = None  # why the last command could not be worked
 
     def initialise(self) -> None:
         """Take the planned commands; mount the tool (a change at the rack takes time)."""
@@ -99,6 +102,7 @@ class Operate(ActivityLeaf):
         self._job = None
         self.tool = self.work.tool(ctx)
         self._resend, self._current = None, None
+        self._benches = Benches()
         change_left_s = 0.0
         held = ctx.interrupted
         if (held is not None and held.activity == self.activity and held.tool == NON_DESTRUCTIVE
@@ -124,16 +128,24 @@ class Operate(ActivityLeaf):
                 if not self._queue:
                     return Status.SUCCESS
                 piece = self._queue.pop(0)
-                tool = self._tool_for(piece)
+                tool = self._benches.tool_of(piece) or self._tool_for(piece)
                 if tool != self.tool:  # the risk budget hands this command to another tool
                     self.tool = tool
                     self._queue.insert(0, piece)
                     self._mount(tool)
                     continue
                 failure = self._start(piece)
+                decision = self.board.decision
+                assert decision is not None
+                if failure is not None and self._unworkable is not None:  # room for the arm?
+                    benches = self._benches.widen(ctx, self.activity, decision, piece,
+                                                  self._unworkable, self.tool)
+                    if benches:
+                        self._queue[:0] = [*benches, piece]
+                        continue
+                    if self._benches.why_not:
+                        failure += f"; no bench: {self._benches.why_not}"
                 if failure is not None:
-                    decision = self.board.decision
-                    assert decision is not None
                     undone = (piece.volume, *(p.volume for p in self._queue))
                     if self.tool != "scanner":  # what it dug stays dug: an alternative
                         # takes over only the undone rest, so its domain will leave this out
@@ -158,6 +170,9 @@ class Operate(ActivityLeaf):
                 halted = isinstance(report, WorkReport) and report.halted  # the tool failed
                 self._stop_machine(self._job, halted)
                 self._receive(report)
+                if not halted and self._current is not None:
+                    self._benches.done(ctx, self._current.piece, self.board.decision.region
+                                       if self.board.decision is not None else "")
                 self._job = None
                 if halted:  # hold
                     self._hold(report)
@@ -245,6 +260,7 @@ class Operate(ActivityLeaf):
                 ctx.bus.publish(GuardEvent("tolerance zone", "refused", refused))
                 return refused
         prepared = self.work.prepare(ctx, self.tool, piece, decision)
+        self._unworkable = prepared if isinstance(prepared, Unworkable) else None
         if isinstance(prepared, Unworkable):
             return (f"{self.tool} cannot work the {decision.region} ({prepared.reason}): "
                     f"{prepared.message}")

@@ -45,6 +45,12 @@ identity:                          # issue 28: what was uncovered must be the ta
 risk:                              # issue 29: the strike risk the supervisor believes
   unmapped_lines_per_m2: 0.6       # lines not where believed, per m2 (random worlds' population)
   max_strike_probability: 0.01     # per site: 10 in 1000 sites; the air knife takes the rest
+openings:                          # issue 24: an opening that fits the arm
+  widen: true                      # a link grazes the hole: bench its top for it, then retry
+  margin: 1                        # the bench reaches this far past the soil the link met
+  max_widen: 12                    # at most this far past the opening or the site's edge
+  max_depth: 36                    # only the upper part of a hole is benched
+  max_benches: 6                   # benches for one command before its failure stands
 motion:
   blend_waypoints: true            # motions pass their waypoints moving (issue 12, item 3)
 health:                            # paper 2.3.2, status monitoring: what follows a fault

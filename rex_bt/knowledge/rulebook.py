@@ -66,6 +66,12 @@ class Rulebook:
     # issue 29: the strike risk the supervisor believes
     risk_lines_per_m2: float = 0.6  # lines not where the map or a scan puts them, per m2 of plan
     risk_max_strike_probability: float = 1.0  # the per-site budget (1: none)
+    # issue 24: an opening that fits the arm: bench the top of a hole where a link grazes it
+    openings_widen: bool = False  # a link in the soil: bench the opening for it, then retry
+    openings_margin_m: float = 0.0254  # the bench reaches this far past the link's soil
+    openings_max_widen_m: float = 0.3048  # and at most this far past the opening (or the site)
+    openings_max_depth_m: float = 0.6096  # only the upper part: benches at most this deep
+    openings_max_benches: int = 3  # benches for one command before its failure stands
 
 
 _SCHEMA: dict[str, dict[str, str]] = {
@@ -96,6 +102,9 @@ _OPTIONAL: dict[str, dict[str, str]] = {  # sections a rulebook may leave out (d
     "identity": {"min_confidence": "fraction", "search": "bool", "search_band": "length"},
     # issue 29: the risk model's prior and the per-site budget
     "risk": {"unmapped_lines_per_m2": "density", "max_strike_probability": "fraction"},
+    # issue 24: the top of a hole widened where an arm link grazes it
+    "openings": {"widen": "bool", "margin": "length", "max_widen": "length",
+                 "max_depth": "length", "max_benches": "int"},
 }
 _REQUIRED_FIELDS = {  # section.rule -> Rulebook field
     "scan.scans_before_top_slice": "scans_before_top_slice",
@@ -124,6 +133,9 @@ _OPTIONAL_FIELDS = {  # optional rule -> Rulebook field
                  "search_band": "identity_search_band_m"},
     "risk": {"unmapped_lines_per_m2": "risk_lines_per_m2",
              "max_strike_probability": "risk_max_strike_probability"},
+    "openings": {"widen": "openings_widen", "margin": "openings_margin_m",
+                 "max_widen": "openings_max_widen_m", "max_depth": "openings_max_depth_m",
+                 "max_benches": "openings_max_benches"},
     "keyhole": {"margin_beyond_target": "keyhole_margin_m", "zone_margin": "keyhole_zone_margin_m",
                 "probe_above_uncertainty": "keyhole_probe_uncertainty_m",
                 "rescan_min_gain": "keyhole_rescan_gain_m", "slit": "keyhole_slit",

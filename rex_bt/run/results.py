@@ -67,6 +67,8 @@ class RunStats:
     true_exposed: bool = False
     # issue 29: the chance of at least one strike the supervisor predicted over its commands
     predicted_strike_risk: float = 0.0
+    # issue 24: benches cut so an arm link fits its hole
+    benches: int = 0
 
 
 @dataclass(frozen=True)

@@ -299,6 +299,7 @@ def _result(
         strikes_planner=metrics.strikes_by_cause.get("planner", 0),
         true_exposed=metrics.target_exposed_pct >= TRULY_EXPOSED_PCT,
         predicted_strike_risk=ctx.risk.probability if ctx.risk is not None else 0.0,
+        benches=ctx.benches,
     )
     strike = ctx.strike
     if strike is not None and metrics.first_strike is not None:
