@@ -56,10 +56,12 @@ class Benches:
         benches: list[Bench] = []
         for graze in failed.grazes:
             bench = self._bench(ctx, graze, opening, mounted)
-            if isinstance(bench, str):
+            if isinstance(bench, str):  # others may still make room: the retry will tell
                 self.why_not = bench
-                return []
+                continue
             benches.append(bench)
+        if not benches:
+            return []
         self.tried[piece.volume] = self.tried.get(piece.volume, 0) + 1
         pieces = []
         for bench in benches:

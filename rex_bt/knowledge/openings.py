@@ -7,7 +7,9 @@ planning step here takes the failure's geometry (the soil the link's volume met 
 `robot.graze`) and returns the bench that removes it: that soil, `openings.margin` wider and
 deeper, up to the ground, so nothing overhangs. The rulebook's `openings` section bounds the
 cost: how far past the opening (or the site's edge) a bench may reach, how deep it may go (only
-the upper part of a hole is benched), and how many benches one command may have.
+the upper part of a hole is benched), and how many benches one command may have. With
+`openings.widen_shank`, soil the tool's own shank meets (a lance leaning against the wall of a
+deep, narrow trench) is widened at any depth, the width limit still holding.
 
 Where a bench reaches past the site's footprint or into a known object's tolerance zone, the
 air knife cuts it: it cannot harm what it meets, so soil no scan has looked at is safe to clear.
@@ -90,7 +92,8 @@ def plan_bench(
                    (soil.hi[0] + margin, soil.hi[1] + margin, top))
     bench = _wide_enough(bench, side, width_m)
     depth = top - bench.lo[2]
-    if depth > rules.openings_max_depth_m:
+    shank = link == mounted and rules.openings_widen_shank  # the hole's wall, at any depth
+    if depth > rules.openings_max_depth_m and not shank:
         return (f"the {link} meets soil {_inches(top - soil.lo[2])} deep, deeper than a bench "
                 f"may go (openings.max_depth {_inches(rules.openings_max_depth_m)})")
     past = max(_reach_past(bench, opening), _reach_past(bench, site))

@@ -72,6 +72,7 @@ class Rulebook:
     openings_max_widen_m: float = 0.3048  # and at most this far past the opening (or the site)
     openings_max_depth_m: float = 0.6096  # only the upper part: benches at most this deep
     openings_max_benches: int = 3  # benches for one command before its failure stands
+    openings_widen_shank: bool = False  # the tool's own shank in the wall: widen it, any depth
 
 
 _SCHEMA: dict[str, dict[str, str]] = {
@@ -104,7 +105,7 @@ _OPTIONAL: dict[str, dict[str, str]] = {  # sections a rulebook may leave out (d
     "risk": {"unmapped_lines_per_m2": "density", "max_strike_probability": "fraction"},
     # issue 24: the top of a hole widened where an arm link grazes it
     "openings": {"widen": "bool", "margin": "length", "max_widen": "length",
-                 "max_depth": "length", "max_benches": "int"},
+                 "max_depth": "length", "max_benches": "int", "widen_shank": "bool"},
 }
 _REQUIRED_FIELDS = {  # section.rule -> Rulebook field
     "scan.scans_before_top_slice": "scans_before_top_slice",
@@ -135,7 +136,7 @@ _OPTIONAL_FIELDS = {  # optional rule -> Rulebook field
              "max_strike_probability": "risk_max_strike_probability"},
     "openings": {"widen": "openings_widen", "margin": "openings_margin_m",
                  "max_widen": "openings_max_widen_m", "max_depth": "openings_max_depth_m",
-                 "max_benches": "openings_max_benches"},
+                 "max_benches": "openings_max_benches", "widen_shank": "openings_widen_shank"},
     "keyhole": {"margin_beyond_target": "keyhole_margin_m", "zone_margin": "keyhole_zone_margin_m",
                 "probe_above_uncertainty": "keyhole_probe_uncertainty_m",
                 "rescan_min_gain": "keyhole_rescan_gain_m", "slit": "keyhole_slit",

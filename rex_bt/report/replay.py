@@ -64,6 +64,7 @@ def result_from_json(doc: Mapping[str, Any]) -> RunResult:
             true_exposed=bool(st.get("true_exposed",
                                      float(st["target_exposed_pct"]) >= TRULY_EXPOSED_PCT)),
             predicted_strike_risk=float(st.get("predicted_strike_risk", 0.0)),
+            benches=int(st.get("benches", 0)),
         )
         strike = doc.get("strike")
         return RunResult(
