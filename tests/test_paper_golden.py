@@ -25,10 +25,11 @@ ADDITIVE_JSON_KEYS: frozenset[str] = frozenset({
     "strikes_undetected", "strikes_misplaced", "strikes_planner",  # issue 13: strikes by cause
     "exposure_evidence", "true_exposed",  # issue 28: what was seen and matched; the truth's verdict
     "predicted_strike_risk", "strike_risk",  # issue 29: the strike risk believed
-    "benches",  # issue 24: benches cut so an arm link fits its hole
+    "benches", "tool_floor_pct",  # issue 24: benches for the arm; the tool-aware floor
 })
 ADDITIVE_LISTING_LABELS: tuple[str, ...] = ("floor ", "time floor ", "strikes by cause",
-                                            "truly exposed", "evidence:", "strike risk")
+                                            "truly exposed", "evidence:", "strike risk",
+                                            "tool floor")
 
 
 def _rex(*argv: str) -> str:

@@ -199,3 +199,17 @@ def test_no_infinity_anywhere_in_the_json() -> None:
     doc = json.loads(json.dumps(result.as_json(), allow_nan=False))
     assert doc["stats"]["model_disagreement_m"] is None
     assert doc["exposure_evidence"] == {"confidence": None, "bare_m": [[0.0, None]]}
+
+
+def test_tool_floor_is_listed_and_compared_beside_the_floor(
+        capsys: pytest.CaptureFixture[str]) -> None:
+    """Issue 24: the listing and `rex compare` show the tool floor next to the floor."""
+    from rex_bt.cli import main
+
+    assert main(["run", "worlds/paper_example.yaml"]) == 0
+    listing = capsys.readouterr().out
+    assert "  tool floor          14.6 % of the site (excavated 4.9x)" in listing
+    assert listing.index("  floor   ") < listing.index("  tool floor")
+    assert main(["compare", "worlds/paper_example.yaml"]) == 0
+    table = capsys.readouterr().out
+    assert "floor %  tool floor %" in table

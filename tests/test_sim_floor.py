@@ -91,3 +91,14 @@ def test_floor_is_in_the_run_statistics() -> None:
     ratio = result.stats.excavated_pct / result.stats.floor_pct
     assert f"  floor               14.3 % of the site (excavated {ratio:.1f}x)" in text
     assert "  time floor          0:05:5" in text
+
+
+def test_paper_example_tool_floor_by_hand() -> None:
+    """Tool floor (issue 24): the 12 in auger's part outside the zones, 2 in more each side."""
+    floor = _floor("worlds/paper_example.yaml")
+    trench_in3 = 8 * 50 * 60 - 4 * 4 * 60 - 4 * 8 * 4
+    # the 12 in trench's two extra 2 in strips, surface to the gas main's zone at 40 in, less
+    # the water line's zone (16 in along x, 22..38 in deep) they cross
+    auger_in3 = 4 * 40 * 60 - 4 * 16 * 16
+    assert floor.tool_pct == pytest.approx(100 * (trench_in3 + auger_in3) / 60**3)
+    assert floor.tool_pct is not None and floor.tool_pct > floor.pct

@@ -77,7 +77,8 @@ def format_compare(results: Sequence[RunResult], *, paper_rows: bool = True) -> 
     """Figure 3-1 for these runs, the paper's example run in parentheses, then the claims."""
     ordered = _ordered(results)
     header = ("strategy", "clips", "passed", "extensions", "excavated %", "primary %",
-              "strikes", "exposed %", "sim time", "floor %", "time floor", "outcome",
+              "strikes", "exposed %", "sim time", "floor %", "tool floor %", "time floor",
+              "outcome",
               "truly exposed", "risk %")
     rows: list[tuple[str, ...]] = []
     for r in ordered:
@@ -94,6 +95,7 @@ def format_compare(results: Sequence[RunResult], *, paper_rows: bool = True) -> 
             f"{s.target_exposed_pct:.1f}",
             format_duration(s.sim_time_s),
             f"{s.floor_pct:.1f}" if s.floor_pct is not None else "n/a",
+            f"{s.tool_floor_pct:.1f}" if s.tool_floor_pct is not None else "n/a",
             format_duration(s.time_floor_s) if s.time_floor_s is not None else "n/a",
             r.outcome,
             "yes" if s.true_exposed else "no",

@@ -105,8 +105,12 @@ def floor_rows(result: RunResult) -> list[tuple[str, str]]:
     s = result.stats
     if s.floor_pct is None:
         return []
-    return [("floor", f"{format_pct(s.floor_pct)} of the site "
+    rows = [("floor", f"{format_pct(s.floor_pct)} of the site "
              f"(excavated {_times(s.excavated_pct, s.floor_pct)})")]
+    if s.tool_floor_pct is not None:  # issue 24: the narrowest trench these tools can cut
+        rows.append(("tool floor", f"{format_pct(s.tool_floor_pct)} of the site "
+                     f"(excavated {_times(s.excavated_pct, s.tool_floor_pct)})"))
+    return rows
 
 
 def time_floor_rows(result: RunResult) -> list[tuple[str, str]]:

@@ -65,6 +65,7 @@ def result_from_json(doc: Mapping[str, Any]) -> RunResult:
                                      float(st["target_exposed_pct"]) >= TRULY_EXPOSED_PCT)),
             predicted_strike_risk=float(st.get("predicted_strike_risk", 0.0)),
             benches=int(st.get("benches", 0)),
+            tool_floor_pct=_float_or_none(st.get("tool_floor_pct")),
         )
         strike = doc.get("strike")
         return RunResult(

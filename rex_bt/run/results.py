@@ -67,8 +67,10 @@ class RunStats:
     true_exposed: bool = False
     # issue 29: the chance of at least one strike the supervisor predicted over its commands
     predicted_strike_risk: float = 0.0
-    # issue 24: benches cut so an arm link fits its hole
+    # issue 24: benches cut so an arm link fits its hole; the tool-aware floor (the auger's
+    # part of the trench at least the auger's width, the air knife's the rest) / site [%]
     benches: int = 0
+    tool_floor_pct: float | None = None
 
 
 @dataclass(frozen=True)

@@ -300,6 +300,7 @@ def _result(
         true_exposed=metrics.target_exposed_pct >= TRULY_EXPOSED_PCT,
         predicted_strike_risk=ctx.risk.probability if ctx.risk is not None else 0.0,
         benches=ctx.benches,
+        tool_floor_pct=metrics.floor.tool_pct if metrics.floor is not None else None,
     )
     strike = ctx.strike
     if strike is not None and metrics.first_strike is not None:

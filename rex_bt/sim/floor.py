@@ -31,6 +31,7 @@ class Floor:
     tool_changes: int
     scan_s: float
     time_s: float
+    tool_pct: float | None = None  # the tool-aware floor: the auger's part at its width [%]
 
 
 def _cells(length_m: float, resolution_m: float) -> int:
@@ -89,10 +90,15 @@ def exposure_floor(
     total = int(np.count_nonzero(mask)) * cell
     secondary = int(np.count_nonzero(mask & in_zone)) * cell
     primary = total - secondary
+    # the tool floor (issue 24): the auger cuts its part of the trench no narrower than itself,
+    # so outside the zones the trench is the auger's width; the air knife takes the rest
+    auger = min(tools.primary.reach_x_m, tools.primary.reach_y_m)
+    wide = trench_mask(soil, target_id, along, max(width, auger))
+    tool_total = int(np.count_nonzero(mask | (wide & ~in_zone))) * cell
     # a plan scans first (the scanner is fetched, not changed), then each excavator it needs
     changes = (primary > 0) + (secondary > 0)
     scan = scan_time_s(soil, tools)
     time = (primary / tools.primary.rate_m3_s + secondary / tools.secondary.rate_m3_s
             + changes * tools.tool_change_s + scan)
     return Floor(total, 100.0 * total / soil.site_volume_m3, primary, secondary, changes, scan,
-                 time)
+                 time, 100.0 * tool_total / soil.site_volume_m3)
