@@ -6,7 +6,8 @@ import numpy as np
 
 from robot.clearance import Box, ClearanceChecker
 from robot.model import RexArm, TruckPlacement
-from robot.motion import MotionPlan, ToolTarget, ik_for, plan_motion
+from robot.motion import MotionPlan, ToolTarget, plan_motion
+from robot.motion_ways import ik_for
 
 SITE = Box((0.0, 0.0, -2.0), (4.0, 3.0, 0.0), "site")
 PLACEMENT = TruckPlacement(-2.5, 1.5, 0.0)
