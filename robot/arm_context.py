@@ -28,7 +28,7 @@ class ArmContext:
     """Per-arm planning state; one per RexArm (`arm.context`), not thread-safe like the arm."""
 
     def __init__(self) -> None:
-        self.ik: ToolIk | None = None  # made by robot.motion_ways.ik_for on first use
+        self.ik: ToolIk | None = None  # made by robot.motion.ik_for on first use
         self.tool_geometry: dict[str, ToolGeometry] = {}  # by tool, made by robot.clearance
         self.soil: SoilCache = SoilCache(SOIL_PREFIXES)
         self.soil_arrays: Lru[tuple[Box, tuple[Box, ...]], Boxes] = Lru(SOIL_ARRAYS)
