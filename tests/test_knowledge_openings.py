@@ -54,3 +54,13 @@ def test_no_bench_deeper_or_wider_than_the_rulebook_allows() -> None:
                         "(openings.max_depth 36 in)")
     assert too_wide == ("the flange would need the opening 24 in wider, more than "
                         "openings.max_widen (12 in)")
+
+
+def test_the_tools_own_shank_is_widened_at_any_depth_only_with_widen_shank() -> None:
+    """The lance against a deep wall gets a bench with openings.widen_shank, a reason without."""
+    deep = Cuboid((0.2, 0.8, -1.2), (0.4, 0.9, -0.1))
+    shank = plan_bench("secondary", deep, OPENING, SITE, RULES, "secondary", False)
+    off = plan_bench("secondary", deep, OPENING, SITE, replace(RULES, openings_widen_shank=False),
+                     "secondary", False)
+    assert isinstance(shank, Bench) and shank.volume.lo[2] == pytest.approx(-1.22)
+    assert isinstance(off, str) and "deeper than a bench may go" in off
