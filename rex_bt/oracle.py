@@ -48,6 +48,10 @@ class FloorFigures(Protocol):
     def time_s(self) -> float:
         """The floor's least time [s]."""
 
+    @property
+    def tool_pct(self) -> float | None:
+        """The narrowest trench these tools can cut, as a share of the site's volume [%]."""
+
 
 class StruckObject(Protocol):
     """The true object a run's first strike touched."""

@@ -228,3 +228,15 @@ def test_compare_has_a_column_per_reported_tool() -> None:
                            for s in ("element", "sequence", "volume")])
     header = next(line for line in text.splitlines() if line.startswith("strategy"))
     assert header.endswith("risk %  auger %  air knife %")
+def test_tool_floor_is_listed_and_compared_beside_the_floor(
+        capsys: pytest.CaptureFixture[str]) -> None:
+    """Issue 24: the listing and `rex compare` show the tool floor next to the floor."""
+    from rex_bt.cli import main
+
+    assert main(["run", "worlds/paper_example.yaml"]) == 0
+    listing = capsys.readouterr().out
+    assert "  tool floor          14.6 % of the site (excavated 4.9x)" in listing
+    assert listing.index("  floor   ") < listing.index("  tool floor")
+    assert main(["compare", "worlds/paper_example.yaml"]) == 0
+    table = capsys.readouterr().out
+    assert "floor %  tool floor %" in table

@@ -102,3 +102,12 @@ def test_a_vacuum_on_the_truck_makes_the_floor_no_slower() -> None:
     assert with_vacuum.volume_m3 == without.volume_m3 and with_vacuum.secondary_m3 > 0
     saved_s = with_vacuum.secondary_m3 * (1 / 0.0005 - 1 / 0.00075)  # air knife, vacuum rates
     assert without.time_s - with_vacuum.time_s == pytest.approx(saved_s)
+def test_paper_example_tool_floor_by_hand() -> None:
+    """Tool floor (issue 24): the 12 in auger's part outside the zones, 2 in more each side."""
+    floor = _floor("worlds/paper_example.yaml")
+    trench_in3 = 8 * 50 * 60 - 4 * 4 * 60 - 4 * 8 * 4
+    # the 12 in trench's two extra 2 in strips, surface to the gas main's zone at 40 in, less
+    # the water line's zone (16 in along x, 22..38 in deep) they cross
+    auger_in3 = 4 * 40 * 60 - 4 * 16 * 16
+    assert floor.tool_pct == pytest.approx(100 * (trench_in3 + auger_in3) / 60**3)
+    assert floor.tool_pct is not None and floor.tool_pct > floor.pct

@@ -15,6 +15,7 @@ from py_trees.common import Access, Status
 
 from rex_bt.behaviours import risk_budget
 from rex_bt.behaviours.base import ActivityLeaf
+from rex_bt.behaviours.benching import Benches
 from rex_bt.errors import GroundError
 from rex_bt.interface import (
     DESTRUCTIVE_TOOLS,
@@ -95,6 +96,8 @@ class Operate(ActivityLeaf):
         self._resend: Resend | None = None  # the undone rest of a halted command
         self._scan: ScanCommand | None = None  # the last scan sent (its look, once reported)
         self._over_budget = (0.0, 1.0)  # the last piece over the risk budget: predicted, budget
+        self._benches = Benches()  # benches cut where a link grazed the hole (issue 24)
+        self._unworkable: Unworkable | None = None  # why the last command could not be worked
 
     def initialise(self) -> None:
         """Take the planned commands; mount the tool (a change at the rack takes time)."""
@@ -104,6 +107,7 @@ class Operate(ActivityLeaf):
         self._job = None
         self.tool = self.work.tool(ctx)
         self._resend, self._current = None, None
+        self._benches = Benches()
         change_left_s = 0.0
         held = ctx.interrupted
         if (held is not None and held.activity == self.activity
@@ -130,18 +134,28 @@ class Operate(ActivityLeaf):
                 if not self._queue:
                     return Status.SUCCESS
                 piece = self._queue.pop(0)
-                tool = self._tool_for(piece)
-                failure = self._refused_by(tool, piece) if tool != self.tool else None
-                if tool != self.tool and failure is None:  # the risk budget hands it over
+                bench_tool = self._benches.tool_of(piece)  # a bench names its own tool
+                tool = bench_tool or self._tool_for(piece)
+                failure = (self._refused_by(tool, piece)
+                           if tool != self.tool and bench_tool is None else None)
+                if tool != self.tool and failure is None:  # a bench, or the risk budget
                     self.tool = tool
                     self._queue.insert(0, piece)
                     self._mount(tool)
                     continue
                 if failure is None:
                     failure = self._start(piece)
+                decision = self.board.decision
+                assert decision is not None
+                if failure is not None and self._unworkable is not None:  # room for the arm?
+                    benches = self._benches.widen(ctx, self.activity, decision, piece,
+                                                  self._unworkable, self.tool)
+                    if benches:
+                        self._queue[:0] = [*benches, piece]
+                        continue
+                    if self._benches.why_not:
+                        failure += f"; no bench: {self._benches.why_not}"
                 if failure is not None:
-                    decision = self.board.decision
-                    assert decision is not None
                     undone = (piece.volume, *(p.volume for p in self._queue))
                     if self.tool != "scanner":  # what it dug stays dug: an alternative
                         # takes over only the undone rest, so its domain will leave this out
@@ -166,6 +180,9 @@ class Operate(ActivityLeaf):
                 halted = isinstance(report, WorkReport) and report.halted  # the tool failed
                 self._stop_machine(self._job, halted)
                 self._receive(report)
+                if not halted and self._current is not None:
+                    self._benches.done(ctx, self._current.piece, self.board.decision.region
+                                       if self.board.decision is not None else "")
                 self._job = None
                 self._check_joints()  # after the report is kept: a fault keeps the model
                 if halted:  # hold
@@ -247,6 +264,7 @@ class Operate(ActivityLeaf):
                 ctx.bus.publish(GuardEvent("tolerance zone", "refused", refused))
                 return refused
         prepared = self.work.prepare(ctx, self.tool, piece, decision)
+        self._unworkable = prepared if isinstance(prepared, Unworkable) else None
         if isinstance(prepared, Unworkable):
             return (f"{self.tool} cannot work the {decision.region} ({prepared.reason}): "
                     f"{prepared.message}")

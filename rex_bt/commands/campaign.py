@@ -11,7 +11,7 @@ from typing import Any
 from rex_bt.campaign.limits import HARD_GRACE_S, RunLimits
 from rex_bt.campaign.plan import parse_strategies
 from rex_bt.campaign.progress import Mode
-from rex_bt.commands.arg_types import SEED, positive, rules_help, whole
+from rex_bt.commands.arg_types import SEED, add_depth_ranges, positive, rules_help, whole
 from rex_bt.errors import RexError
 from rex_bt.run.config import STRATEGY_NAMES
 
@@ -47,6 +47,7 @@ def register(subparsers: Any) -> None:
                    help="obstructions per random world (default 2)")
     p.add_argument("--ground", choices=("ideal", "realistic"), default="ideal",
                    help="random worlds' ground: ideal (default) or realistic (issue 13)")
+    add_depth_ranges(p)
     p.add_argument("--strategies", type=_strategies, default=STRATEGY_NAMES,
                    metavar="LIST", help="comma-separated, default " + ",".join(STRATEGY_NAMES))
     p.add_argument("--rules", nargs="+", action="extend", default=[], metavar="FILE",
@@ -101,7 +102,9 @@ def run(args: argparse.Namespace) -> int:
         os.environ[STRICT_ENV] = "1"
     config = CampaignConfig(
         out=args.out, worlds=args.worlds, random=args.random, seed=args.seed,
-        obstructions=args.obstructions, ground=args.ground, strategies=tuple(args.strategies),
+        obstructions=args.obstructions, ground=args.ground,
+        site_depth=args.site_depth, target_depth=args.target_depth,
+        strategies=tuple(args.strategies),
         rules=tuple(args.rules), workers=args.workers, scheduler=args.scheduler,
         resume=args.resume, progress=_progress_mode(args), plots=args.plots,
         limits=RunLimits(args.run_ticks, args.run_wall_s, args.run_memory_mb),

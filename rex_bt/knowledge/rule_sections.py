@@ -157,6 +157,24 @@ class RiskRules:
                                           metadata=rule("max_strike_probability", "fraction"))
 
 
+@dataclass(frozen=True)
+class OpeningsRules:
+    """An opening that fits the arm: bench the top of a hole where a link grazes it (issue 24)."""
+
+    widen: bool = field(default=False,  # a link in the soil: bench the opening, then retry
+                        metadata=rule("widen", "bool"))
+    margin_m: float = field(default=0.0254,  # the bench reaches this far past the link's soil
+                            metadata=rule("margin", "length"))
+    max_widen_m: float = field(default=0.3048,  # at most this far past the opening (or the site)
+                               metadata=rule("max_widen", "length"))
+    max_depth_m: float = field(default=0.6096,  # only the upper part: benches at most this deep
+                               metadata=rule("max_depth", "length"))
+    max_benches: int = field(default=3,  # benches for one command before its failure stands
+                             metadata=rule("max_benches", "int"))
+    widen_shank: bool = field(default=False,  # the tool's own shank in the wall: widen it
+                              metadata=rule("widen_shank", "bool"))
+
+
 # the section classes, by name: what a saved run's rulebook may hold (`rex_bt.run.state_classes`)
 SECTION_NAMES = tuple(sorted(name for name, obj in vars(sys.modules[__name__]).items()
                              if is_dataclass(obj) and obj.__module__ == __name__))

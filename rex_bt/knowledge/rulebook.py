@@ -31,6 +31,7 @@ from rex_bt.knowledge.rule_sections import (
     MapRules,
     MiddleRules,
     MotionRules,
+    OpeningsRules,
     RiskRules,
     ScanRules,
     SecondaryRules,
@@ -77,6 +78,7 @@ class Rulebook:
     map: MapRules = field(default_factory=MapRules, metadata=_SECTION)
     identity: IdentityRules = field(default_factory=IdentityRules, metadata=_SECTION)
     risk: RiskRules = field(default_factory=RiskRules, metadata=_SECTION)
+    openings: OpeningsRules = field(default_factory=OpeningsRules, metadata=_SECTION)
 
 
 def _section_fields() -> tuple[Any, ...]:

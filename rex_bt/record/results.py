@@ -77,6 +77,10 @@ class RunStats:
     def tool_shares(self) -> list[tuple[str, float]]:
         """(label, share of the removed soil [%]) of each excavator; empty if not reported."""
         return [(label_of(t), pct) for t, pct in (self.removed_pct_by_tool or {}).items()]
+    # issue 24: benches cut so an arm link fits its hole; the tool-aware floor (the auger's
+    # part of the trench at least the auger's width, the air knife's the rest) / site [%]
+    benches: int = 0
+    tool_floor_pct: float | None = None
 
 
 @dataclass(frozen=True)

@@ -78,7 +78,8 @@ def format_compare(results: Sequence[RunResult], *, paper_rows: bool = True) -> 
     ordered = _ordered(results)
     header: tuple[str, ...] = (
         "strategy", "clips", "passed", "extensions", "excavated %", "primary %", "strikes",
-        "exposed %", "sim time", "floor %", "time floor", "outcome", "truly exposed", "risk %")
+        "exposed %", "sim time", "floor %", "tool floor %", "time floor", "outcome",
+        "truly exposed", "risk %")
     shares = list(dict.fromkeys(label for r in ordered for label, _ in r.stats.tool_shares()))
     header += tuple(f"{label} %" for label in shares)  # a world with more than the paper's tools
     rows: list[tuple[str, ...]] = []
@@ -93,9 +94,10 @@ def format_compare(results: Sequence[RunResult], *, paper_rows: bool = True) -> 
             _cell(f"{s.excavated_pct:.1f}", p.excavated_pct if p else None),
             _cell(f"{s.primary_pct:.1f}", p.primary_pct if p else None),
             str(s.strikes),
-            f"{s.target_exposed_pct:.1f}",
+            f"{s.target_exposed_pct:.1f}" if s.target_exposed_pct is not None else "unknown",
             format_duration(s.sim_time_s),
             f"{s.floor_pct:.1f}" if s.floor_pct is not None else "n/a",
+            f"{s.tool_floor_pct:.1f}" if s.tool_floor_pct is not None else "n/a",
             format_duration(s.time_floor_s) if s.time_floor_s is not None else "n/a",
             r.outcome,
             "yes" if s.true_exposed else "no",

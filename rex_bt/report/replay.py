@@ -71,6 +71,8 @@ def result_from_json(doc: Mapping[str, Any]) -> RunResult:
             predicted_strike_risk=float(st.get("predicted_strike_risk", 0.0)),
             removed_pct_by_tool=({str(t): float(v) for t, v in st["removed_pct_by_tool"].items()}
                                  if isinstance(st.get("removed_pct_by_tool"), dict) else None),
+            benches=int(st.get("benches", 0)),
+            tool_floor_pct=_float_or_none(st.get("tool_floor_pct")),
         )
         strike = doc.get("strike")
         pauses = tuple(Pause(str(p["guard"]), str(p["detail"]), float(p["start_s"]),

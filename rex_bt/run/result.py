@@ -74,6 +74,7 @@ def _stats(ctx: RunContext, ticks: int, truth: TruthOracle | None) -> RunStats:
         model_disagreement_m=None,
         halt_overhead_s=ctx.halt_overhead_s,
         true_exposed=None,
+        benches=ctx.benches,
         predicted_strike_risk=ctx.risk.probability if ctx.risk is not None else 0.0,
     )
     if truth is None:  # what the supervisor's reports say it removed and struck
@@ -95,6 +96,7 @@ def _stats(ctx: RunContext, ticks: int, truth: TruthOracle | None) -> RunStats:
         model_disagreement_m=model_disagreement(ctx.model, truth.true_object_bounds()),
         floor_pct=metrics.floor.pct if metrics.floor is not None else None,
         time_floor_s=metrics.floor.time_s if metrics.floor is not None else None,
+        tool_floor_pct=metrics.floor.tool_pct if metrics.floor is not None else None,
         strikes_undetected=metrics.strikes_by_cause.get("undetected", 0),
         strikes_misplaced=metrics.strikes_by_cause.get("misplaced", 0),
         strikes_planner=metrics.strikes_by_cause.get("planner", 0),
