@@ -3,47 +3,67 @@
 `python bench/time_use.py FOLDER SEED RULES`: mean seconds per exposed run of scans, auger and
 air-knife cutting, the pass motions, the tool-rack visits (90 s each) and stowing.
 """
+
+from __future__ import annotations
+
 import sys
 from collections import defaultdict
 from pathlib import Path
 
 from rex_bt.record.event_kinds import CommandEvent, MotionEvent, ToolChangeEvent
+from rex_bt.record.events import Event
 from rex_bt.run.config import RunConfig
 from rex_bt.run.runner import run_scenario
 from rex_bt.world.scenario import load_scenario
 
+RACK_VISIT_S = 90.0  # a tool change at the rack
+
 
 class Use:
-    def __init__(self): self.t = defaultdict(float); self.tool = None
-    def __call__(self, ev):
-        p = ev.payload
+    """A listener summing simulated time by what it was spent on [s]."""
+
+    def __init__(self) -> None:
+        self.t: defaultdict[str, float] = defaultdict(float)
+
+    def __call__(self, event: Event) -> None:
+        """Take one event."""
+        p = event.payload
         if isinstance(p, CommandEvent):
-            self.tool = p.tool
             self.t["scan" if p.tool == "scanner" else f"cmd_{p.tool}"] += p.duration_s
         elif isinstance(p, MotionEvent):
-            if p.swept is not None:
-                if p.motion.tool != "scanner":
-                    self.t[f"motion_{p.motion.tool}"] += p.motion.duration_s
-            else:
+            if p.swept is None:
                 self.t["stow_or_move"] += p.motion.duration_s
+            elif p.motion.tool != "scanner":
+                self.t[f"motion_{p.motion.tool}"] += p.motion.duration_s
         elif isinstance(p, ToolChangeEvent):
-            self.t["change_total"] += p.duration_s
             self.t["changes"] += 1
 
-folder, seed, rules = Path(sys.argv[1]), int(sys.argv[2]), sys.argv[3]
-tot = defaultdict(float); n = 0
-for w in sorted(folder.glob("*.yaml")):
-    u = Use()
-    r = run_scenario(load_scenario(w), RunConfig(rules=rules, seed=seed), listeners=[u])
-    if r.outcome != "exposed": continue
-    n += 1
-    t = u.t
-    cut = {k: t[f"cmd_{k}"] - t[f"motion_{k}"] for k in ("primary", "secondary")}
-    row = {"scans": t["scan"], "auger cutting": cut["primary"], "air knife cutting": cut["secondary"],
-           "pass motions": t["motion_primary"] + t["motion_secondary"],
-           "tool changes (rack)": t["changes"] * 90.0,
-           "stowing and other moves": t["stow_or_move"], "sim": r.stats.sim_time_s}
-    row["rest"] = row["sim"] - sum(v for k, v in row.items() if k != "sim")
-    for k, v in row.items(): tot[k] += v
-print(f"{n} exposed runs; mean s per run:")
-for k, v in tot.items(): print(f"  {k:26s} {v / n:8.1f}  ({100 * v / tot['sim']:.1f} %)")
+
+def main(folder: Path, seed: int, rules: str) -> None:
+    """Print the mean time per exposed run, by what it was spent on."""
+    total: defaultdict[str, float] = defaultdict(float)
+    exposed = 0
+    for world in sorted(folder.glob("*.yaml")):
+        use = Use()
+        result = run_scenario(load_scenario(world), RunConfig(rules=rules, seed=seed),
+                              listeners=[use])
+        if result.outcome != "exposed":
+            continue
+        exposed += 1
+        t = use.t
+        cut = {k: t[f"cmd_{k}"] - t[f"motion_{k}"] for k in ("primary", "secondary")}
+        row = {"scans": t["scan"], "auger cutting": cut["primary"],
+               "air knife cutting": cut["secondary"],
+               "pass motions": t["motion_primary"] + t["motion_secondary"],
+               "tool changes (rack)": t["changes"] * RACK_VISIT_S,
+               "stowing and other moves": t["stow_or_move"], "sim": result.stats.sim_time_s}
+        row["rest"] = row["sim"] - sum(v for k, v in row.items() if k != "sim")
+        for k, v in row.items():
+            total[k] += v
+    print(f"{exposed} exposed runs; mean s per run:")
+    for k, v in total.items():
+        print(f"  {k:26s} {v / max(exposed, 1):8.1f}  ({100 * v / max(total['sim'], 1e-9):.1f} %)")
+
+
+if __name__ == "__main__":
+    main(Path(sys.argv[1]), int(sys.argv[2]), sys.argv[3])
