@@ -94,7 +94,8 @@ class Machine:
     blend_waypoints = False  # a class default, for machines saved before the option existed
 
     def __init__(
-        self, scenario: SiteSpec, arm: RexArm | None = None, blend_waypoints: bool = False
+        self, scenario: SiteSpec, arm: RexArm | None = None, blend_waypoints: bool = False,
+        find_grazes: bool = False,
     ) -> None:
         t = scenario.truck
         self.arm = arm or RexArm.load(TruckPlacement(t.x_m, t.y_m, t.yaw_rad))
@@ -104,6 +105,9 @@ class Machine:
         self.rates = {name: spec.rate_m3_s for name, spec in scenario.tools.excavators().items()}
         self.q = np.array(self.arm.q_stow, dtype=float)
         self.blend_waypoints = blend_waypoints  # passes go through their waypoints moving
+        # a failed plan says where the links met soil (the rulebook's `openings.widen`): a
+        # planning step of its own, costly, so only when the rules will bench for it
+        self.find_grazes = find_grazes
         self.tool: ToolName | None = None
         self.tool_changes = 0
         self.free_space: list[Box] = []  # the excavated space at the last command
@@ -232,8 +236,9 @@ class Machine:
                 blend=self.blend_waypoints,
             )
             if isinstance(result, MotionFailure):
-                return Unworkable(result.reason, result.message,
-                                  self._grazes(tool, result, q, plans[k:], boxes, free))
+                grazes = (self._grazes(tool, result, q, plans[k:], boxes, free)
+                          if self.find_grazes else ())
+                return Unworkable(result.reason, result.message, grazes)
             swept = to_cuboid(plan.swept)
             if tool == "scanner":  # the sensors read while the head sweeps its lane slowly
                 duration = max(result.duration_s, max(swept.size[:2]) / self.sweep_speed_m_s)

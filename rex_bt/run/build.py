@@ -94,7 +94,8 @@ def build_context(
         knowledge=make_knowledge(
             rulebook, tool_sizes(spec, rulebook.keyhole.non_destructive_tool), tally),
         strategy=make_strategy(config.strategy),
-        machine=Machine(spec, blend_waypoints=rulebook.motion.blend_waypoints),
+        machine=Machine(spec, blend_waypoints=rulebook.motion.blend_waypoints,
+                        find_grazes=rulebook.openings.widen),
         link=CountingLink(ground),
         safety=SafetyMonitor(FaultSchedule.of(scenario)),  # the operator's `stop` events
         bus=bus,
