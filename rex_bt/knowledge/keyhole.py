@@ -15,6 +15,13 @@ from __future__ import annotations
 
 from rex_bt.knowledge import unseen
 from rex_bt.knowledge.decisions import SLIT_RULE, Decision
+from rex_bt.knowledge.keyhole_trench import (
+    auger_decision,
+    depths,
+    inches,
+    probe_opened,
+    probe_stretch,
+)
 from rex_bt.knowledge.planning import Planner, ToolSizes
 from rex_bt.knowledge.rulebook import Rulebook
 from rex_bt.knowledge.selp import _merge_and_number
@@ -23,22 +30,12 @@ from rex_bt.knowledge.trench import AugerBlock, Span, Station, Zone, auger_block
 from rex_bt.record.tally import Tally
 from rex_bt.strategies import _subtract
 from rex_bt.world.geometry import Cuboid
-from rex_bt.world.units import m_to_in
 from rex_bt.world_model.model import WorldModel
 
 MIN_PIECE_M = 0.01  # air-knife pieces thinner than this are left (they hold no shell cell) [m]
 SCAN_TRENCH_WALL_MARGIN_M = 0.15  # the scanner housing's clearance from the trench walls [m]
 FACE_SNAP_M = 0.05  # a target ending this close to a site face runs through it [m]
 PROBE_EDGE_M = 0.03  # a target face this close to the probe's wall may go on beyond it [m]
-
-
-def _in(length_m: float) -> str:
-    return f"{m_to_in(length_m):.0f} in"
-
-
-def _depths(z: Span, top_z: float) -> str:
-    """`from 0 in to 20 in deep` for a z span (bottom, top) below the surface at `top_z`."""
-    return f"from {_in(top_z - z[1])} to {_in(top_z - z[0])} deep"
 
 
 class KeyholePlanner(Planner):
@@ -186,7 +183,7 @@ class KeyholePlanner(Planner):
         blocks = self._blocks(model, frame, [Station(along, narrow)])
         probe = None
         if target.uncertainty_m > self.rules.keyhole.probe_uncertainty_m:
-            probe = self._probe_stretch(blocks, target.name, along, max(length, width))
+            probe = probe_stretch(blocks, target.name, along, max(length, width))
         if probe is not None:
             wide = self._around(frame, self.rules.secondary.beyond_target_m, width)
             stations = [Station(s, narrow) for s in ((along[0], probe[0]), (probe[1], along[1]))
@@ -194,7 +191,7 @@ class KeyholePlanner(Planner):
             stations.append(Station(probe, wide))
             stations.sort(key=lambda s: s.along)
             with_probe = self._blocks(model, frame, stations)
-            opened = self._probe_opened(with_probe, target.name, probe)
+            opened = probe_opened(with_probe, target.name, probe)
             if opened is not None:
                 across = (max(opened[0], wide[0]), min(opened[1], wide[1]))
                 if across[0] < centre < across[1]:
@@ -203,46 +200,7 @@ class KeyholePlanner(Planner):
                     self._coarse = frame.target
         if self._probe is None:
             probe = None
-        return [self._auger_decision(model, frame, b, k, probe) for k, b in enumerate(blocks, 1)]
-
-    @staticmethod
-    def _probe_stretch(blocks: list[AugerBlock], target: str, along: Span, length_m: float
-                       ) -> Span | None:
-        """The stretch nearest the trench's start where the auger reaches the target's zone.
-
-        It takes the block's whole length when the rest would be shorter than the auger.
-        """
-        deep = sorted((b for b in blocks if target in b.stops_above
-                       and b.along[1] - b.along[0] >= length_m - 1e-6), key=lambda b: b.along)
-        if not deep:
-            return None
-        lo, hi = max(deep[0].along[0], along[0]), deep[0].along[1]
-        return (lo, hi) if hi - lo < 2 * length_m else (lo, lo + length_m)
-
-    @staticmethod
-    def _probe_opened(blocks: list[AugerBlock], target: str, probe: Span) -> Span | None:
-        """The across range the auger opens over the probe's whole stretch to the target's zone.
-
-        The air knife works down from what the auger opened; a probe under soil cannot start.
-        """
-        return next((b.across for b in blocks if target in b.stops_above
-                     and b.along[0] <= probe[0] + 1e-6 and probe[1] <= b.along[1] + 1e-6), None)
-
-    def _auger_decision(self, model: WorldModel, frame: TargetFrame, b: AugerBlock, k: int,
-                        probe: Span | None) -> Decision:
-        top = model.floor_z_m()
-        ends = f", down to the top of {', '.join(b.stops_above)}'s tolerance zone" if (
-            b.stops_above) else ""
-        beside = set(b.clear_of) - set(b.stops_above)
-        clear = f"; clear of {', '.join(sorted(beside))}" if beside else ""
-        in_probe = probe is not None and b.along[0] >= probe[0] - 1e-6 and (
-            b.along[1] <= probe[1] + 1e-6)
-        what = "the probe's stretch, as wide as the target's envelope allows" if in_probe else (
-            f"{_in(b.across[1] - b.across[0])} wide over the target")
-        why = (f"auger layer {b.layer}: {what}, {_in(b.along[0])} to {_in(b.along[1])} along "
-               f"{frame.along_name}, {_depths(b.z, top)}{ends}{clear}")
-        return Decision("primary", f"trench layer {b.layer} / {k}", "keyhole::trench_layer", why,
-                        frame.box(b.along, b.across, b.z), "down")
+        return [auger_decision(model, frame, b, k, probe) for k, b in enumerate(blocks, 1)]
 
     def _probe_decision(self, model: WorldModel, frame: TargetFrame, probe: Span, wide: Span,
                         blocks: list[AugerBlock]) -> Decision:
@@ -252,8 +210,9 @@ class KeyholePlanner(Planner):
         target = model.target
         assert target is not None
         why = (f"{self.tools.secondary_label} a probe across the target's whole envelope (it is "
-               f"known to {_in(target.uncertainty_m)}), {_in(probe[0])} to {_in(probe[1])} along "
-               f"{frame.along_name}, {_depths((bottom, floor), model.floor_z_m())}: a full "
+               f"known to {inches(target.uncertainty_m)}), {inches(probe[0])} to "
+               f"{inches(probe[1])} along "
+               f"{frame.along_name}, {depths((bottom, floor), model.floor_z_m())}: a full "
                "cross-section uncovered tightens the target along its length")
         return Decision("secondary", "probe", "keyhole::probe", why,
                         frame.box(probe, wide, (bottom, floor)), "down")
@@ -294,19 +253,21 @@ class KeyholePlanner(Planner):
         expected = 3.0 * self.tools.sensor_accuracy_per_m * max(range_m, 0.05)
         gain = target.uncertainty_m - expected
         if not fits:
-            self.note = (f"no rescan: the scanner head ({_in(head_x)} x {_in(head_y)}) does not "
-                         f"fit the {_in(min(floor.size[0], floor.size[1]))} trench")
+            self.note = (f"no rescan: the scanner head ({inches(head_x)} x {inches(head_y)}) does "
+                         "not "
+                         f"fit the {inches(min(floor.size[0], floor.size[1]))} trench")
             return None
         if gain < self.rules.keyhole.rescan_gain_m:
             self.note = (f"no rescan: from the trench floor the target would be known to "
-                         f"{_in(expected)}, not {_in(self.rules.keyhole.rescan_gain_m)} better")
+                         f"{inches(expected)}, not "
+                         f"{inches(self.rules.keyhole.rescan_gain_m)} better")
             return None
         domain = floor.inflated(-SCAN_TRENCH_WALL_MARGIN_M).with_face(2, 0, floor.lo[2] - 0.001)
         domain = domain.with_face(2, 1, floor.lo[2])
         self._rescan = Decision(
             "scan", "trench floor", "keyhole::rescan",
-            f"scan the trench floor {_in(-floor.lo[2])} down: closer, the target is known to "
-            f"{_in(expected)} instead of {_in(target.uncertainty_m)}", domain, "down")
+            f"scan the trench floor {inches(-floor.lo[2])} down: closer, the target is known to "
+            f"{inches(expected)} instead of {inches(target.uncertainty_m)}", domain, "down")
         return self._rescan
 
     def plan_scan(self, model: WorldModel, standoff_m: float) -> Decision:
@@ -387,13 +348,14 @@ class KeyholePlanner(Planner):
                      if self.tally.hits(piece, o.envelope)]
         zones = sorted(n for n, o in model.objects.items()
                        if piece.overlaps(o.envelope.inflated(self.zone_m)))
-        span = f"{_in(frame.along_range(piece)[0])} to {_in(frame.along_range(piece)[1])} along"
+        lo, hi = frame.along_range(piece)
+        span = f"{inches(lo)} to {inches(hi)} along"
         where = f"{span} {frame.along_name}"
         inside = (f"inside the tolerance zone of {', '.join(zones)}" if zones
                   else "where the auger cannot reach")
         if not obstacles:
             why = (f"{self.tools.secondary_label} {inside}, {where}, "
-                   f"{_depths((piece.lo[2], piece.hi[2]), top)}")
+                   f"{depths((piece.lo[2], piece.hi[2]), top)}")
             return [Decision("secondary", f"trench zone {k}", "keyhole::zone_air_knife", why,
                              piece, "down")]
         groups = _merge_and_number(obstacles, self.rules.secondary.merge_distance_m, self.tally)
@@ -405,12 +367,12 @@ class KeyholePlanner(Planner):
             out.append(Decision(
                 "secondary", f"trench zone {k} / around", "keyhole::selp_around",
                 f"{self.tools.secondary_label} around {names} over the target, {where}, "
-                f"{_depths((around.lo[2], around.hi[2]), top)} (SELP: {len(groups)} obstacle "
+                f"{depths((around.lo[2], around.hi[2]), top)} (SELP: {len(groups)} obstacle "
                 "group(s) in the path)", around, "down"))
         beneath = piece.with_face(2, 1, split)
         if not beneath.is_degenerate(MIN_PIECE_M):
             out.append(Decision(
                 "secondary", f"trench zone {k} / beneath", "keyhole::selp_beneath",
                 f"{self.tools.secondary_label} beneath {names} toward the target, {where}, "
-                f"{_depths((beneath.lo[2], beneath.hi[2]), top)}", beneath, "down"))
+                f"{depths((beneath.lo[2], beneath.hi[2]), top)}", beneath, "down"))
         return out
