@@ -193,6 +193,18 @@ class Ground(Protocol):
     def halt(self) -> None:
         """Stop the command under way where it is; its report says `halted`."""
 
+    def move_base(self, x_m: float, y_m: float, yaw_rad: float) -> None:
+        """Re-park the truck: the arm's base frame goes to (x, y, yaw) in the site frame.
+
+        Sent with no command under way and the arm stowed (issue 24); the move's time passes
+        by `advance` as a tool change's does.
+
+        Args:
+            x_m: the base's new x in the site frame [m].
+            y_m: its new y [m].
+            yaw_rad: its new heading about z [rad].
+        """
+
     @property
     def now_s(self) -> float:
         """The site's clock: simulated or wall time since the run began [s]."""
@@ -271,6 +283,17 @@ class CountingLink:
         """A halt is a command too."""
         self.sent += 1
         self._ground.halt()
+
+    def move_base(self, x_m: float, y_m: float, yaw_rad: float) -> None:
+        """Re-park the truck: a command, counted.
+
+        Args:
+            x_m: the base's new x in the site frame [m].
+            y_m: its new y [m].
+            yaw_rad: its new heading about z [rad].
+        """
+        self.sent += 1
+        self._ground.move_base(x_m, y_m, yaw_rad)
 
     def sensors(self) -> SiteSensors:
         """Read the monitoring sensors; status monitoring, not counted in `passed`.

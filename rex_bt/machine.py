@@ -280,6 +280,12 @@ class Machine:
         return swept_grazes(self.arm, tool, path, done, self.site_box, around,
                             (*GRAZING_LINKS, tool))  # the tool's shank, too
 
+    def move_base(self, placement: TruckPlacement) -> None:
+        """Re-park (issue 24): the arm's model follows its base to `placement`, stowed there."""
+        self.arm = RexArm.load(placement)
+        self.q = np.array(self.arm.q_stow, dtype=float)
+        self._no_fit.clear()  # pockets too small from the old place may fit from the new one
+
     def stow(self) -> TimedMotion | None:
         """Lift the tool straight out to above the ground, then go to the stowed configuration."""
         if np.allclose(self.q, self.arm.q_stow):

@@ -39,6 +39,7 @@ SAMPLES: list[ek.Payload] = [
     ek.MotionEvent(TimedMotion("primary", 1.5, (0.0, 1.5), ((0.0, 1.0), (0.5, 1.0))), 10.0, BOX),
     ek.MotionEvent(TimedMotion("scanner", 2.0, (0.0, 2.0), ((0.0,), (1.0,))), 0.0),
     ek.ToolChangeEvent(None, "scanner", 90.0),
+    ek.TruckMoveEvent((-0.9, 0.762, 0.0), (0.5, -1.2, 1.570796), 612.5, "the far end"),
     ek.GuardEvent("Gas alarm", "halted", "gas 40 ppm"),
     ek.HaltEvent("operator stop"),
     ek.HaltEvent("Operate primary halted", (0.1, 0.2)),

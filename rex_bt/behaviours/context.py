@@ -67,6 +67,7 @@ class RunContext:
     removed_m3_by_tool: dict[str, float] = field(default_factory=dict)
     risk: StrikeRisk | None = None  # the strike risk believed, command by command (issue 29)
     benches: int = 0  # benches cut so an arm link fits the hole (issue 24)
+    truck_moves: int = 0  # times the truck re-parked (issue 24)
     blackboard_ns: str = field(default_factory=lambda: f"/rex/run_{next(_RUN_IDS)}")
 
     def __post_init__(self) -> None:

@@ -124,11 +124,12 @@ def world_seed_of(text: str | None) -> int | None:
 def generate_worlds(folder: Path, count: int, seed: int, obstructions: int,
                     ground: str = "ideal",
                     depths: tuple[DepthRange | None, DepthRange | None] = (None, None),
-                    ) -> tuple[Path, ...]:
+                    movable_truck: bool = False) -> tuple[Path, ...]:
     """Write `count` random worlds, from generator seeds seed, seed+1, ..., into `folder`.
 
     An existing file must hold the same text (a resumed campaign regenerates its worlds).
-    `depths` are the site's and the target's depth ranges (issue 24; None: the generator's own).
+    `depths` are the site's and the target's depth ranges (issue 24; None: the generator's own);
+    `movable_truck` lets every world's truck re-park.
     """
     from rex_bt.world.worldgen import generate_world_text  # heavy import, only when needed
 
@@ -139,7 +140,8 @@ def generate_worlds(folder: Path, count: int, seed: int, obstructions: int,
     for world_seed in range(seed, seed + count):
         path = folder / world_file_name(world_seed)
         text = generate_world_text(world_seed, obstructions=obstructions, ground=ground,
-                                   site_depth=depths[0], target_depth=depths[1])
+                                   site_depth=depths[0], target_depth=depths[1],
+                                   movable_truck=movable_truck)
         if path.exists():
             if path.read_text(encoding="utf-8") != text:
                 raise RexError(

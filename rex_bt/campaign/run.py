@@ -39,6 +39,7 @@ class CampaignConfig:
     ground: str = "ideal"  # random worlds' ground (issue 13)
     site_depth: DepthRange | None = None  # random worlds' site depths (issue 24)
     target_depth: DepthRange | None = None  # ... and their targets' axis depths
+    movable_truck: bool = False  # random worlds' trucks may re-park (issue 24)
     strategies: tuple[str, ...] = ("element", "sequence", "volume")
     rules: tuple[str, ...] = ()
     workers: int = field(default_factory=lambda: os.cpu_count() or 1)
@@ -71,6 +72,8 @@ def check_config(config: CampaignConfig) -> None:
         raise RexError(f"--random: expected a number of worlds >= 1, found {config.random}")
     if config.out.exists() and not config.out.is_dir():
         raise RexError(f"--out {config.out}: expected a folder, found an existing file")
+    if config.random is None and config.movable_truck:
+        raise RexError("--movable-truck: expected with --random N, found --worlds")
     if config.random is None and (config.site_depth or config.target_depth):
         raise RexError("--site-depth/--target-depth: expected with --random N, found --worlds")
     if config.target_depth is not None:
@@ -89,7 +92,8 @@ def plan_campaign(config: CampaignConfig) -> tuple[Task, ...]:
         assert config.random is not None
         worlds = generate_worlds(config.out / "worlds", config.random, config.seed,
                                  config.obstructions, config.ground,
-                                 (config.site_depth, config.target_depth))
+                                 (config.site_depth, config.target_depth),
+                                 config.movable_truck)
     return build_plan(worlds, config.strategies, resolve_rulebooks(list(config.rules)),
                       config.seed)
 
@@ -103,6 +107,7 @@ def _manifest(config: CampaignConfig) -> dict[str, Any]:
         **({"ground": config.ground} if config.ground != "ideal" else {}),
         **({"site_depth": str(config.site_depth)} if config.site_depth else {}),
         **({"target_depth": str(config.target_depth)} if config.target_depth else {}),
+        **({"movable_truck": True} if config.movable_truck else {}),
         "strategies": list(config.strategies),
         "rules": [str(Path(r).resolve()) if Path(r).is_file() else r for r in config.rules],
         # every rulebook the runs used, as the rows name them: shipped by name, or a file and

@@ -89,3 +89,6 @@ def add_depth_ranges(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--target-depth", type=depth_range("--target-depth"), default=None,
                         metavar="MIN-MAX", help="draw each target's axis depth from this range, "
                         "e.g. 3.5ft-6.5ft; it must fit the site with 6 in of soil below")
+    parser.add_argument("--movable-truck", action="store_true",
+                        help="the truck may re-park off the site when the arm cannot reach "
+                        "(issue 24)")

@@ -104,6 +104,7 @@ def run(args: argparse.Namespace) -> int:
         out=args.out, worlds=args.worlds, random=args.random, seed=args.seed,
         obstructions=args.obstructions, ground=args.ground,
         site_depth=args.site_depth, target_depth=args.target_depth,
+        movable_truck=args.movable_truck,
         strategies=tuple(args.strategies),
         rules=tuple(args.rules), workers=args.workers, scheduler=args.scheduler,
         resume=args.resume, progress=_progress_mode(args), plots=args.plots,

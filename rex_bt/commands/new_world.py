@@ -42,7 +42,7 @@ def run(args: argparse.Namespace) -> int:
     from rex_bt.world.worldgen import generate_world_text  # numpy: only when a world is made
 
     text = generate_world_text(args.seed, args.obstructions, tuple(args.site_ft), args.ground,
-                               args.site_depth, args.target_depth)
+                               args.site_depth, args.target_depth, args.movable_truck)
     if args.out is None:
         print(text, end="")
         return 0

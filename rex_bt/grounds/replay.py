@@ -112,6 +112,20 @@ class ReplayGround:
         self._held = False
         self._arm_stopped_s = self._now_s
 
+    def move_base(self, x_m: float, y_m: float, yaw_rad: float) -> None:
+        """Re-park the truck where the recording did; the arm is stowed (no joints to tell).
+
+        Args:
+            x_m: the base's new x in the site frame [m].
+            y_m: its new y [m].
+            yaw_rad: its new heading [rad].
+
+        Raises:
+            ReplayError: the recording did not move the truck here.
+        """
+        self._expect("send", "truck")
+        self._arm, self._arm_stopped_s = ((), self._now_s), None
+
     @property
     def now_s(self) -> float:
         """The replay's clock [s]."""

@@ -98,6 +98,17 @@ class TranscriptRecorder:
         self._note(Exchange("halt", self.inner.now_s))
         self.inner.halt()
 
+    def move_base(self, x_m: float, y_m: float, yaw_rad: float) -> None:
+        """Re-park the truck at the ground, noted as a send of the truck.
+
+        Args:
+            x_m: the base's new x in the site frame [m].
+            y_m: its new y [m].
+            yaw_rad: its new heading [rad].
+        """
+        self._note(Exchange("send", self.inner.now_s, "truck"))
+        self.inner.move_base(x_m, y_m, yaw_rad)
+
     @property
     def now_s(self) -> float:
         """The ground's clock [s]."""

@@ -250,6 +250,17 @@ class ToolChangeEvent(Payload):
 
 
 @dataclass(frozen=True)
+class TruckMoveEvent(Payload):
+    """The truck re-parked (issue 24): its base from (x, y, yaw) to (x, y, yaw) [m, m, rad]."""
+
+    KIND: ClassVar[str] = "truck_move"
+    from_pose: tuple[float, float, float]
+    to_pose: tuple[float, float, float]
+    duration_s: float  # stowing plus the move [s]
+    reason: str
+
+
+@dataclass(frozen=True)
 class GuardEvent(Payload):
     """A safety guard changed state (ok, paused, halted, degraded, refused)."""
 
@@ -326,7 +337,7 @@ class ListenerFailedEvent(Payload):
 KINDS: dict[str, type[Payload]] = {cls.KIND: cls for cls in (
     StepEvent, TreeEvent, TreeShapeEvent, TreeStatusEvent, TickEvent, BlackboardEvent,
     TransitionEvent, WorldModelEvent, CommandEvent, ReportEvent, StrikeEvent, MotionEvent,
-    ToolChangeEvent,
+    ToolChangeEvent, TruckMoveEvent,
     GuardEvent, HaltEvent, SafeStateEvent, ResumeEvent, OutcomeEvent, ExceptionEvent,
     ListenerFailedEvent)}
 

@@ -84,7 +84,8 @@ def run_scenario(
     ours = project_errors()
     ctx, ground, ticks = _start(scenario, config, listeners)
     bus = ctx.bus
-    root = create_rex_tree(create_guards() if config.guards else ())
+    root = create_rex_tree(create_guards() if config.guards else (),
+                           movable=scenario.truck.movable)
     tree = py_trees.trees.BehaviourTree(root)
     tree.setup(context=ctx, operator=operator)
     tick = _ticker(tree)

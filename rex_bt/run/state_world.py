@@ -128,6 +128,11 @@ def scenario_document(scenario: Scenario) -> dict[str, Any]:
     doc["tools"] = _tools(scenario.tools)
     truck = scenario.truck
     doc["truck"] = {"x": _m(truck.x_m), "y": _m(truck.y_m), "yaw": _unit(truck.yaw_rad, "rad")}
+    if truck.movable:  # issue 24: where it may park, and a move's cost
+        doc["truck"].update(
+            movable=True, move_time=_unit(truck.move_time_s, "s"),
+            region=[{"x": [_m(r[0]), _m(r[1])], "y": [_m(r[2]), _m(r[3])]}
+                    for r in truck.park_regions])
     doc["objects"] = [_object(o) for o in scenario.objects]
     if scenario.faults:
         doc["faults"] = [_fault(f) for f in scenario.faults]

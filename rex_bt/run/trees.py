@@ -35,6 +35,7 @@ from rex_bt.behaviours.fallback import DeclareUnreachable, RetryWithAlternative
 from rex_bt.behaviours.oneshot import Preplan, Start, StopActivity
 from rex_bt.behaviours.operate import Operate
 from rex_bt.behaviours.plan import Plan
+from rex_bt.behaviours.repark import MoveTruck
 from rex_bt.knowledge.fallbacks import ALTERNATIVES, MAX_TRIES
 from rex_bt.vocabulary import ActivityName
 
@@ -77,11 +78,27 @@ def create_alternative(activity: ActivityName, kind: str) -> Behaviour:
     return Retry(f"{activity.capitalize()} {label}, up to {tries} times", branch, tries)
 
 
-def create_activity_tree(activity: ActivityName) -> Behaviour:
+def create_repark(activity: ActivityName) -> Behaviour:
+    """Re-park the truck where the failed plan works, work it, evaluate it (issue 24).
+
+    Args:
+        activity: the activity whose plan the move serves.
+
+    Returns:
+        The re-park subtree.
+    """
+    return SequenceNode(
+        f"{activity.capitalize()} from elsewhere", memory=True,
+        children=[MoveTruck(activity), Operate(activity), Evaluate(activity)],
+    )
+
+
+def create_activity_tree(activity: ActivityName, movable: bool = False) -> Behaviour:
     """Plan, operate, evaluate one activity; if it cannot, the alternatives, then why not.
 
     Args:
         activity: scan, primary or secondary.
+        movable: the truck may re-park (issue 24): the last alternative moves it.
 
     Returns:
         The activity's subtree.
@@ -95,6 +112,7 @@ def create_activity_tree(activity: ActivityName) -> Behaviour:
     alternatives = Selector(
         f"{activity.capitalize()} alternatives", memory=True,
         children=[*(create_alternative(activity, kind) for kind in ALTERNATIVES[activity]),
+                  *([create_repark(activity)] if movable else []),
                   DeclareUnreachable(activity)],
     )
     fallback = SequenceNode(
@@ -104,8 +122,11 @@ def create_activity_tree(activity: ActivityName) -> Behaviour:
     return Selector(activity.capitalize(), memory=False, children=[work, fallback])
 
 
-def create_mission_tree() -> Behaviour:
+def create_mission_tree(movable: bool = False) -> Behaviour:
     """The Monitor/Controller: the activities in the priority a reactive selector needs.
+
+    Args:
+        movable: the world's truck may re-park (each activity's last alternative moves it).
 
     Returns:
         The Monitor/Controller's reactive selector.
@@ -114,9 +135,9 @@ def create_mission_tree() -> Behaviour:
         "Monitor/Controller", memory=False,
         children=[
             SequenceNode("Stop", memory=True, children=[PathEnabled("stop"), StopActivity()]),
-            create_activity_tree("secondary"),
-            create_activity_tree("primary"),
-            create_activity_tree("scan"),
+            create_activity_tree("secondary", movable),
+            create_activity_tree("primary", movable),
+            create_activity_tree("scan", movable),
             SequenceNode("Preplan", memory=True, children=[PathEnabled("preplan"), Preplan()]),
             SequenceNode("Start", memory=True, children=[PathEnabled("start"), Start()]),
         ],
@@ -148,11 +169,12 @@ def blackboard_access(root: Behaviour) -> dict[str, tuple[tuple[str, ...], tuple
             for key in sorted({*writers, *readers})}
 
 
-def create_rex_tree(guards: Sequence[Behaviour] = ()) -> Behaviour:
+def create_rex_tree(guards: Sequence[Behaviour] = (), movable: bool = False) -> Behaviour:
     """The whole tree: the safety guards first, re-checked every tick, then the mission.
 
     Args:
         guards: the safety guards, in the order they are checked.
+        movable: the world's truck may re-park (issue 24).
 
     Returns:
         The root of the run's tree.
@@ -161,4 +183,5 @@ def create_rex_tree(guards: Sequence[Behaviour] = ()) -> Behaviour:
         "Safety guards", memory=False,
         children=list(guards) or [py_trees.behaviours.Success("No guards fitted")],
     )
-    return SequenceNode("REX", memory=False, children=[guard_node, create_mission_tree()])
+    return SequenceNode("REX", memory=False,
+                        children=[guard_node, create_mission_tree(movable)])

@@ -94,6 +94,8 @@ class SimulatedSite:
         # the arm's way through the last command and how far along it the joints are
         self._arm_passes: tuple[WorkPass, ...] = ()
         self._arm_elapsed_s = 0.0
+        t = scenario.truck
+        self.base_pose = (t.x_m, t.y_m, t.yaw_rad)  # where the truck is parked now [m, m, rad]
         self.first_strike: FirstStrike | None = None  # the truth of the run's first strike
         self._gas = GasModel()
         for fault in scenario.faults:
@@ -316,6 +318,13 @@ class SimulatedSite:
     def now_s(self) -> float:
         """Simulated time since the site was created [s]."""
         return self._now_s
+
+    def move_base(self, x_m: float, y_m: float, yaw_rad: float) -> None:
+        """Re-park the truck: the arm's base goes to (x, y, yaw); the arm is stowed there."""
+        if self._job is not None:
+            raise SimulationError("the truck cannot move while a command runs")
+        self.base_pose = (float(x_m), float(y_m), float(yaw_rad))
+        self._arm_passes, self._arm_elapsed_s = (), 0.0  # stowed: no trajectory under way
 
     @property
     def busy(self) -> bool:

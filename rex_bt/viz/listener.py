@@ -21,6 +21,7 @@ from rex_bt.record.event_kinds import (
     StepEvent,
     ToolChangeEvent,
     TreeEvent,
+    TruckMoveEvent,
     WorldModelEvent,
 )
 from rex_bt.record.events import Event
@@ -69,6 +70,7 @@ class SceneListener:
         self.truth: dict[str, Cuboid] = {}
         self.markers = Markers(sink)
         self.danger: DangerView | None = None
+        self.q_stow: Any = None  # the arm's stowed joints (set on attach)
 
     def attach(self, *, scenario: Scenario, ground: MonitoredGround, truth: TruthOracle | None,
                arm: RexArm) -> None:
@@ -95,8 +97,8 @@ class SceneListener:
         self.truth = dict(truth.true_object_bounds()) if truth is not None else {}
         self.scene.draw_truth(self.truth)
         self.tool = getattr(arm, "tool", None)
-        self.scene.draw_robot(RobotView(arm), getattr(arm, "q_stow", np.zeros(arm.model.nq)),
-                              self.tool)
+        self.q_stow = getattr(arm, "q_stow", np.zeros(arm.model.nq))
+        self.scene.draw_robot(RobotView(arm), self.q_stow, self.tool)
 
     def __call__(self, event: Event) -> None:
         """Take one event: advance the clock, then draw what it changed."""
@@ -114,6 +116,9 @@ class SceneListener:
             case ToolChangeEvent(to_tool=tool):
                 self.tool = tool
                 self.scene.mount(tool, t_s)
+            case TruckMoveEvent(to_pose=(x_m, y_m, yaw_rad)) if self.scene.robot is not None:
+                self.scene.robot.move_base(x_m, y_m, yaw_rad)  # the arm is stowed for a move
+                self.scene.robot_pose(self.q_stow, t_s, hold=True)
             case MotionEvent() as motion:
                 if motion.motion.tool != self.tool:
                     self.tool = motion.motion.tool

@@ -16,7 +16,7 @@ import numpy.typing as npt
 import pinocchio as pin
 
 from rex_bt.viz.palette import rgba_to_int
-from robot.model import TOOL_LINKS, URDF_PATH, RexArm
+from robot.model import TOOL_LINKS, URDF_PATH, RexArm, TruckPlacement
 
 Matrix = npt.NDArray[np.float64]
 _Y_TO_Z: Matrix = np.array(
@@ -82,6 +82,15 @@ class RobotView:
             self.nodes.append(RobotNode(f"{root}/{link}", link, shape[0],
                                         rgba_to_int(obj.meshColor), gid, shape[1]))
         self.tool_links = {tool: shank + cutter for tool, (shank, cutter) in TOOL_LINKS.items()}
+        placement = getattr(arm, "placement", None)
+        self._built_at = (np.eye(4) if placement is None
+                          else placement.transform_base_to_site().homogeneous)
+        self.shift: Matrix = np.eye(4)  # the base's move since the model was built (issue 24)
+
+    def move_base(self, x_m: float, y_m: float, yaw_rad: float) -> None:
+        """The truck re-parked: every node follows its base to (x, y, yaw) in the site frame."""
+        to = TruckPlacement(x_m, y_m, yaw_rad).transform_base_to_site().homogeneous
+        self.shift = to @ np.linalg.inv(self._built_at)
 
     def poses(self, q: npt.ArrayLike) -> dict[str, Matrix]:
         """Pose in the site frame of every node at configuration `q`."""
@@ -89,7 +98,8 @@ class RobotView:
         pin.updateGeometryPlacements(self.model, self.data, self.geometry_model,
                                      self.geometry_data)
         placements = self.geometry_data.oMg
-        return {n.path: placements[n.geometry_id].homogeneous @ n.correction for n in self.nodes}
+        return {n.path: self.shift @ placements[n.geometry_id].homogeneous @ n.correction
+                for n in self.nodes}
 
     def tool_visibility(self, tool: str | None) -> dict[str, bool]:
         """Which tool nodes show when `tool` is mounted (the others sit in the rack, unseen)."""

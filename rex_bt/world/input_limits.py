@@ -195,3 +195,42 @@ def check_truck(doc: Doc, site: Site, tools: Tools, truck: Truck) -> None:
                 "head can sweep the site's edge)", f"{found} (x = {format_length(truck.x_m, unit)}"
                 f", y = {format_length(truck.y_m, unit)})",
             )
+
+
+@cache
+def arm_reach_bound_m() -> float:
+    """A bound on how far [m] any tool point reaches horizontally from the arm's slew axis.
+
+    The joint offsets from the slew down to each tool's tip, plus every prismatic joint's
+    travel, summed along the chain (read from the URDF, not Pinocchio): a region of parking
+    places farther than this from the site serves no part of it. 0 without the URDF.
+    """
+    if not _URDF.is_file():
+        return 0.0
+    parent: dict[str, tuple[str, float]] = {}  # child link -> (parent link, the joint's length)
+    for joint in ET.parse(_URDF).getroot().findall("joint"):
+        p, c, origin = joint.find("parent"), joint.find("child"), joint.find("origin")
+        if p is None or c is None:
+            continue
+        xyz = [float(v) for v in (origin.get("xyz", "0 0 0") if origin is not None
+                                  else "0 0 0").split()]
+        length = math.hypot(xyz[0], xyz[1], xyz[2]) if joint.get("name") != "slew" else 0.0
+        limit = joint.find("limit")
+        if joint.get("type") == "prismatic" and limit is not None:
+            length += float(limit.get("upper", "0"))
+        parent[c.get("link", "")] = (p.get("link", ""), length)
+    best = 0.0
+    for link in parent:
+        total, at = 0.0, link
+        while at in parent and at != "base_link":
+            at, step = parent[at]
+            total += step
+        best = max(best, total)
+    return best
+
+
+def truck_clear_of_site(site: Site, tools: Tools, truck: Truck) -> bool:
+    """Tell whether the truck's body keeps half the scanner head off the site (`check_truck`)."""
+    need_m = max(tools.scanner.head_x_m, tools.scanner.head_y_m) / 2
+    return all(_gap_to_rect(_corners(truck, c, s), site.length_x_m, site.width_y_m)
+               >= need_m - 1e-9 for c, s in truck_boxes())

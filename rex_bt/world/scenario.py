@@ -50,6 +50,7 @@ from rex_bt.world.schema_check import (
     read_world_text,
     vector,
 )
+from rex_bt.world.truck_park import TRUCK_KEYS, parse_park
 from rex_bt.world.units import (
     IN_M,
     LENGTH_UNITS_M,
@@ -117,7 +118,8 @@ def load_scenario_text(text: str, source: str = "<text>") -> Scenario:
     check_soil_grid(doc, site, resolution)
     tools = parse_tools(top.section("tools", (), TOOLS_KEYS))
     check_elements(doc, site, tools)
-    truck = _truck(top.section("truck", (), ("x", "y", "yaw")), site)
+    truck_sec = top.section("truck", (), TRUCK_KEYS)
+    truck = parse_park(truck_sec, site, _truck(truck_sec, site))
     check_truck_near(doc, site, truck)
     check_truck(doc, site, tools, truck)
     objects = tuple(_object(doc, path, v) for path, v in top.items("objects", min_items=1))

@@ -101,6 +101,10 @@ class Truck:
     x_m: float
     y_m: float
     yaw_rad: float
+    movable: bool = False  # the crew may re-park it when the arm cannot reach (issue 24)
+    # where its base may park when movable: (x_lo, x_hi, y_lo, y_hi) rectangles [m]
+    park_regions: tuple[tuple[float, float, float, float], ...] = ()
+    move_time_s: float = 0.0  # what one move costs: stowed arm to working again [s]
 
 
 @dataclass(frozen=True)

@@ -95,6 +95,15 @@ def _rock(
     return geo, box, {}
 
 
+def movable_truck_line(lx_in: int, wy_in: int) -> str:
+    """A movable truck's line [in]: parked as the fixed one is, free to re-park off the site."""
+    near, far = 32, 72  # the base 32 in off the site keeps its body off the scanner's way
+    return ("truck: {movable: true, move_time: 10 min, region: ["
+            f"{{x: [-{far}, -{near}], y: [-24, {wy_in + 24}]}}, "
+            f"{{x: [0, {lx_in}], y: [-{far}, -{near}]}}, "
+            f"{{x: [0, {lx_in}], y: [{wy_in + near}, {wy_in + far}]}}]}}")
+
+
 def generate_world_text(
     seed: int,
     obstructions: int = 2,
@@ -102,12 +111,14 @@ def generate_world_text(
     ground: str = "ideal",
     site_depth: DepthRange | None = None,
     target_depth: DepthRange | None = None,
+    movable_truck: bool = False,
 ) -> str:
     """Return the YAML of a random valid world (one target, `obstructions` others), from `seed`.
 
     With `site_depth` the site's depth, and with `target_depth` the target's axis depth, are
     drawn from those ranges [in] (issue 24), from a stream of their own: without them the world
-    is the one the seed always made.
+    is the one the seed always made. With `movable_truck` the truck may re-park beside the
+    site (issue 24): behind its end, or along either side (`movable_truck_line`).
     """
     if ground not in GROUNDS:
         raise WorldgenError(f"ground must be one of {', '.join(GROUNDS)}, got {ground!r}")
@@ -149,6 +160,7 @@ def generate_world_text(
         f"name: random_{seed}",
         "units: in",
         f"site: {{length_x: {lx}, width_y: {wy}, depth: {dz}}}",
+        *([movable_truck_line(lx, wy)] if movable_truck else []),
         "objects:",
         "  - name: target",
         "    role: target",

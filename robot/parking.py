@@ -1,0 +1,80 @@
+"""Where else the truck could park: places in a region, ranked by the reach map (issue 24).
+
+The places lie on a grid over each rectangle of the region, each facing the work; the reach map
+(`robot.reach.reach_share`) says what share of the work the tool reaches from each. Kinematic
+reach only: whether the arm's links then keep the soil rule is the motion planner's to say.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from robot.clearance import Box
+from robot.model import RexArm, TruckPlacement
+from robot.reach import reach_share
+
+PARK_STEP_M = 0.3  # spacing of the places tried over a region [m]
+MIN_MOVE_M = 0.1  # a place nearer than this to where the truck is now is no move [m]
+Rect = tuple[float, float, float, float]  # x_lo, x_hi, y_lo, y_hi in the site frame [m]
+
+
+@dataclass(frozen=True)
+class ParkingPlace:
+    """A place the truck could park, and how well its arm reaches the work from there."""
+
+    placement: TruckPlacement
+    share: float  # the share of the work's cells the tool reaches from here
+    outreach_m: float  # horizontal distance from the slew axis to the work's centre [m]
+    drive_m: float  # how far the base moves to get here [m]
+
+
+def _axis(lo: float, hi: float, step_m: float) -> np.ndarray:
+    n = max(1, math.ceil((hi - lo) / step_m - 1e-9))
+    return np.linspace(lo, hi, n + 1) if hi > lo else np.array([lo])
+
+
+def places_in(regions: Sequence[Rect], now: TruckPlacement, work_xy_m: tuple[float, float],
+              step_m: float = PARK_STEP_M) -> list[TruckPlacement]:
+    """Grid places over `regions`, each yawed to face the work (whole degrees); not `now`."""
+    out = []
+    for x_lo, x_hi, y_lo, y_hi in regions:
+        for x in _axis(x_lo, x_hi, step_m):
+            for y in _axis(y_lo, y_hi, step_m):
+                if math.hypot(x - now.x_m, y - now.y_m) < MIN_MOVE_M:
+                    continue
+                yaw = math.atan2(work_xy_m[1] - y, work_xy_m[0] - x)
+                out.append(TruckPlacement(round(float(x), 4), round(float(y), 4),
+                                          math.radians(round(math.degrees(yaw)))))
+    return out
+
+
+def rank_places(arm_at: Callable[[TruckPlacement], RexArm], places: Sequence[TruckPlacement],
+                now: TruckPlacement, work: Sequence[Box], tool: str, heading: str,
+                resolution_m: float = 0.1) -> list[ParkingPlace]:
+    """The places from which the tool reaches all of `work`, nearest the work first.
+
+    Nearer the work the arm reaches it more steeply, with less of itself out over the hole;
+    ties go to the shorter drive.
+    """
+    lo = np.min([b.lo for b in work], axis=0)
+    hi = np.max([b.hi for b in work], axis=0)
+    centre = (lo + hi) / 2
+    ranked = []
+    for place in places:
+        arm = arm_at(place)
+        cells = reached = 0.0
+        for box in work:
+            share = reach_share(arm, box, tool, heading, resolution_m)
+            cells += share.cells
+            reached += share.share * share.cells
+        if cells == 0 or reached < cells:
+            continue
+        ranked.append(ParkingPlace(
+            place, reached / cells, math.hypot(centre[0] - place.x_m, centre[1] - place.y_m),
+            math.hypot(place.x_m - now.x_m, place.y_m - now.y_m)))
+    return sorted(ranked, key=lambda p: (round(p.outreach_m, 6), round(p.drive_m, 6),
+                                         p.placement.x_m, p.placement.y_m))
