@@ -20,7 +20,7 @@ from rex_bt.run.build import simulated_ground
 from rex_bt.run.config import RunConfig
 from rex_bt.run.runner import run_scenario
 from rex_bt.safety.faults import with_faults
-from rex_bt.world.scenario import load_scenario
+from rex_bt.world.scenario import load_scenario, load_scenario_text
 from rex_bt.world.scenario_types import Scenario
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -112,3 +112,19 @@ def test_a_viewer_on_a_ground_with_no_truth_draws_no_ghost() -> None:
     nodes = set(recorder.scene.nodes)
     assert "site/outline" in nodes and any(p.startswith("world_model/") for p in nodes)
     assert not [p for p in nodes if p.startswith("truth/objects/")]
+
+
+def test_a_replay_moves_the_truck_where_the_recording_did() -> None:
+    """A movable truck 9 m off: the move is a message, recorded and played back alike."""
+    paper = (ROOT / "worlds" / "paper_example.yaml").read_text()
+    scenario = load_scenario_text(paper.replace(
+        "truck: {x: -0.9 m, y: 2.5, yaw: 0 deg}",
+        "truck: {x: -9 m, y: 2.5, yaw: 0 deg, movable: true, "
+        "region: {x: [-1.5 m, -0.8 m], y: [1.5, 3.5]}}", 1), "far_movable.yaml")
+    config = RunConfig(seed=3)
+    recorded, transcript = _record(scenario, config)
+    assert [e.what for e in transcript.exchanges if e.kind == "send"].count("truck") == 1
+    replayed = _replay(scenario, config, transcript)
+    assert recorded.outcome == "exposed" and format_listing(replayed) == format_listing(recorded)
+    assert (replayed.stats.passed, replayed.stats.sim_time_s) == (
+        recorded.stats.passed, recorded.stats.sim_time_s)

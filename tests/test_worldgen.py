@@ -74,3 +74,13 @@ def test_cli_impossible_request_is_one_line(capsys: pytest.CaptureFixture[str]) 
     assert main(["new-world", "--seed", "1", "--obstructions", "40"]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and err.startswith("rex: cannot fit 40 obstructions")
+
+
+def test_a_movable_truck_world_differs_only_by_its_truck_line() -> None:
+    """`movable_truck` adds one `truck:` line (three regions off the site); the rest is the same."""
+    fixed = generate_world_text(59)
+    movable = generate_world_text(59, movable_truck=True)
+    added = [line for line in movable.splitlines() if line not in fixed.splitlines()]
+    assert len(added) == 1 and added[0].startswith("truck: {movable: true, move_time: 10 min")
+    truck = load_scenario_text(movable, "m.yaml").truck
+    assert truck.movable and len(truck.park_regions) == 3 and truck.move_time_s == 600.0
