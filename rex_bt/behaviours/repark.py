@@ -103,7 +103,7 @@ class MoveTruck(RexBehaviour):
             return "no place in the truck's region serves the work"
         place, decision, pieces, drive_m = found
         work = ACTIVITIES[self.activity]
-        reason = repark_reason(label_of(work.tool(ctx)), decision.region, origin.failure,
+        reason = repark_reason(label_of(work.tool(ctx)), origin.failure,
                                (place.x_m, place.y_m), math.degrees(place.yaw_rad), drive_m,
                                truck.move_time_s)
         self._move(ctx, place, reason)

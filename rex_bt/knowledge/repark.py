@@ -57,7 +57,7 @@ def repark_plans(attempts: Sequence[Attempt], activity: ActivityName) -> list[De
     return out
 
 
-def repark_reason(tool_label: str, region: str, failure: str, to_xy_m: tuple[float, float],
+def repark_reason(tool_label: str, failure: str, to_xy_m: tuple[float, float],
                   yaw_deg: float, drive_m: float, move_s: float) -> str:
     """The listing's sentence for one move: why, and where to."""
     why = failure.split(": ", 1)[0]
