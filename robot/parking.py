@@ -52,13 +52,26 @@ def places_in(regions: Sequence[Rect], now: TruckPlacement, work_xy_m: tuple[flo
     return out
 
 
+def misalignment_deg(place: TruckPlacement, lo: np.ndarray, hi: np.ndarray) -> float:
+    """The angle [deg, 0..90] between the arm's bearing to the work and the work's long side.
+
+    A hole is worked best along its length: the arm's links then come down the opening's long
+    way, not across its narrow one.
+    """
+    centre = (lo + hi) / 2
+    bearing = math.atan2(centre[1] - place.y_m, centre[0] - place.x_m)
+    long_axis = 0.0 if hi[0] - lo[0] >= hi[1] - lo[1] else math.pi / 2
+    off = abs(math.degrees(bearing - long_axis)) % 180.0
+    return min(off, 180.0 - off)
+
+
 def rank_places(arm_at: Callable[[TruckPlacement], RexArm], places: Sequence[TruckPlacement],
                 now: TruckPlacement, work: Sequence[Box], tool: str, heading: str,
                 resolution_m: float = 0.1) -> list[ParkingPlace]:
-    """The places from which the tool reaches all of `work`, nearest the work first.
+    """The places from which the tool reaches all of `work`, best first.
 
-    Nearer the work the arm reaches it more steeply, with less of itself out over the hole;
-    ties go to the shorter drive.
+    Best: along the work's long side (in 15 deg steps), then nearest the work (the arm reaches
+    it more steeply, less of itself out over the hole), then the shorter drive.
     """
     lo = np.min([b.lo for b in work], axis=0)
     hi = np.max([b.hi for b in work], axis=0)
@@ -76,5 +89,6 @@ def rank_places(arm_at: Callable[[TruckPlacement], RexArm], places: Sequence[Tru
         ranked.append(ParkingPlace(
             place, reached / cells, math.hypot(centre[0] - place.x_m, centre[1] - place.y_m),
             math.hypot(place.x_m - now.x_m, place.y_m - now.y_m)))
-    return sorted(ranked, key=lambda p: (round(p.outreach_m, 6), round(p.drive_m, 6),
-                                         p.placement.x_m, p.placement.y_m))
+    return sorted(ranked, key=lambda p: (
+        int(misalignment_deg(p.placement, lo, hi) // 15.0), round(p.outreach_m, 6),
+        round(p.drive_m, 6), p.placement.x_m, p.placement.y_m))

@@ -44,3 +44,11 @@ def test_the_reason_says_why_where_to_and_what_it_costs() -> None:
                     "reach map and a plan show the air knife works it from x -4 ft, y 3 ft "
                     "facing 45 deg (1.5 m away): stow the arm, move the truck (10 min), "
                     "re-register the site from there and go on")
+
+
+def test_an_episode_begun_by_a_verdict_moves_for_its_first_plan_with_a_domain() -> None:
+    """A length no rule can clear (no plan), then a trench that failed: the trench is worked."""
+    verdict = Attempt("secondary", "secondary_eval::uncleared", "no rule can clear the target")
+    trench = Attempt("secondary", LEVEL.rule, "secondary cannot work the trench (clearance)",
+                     LEVEL, UNDONE)
+    assert repark_origin([verdict, trench], "secondary") is trench

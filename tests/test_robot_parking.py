@@ -29,3 +29,12 @@ def test_only_places_within_reach_are_ranked_the_nearest_the_work_first() -> Non
     assert [r.placement for r in ranked] == places[:0:-1]
     assert ranked[0].share == 1.0 and math.isclose(ranked[0].outreach_m, math.hypot(1.1, 0.0))
     assert math.isclose(ranked[0].drive_m, 8.1)
+
+
+def test_a_long_hole_is_worked_from_its_end_before_its_side() -> None:
+    """A trench along x: a place off its end ranks before a nearer one beside it."""
+    trench = [Box((0.0, 0.9, -0.6), (1.5, 1.1, 0.0), "trench")]
+    end, side = TruckPlacement(-0.9, 1.0, 0.0), TruckPlacement(0.75, 2.3, -math.pi / 2)
+    ranked = rank_places(RexArm.load, [side, end], NOW, trench, "secondary", "down")
+    assert [r.placement for r in ranked] == [end, side]
+    assert ranked[1].outreach_m < ranked[0].outreach_m

@@ -20,6 +20,7 @@ from py_trees.common import Access, Status
 
 from rex_bt.behaviours.activities import ACTIVITIES
 from rex_bt.behaviours.base import RexBehaviour
+from rex_bt.behaviours.benching import Benches
 from rex_bt.behaviours.context import RunContext
 from rex_bt.knowledge.decisions import Decision
 from rex_bt.knowledge.fallbacks import Attempt
@@ -155,20 +156,35 @@ class MoveTruck(RexBehaviour):
         heading = origin.decision.heading if origin.decision is not None else "down"
         ranked = rank_places(RexArm.load, places, now, boxes, tool, heading)
         cut = [(d, work.pieces(ctx, d)) for d in plans]
+        benched: tuple[TruckPlacement, Decision, list[Piece], float] | None = None
         for place in ranked[:MAX_PLACES_PLANNED]:
             for decision, pieces in cut:
-                if pieces and self._works_from(ctx, place.placement, decision, pieces):
+                tier = self._works_from(ctx, place.placement, decision, pieces) if pieces else 2
+                if tier == 0:
                     return place.placement, decision, pieces, place.drive_m
-        return None
+                if tier == 1 and benched is None:
+                    benched = place.placement, decision, pieces, place.drive_m
+        return benched
 
     def _works_from(self, ctx: RunContext, place: TruckPlacement, decision: Decision,
-                    pieces: list[Piece]) -> bool:
-        """Whether every command of `decision` plans from `place` (the arm there, stowed)."""
+                    pieces: list[Piece]) -> int:
+        """How `decision` plans from `place`, the arm there stowed: 0 whole, 1 once benched, 2 not.
+
+        Benched: every command that does not plan fails only where a link grazes the hole, and
+        the rulebook's benching has a bench for each graze (the operate leaf will cut them).
+        """
         work = ACTIVITIES[self.activity]
         tool = work.tool(ctx)
+        tier = 0
         with _arm_at(ctx, place):
-            return not any(isinstance(work.prepare(ctx, tool, p, decision), Unworkable)
-                           for p in pieces)
+            for piece in pieces:
+                prepared = work.prepare(ctx, tool, piece, decision)
+                if not isinstance(prepared, Unworkable):
+                    continue
+                if not Benches.would_make_room(ctx, decision, piece, prepared, tool):
+                    return 2
+                tier = 1
+        return tier
 
 
 @contextmanager

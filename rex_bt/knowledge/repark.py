@@ -21,15 +21,16 @@ MAX_MOVES = 3  # moves in one run: a site that needs more wants another plan, no
 
 
 def repark_origin(attempts: Sequence[Attempt], activity: ActivityName) -> Attempt | None:
-    """The episode's first plan, when it had a domain of `activity` and would end unreachable."""
+    """The episode's first plan of `activity` with a domain, when the run would end unreachable.
+
+    The episode may begin with an evaluation's verdict (no plan, e.g. a length no rule can
+    clear); its first alternative with a domain is then the plan to work from elsewhere.
+    """
     chain = episode(attempts)
-    if not chain:
+    if not chain or chain[0].outcome != "unreachable":
         return None
-    first = chain[0]
-    if (first.activity != activity or first.outcome != "unreachable" or first.decision is None
-            or first.decision.domain is None):
-        return None
-    return first
+    return next((a for a in chain if a.activity == activity and a.decision is not None
+                 and a.decision.domain is not None), None)
 
 
 def repark_plans(attempts: Sequence[Attempt], activity: ActivityName) -> list[Decision]:
