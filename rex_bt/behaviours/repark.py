@@ -2,7 +2,8 @@
 
 The last alternative before `unreachable`, in the trees of a world whose truck is movable. The
 reach map ranks places in the truck's region (`robot.parking`); the first place from which a
-plan of the episode works (every command of it planned from there) is where the truck goes.
+plan of the episode works (every command of it plans from there, or fails only where a link
+grazes the hole and the rulebook's benching has a bench for it) is where the truck goes.
 The ground is told (`Ground.move_base`), the machine's arm model follows its base, the spec's
 truck is the new place, and the plan is left for the operate leaf, as an alternative's is.
 """
@@ -156,15 +157,11 @@ class MoveTruck(RexBehaviour):
         heading = origin.decision.heading if origin.decision is not None else "down"
         ranked = rank_places(RexArm.load, places, now, boxes, tool, heading)
         cut = [(d, work.pieces(ctx, d)) for d in plans]
-        benched: tuple[TruckPlacement, Decision, list[Piece], float] | None = None
         for place in ranked[:MAX_PLACES_PLANNED]:
-            for decision, pieces in cut:
-                tier = self._works_from(ctx, place.placement, decision, pieces) if pieces else 2
-                if tier == 0:
+            for decision, pieces in cut:  # the plan the rules made first, then the others
+                if pieces and self._works_from(ctx, place.placement, decision, pieces) < 2:
                     return place.placement, decision, pieces, place.drive_m
-                if tier == 1 and benched is None:
-                    benched = place.placement, decision, pieces, place.drive_m
-        return benched
+        return None
 
     def _works_from(self, ctx: RunContext, place: TruckPlacement, decision: Decision,
                     pieces: list[Piece]) -> int:
