@@ -78,3 +78,20 @@ def test_time_map_is_increasing_and_shrinks_waits() -> None:
     assert all(b > a for a, b in zip(tm.anim_s, tm.anim_s[1:], strict=False))
     assert tm(1240.0) - tm(40.0) <= 1.5
     assert tm(40.0) - tm(10.0) == pytest.approx(10.0)
+
+
+def test_a_truck_move_event_carries_the_drawn_truck_to_its_new_place(paper) -> None:  # type: ignore[no-untyped-def]
+    """After `truck_move` the robot's nodes are posed about the new base, the arm stowed."""
+    ground = SimulatedSite(paper, 0)
+    recorder = Recorder()
+    arm = Machine(paper.spec).arm
+    recorder.attach(scenario=paper, ground=ground, truth=ground, arm=arm)
+    robot = recorder.scene.robot
+    assert robot is not None
+    base = next(n.path for n in robot.nodes if n.link == "base_link")
+    before = robot.poses(arm.q_stow)[base][:3, 3].copy()
+    recorder(Event.of(50.0, 9, "truck_move", {"from_pose": [-0.9, 0.762, 0.0],
+                                             "to_pose": [-0.9, 2.762, 0.0], "duration_s": 600.0,
+                                             "reason": "r"}))
+    after = robot.poses(arm.q_stow)[base][:3, 3]
+    assert np.allclose(after - before, (0.0, 2.0, 0.0))
