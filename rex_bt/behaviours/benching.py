@@ -72,16 +72,6 @@ class Benches:
             pieces.append(cut)
         return pieces
 
-    @classmethod
-    def would_make_room(cls, ctx: RunContext, decision: Decision, piece: Piece,
-                        failed: Unworkable, mounted: ToolName) -> bool:
-        """Whether every graze of `failed` would get a bench (a look ahead: nothing is kept)."""
-        if not ctx.knowledge.rules.openings.widen or not failed.grazes or decision.domain is None:
-            return False
-        opening = _hull([decision.domain, piece.volume])
-        return all(not isinstance(cls._bench(ctx, g, opening, mounted), str)
-                   for g in failed.grazes)
-
     @staticmethod
     def _bench(ctx: RunContext, graze: Graze, opening: Cuboid, mounted: ToolName) -> Bench | str:
         """One bench, cut by the air knife where the auger would enter a tolerance zone."""

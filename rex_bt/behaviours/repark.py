@@ -2,8 +2,7 @@
 
 The last alternative before `unreachable`, in the trees of a world whose truck is movable. The
 reach map ranks places in the truck's region (`robot.parking`); the first place from which a
-plan of the episode works (every command of it plans from there, or fails only where a link
-grazes the hole and the rulebook's benching has a bench for it) is where the truck goes.
+plan of the episode works (every command of it plans from there) is where the truck goes.
 The ground is told (`Ground.move_base`), the machine's arm model follows its base, the spec's
 truck is the new place, and the plan is left for the operate leaf, as an alternative's is.
 """
@@ -21,7 +20,6 @@ from py_trees.common import Access, Status
 
 from rex_bt.behaviours.activities import ACTIVITIES
 from rex_bt.behaviours.base import RexBehaviour
-from rex_bt.behaviours.benching import Benches
 from rex_bt.behaviours.context import RunContext
 from rex_bt.knowledge.decisions import Decision
 from rex_bt.knowledge.fallbacks import Attempt
@@ -43,7 +41,8 @@ from robot.model import RexArm, TruckPlacement
 from robot.parking import places_in, rank_places
 from robot.tools.registry import label_of
 
-MAX_PLACES_PLANNED = 6  # places tried by planning, best of the reach map first
+MAX_PLACES_PLANNED = 4  # places tried by planning, best of the reach map first (each costs
+# a plan of every command of each of the episode's plans: tens of seconds on deep worlds)
 
 
 class MoveTruck(RexBehaviour):
@@ -159,29 +158,22 @@ class MoveTruck(RexBehaviour):
         cut = [(d, work.pieces(ctx, d)) for d in plans]
         for place in ranked[:MAX_PLACES_PLANNED]:
             for decision, pieces in cut:  # the plan the rules made first, then the others
-                if pieces and self._works_from(ctx, place.placement, decision, pieces) < 2:
+                if pieces and self._works_from(ctx, place.placement, decision, pieces):
                     return place.placement, decision, pieces, place.drive_m
         return None
 
     def _works_from(self, ctx: RunContext, place: TruckPlacement, decision: Decision,
-                    pieces: list[Piece]) -> int:
-        """How `decision` plans from `place`, the arm there stowed: 0 whole, 1 once benched, 2 not.
+                    pieces: list[Piece]) -> bool:
+        """Whether every command of `decision` plans from `place` (the arm there, stowed).
 
-        Benched: every command that does not plan fails only where a link grazes the hole, and
-        the rulebook's benching has a bench for each graze (the operate leaf will cut them).
+        Whole plans only: a place where a link still grazes the hole is not taken on the hope
+        that benches make room (on seed 41's deep worlds 59 and 118 they did not, after a move).
         """
         work = ACTIVITIES[self.activity]
         tool = work.tool(ctx)
-        tier = 0
         with _arm_at(ctx, place):
-            for piece in pieces:
-                prepared = work.prepare(ctx, tool, piece, decision)
-                if not isinstance(prepared, Unworkable):
-                    continue
-                if not Benches.would_make_room(ctx, decision, piece, prepared, tool):
-                    return 2
-                tier = 1
-        return tier
+            return not any(isinstance(work.prepare(ctx, tool, p, decision), Unworkable)
+                           for p in pieces)
 
 
 @contextmanager
