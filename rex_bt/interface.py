@@ -193,6 +193,15 @@ class Ground(Protocol):
     def halt(self) -> None:
         """Stop the command under way where it is; its report says `halted`."""
 
+    def move(self, motion: TimedMotion) -> None:
+        """Drive the arm along a free motion from now, no tool working (a stow, a return).
+
+        Between commands only; its time passes in `advance`, as a command's does.
+
+        Args:
+            motion: the timed joint trajectory, from where the last motion left the arm.
+        """
+
     @property
     def now_s(self) -> float:
         """The site's clock: simulated or wall time since the run began [s]."""
@@ -271,6 +280,14 @@ class CountingLink:
         """A halt is a command too."""
         self.sent += 1
         self._ground.halt()
+
+    def move(self, motion: TimedMotion) -> None:
+        """Move the arm between commands; not counted, as the paper counts commands and replies.
+
+        Args:
+            motion: the free motion, passed on to the ground.
+        """
+        self._ground.move(motion)
 
     def sensors(self) -> SiteSensors:
         """Read the monitoring sensors; status monitoring, not counted in `passed`.

@@ -11,7 +11,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from rex_bt.interface import TimedMotion, WorkPass
+from rex_bt.interface import JointState, TimedMotion, WorkPass
 
 
 def sample(motion: TimedMotion, t_s: float) -> np.ndarray:
@@ -66,3 +66,17 @@ def pose_along(passes: Sequence[WorkPass], elapsed_s: float) -> np.ndarray | Non
         start += work_pass.duration_s
     last = passes[-1].motion if passes else None
     return np.array(last.q[-1], dtype=float) if last is not None else None
+
+
+def state_along(motion: TimedMotion, began_s: float, now_s: float) -> JointState:
+    """The joint state at `now_s` of an arm driven along `motion` since `began_s`.
+
+    Args:
+        motion: the free move or command motion being followed.
+        began_s: the ground's time the motion started [s].
+        now_s: the ground's time now [s].
+
+    Returns:
+        The `JointState` at `now_s` (held at the motion's end once it is over).
+    """
+    return JointState(now_s, tuple(float(v) for v in sample(motion, now_s - began_s)))

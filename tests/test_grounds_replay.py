@@ -112,3 +112,24 @@ def test_a_viewer_on_a_ground_with_no_truth_draws_no_ghost() -> None:
     nodes = set(recorder.scene.nodes)
     assert "site/outline" in nodes and any(p.startswith("world_model/") for p in nodes)
     assert not [p for p in nodes if p.startswith("truth/objects/")]
+
+
+def test_the_ground_is_told_of_every_free_move() -> None:
+    """Stows and returns reach the ground as moves: a halted run's transcript has them."""
+    scenario = with_faults(load_scenario(ROOT / "worlds" / "paper_example.yaml"),
+                           ("person@300s-400s", "primary_fault@900s"))
+    result, transcript = _record(scenario, RunConfig(strategy="element", rules="paper1985"))
+    moves = [e for e in transcript.exchanges if e.kind == "move"]
+    # at least: the stow for each tool change and the stow at the end
+    assert len(moves) >= result.stats.tool_changes + 1
+    assert transcript.exchanges[-1].kind == "move"  # the last stow, after the last report
+
+
+def test_a_replay_refuses_a_move_the_recording_did_not_make() -> None:
+    """A free move where the recording sent a command is stopped with a clear error."""
+    from rex_bt.interface import TimedMotion
+
+    scenario = load_scenario(ROOT / "worlds" / "paper_example.yaml")
+    _, transcript = _record(scenario, RunConfig(strategy="volume", rules="paper1985"))
+    with pytest.raises(ReplayError, match="asked move primary; the recording has send"):
+        ReplayGround(transcript).move(TimedMotion("primary", 1.0, (0.0,), ((0.0,),)))

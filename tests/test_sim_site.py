@@ -5,7 +5,14 @@ from __future__ import annotations
 import pytest
 from sim_fixtures import FT, IN, paper_example
 
-from rex_bt.interface import ScanCommand, ScanReport, WorkCommand, WorkPass, WorkReport
+from rex_bt.interface import (
+    ScanCommand,
+    ScanReport,
+    TimedMotion,
+    WorkCommand,
+    WorkPass,
+    WorkReport,
+)
 from rex_bt.sim import SimulatedSite, SimulationError
 from rex_bt.world.geometry import Cuboid
 
@@ -225,3 +232,24 @@ def test_scanner_cannot_dig() -> None:
         match=r"work needs an excavating tool on the truck \(primary, secondary\), got 'scanner'",
     ):
         site.send(work("scanner", box))
+
+
+def test_the_joints_follow_a_free_move_between_commands() -> None:
+    """A free move (a stow) drives the joints: halfway in time they are between its ends."""
+    site = SimulatedSite(paper_example(), 0)
+    start, end = (0.0, 0.0, 0.0), (1.0, -0.5, 0.2)
+    site.move(TimedMotion("primary", 2.0, (0.0, 2.0), (start, end)))
+    site.advance(1.0)
+    state = site.joint_state()
+    assert state is not None and state.q == pytest.approx((0.5, -0.25, 0.1))
+    site.advance(5.0)
+    state = site.joint_state()
+    assert state is not None and state.q == pytest.approx(end)  # held at its end
+
+
+def test_no_free_move_while_a_command_runs() -> None:
+    """The arm moves freely only between commands: a move during work is a clear error."""
+    site = SimulatedSite(paper_example(), 0)
+    site.send(work("primary", Cuboid((0.0, 0.0, -6 * IN), (6 * IN, 6 * IN, 0.0))))
+    with pytest.raises(SimulationError, match="cannot move freely: a WorkCommand"):
+        site.move(TimedMotion("primary", 1.0, (0.0,), ((0.0,),)))

@@ -189,6 +189,14 @@ class RunContext:
             None if swept is None else box(swept),
         ))
 
+    def move_arm(self, motion: TimedMotion) -> None:
+        """A free move between commands: the ground drives the arm along it; a `motion` event.
+
+        The caller lets its time pass (`spend`, or a tool change's job).
+        """
+        self.link.move(motion)
+        self.publish_motion(motion)
+
     def publish_changes(self, changes: list[ModelChange]) -> None:
         """World-model changes as events; a map the scan contradicted is a line of the listing."""
         for ch in changes:

@@ -71,7 +71,7 @@ class StopActivity(RexBehaviour):
         ctx = self.ctx
         motion = ctx.machine.stow()
         if motion is not None:
-            ctx.publish_motion(motion)
+            ctx.move_arm(motion)
             ctx.spend(motion.duration_s)
         self.board.decision = None
         ctx.add_step("stop", "site", ctx.reason, "stop::" + (ctx.outcome or "stop"))

@@ -225,7 +225,7 @@ class Operate(ActivityLeaf):
         before = ctx.machine.tool
         change_s, stowing = ctx.machine.mount(tool)
         if stowing is not None:
-            ctx.publish_motion(stowing)
+            ctx.move_arm(stowing)
         if change_s > 0:
             ctx.bus.publish(ToolChangeEvent(before, tool, round(change_s, 3)))
             self._job = _Job("tool_change", change_s)

@@ -11,8 +11,8 @@ from __future__ import annotations
 
 from rex_bt.errors import RexError
 from rex_bt.grounds.transcript import Exchange, Transcript, command_tool
-from rex_bt.interface import Command, JointState, Report, SiteSensors, WorkPass
-from rex_bt.trajectory import pose_along
+from rex_bt.interface import Command, JointState, Report, SiteSensors, TimedMotion, WorkPass
+from rex_bt.trajectory import pose_along, state_along
 
 
 class ReplayError(RexError):
@@ -31,6 +31,7 @@ class ReplayGround:
         self._sensors = SiteSensors(0.0, False)
         self._arm: tuple[tuple[WorkPass, ...], float] = ((), 0.0)  # passes, when they began
         self._arm_stopped_s: float | None = None  # a halt stops the joints where they are
+        self._free: tuple[TimedMotion, float] | None = None  # a free move, when it began
 
     def _play_readings(self) -> None:
         """Take up every sensors reading recorded at or before now, in order."""
@@ -63,7 +64,7 @@ class ReplayGround:
             ReplayError: the recording sent another tool's command next.
         """
         self._expect("send", command_tool(command))
-        self._arm, self._arm_stopped_s = (command.passes, self._now_s), None
+        self._arm, self._arm_stopped_s, self._free = (command.passes, self._now_s), None, None
         self._due, self._held = None, False
         ex = self.transcript.exchanges
         for i in range(self._next, len(ex)):  # its report, past readings and a halt before it
@@ -112,6 +113,18 @@ class ReplayGround:
         self._held = False
         self._arm_stopped_s = self._now_s
 
+    def move(self, motion: TimedMotion) -> None:
+        """Take the free move the recording made next; the joints follow it.
+
+        Args:
+            motion: the move; its tool must be the recording's next move's.
+
+        Raises:
+            ReplayError: the recording did something else next.
+        """
+        self._expect("move", motion.tool)
+        self._free = (motion, self._now_s)
+
     @property
     def now_s(self) -> float:
         """The replay's clock [s]."""
@@ -130,11 +143,13 @@ class ReplayGround:
         return self._sensors.gas_ppm
 
     def joint_state(self) -> JointState | None:
-        """The joints along the last command's trajectory, as a driven arm would follow it.
+        """The joints along the last command's or free move's trajectory, as a driven arm would.
 
         Returns:
             The joints along the trajectory, or None before any command.
         """
+        if self._free is not None:
+            return state_along(*self._free, self._now_s)
         passes, started_s = self._arm
         until_s = self._now_s if self._arm_stopped_s is None else self._arm_stopped_s
         q = pose_along(passes, until_s - started_s) if passes else None

@@ -17,9 +17,10 @@ from rex_bt.interface import (
     Report,
     ScanCommand,
     SiteSensors,
+    TimedMotion,
 )
 
-ExchangeKind = Literal["send", "report", "halt", "sensors"]
+ExchangeKind = Literal["send", "report", "halt", "move", "sensors"]
 
 
 @dataclass(frozen=True)
@@ -28,7 +29,7 @@ class Exchange:
 
     kind: ExchangeKind
     t_s: float
-    what: str = ""  # a command's tool ("scanner" for a scan)
+    what: str = ""  # a command's tool ("scanner" for a scan), a free move's mounted tool
     report: Report | None = None
     sensors: SiteSensors | None = None
 
@@ -97,6 +98,15 @@ class TranscriptRecorder:
         """Halt the ground's command, noted."""
         self._note(Exchange("halt", self.inner.now_s))
         self.inner.halt()
+
+    def move(self, motion: TimedMotion) -> None:
+        """Move the arm between commands, noted with its tool.
+
+        Args:
+            motion: the free motion, passed on.
+        """
+        self._note(Exchange("move", self.inner.now_s, motion.tool))
+        self.inner.move(motion)
 
     @property
     def now_s(self) -> float:

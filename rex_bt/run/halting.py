@@ -36,8 +36,8 @@ def safe_state(ctx: GuardedRun) -> None:
 
 
 def _spend(ctx: GuardedRun, motion: TimedMotion) -> None:
-    """A motion only the halt needs: published, timed on both clocks, counted as overhead."""
-    ctx.publish_motion(motion)
+    """A motion only the halt needs: driven, timed on both clocks, counted as overhead."""
+    ctx.move_arm(motion)
     ctx.spend(motion.duration_s)
     ctx.add_halt_overhead(motion.duration_s)
 

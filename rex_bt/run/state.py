@@ -32,9 +32,9 @@ from rex_bt.run.state_values import check_saved
 from rex_bt.sim.site import SimulatedSite
 
 STATE_FORMAT = "rex-state"
-STATE_VERSION = 5  # 2: typed event payloads; 3: a re-sent rest keeps its passes and motions;
+STATE_VERSION = 6  # 2: typed event payloads; 3: a re-sent rest keeps its passes and motions;
 # 4: one type per event field; 5: the run's record in rex_bt.record, the ground's own monitoring
-# sensors, commands with their trajectories (issue 23)
+# sensors, commands with their trajectories (issue 23); 6: the ground drives free moves too
 MAX_STATE_BYTES = 256 * 2**20  # a saved paper run is about 1 MB
 # JSON nodes: a saved paper run has 50k-100k, a run paused to the tick limit about 5 M (some 25 a
 # tick in its log). Decoded, a node costs 50-200 bytes where the file spends 2 ("0,"), so bytes

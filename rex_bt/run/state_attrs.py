@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from rex_bt.interface import Locate, ScanReport, ToolName, WorkPass, WorkReport
+from rex_bt.interface import Locate, ScanReport, TimedMotion, ToolName, WorkPass, WorkReport
 from rex_bt.knowledge.decisions import Decision
 from rex_bt.knowledge.fallbacks import Attempt
 from rex_bt.knowledge.keyhole import KeyholePlanner
@@ -81,7 +81,8 @@ ATTRIBUTE_TYPES: dict[str, dict[str, Any]] = {
         "physics": GroundPhysics, "clutter": tuple[BuriedObject, ...],
         "_min_primary_clearance_m": float, "_gas": GasModel, "exposure_shell": ExposureShell,
         "floor": Floor, "first_strike": FirstStrike | None,
-        "_arm_passes": tuple[WorkPass, ...], "_arm_elapsed_s": float},
+        "_arm_passes": tuple[WorkPass, ...], "_arm_elapsed_s": float,
+        "_free": tuple[TimedMotion, float] | None},
     "rex_bt.sim.soil.SoilGrid": {
         "resolution_m": float, "origin_m": tuple[float, float, float], "bounds": Cuboid,
         "shape": tuple[int, int, int], "cell_volume_m3": float, "_removed_by": np.ndarray,

@@ -17,6 +17,7 @@ from rex_bt.interface import (
     ScanCommand,
     ScanReport,
     SiteSensors,
+    TimedMotion,
     WorkCommand,
     WorkPass,
     WorkReport,
@@ -32,7 +33,7 @@ from rex_bt.sim.sensors import detect_named
 from rex_bt.sim.soil import SoilGrid
 from rex_bt.sim.truth import TrueObjects
 from rex_bt.sim.work import DESTRUCTIVE_TOOLS, ExposureLog, execute_pass
-from rex_bt.trajectory import pose_along
+from rex_bt.trajectory import pose_along, state_along
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world.scenario_types import BuriedObject, Scenario
 
@@ -94,6 +95,7 @@ class SimulatedSite:
         # the arm's way through the last command and how far along it the joints are
         self._arm_passes: tuple[WorkPass, ...] = ()
         self._arm_elapsed_s = 0.0
+        self._free: tuple[TimedMotion, float] | None = None  # a free move, when it began [s]
         self.first_strike: FirstStrike | None = None  # the truth of the run's first strike
         self._gas = GasModel()
         for fault in scenario.faults:
@@ -114,6 +116,7 @@ class SimulatedSite:
             )
         if self._report is not None:
             raise SimulationError("the previous command's report has not been polled yet")
+        self._free = None
         if isinstance(command, WorkCommand):
             carried = self.scenario.tools.excavators()
             if command.tool not in carried:
@@ -146,6 +149,15 @@ class SimulatedSite:
         if job is not None:  # the joints follow the command's trajectory (stopped at its end)
             self._arm_passes, self._arm_elapsed_s = job.command.passes, job.elapsed_s
         self._now_s += dt_s
+
+    def move(self, motion: TimedMotion) -> None:
+        """Drive the arm along a free motion from now; only between commands."""
+        if self._job is not None:
+            running = type(self._job.command).__name__
+            raise SimulationError(f"the arm cannot move freely: a {running} is still running")
+        if not motion.duration_s >= 0.0:
+            raise SimulationError(f"a move's duration must be >= 0 s, got {motion.duration_s}")
+        self._free = (motion, self._now_s)
 
     def poll(self) -> Report | None:
         """Return the finished command's report, once; None while running or when none waits."""
@@ -333,7 +345,9 @@ class SimulatedSite:
                            tool_faults(faults, now))
 
     def joint_state(self) -> JointState | None:
-        """Where the joints are along the last command's trajectory (None before any)."""
+        """Where the joints are along the last command's or free move's trajectory (None: none)."""
+        if self._free is not None:
+            return state_along(*self._free, self._now_s)
         q = pose_along(self._arm_passes, self._arm_elapsed_s) if self._arm_passes else None
         return JointState(self._now_s, tuple(float(v) for v in q)) if q is not None else None
 
