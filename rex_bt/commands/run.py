@@ -15,6 +15,7 @@ from typing import TYPE_CHECKING, Any, TextIO
 
 from rex_bt.commands import replay
 from rex_bt.commands.arg_types import SEED, rules_help
+from rex_bt.commands.ground_options import add_ground_arguments, ground_session
 from rex_bt.commands.safety_options import add_safety_arguments, apply_safety_arguments
 from rex_bt.commands.viz_options import ResultHolder, add_viz_arguments, viz_session
 from rex_bt.run.config import DEFAULT_STRATEGY, check_strategy
@@ -80,6 +81,7 @@ def register(subparsers: Any) -> None:
     parser.add_argument("--mcap", metavar="FILE", default=None,
                         help="write the run as MCAP to FILE (Foxglove opens it; `rex report` "
                              "reads it)")
+    add_ground_arguments(parser)
     parser.add_argument("--trace", action="store_true",
                         help="print the tree with its status whenever the running leaf changes")
     parser.set_defaults(func=run, seed=None)  # None: not given (on --resume, the saved run's)
@@ -124,9 +126,10 @@ def check_run_outputs(args: argparse.Namespace, world: WorldChoice | None) -> No
     rules = args.rules if args.rules is not None and Path(args.rules).is_file() else None
     check_outputs(
         {"--log": getattr(args, "log", None), "--html": getattr(args, "html", None),
-         "--state": args.state, "--mcap": getattr(args, "mcap", None)},
+         "--state": args.state, "--mcap": getattr(args, "mcap", None),
+         "--transcript": getattr(args, "transcript", None)},
         {"WORLD": world.path if world is not None else None, "--rules": rules,
-         "--resume": args.resume},
+         "--resume": args.resume, "--replay": getattr(args, "replay", None)},
     )
     # a log is a run's record: replacing one takes a deliberate --force
     log = getattr(args, "log", None)
@@ -167,6 +170,8 @@ def run(args: argparse.Namespace) -> int:
         args, None if world is None else load_scenario(world.path))
     strategy, seed = config.strategy, config.seed
     shown = scenario.source if args.resume else world.shown if world is not None else "?"
+    ground = ground_session(args, config, shown)
+    config = ground.config
     header = make_header(shown, strategy, DEFAULT_RULEBOOK if args.rules is None
                          else str(args.rules), seed, rules=args.rules, site=asdict(scenario.site))
     records = open_records(args, header)
@@ -180,6 +185,7 @@ def run(args: argparse.Namespace) -> int:
                 raw = run_scenario(scenario, config, listeners=listeners, trace=trace)
             finally:
                 live.finish()
+                ground.finish()  # the transcript, however the run ended
             result = holder.result = shown_result(raw, shown)
     except BaseException:
         for record in records:

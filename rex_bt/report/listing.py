@@ -172,9 +172,14 @@ _STAT_OF_LABEL = {
 }
 
 
+NO_TRUTH = "unknown (the ground tells no truth)"
+
+
 def format_stats(result: RunResult, site: Site | None = None) -> str:
     """Format the statistics: Figure 3-1's columns, then ours; the field goal if it applies."""
     s = result.stats
+    # a ground with no oracle (a replay, a real site): what only the truth tells is unknown
+    no_truth = s.target_exposed_pct is None and s.true_exposed is None
     rows = [
         ("clips", str(s.clips)),
         ("passed", str(s.passed)),
@@ -187,18 +192,18 @@ def format_stats(result: RunResult, site: Site | None = None) -> str:
         ("strikes", str(s.strikes)),
         ("strikes by cause", f"{s.strikes_undetected} undetected, {s.strikes_misplaced} "
          f"misplaced, {s.strikes_planner} planner"),
-        ("min clearance", format_length(s.min_clearance_m)
+        ("min clearance", NO_TRUTH if no_truth else format_length(s.min_clearance_m)
          + ("" if s.min_clearance_m is not None else " (the primary never worked)")),
         ("target exposed", format_pct(s.target_exposed_pct) if s.target_exposed_pct is not None
-         else "unknown (the ground tells no truth)"),
-        ("truly exposed", "yes" if s.true_exposed else "no"),
+         else NO_TRUTH),
+        ("truly exposed", "unknown" if no_truth else "yes" if s.true_exposed else "no"),
         ("strike risk", _risk(result)),
         ("simulated time", format_duration(s.sim_time_s)),
         *halt_rows(result),
         *time_floor_rows(result),
         ("tool changes", str(s.tool_changes)),
         ("ticks", str(s.ticks)),
-        ("model disagreement", format_length(s.model_disagreement_m)),
+        ("model disagreement", "unknown" if no_truth else format_length(s.model_disagreement_m)),
     ]
     rows = [(label, UNKNOWN if _STAT_OF_LABEL.get(label) in result.unknown else value)
             for label, value in rows]

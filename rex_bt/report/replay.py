@@ -56,7 +56,8 @@ def result_from_json(doc: Mapping[str, Any]) -> RunResult:
             excavated_pct=_float_or_nan(st["excavated_pct"]),
             primary_pct=_float_or_nan(st["primary_pct"]),
             strikes=int(st["strikes"]), min_clearance_m=_float_or_none(st.get("min_clearance_m")),
-            target_exposed_pct=float(st["target_exposed_pct"]), sim_time_s=float(st["sim_time_s"]),
+            target_exposed_pct=_float_or_none(st["target_exposed_pct"]),
+            sim_time_s=float(st["sim_time_s"]),
             tool_changes=int(st["tool_changes"]), ticks=int(st["ticks"]),
             model_disagreement_m=_float_or_none(st.get("model_disagreement_m")),
             floor_pct=_float_or_none(st.get("floor_pct")),
@@ -66,8 +67,7 @@ def result_from_json(doc: Mapping[str, Any]) -> RunResult:
             strikes_misplaced=int(st.get(STRIKE_CAUSE_KEYS[1], 0)),
             strikes_planner=int(st.get(STRIKE_CAUSE_KEYS[2], 0)),
             # a log from before issue 28 has no verdict: the truth's share decides, as it did
-            true_exposed=bool(st.get("true_exposed",
-                                     float(st["target_exposed_pct"]) >= TRULY_EXPOSED_PCT)),
+            true_exposed=_true_exposed(st),
             predicted_strike_risk=float(st.get("predicted_strike_risk", 0.0)),
             removed_pct_by_tool=({str(t): float(v) for t, v in st["removed_pct_by_tool"].items()}
                                  if isinstance(st.get("removed_pct_by_tool"), dict) else None),
@@ -87,6 +87,15 @@ def result_from_json(doc: Mapping[str, Any]) -> RunResult:
         )
     except (KeyError, TypeError, ValueError) as err:
         raise RexError(f"not a REX result document: {err}") from err
+
+
+def _true_exposed(stats: Mapping[str, Any]) -> bool | None:
+    """The verdict on the truth: null when no oracle told it (a replayed or a real ground)."""
+    if "true_exposed" in stats:
+        verdict = stats["true_exposed"]
+        return None if verdict is None else bool(verdict)
+    share = stats["target_exposed_pct"]
+    return None if share is None else float(share) >= TRULY_EXPOSED_PCT
 
 
 def _float_or_nan(value: object) -> float:

@@ -69,19 +69,50 @@ def save_state(path: str | Path, saved: SavedRun) -> Path:
         doc = {"format": STATE_FORMAT, "version": STATE_VERSION, "strategy": saved.strategy,
                "seed": saved.seed, "ticks": saved.ticks, "world": saved.ctx.scenario.source,
                "run": _encoded(saved, bus)}
-        fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", dir=target.parent or Path("."))
-        try:
-            with os.fdopen(fd, "w", encoding="utf-8") as f:
-                json.dump(doc, f, separators=(",", ":"), allow_nan=False)
-                f.flush()
-                os.fsync(f.fileno())
-            os.replace(tmp, target)
-        except BaseException:
-            Path(tmp).unlink(missing_ok=True)
-            raise
+        write_document(target, doc)
     finally:
         machine.arm = arm
     return target
+
+
+def write_document(target: Path, doc: dict[str, Any]) -> None:
+    """Write a JSON document atomically (temp file beside it, fsync, `os.replace`).
+
+    Args:
+        target: the file to write.
+        doc: the JSON-ready document.
+
+    Raises:
+        OSError: the file cannot be written (the temporary file is removed, the old one kept).
+    """
+    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", dir=target.parent or Path("."))
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            json.dump(doc, f, separators=(",", ":"), allow_nan=False)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, target)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def read_document(path: str | Path, fmt: str, version: int, what: str) -> dict[str, Any]:
+    """A REX JSON document's header and body, refused unless it has this format and version.
+
+    Args:
+        path: the file.
+        fmt: its `format` field.
+        version: its `version` field.
+        what: what the file is called in an error ("REX transcript").
+
+    Returns:
+        The parsed document (not yet checked as an object graph).
+
+    Raises:
+        StateError: not such a file, too large, or another version.
+    """
+    return _read_document(path, fmt, version, what)
 
 
 def _encoded(saved: SavedRun, bus: EventBus) -> Any:
@@ -90,18 +121,19 @@ def _encoded(saved: SavedRun, bus: EventBus) -> Any:
         return encode_graph(saved)
 
 
-def _read_document(path: str | Path) -> dict[str, Any]:
-    """The file's JSON header and body, refused unless it is a REX state of this version."""
+def _read_document(path: str | Path, fmt: str = STATE_FORMAT, version: int = STATE_VERSION,
+                   what: str = "REX state") -> dict[str, Any]:
+    """The file's JSON header and body, refused unless it is a `what` file of this version."""
     try:
         info = os.stat(path)
         if not stat.S_ISREG(info.st_mode):
-            raise StateError(f"{path}: expected a regular REX state file, found a "
+            raise StateError(f"{path}: expected a regular {what} file, found a "
                              f"{'directory' if stat.S_ISDIR(info.st_mode) else 'special file'}")
         if info.st_size > MAX_STATE_BYTES:
-            raise StateError(f"{path}: expected a REX state file of at most "
+            raise StateError(f"{path}: expected a {what} file of at most "
                              f"{MAX_STATE_BYTES // 2**20} MB, found {info.st_size} bytes")
         with open(path, "rb") as f:
-            _check_nodes(f, path)
+            _check_nodes(f, path, what)
             f.seek(0)
             raw = f.read(MAX_STATE_BYTES + 1)
         doc = json.loads(raw.decode("utf-8"), parse_constant=_no_constant)
@@ -109,18 +141,18 @@ def _read_document(path: str | Path) -> dict[str, Any]:
         raise
     except (OSError, UnicodeDecodeError, ValueError, RecursionError) as err:
         reason = str(err).splitlines()[0][:120] if str(err) else type(err).__name__
-        raise StateError(f"{path}: not a REX state file (expected JSON with \"format\": "
-                         f"\"{STATE_FORMAT}\"): {reason}") from err
-    if not isinstance(doc, dict) or doc.get("format") != STATE_FORMAT:
-        raise StateError(f"{path}: not a REX state file (expected JSON with \"format\": "
-                         f"\"{STATE_FORMAT}\")")
-    if doc.get("version") != STATE_VERSION:
-        raise StateError(f"{path}: REX state version {doc.get('version')!r} is not supported "
-                         f"(expected {STATE_VERSION})")
+        raise StateError(f"{path}: not a {what} file (expected JSON with \"format\": "
+                         f"\"{fmt}\"): {reason}") from err
+    if not isinstance(doc, dict) or doc.get("format") != fmt:
+        raise StateError(f"{path}: not a {what} file (expected JSON with \"format\": "
+                         f"\"{fmt}\")")
+    if doc.get("version") != version:
+        raise StateError(f"{path}: {what} version {doc.get('version')!r} is not supported "
+                         f"(expected {version})")
     return doc
 
 
-def _check_nodes(f: BinaryIO, path: str | Path) -> None:
+def _check_nodes(f: BinaryIO, path: str | Path, what: str) -> None:
     """Refuse a file with more than MAX_STATE_NODES JSON nodes, counted as it is read in chunks.
 
     Each node but the first follows a separator (`,` `:` `[` `{`; base64 has none), so their
@@ -130,7 +162,7 @@ def _check_nodes(f: BinaryIO, path: str | Path) -> None:
     while chunk := f.read(_READ_CHUNK):
         nodes += sum(chunk.count(sep) for sep in _SEPARATORS)
         if nodes > MAX_STATE_NODES:
-            raise StateError(f"{path}: expected a REX state file of at most {MAX_STATE_NODES} "
+            raise StateError(f"{path}: expected a {what} file of at most {MAX_STATE_NODES} "
                              f"JSON nodes, found more")
 
 

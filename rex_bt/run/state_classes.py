@@ -52,6 +52,7 @@ ALLOWED_NAMES: dict[str, tuple[str, ...]] = {
     "rex_bt.world.scenario_types": ("BuriedObject", "ExcavatorSpec", "Fault", "GroundPhysics",
                               "GroundTruth", "LocatorSpec", "MapRecord", "ScannerSpec", "Scenario",
                               "SensorSpec", "Site", "SiteSpec", "Tools", "Truck", "UtilityMap"),
+    "rex_bt.grounds.transcript": ("Exchange", "Transcript"),  # a transcript file's classes
     "rex_bt.sim.floor": ("Floor",),
     "rex_bt.sim.metrics": ("ExposureShell", "GasModel", "FirstStrike"),
     "rex_bt.sim.site": ("SimulatedSite",),

@@ -85,3 +85,6 @@ class GuardedRun(Protocol):
     def publish_motion(self, motion: TimedMotion, t0_s: float | None = None,
                        swept: Cuboid | None = None) -> None:
         """A timed arm motion as a `motion` event."""
+
+    def move_arm(self, motion: TimedMotion) -> None:
+        """A free move between commands, driven by the ground and published."""
