@@ -56,3 +56,21 @@ def test_a_saved_world_writes_its_vacuum_back() -> None:
     assert "vacuum" in doc["tools"]
     again = load_scenario_text(yaml.safe_dump(doc), "again.yaml")
     assert again.tools == scenario.tools
+
+
+@pytest.mark.parametrize(("extra", "may_miss"), [
+    ("", False),
+    ("ground: {sensing: realistic}\n", True),
+    ("tools: {scanner: {may_miss: true}}\n", True),
+    ("ground: {sensing: realistic}\ntools: {scanner: {may_miss: false}}\n", False),
+])
+def test_the_data_sheet_says_whether_the_scanner_may_miss(extra: str, may_miss: bool) -> None:
+    """The supervisor's belief in misses is the scanner's data sheet; unstated, the ground's."""
+    assert load_scenario_text(WORLD + extra, "w.yaml").spec.sensors_may_miss is may_miss
+
+
+def test_a_may_miss_that_is_no_boolean_is_refused() -> None:
+    """`may_miss: sometimes` is one error line naming the field."""
+    with pytest.raises(WorldFileError, match=r"tools.scanner.may_miss") as err:
+        load_scenario_text(WORLD + "tools: {scanner: {may_miss: sometimes}}\n", "w.yaml")
+    assert "\n" not in str(err.value)

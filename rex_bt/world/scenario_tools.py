@@ -48,7 +48,8 @@ def parse_tools(sec: Section) -> Tools:
     REX field goal of 3 x 4 x 4 ft in 30 min needs ~0.0008 m3/s overall. Secondary: air knife,
     4 in. Others: their registry rows (`robot.tools.registry`).
     """
-    scanner = _scanner(sec.section("scanner", (), ("sensors", "head", "standoff", "sweep_speed")))
+    scanner = _scanner(sec.section("scanner", (), ("sensors", "head", "standoff", "sweep_speed",
+                                                   "may_miss")))
     primary = _excavator(sec, "primary", default_excavator("primary"))
     secondary = _excavator(sec, "secondary", default_excavator("secondary"))
     more = tuple((name, _excavator(sec, name, default_excavator(name))) for name in EXCAVATORS
@@ -81,7 +82,8 @@ def _scanner(sec: Section) -> ScannerSpec:
     speed = sec.convert("sweep_speed", parse_speed, DEFAULT_SWEEP_SPEED_M_S)
     check_positive(doc, sec.sub_path("sweep_speed"), speed, kind="speed")
     check_range(doc, sec.sub_path("sweep_speed"), speed, *SWEEP_SPEED_RANGE_M_S, "m/s")
-    return ScannerSpec(tuple(sensors), head[0], head[1], standoff, speed)
+    may_miss = sec.boolean("may_miss", False) if sec.has("may_miss") else None
+    return ScannerSpec(tuple(sensors), head[0], head[1], standoff, speed, may_miss)
 
 
 def _sensor(sec: Section) -> SensorSpec:

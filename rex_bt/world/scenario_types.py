@@ -57,6 +57,9 @@ class ScannerSpec:
     head_y_m: float
     standoff_m: float  # height above the soil while sweeping [m]
     sweep_speed_m_s: float
+    # the data sheet's word on misses in range (`scanner: {may_miss: ...}`); None: not stated,
+    # then the world's `ground: sensing:` says (a realistic ground's sensors may miss)
+    may_miss: bool | None = None
 
 
 @dataclass(frozen=True)
@@ -255,11 +258,17 @@ class Scenario:
         ) + self.map_only)
 
     @property
+    def sensors_may_miss(self) -> bool:
+        """Whether the supervisor plans for sensors that miss: the data sheet, else the ground."""
+        stated = self.tools.scanner.may_miss
+        return self.physics.sensing == "realistic" if stated is None else stated
+
+    @property
     def spec(self) -> SiteSpec:
         """The part of the file the supervisor may read."""
         return SiteSpec(self.name, self.source, self.site, self.tools, self.truck,
                         self.target.name, self.utility_map, self.faults,
-                        self.physics.sensing == "realistic", self.physics.locator,
+                        self.sensors_may_miss, self.physics.locator,
                         self.physics.radar_attenuation_db_per_m)
 
     @property
