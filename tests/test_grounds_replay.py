@@ -133,3 +133,12 @@ def test_a_replay_refuses_a_move_the_recording_did_not_make() -> None:
     _, transcript = _record(scenario, RunConfig(strategy="volume", rules="paper1985"))
     with pytest.raises(ReplayError, match="asked move primary; the recording has send"):
         ReplayGround(transcript).move(TimedMotion("primary", 1.0, (0.0,), ((0.0,),)))
+
+
+def test_a_run_of_other_rules_on_a_recording_halts_and_never_hangs() -> None:
+    """Other rules on a recording: the run halts saying where it departed, the halt's refusal too."""
+    scenario = load_scenario(ROOT / "worlds" / "paper_example.yaml")
+    _, transcript = _record(scenario, RunConfig(strategy="volume", rules="paper1985"))
+    result = _replay(scenario, RunConfig(strategy="volume", rules="keyhole"), transcript)
+    assert result.outcome == "halted"
+    assert "overdue" in result.reason or "ReplayError" in result.reason

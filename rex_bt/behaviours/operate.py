@@ -13,7 +13,7 @@ from typing import ClassVar
 import numpy as np
 from py_trees.common import Access, Status
 
-from rex_bt.behaviours import risk_budget
+from rex_bt.behaviours import overdue, risk_budget
 from rex_bt.behaviours.base import ActivityLeaf
 from rex_bt.behaviours.benching import Benches
 from rex_bt.errors import GroundError
@@ -164,7 +164,7 @@ class Operate(ActivityLeaf):
                     self.fail(Attempt(self.activity, decision.rule, failure, decision, undone))
                     return Status.FAILURE
                 continue
-            dt = min(budget, self._job.remaining_s)
+            dt = overdue.wait_s(budget, self._job.remaining_s)  # a late report: in steps
             ctx.spend(dt)
             budget -= dt
             self._job.remaining_s -= dt
@@ -176,6 +176,8 @@ class Operate(ActivityLeaf):
             if report is None and self._job.remaining_s <= EPS_S:
                 ctx.link.advance(1e-6)  # float sums of pass times may trail ours by an ulp
                 report = ctx.link.poll()
+            if report is None:
+                overdue.check(self._job.kind, self._job.remaining_s)
             if report is not None:
                 halted = isinstance(report, WorkReport) and report.halted  # the tool failed
                 self._stop_machine(self._job, halted)

@@ -14,6 +14,10 @@ from rex_bt.grounds.transcript import Exchange, Transcript, command_tool
 from rex_bt.interface import Command, JointState, Report, SiteSensors, TimedMotion, WorkPass
 from rex_bt.trajectory import pose_along, state_along
 
+# how long past the recording's next exchange a run may still wait for its command's report
+# before it has departed (a faithful replay polls it on the very tick; any wait is finite) [s]
+DEPARTED_AFTER_S = 60.0
+
 
 class ReplayError(RexError):
     """The supervisor sent what the recording did not: the replay cannot go on."""
@@ -32,6 +36,7 @@ class ReplayGround:
         self._arm: tuple[tuple[WorkPass, ...], float] = ((), 0.0)  # passes, when they began
         self._arm_stopped_s: float | None = None  # a halt stops the joints where they are
         self._free: tuple[TimedMotion, float] | None = None  # a free move, when it began
+        self._then: Exchange | None = None  # the recording's next exchange after the last send
 
     def _play_readings(self) -> None:
         """Take up every sensors reading recorded at or before now, in order."""
@@ -67,6 +72,8 @@ class ReplayGround:
         self._arm, self._arm_stopped_s, self._free = (command.passes, self._now_s), None, None
         self._due, self._held = None, False
         ex = self.transcript.exchanges
+        # what the recording did next but read the sensors: the report, or a halt before it
+        self._then = next((e for e in ex[self._next:] if e.kind != "sensors"), None)
         for i in range(self._next, len(ex)):  # its report, past readings and a halt before it
             if ex[i].kind == "report":
                 self._due = ex[i]
@@ -88,11 +95,15 @@ class ReplayGround:
             The recorded report once its time has come, else None.
 
         Raises:
-            ReplayError: the recording has something else before that report.
+            ReplayError: the recording has something else before that report, or the run
+                still waits long after the recording halted or ended.
         """
         self._play_readings()
         due = self._due
-        if due is None or self._held or self._now_s < due.t_s:
+        if due is None or self._held:
+            self._check_waiting()
+            return None
+        if self._now_s < due.t_s:
             return None
         ex = self.transcript.exchanges
         if self._next >= len(ex) or ex[self._next] is not due:
@@ -102,6 +113,15 @@ class ReplayGround:
         self._next += 1
         self._due = None
         return due.report
+
+    def _check_waiting(self) -> None:
+        """A run still waiting for a report long after the recording halted, or ended, departed."""
+        then = self._then
+        since_s = then.t_s if then is not None else self._arm[1]
+        if self._now_s > since_s + DEPARTED_AFTER_S:
+            did = f"has {then.kind} at {then.t_s:.1f} s" if then is not None else "ends there"
+            raise ReplayError(f"at {self._now_s:.1f} s the run still waits for its command's "
+                              f"report; the recording {did}")
 
     def halt(self) -> None:
         """Halt as the recording did (the halted command's report was recorded after it).

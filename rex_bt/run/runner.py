@@ -182,10 +182,14 @@ def _halt_on_fault(err: Exception, root: py_trees.behaviour.Behaviour, ctx: RunC
     if not isinstance(err, ours):  # a bug, kept whole in the log
         ctx.bus.publish(ExceptionEvent(type(err).__name__, str(err), traceback.format_exc()))
     tip = root.tip()
-    root.stop(Status.INVALID)  # terminate(INVALID) halts the command under way
+    refused = ""
+    try:
+        root.stop(Status.INVALID)  # terminate(INVALID) halts the command under way
+    except ours as halt_err:  # the ground refused the halt too: say so, keep the model and log
+        refused = f"; the halt then failed too: {type(halt_err).__name__}: {halt_err}"
     ctx.outcome = "halted"
     ctx.reason = (f"fault in {tip.name if tip is not None else 'the tree'}: "
-                  f"{type(err).__name__}: {err}")
+                  f"{type(err).__name__}: {err}{refused}")
     with contextlib.suppress(Exception):  # stow if the machine still can
         safe_state(ctx)
 
