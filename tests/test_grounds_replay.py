@@ -136,7 +136,7 @@ def test_a_replay_refuses_a_move_the_recording_did_not_make() -> None:
 
 
 def test_a_run_of_other_rules_on_a_recording_halts_and_never_hangs() -> None:
-    """Other rules on a recording: the run halts saying where it departed, the halt's refusal too."""
+    """Other rules on a recording: the run halts, saying where it departed; it never hangs."""
     scenario = load_scenario(ROOT / "worlds" / "paper_example.yaml")
     _, transcript = _record(scenario, RunConfig(strategy="volume", rules="paper1985"))
     result = _replay(scenario, RunConfig(strategy="volume", rules="keyhole"), transcript)
