@@ -108,11 +108,44 @@ def generate_world_text(
     With `site_depth` the site's depth, and with `target_depth` the target's axis depth, are
     drawn from those ranges [in] (issue 24), from a stream of their own: without them the world
     is the one the seed always made.
+
+    Args:
+        seed: the world's random seed (same seed and options, same text).
+        obstructions: how many objects besides the target (pipes, and rocks one time in four).
+        site_ft: the site's length, width and depth [ft] (the depth unless `site_depth`).
+        ground: `ideal`, or `realistic` for soil, clutter, sensor errors and map offsets.
+        site_depth: the range the site's depth is drawn from [in], or None.
+        target_depth: the range the target's axis depth is drawn from [in], or None.
+
+    Returns:
+        The world file's text, checked by loading it.
+
+    Raises:
+        WorldgenError: an unknown ground, negative obstructions, a site under 2 ft on a side,
+            or no room for the target or the obstructions.
+        DepthRangeError: a target range that no site of the range can hold.
     """
     if ground not in GROUNDS:
         raise WorldgenError(f"ground must be one of {', '.join(GROUNDS)}, got {ground!r}")
     if obstructions < 0:
         raise WorldgenError(f"obstructions must be zero or more, got {obstructions}")
+    site_in = _site_in(seed, site_ft, site_depth, target_depth)
+    rng = np.random.default_rng(seed)
+    target = _target(rng, site_in, site_ft, target_depth)
+    lines, mapped = _target_lines(rng, seed, obstructions, site_in, target)
+    _add_obstructions(rng, lines, mapped, site_in, site_ft, obstructions, [target[1]])
+    if ground == "realistic":
+        lines = realistic_lines(seed, lines, mapped, site_in)
+    text = "\n".join(lines) + "\n"
+    load_scenario_text(text, f"<random world seed {seed}>")  # valid by construction; check anyway
+    return text
+
+
+def _site_in(
+    seed: int, site_ft: tuple[float, float, float], site_depth: DepthRange | None,
+    target_depth: DepthRange | None,
+) -> tuple[int, int, int]:
+    """The site's size in whole inches, its depth drawn from `site_depth` when given."""
     lx, wy, dz = (round(v * 12) for v in site_ft)
     depth_rng = np.random.default_rng([seed, 24])
     if site_depth is not None:
@@ -125,10 +158,17 @@ def generate_world_text(
     site_in = (lx, wy, dz)
     if min(site_in) < 24:
         raise WorldgenError(f"site must be at least 2 ft on each side, got {site_ft} ft")
-    rng = np.random.default_rng(seed)
-    # target: mostly 2 ft to 5 ft deep (inside sensor range), always 6 in of soil below it
+    return site_in
+
+
+def _target(
+    rng: np.random.Generator, site_in: tuple[int, int, int], site_ft: tuple[float, float, float],
+    target_depth: DepthRange | None,
+) -> tuple[str, Cuboid, dict[str, int]]:
+    """The target pipe: mostly 2 ft to 5 ft deep (inside sensor range), 6 in of soil below it."""
+    dz = site_in[2]
+    # drawn even with a target range, so that the stream stays the one the seed always made
     max_target_depth = min(dz - 6, 60 if rng.random() < 0.9 else dz - 6)
-    target = None
     axis_in = None
     if target_depth is not None:  # the range, as far as this site's depth holds it
         max_target_depth = dz - SOIL_BELOW_IN
@@ -138,9 +178,16 @@ def generate_world_text(
         shallowest = 24 if max_target_depth > 30 and axis_in is None else 6
         target = _pipe(rng, site_in, shallowest, max_target_depth, axis_in)
         if target is not None:
-            break
-    if target is None:
-        raise WorldgenError(f"no room for a target in a {site_ft} ft site")
+            return target
+    raise WorldgenError(f"no room for a target in a {site_ft} ft site")
+
+
+def _target_lines(
+    rng: np.random.Generator, seed: int, obstructions: int, site_in: tuple[int, int, int],
+    target: tuple[str, Cuboid, dict[str, int]],
+) -> tuple[list[str], list[MappedLine]]:
+    """The world's header and target record, and the target's mapped line."""
+    lx, wy, dz = site_in
     uncertainty = int(rng.integers(1, 7))
     material = str(rng.choice(TARGET_MATERIALS))
     lines = [
@@ -157,12 +204,19 @@ def generate_world_text(
         f"    {target[0]}",
         f"    map: {{uncertainty: {uncertainty} in}}",
     ]
-    mapped = [MappedLine(len(lines) - 1, target[1], uncertainty)]
-    placed = [target[1]]
+    return lines, [MappedLine(len(lines) - 1, target[1], uncertainty)]
+
+
+def _add_obstructions(
+    rng: np.random.Generator, lines: list[str], mapped: list[MappedLine],
+    site_in: tuple[int, int, int], site_ft: tuple[float, float, float], obstructions: int,
+    placed: list[Cuboid],
+) -> None:
+    """Append `obstructions` records, each `MIN_GAP_IN` from every placed object, half mapped."""
     for k in range(obstructions):
         for _ in range(MAX_TRIES):
             rock = rng.random() < 0.25
-            made = _rock(rng, site_in) if rock else _pipe(rng, site_in, 6, dz - 4)
+            made = _rock(rng, site_in) if rock else _pipe(rng, site_in, 6, site_in[2] - 4)
             if made is not None and _clear(made[1], placed):
                 break
         else:
@@ -181,8 +235,3 @@ def generate_world_text(
             unc = int(rng.integers(1, 7))
             lines.append(f"    map: {{uncertainty: {unc} in}}")
             mapped.append(MappedLine(len(lines) - 1, made[1], unc))
-    if ground == "realistic":
-        lines = realistic_lines(seed, lines, mapped, site_in)
-    text = "\n".join(lines) + "\n"
-    load_scenario_text(text, f"<random world seed {seed}>")  # valid by construction; check anyway
-    return text
