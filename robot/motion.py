@@ -20,7 +20,8 @@ A blend the plan's sampled limit check still refuses (a joint braking onto a via
 can pass it between the blend's samples) gives way to stopping at every via.
 
 One target's own ways (its IK answer, the detour, the tilted and slid variants) are
-`robot.motion_ways`; this module chains them into one checked path.
+`robot.motion_ways`, the checked legs there `robot.motion_legs`; this module chains them into one
+checked, timed path.
 """
 
 from __future__ import annotations
@@ -32,11 +33,11 @@ from typing import Literal
 import numpy as np
 
 from robot.blend import Blended, plan_checked_blend
-from robot.clearance import SOIL_SLACK_M, Approach, Box, ClearanceChecker, ClearanceReport
-from robot.leg_sampling import leg_samples, reach_radii
+from robot.clearance import SOIL_SLACK_M, Box, ClearanceChecker, ClearanceReport
+from robot.leg_sampling import reach_radii
 from robot.model import RexArm
-from robot.motion_ways import ToolTarget, detour, solve_target, variants
-from robot.spacing import even_steps
+from robot.motion_legs import Way, reach_target, straight_ahead
+from robot.motion_ways import ToolTarget, variants
 from robot.trajectory import JointLimits, JointTrajectory, check_limits, plan_segments
 
 MAX_STEP_M = 0.05  # largest displacement of any arm point between clearance samples [m]
@@ -70,100 +71,15 @@ class MotionFailure:
 
 
 def limits_of(arm: RexArm) -> JointLimits:
-    """Return the arm's joint limits as a JointLimits record."""
+    """Return the arm's joint limits as a JointLimits record.
+
+    Args:
+        arm: the arm model.
+
+    Returns:
+        Its position, velocity, acceleration and jerk limits per joint.
+    """
     return JointLimits(arm.q_lower, arm.q_upper, arm.v_max, arm.a_max, arm.j_max)
-
-
-@dataclass(frozen=True, eq=False)
-class _Way:
-    """One target's IK answer and the checked legs there (q_next None: IK failed, `why`)."""
-
-    q_next: np.ndarray | None
-    why: str
-    report: ClearanceReport
-    tags: list[tuple[int, float]]  # each sample's (leg, fraction)
-    legs: list[np.ndarray]
-
-    @property
-    def ok(self) -> bool:
-        """IK converged and the way there keeps every clearance rule."""
-        return self.q_next is not None and self.report.ok
-
-
-def _reach(
-    arm: RexArm,
-    tool: str,
-    checker: ClearanceChecker,
-    q: np.ndarray,
-    target: ToolTarget,
-    step_m: float,
-    allow_detour: bool,
-    end_clear: bool = False,
-) -> _Way:
-    """IK for one target and a checked way there (straight, else the detour).
-
-    With `end_clear`, a target whose configuration already breaks a rule is given up at once
-    (no way there can be clear): how the tilted and slid variants are tried.
-    """
-    q_next, why = solve_target(arm, tool, target, q)
-    if why:
-        return _Way(None, why, ClearanceReport(np.inf, ("", ""), None), [], [])
-    if end_clear:
-        end = checker.check(q_next)
-        if not end.ok:
-            return _Way(q_next, "", end, [], [])
-    legs = [q, q_next]
-    rep, leg_qs = _check_legs(arm, tool, checker, legs, step_m)
-    if not rep.ok and allow_detour:
-        around = detour(arm, tool, q, target, q_next)
-        if around is not None:
-            rep2, leg_qs2 = _check_legs(arm, tool, checker, [q, *around], step_m)
-            if rep2.ok:
-                rep, leg_qs, legs = rep2, leg_qs2, [q, *around]
-    return _Way(q_next, "", rep, leg_qs, legs)
-
-
-@dataclass(frozen=True, eq=False)
-class _Ahead:
-    """Targets reached in turn by straight legs that keep every rule, checked as one path."""
-
-    ends: list[np.ndarray]  # q at each of them
-    samples: int  # configurations checked on the way
-    approach: Approach  # the closest approach to a buried box over those legs
-
-
-def _straight_ahead(
-    arm: RexArm,
-    tool: str,
-    checker: ClearanceChecker,
-    q: np.ndarray,
-    targets: Sequence[ToolTarget],
-    step_m: float,
-) -> _Ahead:
-    """The leading targets whose straight legs from q keep every rule, found with one check.
-
-    IK runs target by target, each from the last answer, until one fails; their straight legs
-    are checked together and kept up to the first that breaks a rule. Each kept leg has the
-    answer `_reach` gives it alone (`ClearanceChecker.check_in_turn`), so the plan is
-    the one target-by-target planning makes, with one culling pass instead of one per target.
-    """
-    ends: list[np.ndarray] = []
-    legs: list[np.ndarray] = []
-    q_at = q
-    for target in targets:
-        q_next, why = solve_target(arm, tool, target, q_at)
-        if why:
-            break
-        legs.append(leg_samples(arm, tool, q_at, q_next, step_m)[1:])
-        ends.append(q_next)
-        q_at = q_next
-    if not ends:
-        return _Ahead([], 0, (np.inf, ("", "")))
-    kept, rep = checker.check_in_turn(legs)
-    if kept == 0:
-        return _Ahead([], 0, (np.inf, ("", "")))
-    return _Ahead(ends[:kept], sum(len(leg) for leg in legs[:kept]), rep.at_marks[kept - 1])
-
 
 
 def plan_motion(
@@ -208,11 +124,40 @@ def plan_motion(
         A `MotionPlan` (the checked, timed trajectory, its duration [s], q at the end, the
         closest approach and its pair), or a `MotionFailure` naming the rule that prevents the
         motion (`unreachable`, `clearance` at t_s, or a joint `limit`) and the target index.
+
+    Raises:
+        ShapeError: q_start's length is not the arm's nq.
     """
     q_start = arm.check_q(q_start)
     checker = ClearanceChecker(arm, tool, obstacles, free_space, site, soil_slack_m)
     tols = [b.tolerance_m for b in obstacles if b.tolerance_m > 0]
     step_m = max(MIN_STEP_M, min([max_step_m, *tols]))
+    legs = _checked_legs(arm, tool, checker, q_start, targets, step_m, allow_detour)
+    if isinstance(legs, MotionFailure):
+        return legs
+    return _timed(arm, tool, checker, legs, step_m, limit_dt_s, blend)
+
+
+@dataclass(frozen=True, eq=False)
+class _Legs:
+    """The checked waypoints from the start through every target, before timing."""
+
+    waypoints: list[np.ndarray]
+    q_end: np.ndarray
+    samples: int  # configurations checked for clearance
+    worst: ClearanceReport  # the closest approach over the straight legs and detours
+
+
+def _checked_legs(
+    arm: RexArm,
+    tool: str,
+    checker: ClearanceChecker,
+    q_start: np.ndarray,
+    targets: Sequence[ToolTarget],
+    step_m: float,
+    allow_detour: bool,
+) -> _Legs | MotionFailure:
+    """The waypoints through every target, each way there checked, or the first that fails."""
     waypoints, q = [q_start], q_start
     n_samples = 0
     worst = ClearanceReport(np.inf, ("", ""), None)
@@ -220,7 +165,7 @@ def plan_motion(
     while i < len(targets):
         # Straight legs first, as many targets at once as keep every rule (one check for all);
         # the first target that does not is then taken alone, with its detour and variants.
-        ahead = _straight_ahead(arm, tool, checker, q, targets[i:], step_m)
+        ahead = straight_ahead(arm, tool, checker, q, targets[i:], step_m)
         if ahead.ends:
             waypoints += ahead.ends
             n_samples += ahead.samples
@@ -230,45 +175,83 @@ def plan_motion(
             i += len(ahead.ends)
             if i == len(targets):
                 break
-        target = targets[i]
-        way = _reach(arm, tool, checker, q, target, step_m, allow_detour)
-        if way.q_next is None:
-            return MotionFailure(
-                "unreachable",
-                f"target {i} at {target.position_m} axis {target.axis} for {tool}: {way.why}",
-                i,
-                None,
-            )
-        if not way.ok:  # the first variant that plans, else the exact target's failure
-            way = next((alt for variant in variants(arm, target)
-                        if (alt := _reach(arm, tool, checker, q, variant, step_m, allow_detour,
-                                          end_clear=True)).ok), way)
-        q_next, rep, leg_qs, legs = way.q_next, way.report, way.tags, way.legs
-        assert q_next is not None
-        first_segment = len(waypoints) - 1
-        if not rep.ok:
-            assert rep.violation is not None
-            seg, frac = leg_qs[rep.violation.sample]
-            traj = plan_segments(np.array([*waypoints, *legs[1:]]), limits_of(arm))
-            t_s = traj.time_at_fraction(first_segment + seg, frac)
-            v = rep.violation
-            return MotionFailure(
-                "clearance",
-                f"{v.kind} rule broken on the way to target {i} "
-                f"at t = {t_s:.2f} s: {v.pair[0]} - {v.pair[1]} distance "
-                f"{v.distance_m:.3f} m, needs {v.required_m:.3f} m",
-                i,
-                t_s,
-                v.pair,
-                (tuple(map(float, legs[seg])), tuple(map(float, legs[seg + 1]))),
-            )
-        if rep.min_clearance_m < worst.min_clearance_m:
-            worst = rep
-        waypoints += legs[1:]
-        n_samples += len(leg_qs)
-        q = q_next
+        way = _way_alone(arm, tool, checker, q, targets[i], i, step_m, allow_detour, waypoints)
+        if isinstance(way, MotionFailure):
+            return way
+        assert way.q_next is not None
+        if way.report.min_clearance_m < worst.min_clearance_m:
+            worst = way.report
+        waypoints += way.legs[1:]
+        n_samples += len(way.tags)
+        q = way.q_next
         i += 1
-    legs_worst = worst
+    return _Legs(waypoints, q, n_samples, worst)
+
+
+def _way_alone(
+    arm: RexArm,
+    tool: str,
+    checker: ClearanceChecker,
+    q: np.ndarray,
+    target: ToolTarget,
+    i: int,
+    step_m: float,
+    allow_detour: bool,
+    waypoints: list[np.ndarray],
+) -> Way | MotionFailure:
+    """Target i from q: straight or the detour, else its first variant that plans, else why not.
+
+    `waypoints` (the path so far) times a broken rule from the start of the motion.
+    """
+    way = reach_target(arm, tool, checker, q, target, step_m, allow_detour)
+    if way.q_next is None:
+        return MotionFailure(
+            "unreachable",
+            f"target {i} at {target.position_m} axis {target.axis} for {tool}: {way.why}",
+            i,
+            None,
+        )
+    if not way.ok:  # the first variant that plans, else the exact target's failure
+        way = next((alt for variant in variants(arm, target)
+                    if (alt := reach_target(arm, tool, checker, q, variant, step_m, allow_detour,
+                                      end_clear=True)).ok), way)
+    if not way.report.ok:
+        return _clearance_failure(arm, waypoints, way, i)
+    return way
+
+
+def _clearance_failure(
+    arm: RexArm, waypoints: list[np.ndarray], way: Way, i: int
+) -> MotionFailure:
+    """The rule `way` breaks on the way to target i, timed on the rest-to-rest path there."""
+    v = way.report.violation
+    assert v is not None
+    seg, frac = way.tags[v.sample]
+    traj = plan_segments(np.array([*waypoints, *way.legs[1:]]), limits_of(arm))
+    t_s = traj.time_at_fraction(len(waypoints) - 1 + seg, frac)
+    return MotionFailure(
+        "clearance",
+        f"{v.kind} rule broken on the way to target {i} "
+        f"at t = {t_s:.2f} s: {v.pair[0]} - {v.pair[1]} distance "
+        f"{v.distance_m:.3f} m, needs {v.required_m:.3f} m",
+        i,
+        t_s,
+        v.pair,
+        (tuple(map(float, way.legs[seg])), tuple(map(float, way.legs[seg + 1]))),
+    )
+
+
+def _timed(
+    arm: RexArm,
+    tool: str,
+    checker: ClearanceChecker,
+    legs: _Legs,
+    step_m: float,
+    limit_dt_s: float,
+    blend: bool,
+) -> MotionPlan | MotionFailure:
+    """Time the checked waypoints (blended where safe), or the joint limit the timing breaks."""
+    waypoints, worst, n_samples = legs.waypoints, legs.worst, legs.samples
     if blend:
         blended, worst, blend_samples = _blend(arm, tool, checker, waypoints, step_m, worst)
         n_samples += blend_samples
@@ -281,7 +264,7 @@ def plan_motion(
         # braking onto a via at its limit). Stopping at every via cannot: a rest-to-rest segment
         # stays on the straight, checked leg between two in-limit waypoints.
         blended = Blended(plan_segments(np.array(waypoints), limits_of(arm)), blended.vias, 0)
-        traj, worst = blended.trajectory, legs_worst
+        traj, worst = blended.trajectory, legs.worst
         breach = check_limits(traj, limits_of(arm), dt_s=limit_dt_s)
     if breach is not None:
         return MotionFailure(
@@ -292,8 +275,8 @@ def plan_motion(
             breach.t_s,
         )
     return MotionPlan(
-        traj, traj.duration_s, q.copy(), worst.min_clearance_m, worst.closest_pair, n_samples,
-        blended.vias, blended.vias_blended,
+        traj, traj.duration_s, legs.q_end.copy(), worst.min_clearance_m, worst.closest_pair,
+        n_samples, blended.vias, blended.vias_blended,
     )
 
 
@@ -318,21 +301,3 @@ def _blend(
         if rep.min_clearance_m < worst.min_clearance_m:
             worst = rep
     return blended, worst, sum(n for _, n in reports)
-
-
-def _check_legs(
-    arm: RexArm, tool: str, checker: ClearanceChecker, legs: list[np.ndarray], step_m: float
-) -> tuple[ClearanceReport, list[tuple[int, float]]]:
-    """Sample the straight joint legs and check them all in one path; each sample's (leg, fraction).
-
-    A leg's first sample is its start (the previous leg's end), so it is left out.
-    """
-    tags: list[tuple[int, float]] = []
-    samples: list[np.ndarray] = []
-    for k in range(len(legs) - 1):
-        qs = leg_samples(arm, tool, legs[k], legs[k + 1], step_m)
-        fracs = even_steps(0.0, 1.0, len(qs))
-        tags += [(k, f) for f in fracs[1:].tolist()]
-        samples.append(qs[1:])
-    rep = checker.check_path(np.concatenate(samples))
-    return rep, tags

@@ -1,7 +1,7 @@
 """plan_motion's legs checked as one path plan what checking target by target plans.
 
 The reference below is plan_motion's loop as it was before session 4: each target through
-`_reach` alone (its own IK, its straight leg checked alone, then detour and variants), the
+`reach_target` alone (its own IK, its straight leg checked alone, then detour and variants), the
 closest approach folded over the targets. Random target sequences near a buried pipe, a cable
 with a wide tolerance and a hole's walls must give the same plan or the same failure.
 """
@@ -17,15 +17,8 @@ from robot_fixtures import DOWN, SITE, arm
 from robot.clearance import Box, ClearanceChecker, ClearanceReport
 from robot.leg_sampling import leg_samples
 from robot.model import RexArm
-from robot.motion import (
-    MIN_STEP_M,
-    MotionFailure,
-    MotionPlan,
-    ToolTarget,
-    _reach,
-    _straight_ahead,
-    plan_motion,
-)
+from robot.motion import MIN_STEP_M, MotionFailure, MotionPlan, ToolTarget, plan_motion
+from robot.motion_legs import reach_target, straight_ahead
 from robot.motion_ways import variants
 
 __all__ = ["arm"]
@@ -42,12 +35,12 @@ def _one_by_one(arm: RexArm, q: np.ndarray, targets: Sequence[ToolTarget]
     worst = ClearanceReport(np.inf, ("", ""), None)
     samples = 0
     for i, target in enumerate(targets):
-        way = _reach(arm, "primary", checker, q, target, step_m, True)
+        way = reach_target(arm, "primary", checker, q, target, step_m, True)
         if way.q_next is None:
             return "unreachable", i, None, None, samples
         if not way.ok:
             way = next((alt for v in variants(arm, target)
-                        if (alt := _reach(arm, "primary", checker, q, v, step_m, True,
+                        if (alt := reach_target(arm, "primary", checker, q, v, step_m, True,
                                           end_clear=True)).ok), way)
         if not way.report.ok:
             return "clearance", i, None, None, samples
@@ -130,13 +123,13 @@ def test_a_refused_legs_samples_do_not_count_in_the_kept_legs_approach(arm: RexA
     checker = ClearanceChecker(arm, "primary", OBSTACLES, FREE, SITE)
     first = ToolTarget((0.3, 0.3, -0.3), DOWN)
     toward_cable = ToolTarget((0.75, 0.3, -0.55), DOWN)  # beyond the wall, over the cable
-    ahead = _straight_ahead(arm, "primary", checker, arm.q_stow, [first, toward_cable], 0.05)
+    ahead = straight_ahead(arm, "primary", checker, arm.q_stow, [first, toward_cable], 0.05)
     assert len(ahead.ends) == 1
     leg = leg_samples(arm, "primary", arm.q_stow, ahead.ends[0], 0.05)[1:]
     alone = checker.check_path(leg)
     assert ahead.approach == (alone.min_clearance_m, alone.closest_pair)
     assert ahead.samples == len(leg)
-    refused = _reach(arm, "primary", checker, ahead.ends[0], toward_cable, 0.05, False).q_next
+    refused = reach_target(arm, "primary", checker, ahead.ends[0], toward_cable, 0.05, False).q_next
     assert refused is not None
     both = checker.check_path(np.concatenate(
         [leg, leg_samples(arm, "primary", ahead.ends[0], refused, 0.05)[1:]]))
