@@ -8,7 +8,6 @@ telescope_extend, wrist_pitch, wrist_yaw, tool_roll.
 
 from __future__ import annotations
 
-import math
 import threading
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
@@ -19,7 +18,9 @@ import numpy as np
 import pinocchio as pin
 
 from robot.arm_context import ArmContext
+from robot.batch_fk import batch_fk, transforms
 from robot.boxes import Lru
+from robot.envelope import reach_envelope
 from robot.errors import FrameNotFound, ShapeError, UnknownTool, UrdfError
 from robot.tools.registry import LINKS, TOOLS
 
@@ -67,67 +68,14 @@ class TruckPlacement:
     yaw_rad: float
 
     def transform_base_to_site(self) -> pin.SE3:
-        """Return the base frame's pose in the site frame (the base origin is on the ground)."""
+        """Return the base frame's pose in the site frame (the base origin is on the ground).
+
+        Returns:
+            The `site_to_base` transform: a yaw about z and the placement's x, y.
+        """
         c, s = np.cos(self.yaw_rad), np.sin(self.yaw_rad)
         rot = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
         return pin.SE3(rot, np.array([self.x_m, self.y_m, 0.0]))
-
-
-@dataclass(frozen=True)
-class ReachEnvelope:
-    """A sphere about the shoulder's circle that contains every reachable wrist point [m]."""
-
-    slew_centre_in_site: np.ndarray  # shoulder-height point on the slew axis
-    max_radius_m: float  # bound on |wrist - slew_centre|, conservative
-
-
-@dataclass(frozen=True, eq=False)
-class _BatchFk:
-    """Batched FK's constant parts: a joint's 4x4 in its parent is sum_k coef_k(q) * basis_k.
-
-    coef = (1, cos q, sin q, q): the placement M times a revolute joint's Rodrigues
-    I + s [k]x + (1 - c) [k]x^2 = (I + [k]x^2) + c (-[k]x^2) + s [k]x, or a prismatic joint's
-    I + q [axis as translation]; each M-times-basis product is made once, here.
-    """
-
-    iq: np.ndarray | None  # (J,) index in q of joints 1..J (J = njoints - 1); None: 0..J-1
-    parents: tuple[int, ...]  # each joint's parent (0 = universe)
-    basis: np.ndarray  # (J, 4, 16): coef -> the joint's 4x4 in its parent, flattened
-
-
-_EYE4: Final = np.eye(4)
-_AXES: Final = {"X": (1.0, 0.0, 0.0), "Y": (0.0, 1.0, 0.0), "Z": (0.0, 0.0, 1.0)}
-
-
-def _batch_fk(model: pin.Model) -> _BatchFk:
-    """The model's joints as _BatchFk parts (RX/RY/RZ, revolute unaligned, PX/PY/PZ only)."""
-    basis = np.zeros((model.njoints - 1, 4, 4, 4))
-    for i in range(1, model.njoints):
-        joint = model.joints[i]
-        name = joint.shortname()
-        if name == "JointModelRevoluteUnaligned":
-            axis, revolute = np.asarray(joint.extract().axis, dtype=float), True
-        elif name[-2:-1] in "RP" and name[-1] in _AXES and name[:-2] == "JointModel":
-            axis, revolute = np.array(_AXES[name[-1]]), name[-2] == "R"
-        else:
-            raise UrdfError(f"joint {model.names[i]}: {name} is not supported by batched FK")
-        placement = model.jointPlacements[i].homogeneous
-        parts = np.zeros((4, 4, 4))  # [1, c, s, q] -> the joint's motion
-        if revolute:
-            k = np.zeros((4, 4))
-            k[:3, :3] = [[0.0, -axis[2], axis[1]], [axis[2], 0.0, -axis[0]],
-                         [-axis[1], axis[0], 0.0]]
-            parts[0] = np.eye(4) + k @ k
-            parts[1] = -(k @ k)
-            parts[2] = k
-        else:
-            parts[0] = np.eye(4)
-            parts[3, :3, 3] = axis
-        basis[i - 1] = placement @ parts
-    iq = [int(model.idx_qs[i]) for i in range(1, model.njoints)]
-    return _BatchFk(None if iq == list(range(model.nq)) else np.array(iq),
-                    tuple(int(model.parents[i]) for i in range(1, model.njoints)),
-                    basis.reshape(model.njoints - 1, 4, 16))
 
 
 class RexArm:
@@ -154,8 +102,8 @@ class RexArm:
         self._frames = {f.name: i for i, f in enumerate(model.frames)}
         # Boom up, stick folded back: the tool hangs 1.1 m above ground at the front bumper.
         self.q_stow: np.ndarray = np.array([0.0, 1.35, 2.9, 0.0, 0.02, 0.0, 0.0])
-        self.envelope = self._envelope()
-        self._fk = _batch_fk(model)
+        self.envelope = reach_envelope(model, float(self.q_upper[3]))
+        self._fk = batch_fk(model)
         self.context = ArmContext()  # planning's memoised state for this arm
         self._tool_reach: dict[str, float] = {}
 
@@ -165,6 +113,17 @@ class RexArm:
 
         The built models are kept per (URDF text, placement), so a campaign worker parses and
         builds them once for all its runs; each arm gets copies, and data and context of its own.
+
+        Args:
+            placement: where the truck stands in the site frame.
+            urdf_path: the URDF to read (None: the repository's `urdf/rex_arm.urdf`).
+
+        Returns:
+            A new arm with the model, collision model, data and planning context of its own.
+
+        Raises:
+            UrdfError: the URDF cannot be read or parsed, lacks the fixed joint `site_to_base`,
+                pinocchio cannot build it, or it has a joint batched FK does not support.
         """
         path = urdf_path or URDF_PATH
         try:
@@ -207,24 +166,64 @@ class RexArm:
 
     # ---- names --------------------------------------------------------------------------
     def frame_id(self, name: str) -> int:
-        """Return the Pinocchio frame index of `name`, or FrameNotFound listing the valid names."""
+        """Return the Pinocchio frame index of `name`, or FrameNotFound listing the valid names.
+
+        Args:
+            name: a frame of the model (a link, joint or `<tool>_tcp`).
+
+        Returns:
+            The frame's index in the Pinocchio model.
+
+        Raises:
+            FrameNotFound: the model has no frame `name`.
+        """
         try:
             return self._frames[name]
         except KeyError:
             raise FrameNotFound(name, sorted(self._frames)) from None
 
     def check_tool(self, tool: str) -> str:
-        """`tool` if it is one of tool_names, else UnknownTool."""
+        """`tool` if it is one of tool_names, else UnknownTool.
+
+        Args:
+            tool: a tool name.
+
+        Returns:
+            `tool`, unchanged.
+
+        Raises:
+            UnknownTool: `tool` is not a registered tool.
+        """
         if tool not in TOOL_NAMES:
             raise UnknownTool(tool, TOOL_NAMES)
         return tool
 
     def tcp_frame(self, tool: str) -> int:
-        """Return the frame id of the tool's cutting point / sensor centre (local +z = axis)."""
+        """Return the frame id of the tool's cutting point / sensor centre (local +z = axis).
+
+        Args:
+            tool: a registered tool name.
+
+        Returns:
+            The index of the frame `<tool>_tcp`.
+
+        Raises:
+            UnknownTool: `tool` is not a registered tool.
+        """
         return self.frame_id(f"{self.check_tool(tool)}_tcp")
 
     def check_q(self, q: np.ndarray) -> np.ndarray:
-        """`q` as a float array of length nq, or ShapeError."""
+        """`q` as a float array of length nq, or ShapeError.
+
+        Args:
+            q: a joint configuration [rad, m].
+
+        Returns:
+            `q` as a float array of shape (nq,).
+
+        Raises:
+            ShapeError: `q` does not have shape (nq,).
+        """
         q = np.asarray(q, dtype=float)
         if q.shape != (self.model.nq,):
             raise ShapeError(
@@ -234,89 +233,135 @@ class RexArm:
 
     # ---- kinematics ---------------------------------------------------------------------
     def frame_pose_in_site(self, q: np.ndarray, frame: str | int) -> pin.SE3:
-        """Pose of a frame in the site frame at configuration q."""
+        """Pose of a frame in the site frame at configuration q.
+
+        Args:
+            q: the joint configuration [rad, m].
+            frame: a frame name or index.
+
+        Returns:
+            A copy of the frame's placement in the site frame [m].
+
+        Raises:
+            FrameNotFound: no frame has the name `frame`.
+            ShapeError: `q` does not have shape (nq,).
+        """
         fid = self.frame_id(frame) if isinstance(frame, str) else frame
         pin.forwardKinematics(self.model, self.data, self.check_q(q))
         return pin.updateFramePlacement(self.model, self.data, fid).copy()
 
     def tool_position(self, q: np.ndarray, tool: str) -> np.ndarray:
-        """Cutting point (or sensor centre) of `tool` in the site frame [m]."""
+        """Cutting point (or sensor centre) of `tool` in the site frame [m].
+
+        Args:
+            q: the joint configuration [rad, m].
+            tool: a registered tool name.
+
+        Returns:
+            The point's site coordinates, shape (3,) [m].
+
+        Raises:
+            UnknownTool: `tool` is not a registered tool.
+            ShapeError: `q` does not have shape (nq,).
+        """
         return self.frame_pose_in_site(q, self.tcp_frame(tool)).translation.copy()
 
     def tool_axis(self, q: np.ndarray, tool: str) -> np.ndarray:
-        """Return unit working direction of `tool` in the site frame."""
+        """Return unit working direction of `tool` in the site frame.
+
+        Args:
+            q: the joint configuration [rad, m].
+            tool: a registered tool name.
+
+        Returns:
+            The tool frame's local +z in site axes, shape (3,).
+
+        Raises:
+            UnknownTool: `tool` is not a registered tool.
+            ShapeError: `q` does not have shape (nq,).
+        """
         return self.frame_pose_in_site(q, self.tcp_frame(tool)).rotation[:, 2].copy()
 
     def frame_jacobian(self, q: np.ndarray, fid: int) -> np.ndarray:
-        """6 x nv Jacobian [v; w] of a frame, in LOCAL_WORLD_ALIGNED (site axes)."""
+        """6 x nv Jacobian [v; w] of a frame, in LOCAL_WORLD_ALIGNED (site axes).
+
+        Args:
+            q: the joint configuration [rad, m].
+            fid: the frame's index.
+
+        Returns:
+            The frame's Jacobian, shape (6, nv): linear rows first, then angular.
+
+        Raises:
+            ShapeError: `q` does not have shape (nq,).
+        """
         return pin.computeFrameJacobian(
             self.model, self.data, self.check_q(q), fid, pin.LOCAL_WORLD_ALIGNED
         )
 
     def update_geometry(self, q: np.ndarray) -> None:
-        """Run FK and place every collision geometry (read collision_data.oMg afterwards)."""
+        """Run FK and place every collision geometry (read collision_data.oMg afterwards).
+
+        Args:
+            q: the joint configuration [rad, m], shape (nq,) (not checked: the hot path).
+        """
         pin.forwardKinematics(self.model, self.data, q)
         pin.updateGeometryPlacements(
             self.model, self.data, self.collision_model, self.collision_data
         )
 
     def joint_transforms_batch(self, qs: np.ndarray) -> np.ndarray:
-        """Forward kinematics for many configurations at once, in numpy, as 4x4 products.
+        """Forward kinematics for many configurations at once, in numpy (`robot.batch_fk`).
 
-        qs (N, nq) -> (njoints, N, 4, 4): the homogeneous placement of every joint frame in the
-        site frame (index 0 = universe), joint-major (each joint's N products are one call).
         Agrees with pinocchio's oMi to rounding (~1e-14); use pinocchio where bit-exact
         placements matter.
+
+        Args:
+            qs: configurations, shape (N, nq) or anything that reshapes to it [rad, m].
+
+        Returns:
+            Every joint frame's placement in the site frame, shape (njoints, N, 4, 4), index 0 the
+            universe.
         """
-        fk = self._fk
-        x = np.asarray(qs, dtype=float).reshape(-1, self.model.nq).T
-        if fk.iq is not None:
-            x = x[fk.iq]
-        nj, n = x.shape
-        coef = np.empty((nj, n, 1, 4))
-        coef[..., 0, 0] = 1.0
-        np.cos(x, out=coef[..., 0, 1])
-        np.sin(x, out=coef[..., 0, 2])
-        coef[..., 0, 3] = x
-        local = (coef.reshape(nj, n, 4) @ fk.basis).reshape(nj, n, 4, 4)  # each in its parent
-        out = np.empty((nj + 1, n, 4, 4))
-        out[0] = _EYE4
-        for i, parent in enumerate(fk.parents, start=1):
-            if parent == 0:
-                out[i] = local[i - 1]
-            else:
-                np.matmul(out[parent], local[i - 1], out=out[i])
-        return out
+        return transforms(self._fk, self.model.nq, qs)
 
     def joint_placements_batch(self, qs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Batched FK as rotations (N, njoints, 3, 3) and translations (N, njoints, 3).
 
         The sample-major view of `joint_transforms_batch`, to the same rounding.
+
+        Args:
+            qs: configurations, shape (N, nq) [rad, m].
+
+        Returns:
+            Rotations, shape (N, njoints, 3, 3), and translations, shape (N, njoints, 3) [m].
         """
         placements = self.joint_transforms_batch(qs).swapaxes(0, 1)
         return placements[..., :3, :3], placements[..., :3, 3]
 
     def geometry_ids(self, links: tuple[str, ...]) -> list[int]:
-        """Collision geometry indices of the given links, in the given order."""
+        """Collision geometry indices of the given links, in the given order.
+
+        Args:
+            links: link names with a collision geometry (`<link>_0`).
+
+        Returns:
+            One geometry index per link (`ngeoms`, pinocchio's answer, for a link that has none).
+        """
         return [self.collision_model.getGeometryId(f"{link}_0") for link in links]
 
-    def _envelope(self) -> ReachEnvelope:
-        jp = self.model.jointPlacements
-        slew_in_site = jp[1]
-        shoulder_in_slew = jp[2].translation
-        centre = slew_in_site.act(np.array([0.0, 0.0, shoulder_in_slew[2]]))
-        radius = (
-            np.hypot(shoulder_in_slew[0], shoulder_in_slew[1])
-            + np.linalg.norm(jp[3].translation)
-            + np.linalg.norm(jp[4].translation)
-            + self.q_upper[3]
-            + np.linalg.norm(jp[5].translation)
-            + np.linalg.norm(jp[6].translation)
-        )
-        return ReachEnvelope(centre, float(radius))
-
     def tool_reach_from_wrist_m(self, tool: str) -> float:
-        """Distance from the wrist-yaw joint to the tool's cutting point (straight tool) [m]."""
+        """Distance from the wrist-yaw joint to the tool's cutting point (straight tool) [m].
+
+        Args:
+            tool: a registered tool name.
+
+        Returns:
+            The distance [m], kept per tool after its first call.
+
+        Raises:
+            UnknownTool: `tool` is not a registered tool.
+        """
         reach = self._tool_reach.get(tool)
         if reach is None:  # fixed per arm and tool; every IK solve asks
             tcp = self.model.frames[self.tcp_frame(tool)]
@@ -329,14 +374,18 @@ class RexArm:
     def within_envelope(
         self, position_in_site: np.ndarray, axis_in_site: np.ndarray, tool: str
     ) -> bool:
-        """Return False when the target is certainly out of reach (wrist beyond the envelope).
+        """Return False when the target is certainly out of reach (`ReachEnvelope.holds`).
 
-        On floats (IK asks on every solve): numpy's elementwise steps and a 3-term dot summed
-        left to right, the same bits as norm(position - reach * axis - centre) in numpy.
+        Args:
+            position_in_site: the target cutting point [m].
+            axis_in_site: the target working direction (unit).
+            tool: a registered tool name.
+
+        Returns:
+            True when the wrist point the target implies is inside the reach envelope.
+
+        Raises:
+            UnknownTool: `tool` is not a registered tool.
         """
-        reach = self.tool_reach_from_wrist_m(tool)
-        px, py, pz = np.asarray(position_in_site, dtype=float).tolist()
-        ax, ay, az = np.asarray(axis_in_site, dtype=float).tolist()
-        cx, cy, cz = self.envelope.slew_centre_in_site.tolist()
-        dx, dy, dz = px - reach * ax - cx, py - reach * ay - cy, pz - reach * az - cz
-        return math.sqrt(dx * dx + dy * dy + dz * dz) <= self.envelope.max_radius_m
+        return self.envelope.holds(position_in_site, axis_in_site,
+                                   self.tool_reach_from_wrist_m(tool))
