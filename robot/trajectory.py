@@ -59,14 +59,28 @@ class JointTrajectory:
         return i, t - float(self.times[i])
 
     def sample(self, t_s: float) -> np.ndarray:
-        """Joint positions at time t_s (clamped to [0, duration])."""
+        """Joint positions at time t_s (clamped to [0, duration]).
+
+        Args:
+            t_s: the time [s].
+
+        Returns:
+            The joint positions, shape (dof,) [rad, m].
+        """
         if not self._segments:
             return self.waypoints[0].copy()
         i, tau = self._locate(t_s)
         return np.asarray(self._segments[i].at_time(tau)[0])
 
     def sample_state(self, t_s: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Position, velocity and acceleration at time t_s."""
+        """Position, velocity and acceleration at time t_s.
+
+        Args:
+            t_s: the time [s] (clamped to [0, duration]).
+
+        Returns:
+            Position [rad, m], velocity [/s] and acceleration [/s^2], each shape (dof,).
+        """
         if not self._segments:
             zero = np.zeros_like(self.waypoints[0])
             return self.waypoints[0].copy(), zero, zero.copy()
@@ -75,12 +89,26 @@ class JointTrajectory:
         return np.asarray(p), np.asarray(v), np.asarray(a)
 
     def sample_states(self, times_s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Positions, velocities and accelerations (each (N, dof)) at many times (clamped)."""
+        """Positions, velocities and accelerations (each (N, dof)) at many times (clamped).
+
+        Args:
+            times_s: the times [s], shape (N,).
+
+        Returns:
+            Positions, velocities and accelerations, each shape (N, dof).
+        """
         states = self.sample_states_stacked(times_s)
         return states[:, 0], states[:, 1], states[:, 2]
 
     def sample_states_stacked(self, times_s: np.ndarray) -> np.ndarray:
-        """`sample_states` as one (N, 3, dof) array: position, velocity, acceleration."""
+        """`sample_states` as one (N, 3, dof) array: position, velocity, acceleration.
+
+        Args:
+            times_s: the times [s], shape (N,) (clamped to [0, duration]).
+
+        Returns:
+            Shape (N, 3, dof): position, velocity, acceleration at each time.
+        """
         times = np.asarray(times_s, dtype=float)
         if not self._segments:
             p = np.repeat(self.waypoints[None, :1], len(times), axis=0)
@@ -94,7 +122,15 @@ class JointTrajectory:
                         dtype=float)
 
     def time_at_fraction(self, segment: int, s: float) -> float:
-        """Return the time [s] at which `segment` has covered fraction s of its straight path."""
+        """Return the time [s] at which `segment` has covered fraction s of its straight path.
+
+        Args:
+            segment: the segment's index (a rest-to-rest one: its path is the straight line).
+            s: the fraction of the line, 0 to 1.
+
+        Returns:
+            The time from the trajectory's start [s], to bisection's 40 halvings.
+        """
         seg = self._segments[segment]
         q0, q1 = self.waypoints[segment], self.waypoints[segment + 1]
         j = int(np.argmax(np.abs(q1 - q0)))
@@ -109,7 +145,18 @@ class JointTrajectory:
 
 
 def plan_segments(waypoints: np.ndarray, limits: JointLimits) -> JointTrajectory:
-    """Time a sequence of configurations rest-to-rest, jerk-limited, phase-synchronised."""
+    """Time a sequence of configurations rest-to-rest, jerk-limited, phase-synchronised.
+
+    Args:
+        waypoints: the configurations, shape (K, dof) [rad, m].
+        limits: the joints' velocity, acceleration and jerk limits.
+
+    Returns:
+        One ruckig segment per pair of consecutive waypoints, at rest at each.
+
+    Raises:
+        TrajectoryError: ruckig refused a segment.
+    """
     wps = np.asarray(waypoints, dtype=float)
     dof = wps.shape[1]
     otg = Ruckig(dof)
@@ -154,6 +201,15 @@ def check_limits(
 
     "First" is the earliest sample; within it position, then velocity, then acceleration,
     then the lowest joint index.
+
+    Args:
+        traj: the trajectory.
+        limits: the bounds of position, velocity and acceleration.
+        dt_s: the sampling step [s] (both ends are always sampled).
+        slack: how far beyond a bound still counts as within it.
+
+    Returns:
+        The first breach, or None when every sample keeps every limit.
     """
     n = max(2, int(np.ceil(traj.duration_s / dt_s)) + 1)
     times = even_steps(0.0, traj.duration_s, n)
