@@ -32,20 +32,46 @@ class ToolTarget:
 
 
 def ik_for(arm: RexArm) -> ToolIk:
-    """Return the arm's IK solver (one per arm, kept on its context; deterministic)."""
+    """Return the arm's IK solver (one per arm, kept on its context; deterministic).
+
+    Args:
+        arm: the arm model.
+
+    Returns:
+        The arm's `ToolIk`, made on first use.
+    """
     return arm.context.made(ToolIk, lambda: ToolIk(arm))
 
 
 def solve_target(
     arm: RexArm, tool: str, target: ToolTarget, q_seed: np.ndarray
 ) -> tuple[np.ndarray, str]:
-    """IK for one target from `q_seed`: the answer and why it failed ('' when it converged)."""
+    """IK for one target from `q_seed`: the answer and why it failed ('' when it converged).
+
+    Args:
+        arm: the arm model.
+        tool: the mounted tool.
+        target: the tool pose to reach.
+        q_seed: the configuration IK starts from [rad, m].
+
+    Returns:
+        IK's configuration [rad, m], and '' or the reason it did not converge.
+    """
     res = ik_for(arm).solve(tool, np.asarray(target.position_m), np.asarray(target.axis), q_seed)
     return res.q, ("" if res.converged else str(res.reason))
 
 
 def bore_mouth(p: np.ndarray, axis: np.ndarray, z_safe: float) -> np.ndarray:
-    """Where the line back along a tool's axis from p meets the ground (p itself if plumb/above)."""
+    """Where the line back along a tool's axis from p meets the ground (p itself if plumb/above).
+
+    Args:
+        p: a point of the tool's axis in the site frame [m].
+        axis: the tool's working direction (unit).
+        z_safe: the detour's safe height [m] (the line stops at ground or below it).
+
+    Returns:
+        The point where the tool's shank leaves the ground, or a copy of p.
+    """
     if p[2] >= 0.0 or axis[2] > -0.5 or abs(axis[0]) + abs(axis[1]) < 1e-3:
         return p.copy()
     return np.asarray(p + axis * (min(0.0, z_safe) - p[2]) / axis[2])
@@ -54,7 +80,19 @@ def bore_mouth(p: np.ndarray, axis: np.ndarray, z_safe: float) -> np.ndarray:
 def detour(
     arm: RexArm, tool: str, q_a: np.ndarray, target: ToolTarget, q_b: np.ndarray
 ) -> list[np.ndarray] | None:
-    """IK waypoints lifting the tool from q_a to a safe height, across, and down to q_b."""
+    """IK waypoints lifting the tool from q_a to a safe height, across, and down to q_b.
+
+    Args:
+        arm: the arm model.
+        tool: the mounted tool.
+        q_a: the configuration the detour starts from [rad, m].
+        target: the tool pose at its end.
+        q_b: the target's IK answer [rad, m], the detour's last waypoint.
+
+    Returns:
+        The waypoints after q_a, each `DETOUR_STEP_M` or less apart, or None when IK fails on
+        one of them.
+    """
     p_a, axis_a = arm.tool_position(q_a, tool), arm.tool_axis(q_a, tool)
     p_b = np.asarray(target.position_m, dtype=float)
     axis_b = np.asarray(target.axis, dtype=float)
@@ -86,7 +124,15 @@ def detour(
 
 
 def tilted_axes(arm: RexArm, target: ToolTarget) -> list[Vec3]:
-    """Axes within the target's tolerance, smallest tilt first: in the arm plane, then across."""
+    """Axes within the target's tolerance, smallest tilt first: in the arm plane, then across.
+
+    Args:
+        arm: the arm model (its slew axis gives the arm plane).
+        target: the pose and its `axis_tolerance_rad`.
+
+    Returns:
+        Unit axes `TILT_STEP_RAD` apart in tilt, four per step (none for zero tolerance).
+    """
     a = np.asarray(target.axis, dtype=float)
     a = a / np.linalg.norm(a)
     n = math.floor(target.axis_tolerance_rad / TILT_STEP_RAD + 1e-9)
@@ -111,7 +157,15 @@ def tilted_axes(arm: RexArm, target: ToolTarget) -> list[Vec3]:
 
 
 def variants(arm: RexArm, target: ToolTarget) -> list[ToolTarget]:
-    """The target's tilted axes within tolerance, then its slid points (the exact axis kept)."""
+    """The target's tilted axes within tolerance, then its slid points (the exact axis kept).
+
+    Args:
+        arm: the arm model.
+        target: the pose, its axis tolerance and its slide per site axis [m].
+
+    Returns:
+        The targets to try, in order, after the exact one.
+    """
     variants = [ToolTarget(target.position_m, axis) for axis in tilted_axes(arm, target)]
     for i, slack in enumerate(target.slide_m):
         for sign in (-1.0, 1.0) if slack > 0 else ():
