@@ -13,6 +13,15 @@ def slabs_around(lo: Sequence[float], hi: Sequence[float], cut_lo: Sequence[floa
 
     Slabs are cut off along x, then y, then z, each below the cut before the one above it;
     what is left at the end is the cut itself. Each slab is a `(lo, hi)` pair [m].
+
+    Args:
+        lo: the box's lower corner [m].
+        hi: its upper corner [m].
+        cut_lo: the cut's lower corner, inside the box [m].
+        cut_hi: the cut's upper corner, inside the box [m].
+
+    Returns:
+        The slabs, none when the cut is the whole box.
     """
     out: list[tuple[Vec3, Vec3]] = []
     rest_lo, rest_hi = list(lo), list(hi)
