@@ -51,7 +51,15 @@ class Box:
 
 
 def subtract(a: Box, b: Box) -> list[Box]:
-    """Subtract b from a, giving up to six disjoint boxes (slabs along x, then y, then z)."""
+    """Subtract b from a, giving up to six disjoint boxes (slabs along x, then y, then z).
+
+    Args:
+        a: the box cut from.
+        b: the box cut out (it may reach beyond a).
+
+    Returns:
+        The pieces of a outside b, each named as a; `[a]` itself when they do not overlap.
+    """
     alo, ahi, cut_lo, cut_hi = a.lo, a.hi, b.lo, b.hi
     blo = (max(alo[0], cut_lo[0]), max(alo[1], cut_lo[1]), max(alo[2], cut_lo[2]))
     bhi = (min(ahi[0], cut_hi[0]), min(ahi[1], cut_hi[1]), min(ahi[2], cut_hi[2]))
@@ -68,14 +76,29 @@ class Lru(Generic[K, V]):
         self._items: OrderedDict[K, V] = OrderedDict()
 
     def get(self, key: K) -> V | None:
-        """The value of key (now the most recent), or None."""
+        """The value of key (now the most recent), or None.
+
+        Args:
+            key: the key.
+
+        Returns:
+            Its value, or None when absent.
+        """
         value = self._items.get(key)
         if value is not None:
             self._items.move_to_end(key)
         return value
 
     def put(self, key: K, value: V) -> V:
-        """Store value under key and return it."""
+        """Store value under key and return it.
+
+        Args:
+            key: the key.
+            value: its value.
+
+        Returns:
+            `value`.
+        """
         self._items[key] = value
         self._items.move_to_end(key)
         while len(self._items) > self.size:
@@ -83,7 +106,15 @@ class Lru(Generic[K, V]):
         return value
 
     def get_or_make(self, key: K, make: Callable[[], V]) -> V:
-        """The value of key, made and stored when absent."""
+        """The value of key, made and stored when absent.
+
+        Args:
+            key: the key.
+            make: makes the value when key is absent.
+
+        Returns:
+            The stored or newly made value.
+        """
         value = self.get(key)
         return self.put(key, make()) if value is None else value
 
@@ -102,6 +133,14 @@ def soil_boxes(
     With a cache, only the free boxes past the longest cached prefix are subtracted. Dropping
     empty pieces after each box gives the same pieces as dropping them at the end (a piece of
     an empty box is empty).
+
+    Args:
+        site: the site box [m].
+        free_space: the boxes excavated, in the order they were.
+        cache: the soil of earlier prefixes of `free_space` (None: a cache for this call).
+
+    Returns:
+        The soil as disjoint boxes of volume above 1e-12 m^3.
     """
     free_space = tuple(free_space)
     cache = cache if cache is not None else SoilCache(len(free_space) + 1)
