@@ -14,6 +14,14 @@ def even_steps(start: float, stop: float, num: int) -> np.ndarray:
 
     As linspace: arange(num) times (stop - start) / (num - 1), plus start, the last set to stop
     (and where that step is zero, arange / (num - 1) * (stop - start) instead).
+
+    Args:
+        start: the first value.
+        stop: the last value.
+        num: how many values.
+
+    Returns:
+        The values, shape (num,).
     """
     if num < 2:
         return np.linspace(start, stop, num)
@@ -36,6 +44,14 @@ def even_floats(start: float, stop: float, num: int) -> list[float]:
 
     The same operations on the same doubles (k times the step, plus start; the last is stop),
     without an array: a blend's samples need a few of these per coarse interval.
+
+    Args:
+        start: the first value.
+        stop: the last value.
+        num: how many values, 2 or more.
+
+    Returns:
+        The values as Python floats.
     """
     div = num - 1
     delta = float(stop) - float(start)
