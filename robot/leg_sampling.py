@@ -21,7 +21,16 @@ GEOMETRY_MARGIN_M = 0.5  # how far collision geometry reaches beyond the tool po
 
 
 def reach_radii(arm: RexArm, tool: str, qs: Sequence[np.ndarray]) -> np.ndarray:
-    """Per joint: how far an arm point can be from that joint's axis [m] (1 for prismatic)."""
+    """Per joint: how far an arm point can be from that joint's axis [m] (1 for prismatic).
+
+    Args:
+        arm: the arm model.
+        tool: the mounted tool.
+        qs: the configurations the bound must hold at (a leg's two ends) [rad, m].
+
+    Returns:
+        Per joint, the largest radius over `qs`, shape (nq,) (no `qs`: 0 for revolute joints).
+    """
     # max over the configurations, elementwise (the prismatic joints' 1 is every q's)
     widest: np.ndarray | None = None
     for q in qs:
@@ -63,7 +72,18 @@ def _fractions(n: int) -> np.ndarray:
 def leg_samples(
     arm: RexArm, tool: str, q_a: np.ndarray, q_b: np.ndarray, step_m: float
 ) -> np.ndarray:
-    """Return configurations along q_a -> q_b; no arm point moves more than step_m between two."""
+    """Return configurations along q_a -> q_b; no arm point moves more than step_m between two.
+
+    Args:
+        arm: the arm model.
+        tool: the mounted tool.
+        q_a: the leg's start [rad, m].
+        q_b: the leg's end [rad, m].
+        step_m: the largest displacement of any arm point between two samples [m].
+
+    Returns:
+        Shape (n + 1, nq): q_a, then n >= 1 even steps to q_b (to rounding).
+    """
     bound_m = float(np.abs(q_b - q_a) @ reach_radii(arm, tool, (q_a, q_b)))
     n = max(1, int(np.ceil(bound_m / step_m)))
     return np.asarray(q_a + _fractions(n) * (q_b - q_a))
