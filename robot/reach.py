@@ -72,6 +72,24 @@ def reach_share(arm: RexArm, site: Box, tool: str, heading: str, resolution_m: f
     The closed form (robot.reach_geometry) decides most cells; IK, seeded by the last reached
     cell in serpentine order, decides the rest. `full_ik` solves IK at every cell instead.
     `on_row(cells)` is called after each row of the grid with the number of cells it decided.
+
+    Args:
+        arm: the arm model.
+        site: the box whose cells are decided [m].
+        tool: the tool.
+        heading: one of HEADINGS, the tool axis.
+        resolution_m: the cells' side (rounded per axis to fit the site) [m].
+        ik: the IK solver for the undecided cells (None: 40 iterations, one restart).
+        on_row: called with a row's cell count after each row.
+        full_ik: solve IK at every cell (no closed form).
+
+    Returns:
+        The share of cells reached, overall and per depth band (top first), and the bounds of
+        each band's missed cells.
+
+    Raises:
+        KeyError: `heading` is not one of HEADINGS.
+        UnknownTool: `tool` is not a registered tool.
     """
     solver = ik or ToolIk(arm, max_iterations=40, restarts=1)
     axis = np.array(HEADINGS[heading])
@@ -122,7 +140,16 @@ def reach_share(arm: RexArm, site: Box, tool: str, heading: str, resolution_m: f
 
 
 def reach_table(arm: RexArm, site: Box, resolution_m: float = 0.1) -> list[ReachShare]:
-    """Return reach for every tool and heading (the scanner only looks down)."""
+    """Return reach for every tool and heading (the scanner only looks down).
+
+    Args:
+        arm: the arm model.
+        site: the box whose cells are decided [m].
+        resolution_m: the cells' side [m].
+
+    Returns:
+        One `ReachShare` per (tool, heading), the tools in the arm's order.
+    """
     out = []
     for tool in arm.tool_names:
         for heading in HEADINGS if tool != "scanner" else ("down",):
@@ -144,14 +171,28 @@ class ParkingAdvice:
     side: str  # the site direction from the point toward the truck, e.g. "-x"
 
     def sentence(self, what: str) -> str:
-        """The advice as the listing says it."""
+        """The advice as the listing says it.
+
+        Args:
+            what: the point's name in the sentence, e.g. "target".
+
+        Returns:
+            One sentence: how far beyond the reach, and where to park along which side.
+        """
         x, y = self.point_xy_m
         return (f"the {what} lies {self.beyond_m:.1f} m beyond the {self.tool}'s reach; park the "
                 f"truck within {self.radius_m:.1f} m of ({x:.1f}, {y:.1f}) along {self.side}")
 
 
 def slew_axis_xy(arm: RexArm) -> np.ndarray:
-    """The slew axis's position on the ground, in the site frame [m]."""
+    """The slew axis's position on the ground, in the site frame [m].
+
+    Args:
+        arm: the arm model.
+
+    Returns:
+        The axis's (x, y) [m].
+    """
     return np.asarray(arm.model.jointPlacements[1].translation[:2], dtype=float)
 
 
@@ -161,6 +202,21 @@ def reach_radius(arm: RexArm, tool: str, z_m: float, bearing_rad: float,
 
     IK probes step outwards from the axis, each seeded by the last solution; the reach is the
     farthest probe that converged (0 when none did).
+
+    Args:
+        arm: the arm model.
+        tool: the tool.
+        z_m: the height of the probes [m] (negative below ground).
+        bearing_rad: the site bearing from the slew axis, from +x toward +y [rad].
+        heading: one of HEADINGS, the tool axis.
+        ik: the IK solver (None: 40 iterations, one restart).
+
+    Returns:
+        The reach [m], a multiple of `REACH_STEP_M`.
+
+    Raises:
+        KeyError: `heading` is not one of HEADINGS.
+        UnknownTool: `tool` is not a registered tool.
     """
     solver = ik or ToolIk(arm, max_iterations=40, restarts=1)
     axis = np.array(HEADINGS[heading])
@@ -179,7 +235,21 @@ def reach_radius(arm: RexArm, tool: str, z_m: float, bearing_rad: float,
 
 def parking_advice(arm: RexArm, tool: str, point_in_site: tuple[float, float, float],
                    heading: str = "down") -> ParkingAdvice | None:
-    """Where to park so `tool` reaches `point_in_site`; None when it reaches it from here."""
+    """Where to park so `tool` reaches `point_in_site`; None when it reaches it from here.
+
+    Args:
+        arm: the arm model, on the truck where it stands.
+        tool: the tool.
+        point_in_site: the point to reach [m].
+        heading: one of HEADINGS, the tool axis.
+
+    Returns:
+        How far beyond the reach the point is and from which side to approach it, or None.
+
+    Raises:
+        KeyError: `heading` is not one of HEADINGS.
+        UnknownTool: `tool` is not a registered tool.
+    """
     centre = slew_axis_xy(arm)
     offset = np.asarray(point_in_site[:2], dtype=float) - centre
     distance = float(np.hypot(offset[0], offset[1]))
