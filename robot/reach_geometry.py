@@ -61,7 +61,14 @@ class ArmChain:
 
     @classmethod
     def of_arm(cls, arm: RexArm) -> ArmChain | None:
-        """The chain of `arm`, or None when its joints are not this shape (then use the IK)."""
+        """The chain of `arm`, or None when its joints are not this shape (then use the IK).
+
+        Args:
+            arm: the arm model.
+
+        Returns:
+            The chain's lengths and a copy of the joint limits, or None.
+        """
         model = arm.model
         if model.njoints != 8 or model.nq != 7:
             return None
@@ -81,7 +88,18 @@ class ArmChain:
 
 
 def tool_is_on_roll_axis(arm: RexArm, tool: str) -> bool:
-    """True when the tool's cutting point lies on the roll axis with its axis along it."""
+    """True when the tool's cutting point lies on the roll axis with its axis along it.
+
+    Args:
+        arm: the arm model.
+        tool: the tool.
+
+    Returns:
+        Whether the closed form applies to `tool`.
+
+    Raises:
+        UnknownTool: `tool` is not a registered tool.
+    """
     frame = arm.model.frames[arm.tcp_frame(tool)]
     t, r = frame.placement.translation, frame.placement.rotation
     return (frame.parentJoint == 7 and t[1] == 0.0 and t[2] == 0.0 and t[0] > 0.0
@@ -209,7 +227,19 @@ def classify(arm: RexArm, chain: ArmChain, tool: str, positions_in_site: np.ndar
              axis_in_site: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Decide which targets (N, 3) the tool reaches with its axis along `axis_in_site`.
 
-    Returns (Reach per target (N,), q (N, 7)); q is a checked solution where REACHED.
+    Args:
+        arm: the arm model.
+        chain: its chain (`ArmChain.of_arm`).
+        tool: the tool (on the roll axis: `tool_is_on_roll_axis`).
+        positions_in_site: the cutting points [m], shape (N, 3).
+        axis_in_site: the working direction shared by all targets (normalised here).
+
+    Returns:
+        A `Reach` per target, shape (N,), and q, shape (N, 7) [rad, m], a checked solution
+        where REACHED.
+
+    Raises:
+        UnknownTool: `tool` is not a registered tool.
     """
     p = np.asarray(positions_in_site, dtype=float).reshape(-1, 3)
     a = np.asarray(axis_in_site, dtype=float)
