@@ -32,28 +32,67 @@ class ToolGeometry:
 
 
 def check_heading(heading: str) -> np.ndarray:
-    """Return the unit axis of a heading name, or UnknownHeading."""
+    """Return the unit axis of a heading name, or UnknownHeading.
+
+    Args:
+        heading: a heading name.
+
+    Returns:
+        Its unit axis in the site frame, shape (3,).
+
+    Raises:
+        UnknownHeading: `heading` is not one of HEADINGS.
+    """
     if heading not in HEADINGS:
         raise UnknownHeading(heading, HEADINGS)
     return np.array(HEADINGS[heading])
 
 
 def check_element(element_m: Element) -> Element:
-    """Return the element if every size is positive, else RobotError."""
+    """Return the element if every size is positive, else RobotError.
+
+    Args:
+        element_m: the element's three sizes [m].
+
+    Returns:
+        `element_m`, unchanged.
+
+    Raises:
+        RobotError: not three sizes, or one of them not positive.
+    """
     if len(element_m) != 3 or min(element_m) <= 0:
         raise RobotError(f"element sizes must be three positive lengths [m], got {element_m}")
     return element_m
 
 
 def bands(lo: float, hi: float, width: float) -> list[tuple[float, float]]:
-    """Split [lo, hi] into equal consecutive bands no wider than width (no thin slivers)."""
+    """Split [lo, hi] into equal consecutive bands no wider than width (no thin slivers).
+
+    Args:
+        lo: the interval's start.
+        hi: its end.
+        width: the widest band allowed (positive).
+
+    Returns:
+        The bands as (start, end) pairs, at least one.
+    """
     n = max(1, int(np.ceil((hi - lo) / width - 1e-9)))
     edges = np.linspace(lo, hi, n + 1)
     return [(float(edges[k]), float(edges[k + 1])) for k in range(n)]
 
 
 def band_centre(band: tuple[float, float], lo: float, hi: float, width: float) -> float:
-    """Where a tool `width` wide works `band`: its centre, kept so the tool stays in [lo, hi]."""
+    """Where a tool `width` wide works `band`: its centre, kept so the tool stays in [lo, hi].
+
+    Args:
+        band: the band (start, end).
+        lo: the volume's start along the axis.
+        hi: its end.
+        width: the tool's width.
+
+    Returns:
+        The tool's centre along the axis.
+    """
     c = (band[0] + band[1]) / 2
     first, last = lo + width / 2, hi - width / 2
     if first > last:
@@ -64,7 +103,17 @@ def band_centre(band: tuple[float, float], lo: float, hi: float, width: float) -
 
 
 def centres(lo: float, hi: float, width: float) -> list[float]:
-    """Element centres along [lo, hi] for an element of the given width, ends included."""
+    """Element centres along [lo, hi] for an element of the given width, ends included.
+
+    Args:
+        lo: the interval's start.
+        hi: its end.
+        width: the element's width (positive).
+
+    Returns:
+        The centres, evenly spaced, the first and last half a width inside (one, the middle,
+        when the interval is no wider than the element).
+    """
     if hi - lo <= width:
         return [float(lo + hi) / 2]
     n = int(np.ceil((hi - lo) / width - 1e-9))
