@@ -46,6 +46,18 @@ def dig_passes(volume: Box, heading: str, element_m: Element) -> list[PassPlan]:
     Horizontal (+-x, +-y): slices of depth reach_z along the heading from the near face, each
     worked top-down in rows with targets on the slice's far face. Across the face the element is
     reach_y wide and reach_x high for +-x, reach_x wide and reach_y high for +-y.
+
+    Args:
+        volume: the box to remove [m].
+        heading: the tool axis, one of HEADINGS.
+        element_m: the element (reach_x, reach_y, reach_z) [m], each positive.
+
+    Returns:
+        The passes in working order, each with its swept box and targets.
+
+    Raises:
+        RobotError: an element size that is not positive.
+        UnknownHeading: `heading` is not one of HEADINGS.
     """
     rx, ry, rz = check_element(element_m)
     axis = check_heading(heading)
