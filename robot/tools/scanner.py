@@ -25,6 +25,18 @@ def plan_passes(volume: Box, heading: str, element_m: Element) -> list[PassPlan]
 
     Each lane is one pass with targets at its two ends (sensor centre at the stand-off height,
     facing down); `swept` is the head's swept volume in air above the lane.
+
+    Args:
+        volume: the box to scan [m].
+        heading: `down` (the only heading the scanner has).
+        element_m: the head's x and y and the stand-off above the top face [m], each positive.
+
+    Returns:
+        One pass per lane, alternating direction.
+
+    Raises:
+        RobotError: an element size that is not positive, or a heading other than `down`.
+        UnknownHeading: `heading` is not one of HEADINGS.
     """
     head_x, head_y, standoff = check_element(element_m)
     if heading != "down":
