@@ -11,5 +11,18 @@ JET_REACH_M = 0.1  # the cutting point lies this far ahead of the nozzle
 
 
 def plan_passes(volume: Box, heading: str, element_m: Element) -> list[PassPlan]:
-    """Ordered passes working `volume` along `heading`; horizontal headings advance a face."""
+    """Ordered passes working `volume` along `heading`; horizontal headings advance a face.
+
+    Args:
+        volume: the box to remove [m].
+        heading: the tool axis, one of HEADINGS.
+        element_m: the element (reach_x, reach_y, reach_z) [m], each positive.
+
+    Returns:
+        The passes in working order, each with its swept box and targets.
+
+    Raises:
+        RobotError: an element size that is not positive.
+        UnknownHeading: `heading` is not one of HEADINGS.
+    """
     return dig_passes(volume, heading, element_m)
