@@ -1,18 +1,22 @@
 """Every public function of the seams documents its Args, Returns and Raises (py_trees' style).
 
-The seams: the interface and its neighbours, the wiring (`run/`), the grounds and the
-registries. A function with parameters says what each is; one that returns something says
-what; one with a `raise` says which errors and when.
+The seams: the interface and its neighbours, the wiring (`run/`), the grounds, the registries
+and the machine (`robot/`). A function with parameters says what each is; one that returns
+something says what; one with a `raise` says which errors and when.
 """
 
 from __future__ import annotations
 
 import ast
+from fnmatch import fnmatch
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 SEAMS = ("rex_bt/interface.py", "rex_bt/oracle.py", "rex_bt/trajectory.py", "rex_bt/run",
-         "rex_bt/grounds", "robot/tools/registry.py", "rex_bt/world/sensor_registry.py")
+         "rex_bt/grounds", "robot", "rex_bt/world/sensor_registry.py")
+# The speed work's modules (and robot/graze.py) gain their sections when that work has merged.
+NOT_YET = ("robot/blend.py", "robot/clearance.py", "robot/ik.py", "robot/limits*",
+           "robot/graze.py")
 
 
 def _files() -> list[Path]:
@@ -20,7 +24,8 @@ def _files() -> list[Path]:
     for seam in SEAMS:
         path = ROOT / seam
         out += sorted(path.rglob("*.py")) if path.is_dir() else [path]
-    return out
+    return [p for p in out
+            if not any(fnmatch(p.relative_to(ROOT).as_posix(), pattern) for pattern in NOT_YET)]
 
 
 def _public(body: list[ast.stmt]) -> list[ast.FunctionDef]:
