@@ -16,6 +16,7 @@ that is not faster than rest to rest is replaced by rest to rest.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Protocol
@@ -57,6 +58,14 @@ def via_velocities(
 
     The standard heuristic: the mean of the two neighbouring segments' slopes (displacement over
     rest-to-rest duration), zero where the joint reverses or barely moves on either side.
+
+    Args:
+        waypoints: configurations (N, dof) [rad, m].
+        durations_s: the rest-to-rest duration of each of the N - 1 segments [s].
+        limits: the joints' limits; a via's speed stays V_MARGIN inside max velocity.
+
+    Returns:
+        (N, dof) velocities [/s], zero in the first and last rows.
     """
     wps = np.asarray(waypoints, dtype=float)
     v = np.zeros_like(wps)
@@ -85,10 +94,43 @@ class _Solver:
         # back to time synchronisation by itself.
         self.inp.synchronization = Synchronization.Phase
         self.zero = [0.0] * dof
+        # Each via's look-ahead segments to rest, by (via, velocity bytes): re-ranking a via asks
+        # for them again, and the stop candidate from the via is one of them (taken, not shared).
+        self._ahead: dict[tuple[int, bytes], Trajectory | None] = {}
+
+    def ahead(self, wps: np.ndarray, k: int, v0: np.ndarray) -> Trajectory | None:
+        """From waypoint k at velocity v0 to rest at k + 1 (kept: only its duration is read)."""
+        key = (k, v0.tobytes())
+        if key in self._ahead:
+            return self._ahead[key]
+        seg = self._ahead[key] = self.segment(wps[k], v0, wps[k + 1], np.zeros_like(v0))
+        return seg
+
+    def to_rest(self, wps: np.ndarray, k: int, v0: np.ndarray) -> Trajectory | None:
+        """The problem `ahead` solves, as a segment of the blend.
+
+        A kept look-ahead is handed out once (dropped from the store): the blend tells its
+        segments apart by identity.
+        """
+        key = (k, v0.tobytes())
+        if key in self._ahead:
+            return self._ahead.pop(key)
+        return self.segment(wps[k], v0, wps[k + 1], np.zeros_like(v0))
 
     def segment(
         self, q0: np.ndarray, v0: np.ndarray, q1: np.ndarray, v1: np.ndarray
     ) -> Trajectory | None:
+        """One ruckig segment from (q0, v0) to (q1, v1), at rest in acceleration at both ends.
+
+        Args:
+            q0: start configuration [rad, m].
+            v0: start joint velocity [/s].
+            q1: end configuration [rad, m].
+            v1: end joint velocity [/s].
+
+        Returns:
+            The ruckig trajectory, or None when ruckig cannot plan it.
+        """
         inp = self.inp
         inp.current_position, inp.current_velocity = q0.tolist(), v0.tolist()
         inp.target_position, inp.target_velocity = q1.tolist(), v1.tolist()
@@ -119,13 +161,15 @@ def _ranked(
     starts_moving = bool(v0.any())  # asked once, not per candidate (numpy's any is slow)
     for i, v1 in enumerate([*ends, zero]):
         ends_moving = i < len(ends) and bool(v1.any())  # the last, zero, is rest
-        seg = (rest[k] if not starts_moving and not ends_moving
-               else solver.segment(wps[k], v0, wps[k + 1], v1))
+        if not ends_moving:
+            seg = solver.to_rest(wps, k, v0) if starts_moving else rest[k]
+        else:
+            seg = solver.segment(wps[k], v0, wps[k + 1], v1)
         if seg is None:
             continue
         cost = float(seg.duration)
         if k + 2 < len(wps) and ends_moving:
-            ahead = solver.segment(wps[k + 1], v1, wps[k + 2], zero)
+            ahead = solver.ahead(wps, k + 1, v1)
             cost += float(ahead.duration) if ahead is not None else np.inf
         elif k + 2 < len(wps):
             cost += float(rest[k + 1].duration)
@@ -138,12 +182,26 @@ class SegmentChecks(Protocol):
     """A caller's rules for moving segments, with the costly one checked for several at once."""
 
     def samples(self, k: int, seg: Trajectory) -> np.ndarray | None:
-        """Segment k's configurations to check, or None when a cheap rule refuses it already."""
+        """Segment k's configurations to check, or None when a cheap rule refuses it already.
+
+        Args:
+            k: the segment's index (from waypoint k to k + 1).
+            seg: the ruckig segment.
+
+        Returns:
+            Its configurations (M, dof) to check, or None.
+        """
 
     def clear(self, pending: list[tuple[int, Trajectory, np.ndarray]]) -> int:
         """How many of the segments, in order, keep the costly rule; each checked is recorded.
 
         Each segment's answer must be the one it gets alone (the first refused one decides).
+
+        Args:
+            pending: (index, ruckig segment, configurations from `samples`), in order.
+
+        Returns:
+            How many of them, from the first, keep the rule.
         """
 
 
@@ -170,81 +228,125 @@ def plan_blended(
     the costly rule checked for the run of such segments at once, before any stop is decided
     and at the end; from the first refused one, the search goes on as if checked one by one,
     so the blend is the one `accept` (cheap rules and then the costly one) gives.
+
+    Args:
+        waypoints: configurations to pass in order (N, dof) [rad, m]; the ends at rest.
+        limits: the joints' velocity, acceleration and jerk limits (ruckig's) and positions.
+        accept: a moving segment's rules, asked of each candidate (None: every one passes).
+        checks: instead of `accept`, the rules with the costly one checked for several.
+
+    Returns:
+        The blend: its trajectory, its vias and how many it passes moving (the rest-to-rest
+        trajectory, with none passed moving, when blending is not quicker).
+
+    Raises:
+        TrajectoryError: ruckig refused a rest-to-rest segment (`plan_segments`).
     """
     wps = np.asarray(waypoints, dtype=float)
     rest = plan_segments(wps, limits)
     n = len(wps)
     if n < 3:
         return Blended(rest, 0, 0)
-    wanted = via_velocities(wps, np.diff(rest.times), limits)
-    stopped = [not wanted[i].any() for i in range(n)]
-    stopped[0] = stopped[-1] = True
-    used = np.zeros_like(wps)
-    solver = _Solver(limits, wps.shape[1])
-    rest_segments = rest.segments
-    cap = V_MARGIN * limits.v_max
-    low_cap = -cap
-    segments: list[Trajectory] = []
-    pending: list[_Pending] = []
-    resume: tuple[list[tuple[Trajectory, np.ndarray]], int] | None = None
-    k = 0
-
-    def refused_pending() -> _Pending | None:
-        """Check the pending segments; the first refused one (the later ones are dropped)."""
-        if not pending or checks is None:
-            return None
-        kept = checks.clear([(p.k, segments[p.pos], p.samples) for p in pending])
-        refused = pending[kept] if kept < len(pending) else None
-        pending.clear()
-        return refused
-
-    while k < n - 1 or pending:
-        if k == n - 1:  # the end: what was taken on trust is checked now
-            refused = refused_pending()
-            if refused is None:
-                break
-            del segments[refused.pos:]
-            k, resume = refused.k, (refused.ranked, refused.index + 1)
-            continue
-        if resume is not None:
-            ranked, first = resume
-            resume = None
-        else:
-            # np.minimum(np.maximum(...)) is np.clip's definition, without its dispatch
-            ends = [] if stopped[k + 1] else [
-                np.minimum(np.maximum(s * wanted[k + 1], low_cap), cap) for s in VIA_SCALES]
-            ranked, first = _ranked(solver, wps, k, used[k], ends, rest_segments), 0
-        chosen: tuple[Trajectory, np.ndarray] | None = None
-        for i in range(first, len(ranked)):
-            seg, v1 = ranked[i]
-            if seg is rest_segments[k] or (checks is None and (accept is None or accept(k, seg))):
-                chosen = seg, v1
-                break
-            if checks is not None:
-                qs = checks.samples(k, seg)
-                if qs is not None:
-                    pending.append(_Pending(k, len(segments), ranked, i, qs))
-                    chosen = seg, v1
-                    break
-        if chosen is None:  # even a stop at k + 1 fails: the speed through via k is the cause
-            refused = refused_pending()  # a stop is decided on checked segments only
-            if refused is not None:
-                del segments[refused.pos:]
-                k, resume = refused.k, (refused.ranked, refused.index + 1)
-                continue
-            stopped[k] = True
-            used[k] = 0.0
-            segments.pop()
-            k -= 1
-            continue
-        segments.append(chosen[0])
-        used[k + 1] = chosen[1]
-        k += 1
+    search = _Search(wps, rest, limits, accept, checks)
+    segments = search.run()
     blended = JointTrajectory(wps, segments)
+    used = search.used
     n_blended = int(sum(bool(used[i].any()) for i in range(1, n - 1)))
     if n_blended == 0 or blended.duration_s >= rest.duration_s:
         return Blended(rest, n - 2, 0)
     return Blended(blended, n - 2, n_blended)
+
+
+_Ranked = list[tuple[Trajectory, np.ndarray]]  # segment candidates and their end velocities
+
+
+class _Search:
+    """plan_blended's search: the segments so far, the vias' velocities, the pending checks."""
+
+    def __init__(self, wps: np.ndarray, rest: JointTrajectory, limits: JointLimits,
+                 accept: SegmentCheck | None, checks: SegmentChecks | None) -> None:
+        n = len(wps)
+        self.wps, self.accept, self.checks = wps, accept, checks
+        self.wanted = via_velocities(wps, np.diff(rest.times), limits)
+        self.stopped = [not self.wanted[i].any() for i in range(n)]
+        self.stopped[0] = self.stopped[-1] = True
+        self.used = np.zeros_like(wps)  # the velocity each waypoint is passed with
+        self.solver = _Solver(limits, wps.shape[1])
+        self.rest = rest.segments
+        self.cap = V_MARGIN * limits.v_max
+        self.low_cap = -self.cap
+        self.segments: list[Trajectory] = []
+        self.pending: list[_Pending] = []
+
+    def run(self) -> list[Trajectory]:
+        """Choose segment after segment, backing up where a via has to stop; the segments."""
+        n = len(self.wps)
+        resume: tuple[_Ranked, int] | None = None
+        k = 0
+        while k < n - 1 or self.pending:
+            if k == n - 1:  # the end: what was taken on trust is checked now
+                refused = self._refused_pending()
+                if refused is None:
+                    break
+                k, resume = self._back_to(refused)
+                continue
+            if resume is not None:
+                ranked, first = resume
+                resume = None
+            else:
+                ranked, first = self._rank(k), 0
+            chosen = self._choose(k, ranked, first)
+            if chosen is None:  # even a stop at k + 1 fails: the speed through via k is the cause
+                refused = self._refused_pending()  # a stop is decided on checked segments only
+                if refused is not None:
+                    k, resume = self._back_to(refused)
+                    continue
+                self.stopped[k] = True
+                self.used[k] = 0.0
+                self.segments.pop()
+                k -= 1
+                continue
+            self.segments.append(chosen[0])
+            self.used[k + 1] = chosen[1]
+            k += 1
+        return self.segments
+
+    def _rank(self, k: int) -> _Ranked:
+        """Segment k's candidates, the quickest first (`_ranked`)."""
+        # np.minimum(np.maximum(...)) is np.clip's definition, without its dispatch
+        ends = [] if self.stopped[k + 1] else [
+            np.minimum(np.maximum(s * self.wanted[k + 1], self.low_cap), self.cap)
+            for s in VIA_SCALES]
+        return _ranked(self.solver, self.wps, k, self.used[k], ends, self.rest)
+
+    def _choose(self, k: int, ranked: _Ranked, first: int) -> tuple[Trajectory, np.ndarray] | None:
+        """The first of ranked[first:] the rules let through (or take on trust), else None."""
+        checks, accept = self.checks, self.accept
+        for i in range(first, len(ranked)):
+            seg, v1 = ranked[i]
+            if seg is self.rest[k] or (checks is None and (accept is None or accept(k, seg))):
+                return seg, v1
+            if checks is not None:
+                qs = checks.samples(k, seg)
+                if qs is not None:
+                    self.pending.append(_Pending(k, len(self.segments), ranked, i, qs))
+                    return seg, v1
+        return None
+
+    def _refused_pending(self) -> _Pending | None:
+        """Check the pending segments; the first refused one (the later ones are dropped)."""
+        pending = self.pending
+        if not pending or self.checks is None:
+            return None
+        kept = self.checks.clear([(p.k, self.segments[p.pos], p.samples) for p in pending])
+        refused = pending[kept] if kept < len(pending) else None
+        pending.clear()
+        return refused
+
+    def _back_to(self, refused: _Pending) -> tuple[int, tuple[_Ranked, int]]:
+        """Drop the segments from the refused one on; where to go on: its k and next candidate."""
+        del self.segments[refused.pos:]
+        return refused.k, (refused.ranked, refused.index + 1)
 
 
 def segment_samples(
@@ -256,20 +358,33 @@ def segment_samples(
     most dt * (mean of its end speeds + a_max * dt / 4) (its speed changes at most at a_max),
     times `radii` (per joint, how far an arm point can be from its axis; 1 for prismatic
     joints), and each interval is split to fit.
+
+    Args:
+        seg: the ruckig segment.
+        radii: per joint, the farthest an arm point is from its axis [m] (1 if prismatic).
+        a_max: per joint, the acceleration limit [/s^2].
+        step_m: the largest displacement of any arm point between two samples [m].
+
+    Returns:
+        (M, dof) configurations [rad, m], the segment's end the last.
     """
     duration = float(seg.duration)
-    n = max(2, int(np.ceil(duration / COARSE_DT_S)) + 1)
+    n = max(2, math.ceil(duration / COARSE_DT_S) + 1)
     edges = even_steps(0.0, duration, n).tolist()
     at_time = seg.at_time
-    speed = np.abs(np.array([at_time(t)[1] for t in edges], dtype=float))
+    states = [at_time(t) for t in edges]  # (position, velocity, acceleration) at each edge
+    speed = np.abs(np.array([state[1] for state in states], dtype=float))
     dt = duration / (n - 1)
     moved = dt * (0.5 * (speed[:-1] + speed[1:]) + 0.25 * a_max * dt)
     splits = np.maximum(1, np.ceil(moved @ radii / step_m)).astype(int)
-    # the times as floats (even_floats is even_steps bit for bit): a few per coarse interval
-    times: list[float] = []
+    # The times as floats (even_floats is even_steps bit for bit): a few per coarse interval.
+    # Each interval's last time is its end edge exactly, whose position is already known.
+    out: list[list[float]] = []
     for i, m in enumerate(splits.tolist()):
-        times += even_floats(edges[i], edges[i + 1], m + 1)[1:]
-    return np.array([at_time(t)[0] for t in times], dtype=float)
+        if m > 1:
+            out += [at_time(t)[0] for t in even_floats(edges[i], edges[i + 1], m + 1)[1:-1]]
+        out.append(states[i + 1][0])
+    return np.array(out, dtype=float)
 
 
 def deviation_m(qs: np.ndarray, q0: np.ndarray, q1: np.ndarray, radii: np.ndarray) -> float:
@@ -277,12 +392,22 @@ def deviation_m(qs: np.ndarray, q0: np.ndarray, q1: np.ndarray, radii: np.ndarra
 
     Each configuration is compared with the nearest point of the joint-space segment; its joint
     offsets times `radii` (as in `segment_samples`) bound the arm's displacement.
+
+    Args:
+        qs: configurations (M, dof) [rad, m].
+        q0: the leg's start [rad, m].
+        q1: the leg's end [rad, m].
+        radii: per joint, as in `segment_samples` [m].
+
+    Returns:
+        The bound [m] (0 for no configurations).
     """
     d = q1 - q0
     dd = float(d @ d)
-    s = np.clip((qs - q0) @ d / dd, 0.0, 1.0) if dd > 0 else np.zeros(len(qs))
+    # np.minimum(np.maximum(...)) is np.clip's definition, without its dispatch
+    s = np.minimum(np.maximum((qs - q0) @ d / dd, 0.0), 1.0) if dd > 0 else np.zeros(len(qs))
     off = qs - (q0 + s[:, None] * d)
-    return float(np.max(np.abs(off) @ radii, initial=0.0))
+    return float((np.abs(off) @ radii).max(initial=0.0))
 
 
 class _Checks:
@@ -300,12 +425,13 @@ class _Checks:
         self.waypoints, self.limits, self.checker = waypoints, limits, checker
         self.radii, self.step_m, self.max_deviation_m = radii, step_m, max_deviation_m
         self.checked = checked
+        slack = 1e-6  # as check_limits
+        self._q_low, self._q_high = limits.q_lower - slack, limits.q_upper + slack
 
     def samples(self, k: int, seg: Trajectory) -> np.ndarray | None:
         """The segment's samples, or None past a position limit or too far off its leg."""
         qs = segment_samples(seg, self.radii[k], self.limits.a_max, self.step_m)
-        slack = 1e-6  # as check_limits
-        if np.any(qs < self.limits.q_lower - slack) or np.any(qs > self.limits.q_upper + slack):
+        if (qs < self._q_low).any() or (qs > self._q_high).any():
             return None  # ruckig Community ignores position limits
         if deviation_m(qs, self.waypoints[k], self.waypoints[k + 1], self.radii[k]) > \
                 self.max_deviation_m:
@@ -342,6 +468,20 @@ def plan_checked_blend(
     Returns the blend and, for each of its moving segments, the clearance report and the number
     of samples checked. `radii` has one row per segment and, like `step_m`, is as in
     `segment_samples`.
+
+    Args:
+        waypoints: checked configurations to pass in order (N, dof) [rad, m].
+        limits: the joints' limits (ruckig's, and the positions the samples must keep).
+        checker: the clearance rules, or None.
+        radii: (N - 1, dof) per segment and joint, as in `segment_samples` [m].
+        step_m: the largest displacement of any arm point between samples [m].
+        max_deviation_m: how far any arm point may leave the straight leg's path [m].
+
+    Returns:
+        The blend, and per moving segment its clearance report and number of samples.
+
+    Raises:
+        TrajectoryError: ruckig refused a rest-to-rest segment (`plan_segments`).
     """
     checked: list[tuple[Trajectory, ClearanceReport, int]] = []
     blended = plan_blended(waypoints, limits, checks=_Checks(

@@ -12,7 +12,7 @@ from __future__ import annotations
 from bisect import bisect_right
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import Any, Literal, NamedTuple
 
 import coal
 import numpy as np
@@ -93,7 +93,14 @@ class Boxes:
         self._coal: dict[int, tuple[coal.Box, coal.Transform3s]] = {}
 
     def coal(self, j: int) -> tuple[coal.Box, coal.Transform3s]:
-        """Box j as a coal shape and pose."""
+        """Box j as a coal shape and pose.
+
+        Args:
+            j: the box's index.
+
+        Returns:
+            Its coal shape and its pose in the site frame (made once).
+        """
         shape_pose = self._coal.get(j)
         if shape_pose is None:
             b = self.boxes[j]
@@ -216,6 +223,8 @@ class ClearanceChecker:
         self.moving, self.in_soil_rule, self._soil_moving = g.moving, g.in_soil_rule, g.soil_moving
         self.self_pairs, self._self_i, self._self_j = g.self_pairs, g.self_i, g.self_j
         self.obstacles = Boxes(obstacles)
+        self._tol: list[float] = self.obstacles.tol.tolist()  # per box [m]
+        self._max_tol = max(self._tol, default=0.0)
         self.soil = _soil(arm, site, tuple(free_space))
         self.soil_slack_m = soil_slack_m
         shank = set(TOOL_LINKS[tool][0])
@@ -252,7 +261,14 @@ class ClearanceChecker:
         return float(coal.distance(self.shapes[i], pose_i, shape_j, pose_j, self._req, self._res))
 
     def distances(self, q: np.ndarray) -> dict[tuple[str, str], float]:
-        """Exact signed distance of every moving geometry to every buried box (for tests, views)."""
+        """Exact signed distance of every moving geometry to every buried box (for tests, views).
+
+        Args:
+            q: the arm's configuration [rad, m].
+
+        Returns:
+            Per (link, box name), the signed distance [m] (negative: penetration).
+        """
         poses = self._exact_poses(np.asarray(q, dtype=float))
         obs = self.obstacles
         return {
@@ -262,7 +278,14 @@ class ClearanceChecker:
         }
 
     def check(self, q: np.ndarray) -> ClearanceReport:
-        """All rules at one configuration."""
+        """All rules at one configuration.
+
+        Args:
+            q: the arm's configuration [rad, m].
+
+        Returns:
+            The report of `check_path` over that one row.
+        """
         return self.check_path(np.asarray(q, dtype=float)[None])
 
     def check_in_turn(self, legs: Sequence[np.ndarray]) -> tuple[int, ClearanceReport]:
@@ -270,6 +293,12 @@ class ClearanceChecker:
 
         The count stops before the first leg that breaks a rule; `at_marks[t]` of the report is
         the closest approach over legs 0..t, each leg's answer being the one it gets alone.
+
+        Args:
+            legs: each leg's configurations (M_t, nq) [rad, m], in order.
+
+        Returns:
+            How many legs, from the first, keep every rule, and the report of the whole path.
         """
         marks = np.cumsum([len(leg) for leg in legs]).tolist()
         rep = self.check_path(np.concatenate(legs), marks=marks)
@@ -286,18 +315,50 @@ class ClearanceChecker:
         it alone would: a violation never depends on the closest approach so far (a pair is
         measured whenever its bound is under its tolerance), and a pair skipped because its
         bound exceeds the closest approach so far cannot be closer.
+
+        Args:
+            qs: configurations, one per row (N, nq) [rad, m]; a single q is one row.
+            stop_at_first: stop at the first sample that breaks a rule (its violation is the
+                report's either way; without stopping, the closest approach covers every row).
+            marks: ascending row indices at which to keep the closest approach so far.
+
+        Returns:
+            The closest approach to a buried box and its pair, the first violation (or None)
+            and, per mark, the closest approach over the rows before it.
         """
         qs = np.asarray(qs, dtype=float).reshape(-1, self.arm.model.nq)
         best, best_pair = np.inf, ("", "")
         first: Violation | None = None
         n = len(qs)
-        at_marks: list[Approach] = []
-        if n == 0:
-            return ClearanceReport(float(best), best_pair, first,
+        cand = self._candidates(qs) if n else None
+        if cand is None:  # no rows, or nothing can be near: no exact work
+            return ClearanceReport(float(best), best_pair, None,
                                    tuple((float(best), best_pair) for _ in marks))
-        obs, sm = self.obstacles, self._soil_moving
-        tol: list[float] = obs.tol.tolist()
-        max_tol, n_boxes = max(tol, default=0.0), len(tol)
+        at_marks: list[Approach] = []
+        next_mark = marks[0] if marks else n + 1
+        max_tol = self._max_tol
+        soil_at, self_at, gmin_o = cand.soil, cand.self_, cand.gmin
+        # Without obstacles only the samples whose soil or self pairs can touch need exact work.
+        rows = range(n) if self.obstacles.boxes else [
+            k for k in range(n) if soil_at[k] or self_at[k]]
+        for k in rows:
+            while next_mark <= k:
+                at_marks.append((float(best), best_pair))
+                next_mark = marks[len(at_marks)] if len(at_marks) < len(marks) else n + 1
+            near_obstacle = gmin_o[k] < max(best, max_tol)
+            if not (near_obstacle or soil_at[k] or self_at[k]):
+                continue
+            best, best_pair, found = self._exact(qs[k], k, cand, near_obstacle, best, best_pair)
+            if found is not None and first is None:
+                first = found
+                if stop_at_first:
+                    break
+        at_marks += [(float(best), best_pair)] * (len(marks) - len(at_marks))
+        return ClearanceReport(float(best), best_pair, first, tuple(at_marks))
+
+    def _candidates(self, qs: np.ndarray) -> _Candidates | None:
+        """Cull every pair at every sample by AABBs; None when no pair can need exact work."""
+        obs, sm, n = self.obstacles, self._soil_moving, len(qs)
         glo, ghi = self._aabbs(qs)  # (G, N, 3)
         # Obstacles: the smallest AABB gap of each sample decides whether it needs exact work;
         # its pairs are measured in the order of their gaps (all rows sorted in one call).
@@ -310,68 +371,88 @@ class ClearanceChecker:
             gmin_o, gaps = rows.min(axis=1).tolist(), rows.tolist()
             orders = np.argsort(rows, axis=1).tolist()  # = each row's argsort(axis=None)
         # Soil and self: a pair can touch at a sample only if its boxes over the path touch.
-        plo, phi = glo.min(axis=1), ghi.max(axis=1)  # (G, 3): each geometry over the path
+        # (Each geometry's box over the path: reduced along a contiguous axis, as numpy reduces
+        # the middle axis of (G, N, 3) several times slower; min and max are exact either way.)
+        plo = np.ascontiguousarray(glo.transpose(0, 2, 1)).min(axis=2)  # (G, 3)
+        phi = np.ascontiguousarray(ghi.transpose(0, 2, 1)).max(axis=2)
         soil = self.soil
         soil_a, soil_b = np.nonzero(_aabb_touch(plo[sm], phi[sm], soil.lo, soil.hi))
-        soil_touch: np.ndarray = np.zeros((0, n), dtype=bool)  # (candidate pairs, N)
-        soil_any: list[bool] = [False] * n
+        soil_at: list[Sequence[tuple[int, int]]] = [()] * n
         if soil_a.size:
             soil_a = sm[soil_a]
-            soil_touch = np.asarray(((soil.lo[soil_b, None] <= ghi[soil_a])
-                                     & (glo[soil_a] <= soil.hi[soil_b, None])).all(axis=2))
-            soil_any = np.asarray(soil_touch.any(axis=0)).tolist()
+            touch = np.asarray(((soil.lo[soil_b, None] <= ghi[soil_a])
+                                & (glo[soil_a] <= soil.hi[soil_b, None])).all(axis=2))
+            soil_at = _by_sample(touch, list(zip(soil_a.tolist(), soil_b.tolist(), strict=True)), n)
         si, sj = self._self_i, self._self_j
         self_p = np.nonzero(((plo[si] <= phi[sj]) & (plo[sj] <= phi[si])).all(axis=1))[0]
-        self_touch: np.ndarray = np.zeros((0, n), dtype=bool)
-        self_any: list[bool] = [False] * n
+        self_at: list[Sequence[tuple[int, int]]] = [()] * n
         if self_p.size:
             si, sj = si[self_p], sj[self_p]
-            self_touch = np.asarray(((glo[si] <= ghi[sj]) & (glo[sj] <= ghi[si])).all(axis=2))
-            self_any = np.asarray(self_touch.any(axis=0)).tolist()
-        if not (obs.boxes or soil_a.size or self_p.size):  # nothing can be near: no exact work
-            return ClearanceReport(float(best), best_pair, None,
-                                   tuple((float(best), best_pair) for _ in marks))
-        next_mark = marks[0] if marks else n + 1
-        for k in range(n):
-            while next_mark <= k:
-                at_marks.append((float(best), best_pair))
-                next_mark = marks[len(at_marks)] if len(at_marks) < len(marks) else n + 1
-            near_obstacle = gmin_o[k] < max(best, max_tol)
-            if not (near_obstacle or soil_any[k] or self_any[k]):
-                continue
-            poses = self._exact_poses(qs[k])
-            found: Violation | None = None
-            if near_obstacle:
-                gap = gaps[k]
-                for flat in orders[k]:
-                    if gap[flat] >= max(best, max_tol):
-                        break
-                    i, j = divmod(flat, n_boxes)
-                    if gap[flat] >= max(best, tol[j]):
-                        continue
-                    d = self._distance(i, poses[i], *obs.coal(j))
-                    pair = (self.links[i], obs.boxes[j].name)
-                    if d < best:
-                        best, best_pair = d, pair
-                    if d < tol[j] and found is None:
-                        found = Violation("obstacle", pair, d, tol[j], k)
-            if found is None and soil_any[k]:
-                for c in np.nonzero(soil_touch[:, k])[0]:  # by geometry, then box, as ever
-                    i = int(soil_a[c])
-                    d = self._distance(i, poses[i], *soil.coal(int(soil_b[c])))
-                    if d < -self._slack[i]:
-                        found = Violation("soil", (self.links[i], "soil"), d, -self._slack[i], k)
-                        break
-            if found is None and self_any[k]:
-                for p in self_p[np.nonzero(self_touch[:, k])[0]]:
-                    i, j = self.self_pairs[p]
-                    d = self._distance(i, poses[i], self.shapes[j], poses[j])
-                    if d < 0.0:
-                        found = Violation("self", (self.links[i], self.links[j]), d, 0.0, k)
-                        break
-            if found is not None and first is None:
-                first = found
-                if stop_at_first:
+            touch = np.asarray(((glo[si] <= ghi[sj]) & (glo[sj] <= ghi[si])).all(axis=2))
+            self_at = _by_sample(touch, [self.self_pairs[p] for p in self_p.tolist()], n)
+        if not (obs.boxes or soil_a.size or self_p.size):
+            return None
+        return _Candidates(gmin_o, gaps, orders, soil_at, self_at)
+
+    def _exact(
+        self, q: np.ndarray, k: int, cand: _Candidates, near_obstacle: bool,
+        best: float, best_pair: tuple[str, str],
+    ) -> tuple[float, tuple[str, str], Violation | None]:
+        """Exact distances at sample k (configuration q) for the pairs culling left.
+
+        Obstacle pairs in the order of their gaps while a gap is under the closest approach so
+        far or the box's tolerance; then soil pairs, then self pairs, up to a broken rule.
+        Returns the closest approach so far, its pair and the sample's violation (or None).
+        """
+        poses = self._exact_poses(q)
+        found: Violation | None = None
+        if near_obstacle:
+            obs, tol, n_boxes, max_tol = self.obstacles, self._tol, len(self._tol), self._max_tol
+            gap = cand.gaps[k]
+            for flat in cand.orders[k]:
+                if gap[flat] >= max(best, max_tol):
                     break
-        at_marks += [(float(best), best_pair)] * (len(marks) - len(at_marks))
-        return ClearanceReport(float(best), best_pair, first, tuple(at_marks))
+                i, j = divmod(flat, n_boxes)
+                if gap[flat] >= max(best, tol[j]):
+                    continue
+                d = self._distance(i, poses[i], *obs.coal(j))
+                pair = (self.links[i], obs.boxes[j].name)
+                if d < best:
+                    best, best_pair = d, pair
+                if d < tol[j] and found is None:
+                    found = Violation("obstacle", pair, d, tol[j], k)
+        if found is None:
+            soil = self.soil
+            for i, b in cand.soil[k]:  # by geometry, then box, as ever
+                d = self._distance(i, poses[i], *soil.coal(b))
+                if d < -self._slack[i]:
+                    found = Violation("soil", (self.links[i], "soil"), d, -self._slack[i], k)
+                    break
+        if found is None:
+            for i, j in cand.self_[k]:
+                d = self._distance(i, poses[i], self.shapes[j], poses[j])
+                if d < 0.0:
+                    found = Violation("self", (self.links[i], self.links[j]), d, 0.0, k)
+                    break
+        return best, best_pair, found
+
+
+class _Candidates(NamedTuple):
+    """What AABB culling left to measure exactly at each sample of a path."""
+
+    gmin: list[float]  # per sample, the smallest obstacle AABB gap (inf: no obstacles)
+    gaps: list[list[float]]  # per sample, the gaps of (moving geometry, box), flattened
+    orders: list[list[int]]  # per sample, those pairs' flat indices in order of their gaps
+    soil: list[Sequence[tuple[int, int]]]  # per sample, (geometry, soil box) pairs to measure
+    self_: list[Sequence[tuple[int, int]]]  # per sample, (tool or arm, other) pairs to measure
+
+
+def _by_sample(
+    touch: np.ndarray, pairs: list[tuple[int, int]], n: int
+) -> list[Sequence[tuple[int, int]]]:
+    """Per sample, the pairs whose boxes touch there, in pair order: touch is (pairs, N)."""
+    at: list[list[tuple[int, int]]] = [[] for _ in range(n)]
+    ks, cs = np.nonzero(touch.T)  # sample-major: each sample's pairs ascending
+    for k, c in zip(ks.tolist(), cs.tolist(), strict=True):
+        at[k].append(pairs[c])
+    return list(at)

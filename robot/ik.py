@@ -120,6 +120,20 @@ class ToolIk:
         """Solve for the tool's cutting point at a position with its axis along `axis_in_site`.
 
         With `rotation_in_site` (3x3, the tcp frame's full orientation) the roll is fixed too.
+
+        Args:
+            tool: the mounted tool, whose tcp frame is solved for.
+            position_in_site: the cutting point's goal in the site frame [m].
+            axis_in_site: the tool axis's goal direction (any length; unused with a rotation).
+            q_seed: the configuration the first attempt starts from [rad, m].
+            rotation_in_site: the tcp frame's goal orientation, or None for axis only.
+
+        Returns:
+            The solution, or the best configuration found with why it failed
+            (`out_of_reach` outside the envelope, `joint_limit`, `singular`).
+
+        Raises:
+            ShapeError: q_seed is not of the arm's nq joints (`RexArm.check_q`).
         """
         arm = self.arm
         fid = self._tcp.get(tool)
@@ -236,7 +250,17 @@ def _dls_step(jac: np.ndarray, err: np.ndarray) -> np.ndarray:
 def analytic_seed(
     arm: RexArm, tool: str, position_in_site: np.ndarray, axis_in_site: np.ndarray
 ) -> np.ndarray:
-    """Return an approximate solution from the planar boom-stick-telescope geometry (elbow up)."""
+    """Return an approximate solution from the planar boom-stick-telescope geometry (elbow up).
+
+    Args:
+        arm: the arm.
+        tool: the mounted tool (its reach from the wrist).
+        position_in_site: the cutting point's goal in the site frame [m].
+        axis_in_site: the tool axis's goal, a unit vector.
+
+    Returns:
+        A configuration within the joint limits [rad, m].
+    """
     base = arm.model.jointPlacements[1]  # slew joint in site; its z is the bed height
     p = base.actInv(position_in_site)
     a = base.rotation.T @ axis_in_site
