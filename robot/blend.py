@@ -77,14 +77,21 @@ def via_velocities(
     before, after = slopes[:-1], slopes[1:]
     moving = (np.abs(d[:-1]) > STATIONARY) & (np.abs(d[1:]) > STATIONARY) & (before * after > 0)
     cap = V_MARGIN * limits.v_max
-    v[1:-1] = np.clip(np.where(moving, 0.5 * (before + after), 0.0), -cap, cap)
+    # np.minimum(np.maximum(...)) is np.clip's definition, without its dispatch
+    v[1:-1] = np.minimum(np.maximum(np.where(moving, 0.5 * (before + after), 0.0), -cap), cap)
     return v
 
 
 class _Solver:
-    """One ruckig problem per call, with the limits and synchronisation of `plan_segments`."""
+    """One ruckig problem per call, with the limits and synchronisation of `plan_segments`.
 
-    def __init__(self, limits: JointLimits, dof: int):
+    Made per plan: its waypoints are kept as lists (ruckig's inputs), and each via's look-ahead
+    segments to rest by (via, velocity bytes): re-ranking a via asks for them again, and the
+    stop candidate from the via is one of them (handed out, not shared).
+    """
+
+    def __init__(self, limits: JointLimits, wps: np.ndarray):
+        dof = wps.shape[1]
         self.otg = Ruckig(dof)
         self.inp = InputParameter(dof)
         self.inp.max_velocity = limits.v_max.tolist()
@@ -94,19 +101,18 @@ class _Solver:
         # back to time synchronisation by itself.
         self.inp.synchronization = Synchronization.Phase
         self.zero = [0.0] * dof
-        # Each via's look-ahead segments to rest, by (via, velocity bytes): re-ranking a via asks
-        # for them again, and the stop candidate from the via is one of them (taken, not shared).
+        self.rows: list[list[float]] = wps.tolist()
         self._ahead: dict[tuple[int, bytes], Trajectory | None] = {}
 
-    def ahead(self, wps: np.ndarray, k: int, v0: np.ndarray) -> Trajectory | None:
+    def ahead(self, k: int, v0: np.ndarray, v0_list: list[float]) -> Trajectory | None:
         """From waypoint k at velocity v0 to rest at k + 1 (kept: only its duration is read)."""
         key = (k, v0.tobytes())
         if key in self._ahead:
             return self._ahead[key]
-        seg = self._ahead[key] = self.segment(wps[k], v0, wps[k + 1], np.zeros_like(v0))
+        seg = self._ahead[key] = self.segment(k, v0_list, self.zero)
         return seg
 
-    def to_rest(self, wps: np.ndarray, k: int, v0: np.ndarray) -> Trajectory | None:
+    def to_rest(self, k: int, v0: np.ndarray, v0_list: list[float]) -> Trajectory | None:
         """The problem `ahead` solves, as a segment of the blend.
 
         A kept look-ahead is handed out once (dropped from the store): the blend tells its
@@ -115,25 +121,22 @@ class _Solver:
         key = (k, v0.tobytes())
         if key in self._ahead:
             return self._ahead.pop(key)
-        return self.segment(wps[k], v0, wps[k + 1], np.zeros_like(v0))
+        return self.segment(k, v0_list, self.zero)
 
-    def segment(
-        self, q0: np.ndarray, v0: np.ndarray, q1: np.ndarray, v1: np.ndarray
-    ) -> Trajectory | None:
-        """One ruckig segment from (q0, v0) to (q1, v1), at rest in acceleration at both ends.
+    def segment(self, k: int, v0: list[float], v1: list[float]) -> Trajectory | None:
+        """From waypoint k at velocity v0 to k + 1 at v1, at rest in acceleration at both ends.
 
         Args:
-            q0: start configuration [rad, m].
+            k: the segment's start waypoint.
             v0: start joint velocity [/s].
-            q1: end configuration [rad, m].
             v1: end joint velocity [/s].
 
         Returns:
             The ruckig trajectory, or None when ruckig cannot plan it.
         """
         inp = self.inp
-        inp.current_position, inp.current_velocity = q0.tolist(), v0.tolist()
-        inp.target_position, inp.target_velocity = q1.tolist(), v1.tolist()
+        inp.current_position, inp.current_velocity = self.rows[k], v0
+        inp.target_position, inp.target_velocity = self.rows[k + 1], v1
         inp.current_acceleration = inp.target_acceleration = self.zero
         traj = Trajectory(len(self.zero))
         try:
@@ -145,7 +148,6 @@ class _Solver:
 
 def _ranked(
     solver: _Solver,
-    wps: np.ndarray,
     k: int,
     v0: np.ndarray,
     ends: list[np.ndarray],
@@ -158,20 +160,23 @@ def _ranked(
     """
     zero = np.zeros_like(v0)
     found: list[tuple[float, int, Trajectory, np.ndarray]] = []
-    starts_moving = bool(v0.any())  # asked once, not per candidate (numpy's any is slow)
+    v0_list = v0.tolist()
+    starts_moving = any(v0_list)  # = v0.any(), on floats (numpy's any is slow)
+    more = k + 2 < len(solver.rows)
     for i, v1 in enumerate([*ends, zero]):
-        ends_moving = i < len(ends) and bool(v1.any())  # the last, zero, is rest
+        v1_list = v1.tolist()
+        ends_moving = i < len(ends) and any(v1_list)  # the last, zero, is rest
         if not ends_moving:
-            seg = solver.to_rest(wps, k, v0) if starts_moving else rest[k]
+            seg = solver.to_rest(k, v0, v0_list) if starts_moving else rest[k]
         else:
-            seg = solver.segment(wps[k], v0, wps[k + 1], v1)
+            seg = solver.segment(k, v0_list, v1_list)
         if seg is None:
             continue
         cost = float(seg.duration)
-        if k + 2 < len(wps) and ends_moving:
-            ahead = solver.ahead(wps, k + 1, v1)
+        if more and ends_moving:
+            ahead = solver.ahead(k + 1, v1, v1_list)
             cost += float(ahead.duration) if ahead is not None else np.inf
-        elif k + 2 < len(wps):
+        elif more:
             cost += float(rest[k + 1].duration)
         found.append((cost, i, seg, v1))
     found.sort(key=lambda c: (c[0], c[1]))
@@ -265,13 +270,12 @@ class _Search:
 
     def __init__(self, wps: np.ndarray, rest: JointTrajectory, limits: JointLimits,
                  accept: SegmentCheck | None, checks: SegmentChecks | None) -> None:
-        n = len(wps)
         self.wps, self.accept, self.checks = wps, accept, checks
         self.wanted = via_velocities(wps, np.diff(rest.times), limits)
-        self.stopped = [not self.wanted[i].any() for i in range(n)]
+        self.stopped = [not moving for moving in self.wanted.any(axis=1).tolist()]
         self.stopped[0] = self.stopped[-1] = True
         self.used = np.zeros_like(wps)  # the velocity each waypoint is passed with
-        self.solver = _Solver(limits, wps.shape[1])
+        self.solver = _Solver(limits, wps)
         self.rest = rest.segments
         self.cap = V_MARGIN * limits.v_max
         self.low_cap = -self.cap
@@ -317,7 +321,7 @@ class _Search:
         ends = [] if self.stopped[k + 1] else [
             np.minimum(np.maximum(s * self.wanted[k + 1], self.low_cap), self.cap)
             for s in VIA_SCALES]
-        return _ranked(self.solver, self.wps, k, self.used[k], ends, self.rest)
+        return _ranked(self.solver, k, self.used[k], ends, self.rest)
 
     def _choose(self, k: int, ranked: _Ranked, first: int) -> tuple[Trajectory, np.ndarray] | None:
         """The first of ranked[first:] the rules let through (or take on trust), else None."""
@@ -379,12 +383,14 @@ def segment_samples(
     splits = np.maximum(1, np.ceil(moved @ radii / step_m)).astype(int)
     # The times as floats (even_floats is even_steps bit for bit): a few per coarse interval.
     # Each interval's last time is its end edge exactly, whose position is already known.
-    out: list[list[float]] = []
+    # (One flat list of floats, reshaped: numpy converts it faster than a list of rows.)
+    out: list[float] = []
     for i, m in enumerate(splits.tolist()):
         if m > 1:
-            out += [at_time(t)[0] for t in even_floats(edges[i], edges[i + 1], m + 1)[1:-1]]
-        out.append(states[i + 1][0])
-    return np.array(out, dtype=float)
+            for t in even_floats(edges[i], edges[i + 1], m + 1)[1:-1]:
+                out += at_time(t)[0]
+        out += states[i + 1][0]
+    return np.array(out, dtype=float).reshape(-1, len(radii))
 
 
 def deviation_m(qs: np.ndarray, q0: np.ndarray, q1: np.ndarray, radii: np.ndarray) -> float:
@@ -431,7 +437,7 @@ class _Checks:
     def samples(self, k: int, seg: Trajectory) -> np.ndarray | None:
         """The segment's samples, or None past a position limit or too far off its leg."""
         qs = segment_samples(seg, self.radii[k], self.limits.a_max, self.step_m)
-        if (qs < self._q_low).any() or (qs > self._q_high).any():
+        if ((qs < self._q_low) | (qs > self._q_high)).any():
             return None  # ruckig Community ignores position limits
         if deviation_m(qs, self.waypoints[k], self.waypoints[k + 1], self.radii[k]) > \
                 self.max_deviation_m:

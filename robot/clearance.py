@@ -12,6 +12,7 @@ from __future__ import annotations
 from bisect import bisect_right
 from collections.abc import Sequence
 from dataclasses import dataclass
+from itertools import accumulate
 from typing import Any, Literal, NamedTuple
 
 import coal
@@ -300,7 +301,7 @@ class ClearanceChecker:
         Returns:
             How many legs, from the first, keep every rule, and the report of the whole path.
         """
-        marks = np.cumsum([len(leg) for leg in legs]).tolist()
+        marks = list(accumulate(len(leg) for leg in legs))  # = np.cumsum(...).tolist()
         rep = self.check_path(np.concatenate(legs), marks=marks)
         kept = len(legs) if rep.violation is None else bisect_right(marks, rep.violation.sample)
         return kept, rep

@@ -90,8 +90,16 @@ class JointTrajectory:
         seg = np.minimum(np.maximum(seg, 0), len(self._segments) - 1)  # = np.clip, cheaper
         tau = (t - self.times[seg]).tolist()
         segments = self._segments
-        return np.array([segments[i].at_time(x) for i, x in zip(seg.tolist(), tau, strict=True)],
-                        dtype=float)
+        if not tau:
+            return np.array([], dtype=float)
+        # One flat list of floats, reshaped: numpy converts it faster than nested lists.
+        flat: list[float] = []
+        for i, x in zip(seg.tolist(), tau, strict=True):
+            p, v, a = segments[i].at_time(x)
+            flat += p
+            flat += v
+            flat += a
+        return np.array(flat, dtype=float).reshape(len(tau), 3, -1)
 
     def time_at_fraction(self, segment: int, s: float) -> float:
         """Return the time [s] at which `segment` has covered fraction s of its straight path."""
