@@ -13,12 +13,13 @@ from bisect import bisect_right
 from collections.abc import Sequence
 from dataclasses import dataclass
 from itertools import accumulate
-from typing import Any, Literal, NamedTuple
+from typing import Any, Literal
 
 import coal
 import numpy as np
 
 from robot.boxes import SOIL_APRON_M, Box, Lru, soil_boxes, subtract
+from robot.culling import Boxes, Candidates, aabb_gap, aabb_touch, by_sample, half_extents
 from robot.model import ARM_LINKS, TOOL_LINKS, TRUCK_LINKS, RexArm
 
 __all__ = ["SOIL_APRON_M", "Box", "ClearanceChecker", "ClearanceReport", "Violation",
@@ -62,54 +63,6 @@ class ClearanceReport:
     def ok(self) -> bool:
         """True when no rule was broken."""
         return self.violation is None
-
-
-def _half_extents(shape: coal.CollisionGeometry) -> np.ndarray:
-    if isinstance(shape, coal.Box):
-        return np.asarray(shape.halfSide, dtype=float)
-    if isinstance(shape, coal.Cylinder):
-        return np.array([shape.radius, shape.radius, shape.halfLength])
-    raise TypeError(f"only box and cylinder collision geometry is supported, got {type(shape)}")
-
-
-def _aabb_gap(glo: np.ndarray, ghi: np.ndarray, blo: np.ndarray, bhi: np.ndarray) -> np.ndarray:
-    """Lower bound on the distance between AABBs: (..., G, 3) vs (B, 3) -> (..., G, B)."""
-    gap = np.maximum(blo - ghi[..., None, :], glo[..., None, :] - bhi)
-    return np.linalg.norm(np.maximum(gap, 0.0), axis=-1)  # = np.clip(gap, 0, None), cheaper
-
-
-def _aabb_touch(glo: np.ndarray, ghi: np.ndarray, blo: np.ndarray, bhi: np.ndarray) -> np.ndarray:
-    """AABBs overlap or touch: (..., G, 3) vs (B, 3) -> (..., G, B) bool (= a zero gap)."""
-    return np.asarray(((blo <= ghi[..., None, :]) & (glo[..., None, :] <= bhi)).all(axis=-1))
-
-
-class Boxes:
-    """Axis-aligned boxes as arrays for vectorised culling; coal shapes built when first queried."""
-
-    def __init__(self, boxes: Sequence[Box]):
-        self.boxes = tuple(boxes)
-        self.lo = np.array([b.lo for b in boxes], dtype=float).reshape(-1, 3)
-        self.hi = np.array([b.hi for b in boxes], dtype=float).reshape(-1, 3)
-        self.tol = np.array([b.tolerance_m for b in boxes], dtype=float)
-        self._coal: dict[int, tuple[coal.Box, coal.Transform3s]] = {}
-
-    def coal(self, j: int) -> tuple[coal.Box, coal.Transform3s]:
-        """Box j as a coal shape and pose.
-
-        Args:
-            j: the box's index.
-
-        Returns:
-            Its coal shape and its pose in the site frame (made once).
-        """
-        shape_pose = self._coal.get(j)
-        if shape_pose is None:
-            b = self.boxes[j]
-            shape_pose = self._coal[j] = (
-                coal.Box(np.asarray(b.size, dtype=float)),
-                coal.Transform3s(np.eye(3), b.centre),
-            )
-        return shape_pose
 
 
 SOIL_ARRAYS = 64  # soil piece sets kept as culling arrays (least recently used dropped)
@@ -185,7 +138,7 @@ def _tool_geometry(arm: RexArm, tool: str) -> ToolGeometry:
     idx = {name: i for i, name in enumerate(links)}
     self_pairs = [(idx[t], idx[o]) for t in shank + cutter for o in SELF_TOOL_LINKS + TRUCK_LINKS]
     self_pairs += [(idx[a], idx[t]) for a in SELF_TRUCK_LINKS for t in TRUCK_LINKS]
-    half_local = np.array([_half_extents(s) for s in shapes])
+    half_local = np.array([half_extents(s) for s in shapes])
     geometry = per_tool[tool] = ToolGeometry(
         links, gids, shapes,
         np.concatenate([half_local, np.zeros((len(gids), 1))], axis=1)[:, :, None],
@@ -357,7 +310,7 @@ class ClearanceChecker:
         at_marks += [(float(best), best_pair)] * (len(marks) - len(at_marks))
         return ClearanceReport(float(best), best_pair, first, tuple(at_marks))
 
-    def _candidates(self, qs: np.ndarray) -> _Candidates | None:
+    def _candidates(self, qs: np.ndarray) -> Candidates | None:
         """Cull every pair at every sample by AABBs; None when no pair can need exact work."""
         obs, sm, n = self.obstacles, self._soil_moving, len(qs)
         glo, ghi = self._aabbs(qs)  # (G, N, 3)
@@ -368,7 +321,7 @@ class ClearanceChecker:
         orders: list[list[int]] = []
         if obs.boxes:
             nm = len(self.moving)  # the moving geometries lead the links
-            rows = _aabb_gap(glo[:nm], ghi[:nm], obs.lo, obs.hi).transpose(1, 0, 2).reshape(n, -1)
+            rows = aabb_gap(glo[:nm], ghi[:nm], obs.lo, obs.hi).transpose(1, 0, 2).reshape(n, -1)
             gmin_o, gaps = rows.min(axis=1).tolist(), rows.tolist()
             orders = np.argsort(rows, axis=1).tolist()  # = each row's argsort(axis=None)
         # Soil and self: a pair can touch at a sample only if its boxes over the path touch.
@@ -377,26 +330,26 @@ class ClearanceChecker:
         plo = np.ascontiguousarray(glo.transpose(0, 2, 1)).min(axis=2)  # (G, 3)
         phi = np.ascontiguousarray(ghi.transpose(0, 2, 1)).max(axis=2)
         soil = self.soil
-        soil_a, soil_b = np.nonzero(_aabb_touch(plo[sm], phi[sm], soil.lo, soil.hi))
+        soil_a, soil_b = np.nonzero(aabb_touch(plo[sm], phi[sm], soil.lo, soil.hi))
         soil_at: list[Sequence[tuple[int, int]]] = [()] * n
         if soil_a.size:
             soil_a = sm[soil_a]
             touch = np.asarray(((soil.lo[soil_b, None] <= ghi[soil_a])
                                 & (glo[soil_a] <= soil.hi[soil_b, None])).all(axis=2))
-            soil_at = _by_sample(touch, list(zip(soil_a.tolist(), soil_b.tolist(), strict=True)), n)
+            soil_at = by_sample(touch, list(zip(soil_a.tolist(), soil_b.tolist(), strict=True)), n)
         si, sj = self._self_i, self._self_j
         self_p = np.nonzero(((plo[si] <= phi[sj]) & (plo[sj] <= phi[si])).all(axis=1))[0]
         self_at: list[Sequence[tuple[int, int]]] = [()] * n
         if self_p.size:
             si, sj = si[self_p], sj[self_p]
             touch = np.asarray(((glo[si] <= ghi[sj]) & (glo[sj] <= ghi[si])).all(axis=2))
-            self_at = _by_sample(touch, [self.self_pairs[p] for p in self_p.tolist()], n)
+            self_at = by_sample(touch, [self.self_pairs[p] for p in self_p.tolist()], n)
         if not (obs.boxes or soil_a.size or self_p.size):
             return None
-        return _Candidates(gmin_o, gaps, orders, soil_at, self_at)
+        return Candidates(gmin_o, gaps, orders, soil_at, self_at)
 
     def _exact(
-        self, q: np.ndarray, k: int, cand: _Candidates, near_obstacle: bool,
+        self, q: np.ndarray, k: int, cand: Candidates, near_obstacle: bool,
         best: float, best_pair: tuple[str, str],
     ) -> tuple[float, tuple[str, str], Violation | None]:
         """Exact distances at sample k (configuration q) for the pairs culling left.
@@ -436,24 +389,3 @@ class ClearanceChecker:
                     found = Violation("self", (self.links[i], self.links[j]), d, 0.0, k)
                     break
         return best, best_pair, found
-
-
-class _Candidates(NamedTuple):
-    """What AABB culling left to measure exactly at each sample of a path."""
-
-    gmin: list[float]  # per sample, the smallest obstacle AABB gap (inf: no obstacles)
-    gaps: list[list[float]]  # per sample, the gaps of (moving geometry, box), flattened
-    orders: list[list[int]]  # per sample, those pairs' flat indices in order of their gaps
-    soil: list[Sequence[tuple[int, int]]]  # per sample, (geometry, soil box) pairs to measure
-    self_: list[Sequence[tuple[int, int]]]  # per sample, (tool or arm, other) pairs to measure
-
-
-def _by_sample(
-    touch: np.ndarray, pairs: list[tuple[int, int]], n: int
-) -> list[Sequence[tuple[int, int]]]:
-    """Per sample, the pairs whose boxes touch there, in pair order: touch is (pairs, N)."""
-    at: list[list[tuple[int, int]]] = [[] for _ in range(n)]
-    ks, cs = np.nonzero(touch.T)  # sample-major: each sample's pairs ascending
-    for k, c in zip(ks.tolist(), cs.tolist(), strict=True):
-        at[k].append(pairs[c])
-    return list(at)

@@ -10,7 +10,8 @@ from pathlib import Path
 from test_docstrings import missing_sections
 
 ROOT = Path(__file__).resolve().parent.parent
-KERNELS = ("robot/blend.py", "robot/clearance.py", "robot/ik.py")
+KERNELS = ("robot/blend.py", "robot/blend_search.py", "robot/clearance.py", "robot/culling.py",
+           "robot/ik.py")
 
 
 def test_the_planning_kernels_document_their_functions() -> None:

@@ -9,7 +9,7 @@ import pytest
 from robot_fixtures import arm
 from ruckig import InputParameter, Ruckig, Trajectory
 
-import robot.blend as blend
+import robot.blend_search as blend_search
 from robot.blend import plan_blended, segment_samples
 from robot.model import RexArm
 from robot.motion import limits_of
@@ -35,7 +35,7 @@ def test_a_blend_without_refusals_solves_no_ruckig_problem_twice(
                       tuple(inp.target_position), tuple(inp.target_velocity))] += 1
             return super().calculate(inp, traj)
 
-    monkeypatch.setattr(blend, "Ruckig", Counting)
+    monkeypatch.setattr(blend_search, "Ruckig", Counting)
     blended = plan_blended(_chain(arm), limits_of(arm))
     assert blended.vias_blended == 4
     assert problems and max(problems.values()) == 1
