@@ -53,9 +53,16 @@ def _in_soil(points: np.ndarray, free_lo: np.ndarray, free_hi: np.ndarray,
     below = points[:, 2] < top_z_m
     if not below.any() or not len(free_lo):
         return np.asarray(below)
-    p = points[below][:, None, :]
-    free = np.any(np.all((p >= free_lo[None]) & (p <= free_hi[None]), axis=2), axis=1)
+    under = points[below]
+    # only the boxes that overlap the points' bounding box can hold one of them: the same
+    # answer, without testing every point against every box of the site
+    near = np.all((free_lo <= under.max(axis=0)) & (free_hi >= under.min(axis=0)), axis=1)
     soil = np.zeros(len(points), dtype=bool)
+    if not near.any():
+        soil[below] = True
+        return soil
+    p = under[:, None, :]
+    free = np.any(np.all((p >= free_lo[near][None]) & (p <= free_hi[near][None]), axis=2), axis=1)
     soil[np.flatnonzero(below)[~free]] = True
     return soil
 
@@ -64,28 +71,39 @@ GRAZING_LINKS = ("stick", "telescope", "wrist_pitch_link", "wrist_yaw_link", "fl
 SIDES = ("-x", "+x", "-y", "+y", "over")  # where soil lies from the opening (over: above it)
 
 
-def _side(point: np.ndarray, around: Box) -> str:
-    """Which side of `around`'s footprint a point lies on (the farthest out, x first)."""
-    outs = [(around.lo[0] - point[0], "-x"), (point[0] - around.hi[0], "+x"),
-            (around.lo[1] - point[1], "-y"), (point[1] - around.hi[1], "+y")]
-    gap, side = max(outs)
-    return side if gap > 0.0 else "over"
+# the column order in which a tie of gaps is won: as max() over (gap, name) pairs breaks it,
+# by the larger name ("-y" > "-x" > "+y" > "+x")
+_TIE_ORDER = ("-y", "-x", "+y", "+x")
 
 
-def _soil_points(arm: RexArm, link: str, qs: np.ndarray, free_space: Sequence[Box],
-                 top_z_m: float) -> np.ndarray:
-    """The points of `link`'s volume in unexcavated soil at any of the configurations, (P, 3)."""
-    gid, local = _lattice(arm, link)
+def _sides(points: np.ndarray, around: Box) -> np.ndarray:
+    """Which side of `around`'s footprint each point lies on (the farthest out), (P,) names."""
+    lo, hi = np.asarray(around.lo, dtype=float), np.asarray(around.hi, dtype=float)
+    gaps = np.stack([lo[1] - points[:, 1], lo[0] - points[:, 0],
+                     points[:, 1] - hi[1], points[:, 0] - hi[0]], axis=1)  # in _TIE_ORDER
+    pick = np.argmax(gaps, axis=1)  # the first of equal gaps: the tie's winner
+    names = np.array(_TIE_ORDER)[pick]
+    return np.where(gaps[np.arange(len(points)), pick] > 0.0, names, "over")
+
+
+def _placements(arm: RexArm, gids: Sequence[int], qs: np.ndarray) -> np.ndarray:
+    """Each geometry's placement in the site frame at each configuration, (G, N, 4, 4)."""
+    out = np.empty((len(gids), len(qs), 4, 4))
+    for i, q in enumerate(qs):  # one kinematics pass serves every link
+        arm.update_geometry(np.asarray(q, dtype=float))
+        for j, gid in enumerate(gids):
+            out[j, i] = arm.collision_data.oMg[gid].homogeneous
+    return out
+
+
+def _soil_points(local: np.ndarray, placements: np.ndarray, free_lo: np.ndarray,
+                 free_hi: np.ndarray, top_z_m: float) -> np.ndarray:
+    """The points of a link's lattice `local` in unexcavated soil at any placement, (P, 3)."""
     homogeneous = np.hstack([local, np.ones((len(local), 1))])
-    free_lo = np.array([b.lo for b in free_space], dtype=float).reshape(-1, 3)
-    free_hi = np.array([b.hi for b in free_space], dtype=float).reshape(-1, 3)
     reach = float(np.linalg.norm(local, axis=1).max())  # the lattice's radius about its frame
     hits: list[np.ndarray] = [np.empty((0, 3))]
-    for q in qs:
-        arm.update_geometry(np.asarray(q, dtype=float))
-        placement = np.asarray(arm.collision_data.oMg[gid].homogeneous)
-        if placement[2, 3] - reach >= top_z_m:
-            continue  # the whole link is above the ground
+    # a placement whose frame lies this far above the ground has the whole link above it
+    for placement in placements[placements[:, 2, 3] - reach < top_z_m]:
         points = (homogeneous @ placement.T)[:, :3]
         inside = _in_soil(points, free_lo, free_hi, top_z_m)
         if inside.any():
@@ -120,12 +138,16 @@ def swept_grazes(
     for a, b in pairwise(waypoints):
         qs.append(leg_samples(arm, tool, np.asarray(a), np.asarray(b), LEG_STEP_M)[1:])
     path = np.concatenate(qs)
+    lattices = [_lattice(arm, link) for link in links]
+    placements = _placements(arm, [gid for gid, _ in lattices], path)
+    free_lo = np.array([b.lo for b in free_space], dtype=float).reshape(-1, 3)
+    free_hi = np.array([b.hi for b in free_space], dtype=float).reshape(-1, 3)
     by_side: dict[str, list[tuple[str, np.ndarray]]] = {}
-    for link in links:
-        points = _soil_points(arm, link, path, free_space, float(site.hi[2]))
+    for link, (_, local), placed in zip(links, lattices, placements, strict=True):
+        points = _soil_points(local, placed, free_lo, free_hi, float(site.hi[2]))
         if not len(points):
             continue
-        sides = np.array([_side(p, around) for p in points])
+        sides = _sides(points, around)
         for side in SIDES:
             mine = points[sides == side]
             if len(mine):
