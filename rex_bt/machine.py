@@ -9,8 +9,9 @@ say what happened, so `q` is always where the arm really is.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-from dataclasses import dataclass, replace
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field, replace
+from functools import cached_property, partial
 from typing import Literal
 
 import numpy as np
@@ -75,7 +76,15 @@ class Unworkable:
 
     reason: str
     message: str
-    grazes: tuple[Graze, ...] = ()  # a link broke the soil rule: the soil in its way (issue 24)
+    # where the links met soil, found when first asked: a planning step of its own, costly,
+    # and most failures (the risk budget's trial plans, a lance that plunges instead) never ask
+    find_grazes: Callable[[], tuple[Graze, ...]] | None = field(default=None, compare=False,
+                                                                repr=False)
+
+    @cached_property
+    def grazes(self) -> tuple[Graze, ...]:
+        """A link broke the soil rule: the soil in its way, one box per side (issue 24)."""
+        return self.find_grazes() if self.find_grazes is not None else ()
 
 
 def to_box(c: Cuboid, name: str = "", tolerance_m: float = 0.0) -> Box:
@@ -236,9 +245,9 @@ class Machine:
                 blend=self.blend_waypoints,
             )
             if isinstance(result, MotionFailure):
-                grazes = (self._grazes(tool, result, q, plans[k:], boxes, free)
-                          if self.find_grazes else ())
-                return Unworkable(result.reason, result.message, grazes)
+                find = (partial(self._grazes, tool, result, q, plans[k:], boxes, free)
+                        if self.find_grazes else None)
+                return Unworkable(result.reason, result.message, find)
             swept = to_cuboid(plan.swept)
             if tool == "scanner":  # the sensors read while the head sweeps its lane slowly
                 duration = max(result.duration_s, max(swept.size[:2]) / self.sweep_speed_m_s)

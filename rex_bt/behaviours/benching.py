@@ -46,8 +46,9 @@ class Benches:
         """The benches to cut before `piece` is tried again, or none (`why_not` says why)."""
         self.why_not = ""
         rules = ctx.knowledge.rules
-        if (not rules.openings.widen or not failed.grazes or decision.domain is None
-                or mounted == "scanner"):
+        if not rules.openings.widen or decision.domain is None or mounted == "scanner":
+            return []
+        if not failed.grazes:  # searched only now: the one failure that may use it
             return []
         if self.tried.get(piece.volume, 0) >= rules.openings.max_benches:
             self.why_not = f"{rules.openings.max_benches} benches did not make room"
