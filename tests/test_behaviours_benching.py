@@ -31,3 +31,18 @@ def test_without_openings_widen_the_same_site_is_unreachable() -> None:
     result = run_scenario(load_scenario(DEEP), RunConfig(rules=rules))
     assert result.outcome == "unreachable" and "flange - soil" in result.reason
     assert result.stats.benches == 0
+
+
+def test_a_bench_serves_the_hole_below_so_the_deep_site_needs_few() -> None:
+    """Benches cut for the whole stretch of a hole: the 7 ft site needs at most 8 (was 18)."""
+    result = run_scenario(load_scenario(DEEP), RunConfig(rules="keyhole"))
+    assert result.outcome == "exposed" and result.stats.true_exposed
+    assert 1 <= result.stats.benches <= 8
+
+
+def test_openings_max_per_domain_caps_the_benches_of_one_domain() -> None:
+    """With at most one bench per operating domain the run cuts fewer benches than without."""
+    rules = load_rulebook("keyhole")
+    capped = run_scenario(load_scenario(DEEP), RunConfig(rules=_openings(rules, max_per_domain=1)))
+    free = run_scenario(load_scenario(DEEP), RunConfig(rules=_openings(rules, max_per_domain=0)))
+    assert 1 <= capped.stats.benches < free.stats.benches

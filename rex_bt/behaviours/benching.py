@@ -10,7 +10,10 @@ The rulebook's `openings` section switches this on and bounds it.
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
+
 from rex_bt.behaviours.activities.base import element_of
+from rex_bt.behaviours.bench_stretch import stretch_grazes
 from rex_bt.behaviours.context import RunContext
 from rex_bt.interface import DESTRUCTIVE_TOOLS, ToolName
 from rex_bt.knowledge.decisions import Decision
@@ -37,13 +40,23 @@ class Benches:
         self.tried: dict[Cuboid, int] = {}  # a command's volume -> benches cut for it
         self.why_not = ""  # why the last graze got no bench (added to the failure)
 
+    def own_space(self, piece: Piece) -> tuple[Cuboid, ...]:
+        """Space the tool may move in for this piece beyond the domain: a bench's own volume."""
+        return (piece.volume,) if piece in self.tools else ()
+
     def tool_of(self, piece: Piece) -> ToolName | None:
         """The tool that cuts this piece when it is a bench (None: the activity's)."""
         return self.tools.get(piece)
 
     def widen(self, ctx: RunContext, activity: ActivityName, decision: Decision, piece: Piece,
-              failed: Unworkable, mounted: ToolName) -> list[Piece]:
-        """The benches to cut before `piece` is tried again, or none (`why_not` says why)."""
+              failed: Unworkable, mounted: ToolName, ahead: Sequence[Piece] = (),
+              probe: Callable[[Piece], Unworkable | None] | None = None) -> list[Piece]:
+        """The benches to cut before `piece` is tried again, or none (`why_not` says why).
+
+        With `probe` (plans a piece, the arm left as it was), each bench serves the stretch:
+        `piece` and the deepest of the pieces `ahead` in its hole (`bench_stretch`); a side
+        whose bench for the stretch may not be cut gets the one for `piece` alone.
+        """
         self.why_not = ""
         rules = ctx.knowledge.rules
         if not rules.openings.widen or decision.domain is None or mounted == "scanner":
@@ -53,16 +66,35 @@ class Benches:
         if self.tried.get(piece.volume, 0) >= rules.openings.max_benches:
             self.why_not = f"{rules.openings.max_benches} benches did not make room"
             return []
+        cap = rules.openings.max_per_domain
+        if cap and len(self.tools) >= cap:
+            self.why_not = f"the domain has had {cap} benches (openings.max_per_domain)"
+            return []
         opening = _hull([decision.domain, piece.volume])
+        own = {g.side: g for g in failed.grazes}
+        grazes = failed.grazes if probe is None else stretch_grazes(
+            piece, failed, [p for p in ahead if p not in self.tools], probe)
         benches: list[Bench] = []
-        for graze in failed.grazes:
+        for graze in grazes:
             bench = self._bench(ctx, graze, opening, mounted)
+            if isinstance(bench, str) and own.get(graze.side, graze) is not graze:
+                bench = self._bench(ctx, own[graze.side], opening, mounted)  # the piece's own
             if isinstance(bench, str):  # others may still make room: the retry will tell
                 self.why_not = bench
                 continue
             benches.append(bench)
         if not benches:
             return []
+        # a bench within one cut or queued already (or the failed bench itself), to its
+        # margin, cannot make more room than that one does: benching cannot help this failure
+        slack = rules.openings.margin_m
+        fresh = [b for b in benches if not any(c.volume.contains(b.volume, slack)
+                                               for c in (piece, *self.tools))]
+        if not fresh:
+            self.why_not = ("benching cannot help: the soil in the way is what the benches "
+                            "cut for it take")
+            return []
+        benches = fresh[:cap - len(self.tools)] if cap else fresh
         self.tried[piece.volume] = self.tried.get(piece.volume, 0) + 1
         pieces = []
         for bench in benches:

@@ -15,6 +15,7 @@ from py_trees.common import Access, Status
 
 from rex_bt.behaviours import risk_budget
 from rex_bt.behaviours.base import ActivityLeaf
+from rex_bt.behaviours.bench_stretch import probe
 from rex_bt.behaviours.benching import Benches
 from rex_bt.errors import GroundError
 from rex_bt.interface import (
@@ -149,10 +150,13 @@ class Operate(ActivityLeaf):
                 assert decision is not None
                 if failure is not None and self._unworkable is not None:  # room for the arm?
                     benches = self._benches.widen(ctx, self.activity, decision, piece,
-                                                  self._unworkable, self.tool)
+                                                  self._unworkable, self.tool, self._queue,
+                                                  probe(ctx, self.work, self.tool, decision))
                     if benches:
                         self._queue[:0] = [*benches, piece]
                         continue
+                    if bench_tool is not None:  # a bench that cannot be cut: the retry of
+                        continue  # what it was for tells whether the others made room
                     if self._benches.why_not:
                         failure += f"; no bench: {self._benches.why_not}"
                 if failure is not None:
@@ -263,7 +267,8 @@ class Operate(ActivityLeaf):
             if refused is not None:
                 ctx.bus.publish(GuardEvent("tolerance zone", "refused", refused))
                 return refused
-        prepared = self.work.prepare(ctx, self.tool, piece, decision)
+        prepared = self.work.prepare(ctx, self.tool, piece, decision,
+                                     self._benches.own_space(piece))
         self._unworkable = prepared if isinstance(prepared, Unworkable) else None
         if isinstance(prepared, Unworkable):
             return (f"{self.tool} cannot work the {decision.region} ({prepared.reason}): "

@@ -52,6 +52,7 @@ openings:                          # issue 24: an opening that fits the arm
   max_depth: 36                    # only the upper part of a hole is benched
   max_benches: 6                   # benches for one command before its failure stands
   widen_shank: true                # the lance itself against a deep wall: widen the hole there
+  max_per_domain: 16               # benches one operating domain may have in all, then it fails
 motion:
   blend_waypoints: true            # motions pass their waypoints moving (issue 12, item 3)
 health:                            # paper 2.3.2, status monitoring: what follows a fault

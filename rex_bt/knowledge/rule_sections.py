@@ -173,6 +173,8 @@ class OpeningsRules:
                              metadata=rule("max_benches", "int"))
     widen_shank: bool = field(default=False,  # the tool's own shank in the wall: widen it
                               metadata=rule("widen_shank", "bool"))
+    max_per_domain: int = field(default=0,  # benches one operating domain may have (0: any)
+                                metadata=rule("max_per_domain", "int"))
 
 
 # the section classes, by name: what a saved run's rulebook may hold (`rex_bt.run.state_classes`)

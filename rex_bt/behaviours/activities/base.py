@@ -8,7 +8,7 @@ on the activity's name. The objects hold no state (the run's state is the `RunCo
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from typing import ClassVar
 
 from rex_bt.behaviours.context import RunContext
@@ -93,9 +93,13 @@ class Activity(ABC):
         )
 
     @abstractmethod
-    def prepare(self, ctx: RunContext, tool: ToolName, piece: Piece,
-                decision: Decision) -> Prepared | Unworkable:
-        """The machine's passes and motions for one piece, with `tool` mounted."""
+    def prepare(self, ctx: RunContext, tool: ToolName, piece: Piece, decision: Decision,
+                also_free: Sequence[Cuboid] = ()) -> Prepared | Unworkable:
+        """The machine's passes and motions for one piece, with `tool` mounted.
+
+        `also_free` is more space the tool may move in below the ground, as in the domain:
+        a bench's own volume, which lies outside the domain and is dug pass by pass.
+        """
 
     @abstractmethod
     def command(self, ctx: RunContext, tool: ToolName, piece: Piece,

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import ClassVar
 
 from rex_bt.behaviours.activities.base import Activity
@@ -48,8 +49,8 @@ class Scan(Activity):
         """The planner's next scan domain (a scan never takes an evaluation's pending plan)."""
         return ctx.knowledge.planner.plan_scan(ctx.model, ctx.scenario.tools.scanner.standoff_m)
 
-    def prepare(self, ctx: RunContext, tool: ToolName, piece: Piece,
-                decision: Decision) -> Prepared | Unworkable:
+    def prepare(self, ctx: RunContext, tool: ToolName, piece: Piece, decision: Decision,
+                also_free: Sequence[Cuboid] = ()) -> Prepared | Unworkable:
         """The head's sweep of the piece, at the decision's stand-off, clear of the pit walls."""
         scanner, model = ctx.scenario.tools.scanner, ctx.model
         head = (scanner.head_x_m, scanner.head_y_m)
@@ -58,7 +59,7 @@ class Scan(Activity):
             sweep = sweep_box(piece.volume, model.site, head, SCAN_WALL_MARGIN_M)
         standoff = standoff_of(decision, scanner.standoff_m)
         return ctx.machine.prepare("scanner", sweep, "down", (*head, standoff), [],
-                                   model.working_regions())
+                                   [*model.working_regions(), *also_free])
 
     def command(self, ctx: RunContext, tool: ToolName, piece: Piece,
                 prepared: Prepared, decision: Decision) -> Command:

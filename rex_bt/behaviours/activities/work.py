@@ -6,6 +6,7 @@ evaluation rules.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import ClassVar
 
 from rex_bt.behaviours.activities.base import Activity, element_for
@@ -27,8 +28,8 @@ class Dig(Activity):
         """Known objects the arm keeps its clearance from while working (none by default)."""
         return []
 
-    def prepare(self, ctx: RunContext, tool: ToolName, piece: Piece,
-                decision: Decision) -> Prepared | Unworkable:
+    def prepare(self, ctx: RunContext, tool: ToolName, piece: Piece, decision: Decision,
+                also_free: Sequence[Cuboid] = ()) -> Prepared | Unworkable:
         """The tool's passes through the piece, free to move in what is excavated and the domain.
 
         The element is the mounted tool's (the air knife's when it stands in for the auger).
@@ -40,7 +41,7 @@ class Dig(Activity):
         return ctx.machine.prepare(
             tool, volume, piece.heading,
             element_for(ctx.scenario.tools, tool, decision),
-            self.obstacles(ctx), [*model.working_regions(), decision.domain], lean)
+            self.obstacles(ctx), [*model.working_regions(), decision.domain, *also_free], lean)
 
     def command(self, ctx: RunContext, tool: ToolName, piece: Piece,
                 prepared: Prepared, decision: Decision) -> Command:
