@@ -76,3 +76,14 @@ def test_the_activities_send_the_kept_record_of_commands(strategy: str) -> None:
     _, rec = run_with([], RunConfig(strategy=strategy))
     got = [{"t_s": round(e.t_s, 6), **e.data} for e in rec.of("command")]
     assert got == json.loads(GOLDEN.read_text())[strategy]
+
+
+def test_the_auger_works_a_slice_that_ends_on_a_tolerance_zone_face() -> None:
+    """modern_18in's top slice ends on found_1's 18 in zone: the auger works it, no fallback."""
+    from rex_bt.run.runner import run_scenario
+
+    result = run_scenario(paper(), RunConfig(rules="modern_18in"))
+    rules = [s.rule for s in result.steps]
+    assert result.outcome == "exposed" and result.stats.strikes == 0
+    assert not any(r.startswith("fallback::primary") for r in rules), rules
+    assert result.stats.primary_pct > 0.0

@@ -19,6 +19,8 @@ from rex_bt.strategies import Piece
 from rex_bt.vocabulary import ActivityName
 from rex_bt.world.geometry import Cuboid
 
+ZONE_FACE_SLACK_M = 1e-4  # a cutter on a tolerance zone's face is outside the zone [m]
+
 
 class Dig(Activity):
     """Work the planned domain with a digging tool, piece by piece along the heading."""
@@ -64,8 +66,12 @@ class Primary(Dig):
         return {o.name: width for o in ctx.model.objects.values()}
 
     def obstacles(self, ctx: RunContext) -> list[tuple[str, Cuboid, float]]:
-        """Every known object, with its tolerance zone as the clearance to keep."""
-        width = ctx.knowledge.rules.tolerance_zone.width_m
+        """Every known object, with its tolerance zone (less a hair) as the clearance to keep.
+
+        A command is cut to end on a zone's face, so the cutter working its floor lies on the
+        face: that is outside the zone, and the checker's rounding must not refuse it.
+        """
+        width = ctx.knowledge.rules.tolerance_zone.width_m - ZONE_FACE_SLACK_M
         return [(o.name, o.envelope, width) for o in ctx.model.objects.values()]
 
     def command(self, ctx: RunContext, tool: ToolName, piece: Piece,
