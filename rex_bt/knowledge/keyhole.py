@@ -15,6 +15,7 @@ from __future__ import annotations
 
 from rex_bt.knowledge import unseen
 from rex_bt.knowledge.decisions import SLIT_RULE, Decision
+from rex_bt.knowledge.keyhole_probe import probe_span, probed_target
 from rex_bt.knowledge.keyhole_trench import (
     auger_decision,
     depths,
@@ -35,7 +36,6 @@ from rex_bt.world_model.model import WorldModel
 MIN_PIECE_M = 0.01  # air-knife pieces thinner than this are left (they hold no shell cell) [m]
 SCAN_TRENCH_WALL_MARGIN_M = 0.15  # the scanner housing's clearance from the trench walls [m]
 FACE_SNAP_M = 0.05  # a target ending this close to a site face runs through it [m]
-PROBE_EDGE_M = 0.03  # a target face this close to the probe's wall may go on beyond it [m]
 
 
 class KeyholePlanner(Planner):
@@ -209,13 +209,14 @@ class KeyholePlanner(Planner):
         bottom = max(model.site.lo[2], frame.target.lo[2])
         target = model.target
         assert target is not None
+        knife = probe_span(probe, self.rules.keyhole.probe_length_m)
         why = (f"{self.tools.secondary_label} a probe across the target's whole envelope (it is "
-               f"known to {inches(target.uncertainty_m)}), {inches(probe[0])} to "
-               f"{inches(probe[1])} along "
+               f"known to {inches(target.uncertainty_m)}), {inches(knife[0])} to "
+               f"{inches(knife[1])} along "
                f"{frame.along_name}, {depths((bottom, floor), model.floor_z_m())}: a full "
                "cross-section uncovered tightens the target along its length")
         return Decision("secondary", "probe", "keyhole::probe", why,
-                        frame.box(probe, wide, (bottom, floor)), "down")
+                        frame.box(knife, wide, (bottom, floor)), "down")
 
     # -- rescan ----------------------------------------------------------------------------
     def rescan_decision(self, model: WorldModel) -> Decision | None:
@@ -303,22 +304,14 @@ class KeyholePlanner(Planner):
         return Decision(d.activity, d.region, d.rule, f"{d.reason}; {note}", d.domain, d.heading)
 
     def _probed_frame(self, model: WorldModel, frame: TargetFrame) -> TargetFrame:
-        """The target as the probe left it; a face the probe's edge cut off keeps the old bound.
-
-        Uncovered cells show the target only inside the probe: where its view ends at the
-        probe's own wall or floor, that face of the target may lie further out.
-        """
+        """The target as the probe left it (`keyhole_probe.probed_target`)."""
         if self._coarse is None or self._probe is None or self._probe.domain is None:
             return frame
-        probe, old, new = self._probe.domain, self._coarse, frame.target
-        lo, hi = list(new.lo), list(new.hi)
-        for axis in (frame.across, 2):
-            if new.lo[axis] <= probe.lo[axis] + PROBE_EDGE_M:
-                lo[axis] = min(lo[axis], old.lo[axis])
-            if axis != 2 and new.hi[axis] >= probe.hi[axis] - PROBE_EDGE_M:
-                hi[axis] = max(hi[axis], old.hi[axis])
-        target = Cuboid((lo[0], lo[1], lo[2]), (hi[0], hi[1], hi[2]))
-        return TargetFrame(frame.along, frame.across, frame.side, frame.site, target)
+        record, target = model.record, model.target
+        width = record.section_m[0] if record is not None else None
+        slack = target.uncertainty_m if target is not None else 0.0
+        box = probed_target(frame, self._coarse, self._probe.domain, width, slack)
+        return TargetFrame(frame.along, frame.across, frame.side, frame.site, box)
 
     def _plan_air(self, model: WorldModel, frame: TargetFrame) -> list[Decision]:
         _, _, knife = self._widths(frame)

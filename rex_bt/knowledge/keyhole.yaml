@@ -34,6 +34,7 @@ keyhole:
   rescan_min_gain: 1               # rescan from the trench floor only to tighten by this much
   slit: true                       # issue 13: sensors that may miss: the air knife slits first
   rescan_step: 12                  # ... and a scan from every trench floor 12 in deeper, if it fits
+  probe_length: 4                  # issue 24: the air-knife probe is one knife element long
 map:
   search_radius: 48                # a scan finding a mapped pipe up to 4 ft off the map moves it
   trusted_range: 36                # an empty scan counts against a record only from this close

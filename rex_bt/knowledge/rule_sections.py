@@ -118,6 +118,8 @@ class KeyholeRules:
                        metadata=rule("slit", "bool"))
     rescan_step_m: float = field(default=0.0,  # rescan after a layer this much deeper (0: at end)
                                  metadata=rule("rescan_step", "length"))
+    # issue 24: the air knife's probe this long along the trench (0: the auger's whole stretch)
+    probe_length_m: float = field(default=0.0, metadata=rule("probe_length", "length"))
     # the non-destructive tool that does the secondary work, where the truck carries it
     non_destructive_tool: str = field(default="secondary", metadata=rule(
         "non_destructive_tool", "choice", choices=NON_DESTRUCTIVE_EXCAVATORS,

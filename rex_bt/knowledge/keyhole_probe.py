@@ -1,0 +1,46 @@
+"""The keyhole's air-knife probe (issue 24): how long it is, and what its view says.
+
+The probe uncovers one cross-section of the target so that the rest of the air-knife trench can
+be narrow. The air knife is slow: one knife element along is enough for that view, and the
+auger's wider stretch around it costs the knife nothing. Where the probe's wall cut the view
+off, the work order's section still says how far the hidden face can be from the seen one.
+"""
+
+from __future__ import annotations
+
+from rex_bt.knowledge.site_frame import TargetFrame
+from rex_bt.knowledge.trench import Span
+from rex_bt.world.geometry import Cuboid
+
+PROBE_EDGE_M = 0.03  # a target face this close to the probe's wall may go on beyond it [m]
+
+
+def probe_span(stretch: Span, length_m: float) -> Span:
+    """The air knife's probe: the stretch's first `length_m` (0: the whole stretch)."""
+    if length_m <= 0.0 or stretch[1] - stretch[0] <= length_m:
+        return stretch
+    return (stretch[0], stretch[0] + length_m)
+
+
+def probed_target(frame: TargetFrame, coarse: Cuboid, probe: Cuboid, width_m: float | None,
+                  slack_m: float) -> Cuboid:
+    """The target's envelope after the probe (`frame.target`), its cut-off faces widened.
+
+    A face the probe's wall or floor cut off may lie further out: it keeps the `coarse` bound,
+    unless the opposite face across was seen inside the probe and the work order gives the
+    target's width across (`width_m`): then it lies at most that width plus `slack_m` from it.
+    """
+    new = frame.target
+    lo, hi = list(new.lo), list(new.hi)
+    for axis in (frame.across, 2):
+        cut_lo = new.lo[axis] <= probe.lo[axis] + PROBE_EDGE_M
+        cut_hi = axis != 2 and new.hi[axis] >= probe.hi[axis] - PROBE_EDGE_M
+        known = width_m is not None and axis == frame.across and cut_lo != cut_hi
+        reach = (width_m or 0.0) + slack_m
+        if cut_lo:
+            lo[axis] = min(lo[axis], max(coarse.lo[axis], new.hi[axis] - reach) if known
+                           else coarse.lo[axis])
+        if cut_hi:
+            hi[axis] = max(hi[axis], min(coarse.hi[axis], new.lo[axis] + reach) if known
+                           else coarse.hi[axis])
+    return Cuboid((lo[0], lo[1], lo[2]), (hi[0], hi[1], hi[2]))
