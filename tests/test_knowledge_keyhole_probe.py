@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from rex_bt.knowledge.keyhole_probe import probe_span, probed_target
+from rex_bt.knowledge.keyhole_probe import opened_floor, probe_span, probed_target
 from rex_bt.knowledge.rulebook import load_rulebook
 from rex_bt.knowledge.site_frame import TargetFrame
 from rex_bt.run.config import RunConfig
@@ -69,3 +69,31 @@ def test_field_case_within_fifteen_minutes() -> None:
     result = run_world(REPO / "worlds/rex_field.yaml", RunConfig(rules="keyhole"))
     assert result.outcome == "exposed" and result.stats.strikes == 0
     assert result.stats.sim_time_s <= 15 * 60
+
+
+def test_the_air_knife_probes_where_the_auger_cannot_reach_the_target() -> None:
+    """Random world 23 (a line right above the target): the knife probes first, in <= 25 min."""
+    scenario = load_scenario_text(generate_world_text(23), "<random 23>")
+    result = run_scenario(scenario, RunConfig(rules="keyhole", seed=11))
+    rules = [s.rule for s in result.steps]
+    assert result.outcome == "exposed" and result.stats.strikes == 0
+    assert result.stats.target_exposed_pct == 100.0
+    secondary = [s.rule for s in result.steps if s.activity == "secondary"]
+    assert secondary[0] == "keyhole::probe", rules
+    assert result.stats.sim_time_s <= 25 * 60
+
+
+def test_the_opened_floor_needs_one_block_over_the_whole_footprint() -> None:
+    """Layers count down from the top only while one block covers the probe's whole footprint."""
+    from rex_bt.knowledge.trench import AugerBlock
+
+    top = AugerBlock(1, (0.0, 1.0), (0.0, 0.4), (-0.2, 0.0), (), ())
+    narrow = AugerBlock(2, (0.0, 1.0), (0.1, 0.4), (-0.5, -0.2), (), ())
+    assert opened_floor([top, narrow], (0.0, 0.1), (0.05, 0.3), 0.0) == -0.2
+    assert opened_floor([top, narrow], (0.0, 0.1), (0.1, 0.3), 0.0) == -0.5
+    assert opened_floor([narrow], (0.0, 0.1), (0.1, 0.3), 0.0) == 0.0
+
+
+def test_the_keyhole_knife_trench_reaches_one_inch_past_the_target() -> None:
+    """keyhole.yaml: the air-knife trench reaches 1 in past the target's faces, not 1.5 in."""
+    assert abs(load_rulebook("keyhole").keyhole.margin_m - IN_M) < 1e-9

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 from rex_bt.knowledge import unseen
 from rex_bt.knowledge.decisions import SLIT_RULE, Decision
-from rex_bt.knowledge.keyhole_probe import probe_span, probed_target
+from rex_bt.knowledge.keyhole_probe import opened_floor, probe_span, probed_target
 from rex_bt.knowledge.keyhole_trench import (
     auger_decision,
     depths,
@@ -200,12 +200,32 @@ class KeyholePlanner(Planner):
                     self._coarse = frame.target
         if self._probe is None:
             probe = None
+            self._knife_probe(model, frame, along, blocks)
         return [auger_decision(model, frame, b, k, probe) for k, b in enumerate(blocks, 1)]
 
+    def _knife_probe(self, model: WorldModel, frame: TargetFrame, along: Span,
+                     blocks: list[AugerBlock]) -> None:
+        """Where the auger cannot reach the target's zone, the air knife's probe all the same.
+
+        Only with a rulebook `probe_length`: the knife digs the trench's depth there anyway, and
+        one short cross-section makes the rest of its trench narrow.
+        """
+        target, length = model.target, self.rules.keyhole.probe_length_m
+        if target is None or length <= 0.0 or (
+                target.uncertainty_m <= self.rules.keyhole.probe_uncertainty_m):
+            return
+        _, _, knife = self._widths(frame)
+        span = probe_span(along, length)
+        wide = self._around(frame, self.rules.secondary.beyond_target_m, knife)
+        floor = opened_floor(blocks, span, wide, model.floor_z_m())
+        self._probe = self._probe_decision(model, frame, span, wide, blocks, floor)
+        self._coarse = frame.target
+
     def _probe_decision(self, model: WorldModel, frame: TargetFrame, probe: Span, wide: Span,
-                        blocks: list[AugerBlock]) -> Decision:
-        floor = min((b.z[0] for b in blocks if b.along[0] <= probe[0] + 1e-6
-                     and probe[1] <= b.along[1] + 1e-6), default=model.floor_z_m())
+                        blocks: list[AugerBlock], floor: float | None = None) -> Decision:
+        if floor is None:
+            floor = min((b.z[0] for b in blocks if b.along[0] <= probe[0] + 1e-6
+                         and probe[1] <= b.along[1] + 1e-6), default=model.floor_z_m())
         bottom = max(model.site.lo[2], frame.target.lo[2])
         target = model.target
         assert target is not None

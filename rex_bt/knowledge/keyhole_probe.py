@@ -9,7 +9,7 @@ off, the work order's section still says how far the hidden face can be from the
 from __future__ import annotations
 
 from rex_bt.knowledge.site_frame import TargetFrame
-from rex_bt.knowledge.trench import Span
+from rex_bt.knowledge.trench import EPS_M, AugerBlock, Span
 from rex_bt.world.geometry import Cuboid
 
 PROBE_EDGE_M = 0.03  # a target face this close to the probe's wall may go on beyond it [m]
@@ -44,3 +44,19 @@ def probed_target(frame: TargetFrame, coarse: Cuboid, probe: Cuboid, width_m: fl
             hi[axis] = max(hi[axis], min(coarse.hi[axis], new.lo[axis] + reach) if known
                            else coarse.hi[axis])
     return Cuboid((lo[0], lo[1], lo[2]), (hi[0], hi[1], hi[2]))
+
+
+def opened_floor(blocks: list[AugerBlock], span: Span, across: Span, top_m: float) -> float:
+    """How deep the auger's blocks opened the whole footprint `span` x `across` from `top_m`.
+
+    A layer counts only where one block covers all of the footprint: a probe under soil, even
+    in part, cannot start.
+    """
+    z = top_m
+    while True:
+        below = [b.z[0] for b in blocks if abs(b.z[1] - z) < EPS_M
+                 and b.along[0] <= span[0] + EPS_M and span[1] <= b.along[1] + EPS_M
+                 and b.across[0] <= across[0] + EPS_M and across[1] <= b.across[1] + EPS_M]
+        if not below:
+            return z
+        z = min(below)
