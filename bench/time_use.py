@@ -1,7 +1,9 @@
 """Where simulated time goes, by activity, over a folder of worlds (issue 24): run by hand.
 
 `python bench/time_use.py FOLDER SEED RULES`: mean seconds per exposed run of scans, auger and
-air-knife cutting, the pass motions, the tool-rack visits (90 s each) and stowing.
+air-knife cutting, the pass motions, the tool-rack visits (90 s each) and stowing; beside
+them the time floor's own parts (its auger and air-knife soil at their rates, its tool changes
+and its one scan), so each row reads against what any plan needs.
 """
 
 from __future__ import annotations
@@ -14,7 +16,9 @@ from rex_bt.record.event_kinds import CommandEvent, MotionEvent, ToolChangeEvent
 from rex_bt.record.events import Event
 from rex_bt.run.config import RunConfig
 from rex_bt.run.runner import run_scenario
+from rex_bt.sim.site import SimulatedSite
 from rex_bt.world.scenario import load_scenario
+from rex_bt.world.scenario_types import Scenario
 
 RACK_VISIT_S = 90.0  # a tool change at the rack
 
@@ -39,14 +43,24 @@ class Use:
             self.t["changes"] += 1
 
 
+def floor_parts(scenario: Scenario) -> dict[str, float]:
+    """The time floor's parts [s]: its auger and air-knife soil at their rates, changes, scan."""
+    floor, tools = SimulatedSite(scenario, 0).floor, scenario.tools
+    return {"auger cutting": floor.primary_m3 / tools.primary.rate_m3_s,
+            "air knife cutting": floor.secondary_m3 / tools.secondary.rate_m3_s,
+            "tool changes (rack)": floor.tool_changes * tools.tool_change_s,
+            "scans": floor.scan_s, "sim": floor.time_s}
+
+
 def main(folder: Path, seed: int, rules: str) -> None:
     """Print the mean time per exposed run, by what it was spent on."""
     total: defaultdict[str, float] = defaultdict(float)
+    least: defaultdict[str, float] = defaultdict(float)
     exposed = 0
     for world in sorted(folder.glob("*.yaml")):
         use = Use()
-        result = run_scenario(load_scenario(world), RunConfig(rules=rules, seed=seed),
-                              listeners=[use])
+        scenario = load_scenario(world)
+        result = run_scenario(scenario, RunConfig(rules=rules, seed=seed), listeners=[use])
         if result.outcome != "exposed":
             continue
         exposed += 1
@@ -60,9 +74,13 @@ def main(folder: Path, seed: int, rules: str) -> None:
         row["rest"] = row["sim"] - sum(v for k, v in row.items() if k != "sim")
         for k, v in row.items():
             total[k] += v
-    print(f"{exposed} exposed runs; mean s per run:")
+        for k, v in floor_parts(scenario).items():
+            least[k] += v
+    n = max(exposed, 1)
+    print(f"{exposed} exposed runs; mean s per run (and the time floor's part):")
     for k, v in total.items():
-        print(f"  {k:26s} {v / max(exposed, 1):8.1f}  ({100 * v / max(total['sim'], 1e-9):.1f} %)")
+        print(f"  {k:26s} {v / n:8.1f}  ({100 * v / max(total['sim'], 1e-9):4.1f} %)"
+              f"  floor {least[k] / n:6.1f}")
 
 
 if __name__ == "__main__":
