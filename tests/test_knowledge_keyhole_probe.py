@@ -97,3 +97,13 @@ def test_the_opened_floor_needs_one_block_over_the_whole_footprint() -> None:
 def test_the_keyhole_knife_trench_reaches_one_inch_past_the_target() -> None:
     """keyhole.yaml: the air-knife trench reaches 1 in past the target's faces, not 1.5 in."""
     assert abs(load_rulebook("keyhole").keyhole.margin_m - IN_M) < 1e-9
+
+
+def test_a_probe_deeper_than_the_lance_keeps_the_whole_stretch() -> None:
+    """Deeper than the lance's shank (as the robot's lance geometry), the probe is not cut short."""
+    from rex_bt.knowledge.keyhole_probe import LANCE_SHANK_M
+    from robot.tools.secondary import GEOMETRY
+
+    assert GEOMETRY.shank_length_m == LANCE_SHANK_M
+    assert probe_span((0.0, 0.3), 0.1, LANCE_SHANK_M - 0.01) == (0.0, 0.1)
+    assert probe_span((0.0, 0.3), 0.1, LANCE_SHANK_M + 0.01) == (0.0, 0.3)

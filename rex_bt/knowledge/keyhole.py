@@ -215,7 +215,10 @@ class KeyholePlanner(Planner):
                 target.uncertainty_m <= self.rules.keyhole.probe_uncertainty_m):
             return
         _, _, knife = self._widths(frame)
-        span = probe_span(along, length)
+        span = probe_span(along, length, model.site.hi[2] - max(model.site.lo[2],
+                                                                 frame.target.lo[2]))
+        if span == along:
+            return  # too deep for a short slot, and the whole trench is no probe
         wide = self._around(frame, self.rules.secondary.beyond_target_m, knife)
         floor = opened_floor(blocks, span, wide, model.floor_z_m())
         self._probe = self._probe_decision(model, frame, span, wide, blocks, floor)
@@ -229,7 +232,7 @@ class KeyholePlanner(Planner):
         bottom = max(model.site.lo[2], frame.target.lo[2])
         target = model.target
         assert target is not None
-        knife = probe_span(probe, self.rules.keyhole.probe_length_m)
+        knife = probe_span(probe, self.rules.keyhole.probe_length_m, model.site.hi[2] - bottom)
         why = (f"{self.tools.secondary_label} a probe across the target's whole envelope (it is "
                f"known to {inches(target.uncertainty_m)}), {inches(knife[0])} to "
                f"{inches(knife[1])} along "

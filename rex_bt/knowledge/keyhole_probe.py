@@ -12,12 +12,17 @@ from rex_bt.knowledge.site_frame import TargetFrame
 from rex_bt.knowledge.trench import EPS_M, AugerBlock, Span
 from rex_bt.world.geometry import Cuboid
 
+LANCE_SHANK_M = 1.5  # the air knife's lance, as robot/tools/secondary.py's GEOMETRY [m]
 PROBE_EDGE_M = 0.03  # a target face this close to the probe's wall may go on beyond it [m]
 
 
-def probe_span(stretch: Span, length_m: float) -> Span:
-    """The air knife's probe: the stretch's first `length_m` (0: the whole stretch)."""
-    if length_m <= 0.0 or stretch[1] - stretch[0] <= length_m:
+def probe_span(stretch: Span, length_m: float, depth_m: float = 0.0) -> Span:
+    """The air knife's probe: the stretch's first `length_m` (0: the whole stretch).
+
+    A probe reaching `depth_m` below the surface deeper than the lance's shank takes the whole
+    stretch: the links above the nozzle then enter the hole, and a short slot has no room.
+    """
+    if length_m <= 0.0 or stretch[1] - stretch[0] <= length_m or depth_m > LANCE_SHANK_M:
         return stretch
     return (stretch[0], stretch[0] + length_m)
 
