@@ -28,12 +28,13 @@ secondary:
 tolerance_zone:
   width: 6                         # no destructive command inside this zone of a known object
 keyhole:
-  margin_beyond_target: 1.5        # the air-knife trench reaches this far past the target's faces
+  margin_beyond_target: 1          # the air-knife trench reaches this far past the target's faces
   zone_margin: 0.5                 # the auger keeps this much more than the zone (its arm's sag)
   probe_above_uncertainty: 1       # less sure of the target than this: an air-knife probe first
   rescan_min_gain: 1               # rescan from the trench floor only to tighten by this much
   slit: true                       # issue 13: sensors that may miss: the air knife slits first
   rescan_step: 12                  # ... and a scan from every trench floor 12 in deeper, if it fits
+  probe_length: 4                  # issue 24: the air-knife probe is one knife element long
 map:
   search_radius: 48                # a scan finding a mapped pipe up to 4 ft off the map moves it
   trusted_range: 36                # an empty scan counts against a record only from this close
