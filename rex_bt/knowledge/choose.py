@@ -5,6 +5,7 @@ from __future__ import annotations
 from rex_bt.knowledge.evaluation import Knowledge, Transition
 from rex_bt.knowledge.keyhole import KeyholePlanner
 from rex_bt.knowledge.planning import Planner, ToolSizes
+from rex_bt.knowledge.risk import StrikeRisk
 from rex_bt.knowledge.rulebook import Rulebook
 from rex_bt.record.tally import Tally
 from rex_bt.world_model.model import WorldModel
@@ -29,8 +30,11 @@ class KeyholeKnowledge(Knowledge):
         return super().after_primary(model, region)
 
 
-def make_knowledge(rules: Rulebook, tools: ToolSizes, tally: Tally) -> Knowledge:
-    """The run's knowledge for this rulebook."""
+def make_knowledge(rules: Rulebook, tools: ToolSizes, tally: Tally,
+                   risk: StrikeRisk | None = None) -> Knowledge:
+    """The run's knowledge for this rulebook; the keyhole planner reads the run's `risk`."""
     if rules.planner == "keyhole":
-        return KeyholeKnowledge(KeyholePlanner(rules, tools, tally))
+        planner = KeyholePlanner(rules, tools, tally)
+        planner.risk = risk  # where the trench needs a cross slit (issue 29)
+        return KeyholeKnowledge(planner)
     return Knowledge(Planner(rules, tools, tally))

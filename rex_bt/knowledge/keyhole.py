@@ -13,7 +13,7 @@
 
 from __future__ import annotations
 
-from rex_bt.knowledge import unseen
+from rex_bt.knowledge import unseen, wall_cuts
 from rex_bt.knowledge.decisions import SLIT_RULE, Decision
 from rex_bt.knowledge.keyhole_trench import (
     auger_decision,
@@ -23,6 +23,7 @@ from rex_bt.knowledge.keyhole_trench import (
     probe_stretch,
 )
 from rex_bt.knowledge.planning import Planner, ToolSizes
+from rex_bt.knowledge.risk import StrikeRisk
 from rex_bt.knowledge.rulebook import Rulebook
 from rex_bt.knowledge.selp import _merge_and_number
 from rex_bt.knowledge.site_frame import TargetFrame, lance_wide, merge_along
@@ -58,16 +59,19 @@ class KeyholePlanner(Planner):
         self.note = ""  # what the next decision's reason should add (no rescan, map records)
 
     _epoch = 0  # the world model's `target_epoch` the plan was made for (issue 28)
+    risk: StrikeRisk | None = None  # the run's strike-risk ledger (`make_knowledge`)
+    _cut: Decision | None = None  # the air knife's cross slit before the auger (issue 29)
+    _cut_sent = False
 
     def _sync(self, model: WorldModel) -> None:
         """Plan the trench afresh once the target's believed place was given up."""
         if self._epoch == model.target_epoch:
             return
         self._epoch = model.target_epoch
-        self._primary = self._air = self._probe = self._rescan = self._slit = None
+        self._primary = self._air = self._probe = self._rescan = self._slit = self._cut = None
         self._coarse = None
         self._probe_sent = self._rescan_checked = self._slit_planned = False
-        self._slit_sent = self._no_deeper = False
+        self._slit_sent = self._no_deeper = self._cut_sent = False
 
     # -- geometry --------------------------------------------------------------------------
     @property
@@ -132,6 +136,10 @@ class KeyholePlanner(Planner):
             return None
         if self._slit_first(model, frame):
             return None  # the slit is the next secondary, before any auger work
+        ran_on = wall_cuts.run_on(model)
+        if ran_on and self._primary:  # auger work left: planned again, clear of all the line
+            self.add_note(f"{', '.join(ran_on)} uncovered: believed to run on through the site")
+            self._primary = None
         if self._primary is None:
             if self._slit is not None and self._slit.domain is not None:
                 ran_on = unseen.extend_crossings(model, frame, self._slit.domain)
@@ -160,7 +168,19 @@ class KeyholePlanner(Planner):
             self._slit = unseen.slit_decision(model, frame, along, knife, bottom,
                                               self.tools.secondary_label)
             self._slit_sent = self._slit is None
-        return not self._slit_sent
+            self._cut = wall_cuts.cut_decision(model, frame, self._auger_box(model, frame, along),
+                                               self.risk, self.rules, self.tools, self._slit)
+            self._cut_sent = self._cut is None
+        return not (self._slit_sent and self._cut_sent)
+
+    def _auger_box(self, model: WorldModel, frame: TargetFrame, along: Span) -> Cuboid | None:
+        """What the auger's trench would work as planned now, the probe's wide stretch too."""
+        narrow = wall_cuts.trench_across(model, frame, self.rules.keyhole.margin_m)
+        probe = model.target is not None and (
+            model.target.uncertainty_m > self.rules.keyhole.probe_uncertainty_m)
+        wide = self._around(frame, self.rules.secondary.beyond_target_m, self._widths(frame)[0])
+        return wall_cuts.blocks_box(frame, self._blocks(model, frame, [Station(along, narrow)]),
+                                    wide if probe else None)
 
     def count_looks(self, model: WorldModel) -> None:
         """The scan just done, counted against the map records it covered and did not see."""
@@ -175,11 +195,8 @@ class KeyholePlanner(Planner):
         along = self._along(model, frame)
         # the auger opens the target's best-estimate section plus the margin, at least its width
         lo, hi = frame.across_range(target.bounds)
-        # half the uncertainty more: the trench the air knife cuts later centres on the truth
-        half = (hi - lo) / 2 + self.rules.keyhole.margin_m + target.uncertainty_m / 2
         centre = (lo + hi) / 2
-        site = frame.across_range(model.site)
-        narrow = (max(centre - half, site[0]), min(centre + half, site[1]))
+        narrow = wall_cuts.trench_across(model, frame, self.rules.keyhole.margin_m)
         blocks = self._blocks(model, frame, [Station(along, narrow)])
         probe = None
         if target.uncertainty_m > self.rules.keyhole.probe_uncertainty_m:
@@ -286,6 +303,10 @@ class KeyholePlanner(Planner):
         if frame is None:
             return None
         if self._slit_first(model, frame):
+            if self._slit_sent:  # then the cross slit (issue 29)
+                self._cut_sent = True
+                assert self._cut is not None
+                return self._with_note(self._cut)
             self._slit_sent = True
             assert self._slit is not None
             return self._with_note(self._slit)

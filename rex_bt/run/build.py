@@ -89,10 +89,12 @@ def build_context(
     ground = (config.ground or simulated_ground)(scenario, config.seed)
     spec = scenario.spec  # all the supervisor may know; the truth stays with the ground
     tally = Tally()
+    risk = StrikeRisk(spec.site.bounds, spec.tools.scanner.sensors, spec.sensors_may_miss,
+                      spec.surveyed_attenuation_db_per_m, rulebook.risk.lines_per_m2)
     ctx = RunContext(
         scenario=spec,
         knowledge=make_knowledge(
-            rulebook, tool_sizes(spec, rulebook.keyhole.non_destructive_tool), tally),
+            rulebook, tool_sizes(spec, rulebook.keyhole.non_destructive_tool), tally, risk),
         strategy=make_strategy(config.strategy),
         machine=Machine(spec, blend_waypoints=rulebook.motion.blend_waypoints,
                         find_grazes=rulebook.openings.widen),
@@ -102,8 +104,7 @@ def build_context(
         tally=tally,
         model=WorldModel(spec.site.bounds, spec.target_name),
         max_tick_s=config.max_tick_s,
-        risk=StrikeRisk(spec.site.bounds, spec.tools.scanner.sensors, spec.sensors_may_miss,
-                        spec.surveyed_attenuation_db_per_m, rulebook.risk.lines_per_m2),
+        risk=risk,  # one ledger: the budget's, and the keyhole planner's cross slit
     )
     return ctx, ground
 

@@ -22,6 +22,7 @@ from rex_bt.knowledge.decisions import Decision
 from rex_bt.knowledge.fallbacks import Attempt
 from rex_bt.knowledge.keyhole import KeyholePlanner
 from rex_bt.knowledge.planning import Planner, ToolSizes
+from rex_bt.knowledge.risk import StrikeRisk
 from rex_bt.knowledge.rulebook import Rulebook
 from rex_bt.record.events import Event
 from rex_bt.record.tally import Tally
@@ -63,7 +64,8 @@ ATTRIBUTE_TYPES: dict[str, dict[str, Any]] = {
         "_probe": Decision | None, "_probe_sent": bool, "_coarse": Cuboid | None,
         "_rescan_checked": bool, "_rescan": Decision | None, "_slit": Decision | None,
         "_slit_planned": bool, "_slit_sent": bool, "_no_deeper": bool,
-        "_looks": dict[str, tuple[float, ...]], "note": str, "_epoch": int},
+        "_looks": dict[str, tuple[float, ...]], "note": str, "_epoch": int,
+        "risk": StrikeRisk | None, "_cut": Decision | None, "_cut_sent": bool},
     "rex_bt.machine.Machine": {
         "arm": type(None), "site_box": Box, "tool_change_s": float, "sweep_speed_m_s": float,
         "rates": dict[str, float], "q": np.ndarray, "blend_waypoints": bool, "find_grazes": bool,
