@@ -142,19 +142,35 @@ def test_when_the_auger_fails_the_rules_non_destructive_tool_carries_on() -> Non
 
 def test_work_over_the_risk_budget_goes_to_the_rules_non_destructive_tool(
         tmp_path: Path) -> None:
-    """An auger command over a 0.1 % strike-risk budget goes to the vacuum, and the run says so.
+    """Auger layers over a 0.1 % strike-risk budget go to the vacuum, and the run says so.
 
-    The budget first checks that the vacuum can work the piece from the stowed arm (a tool
-    change to a tool that cannot costs two changes); where it cannot, the refusal names the
-    vacuum and the auger's fallbacks end with the vacuum doing the piece.
+    The slit is off, so the auger's trench holds risk to hand over. The budget checks that the
+    vacuum can work each piece from the stowed arm; the tolerance zones are the destructive
+    tool's, so none is refused for keeping 6 in from the water line (layers 2 / 3 and 2 / 4 were,
+    and the auger's four fallbacks ran before the secondary activity took them).
     """
     rules = tmp_path / "tight.yaml"
-    text = Path(RULES).read_text()
-    rules.write_text(text.replace("max_strike_probability: 0.01", "max_strike_probability: 0.001"))
+    text = Path(RULES).read_text().replace("max_strike_probability: 0.01",
+                                           "max_strike_probability: 0.001")
+    rules.write_text(text.replace("  slit: true", "  slit: false"))
     result = run_scenario(load_scenario(WORLD), RunConfig(rules=str(rules)))
     handed = [s for s in result.steps if s.rule == "risk::budget"]
-    refused = [s for s in result.steps if "vacuum cannot work" in s.reason
-               and "which the risk budget gives it" in s.reason]
-    assert (handed and "the vacuum excavator works it" in handed[0].reason) or refused
-    assert any(s.rule == "fallback::primary_to_secondary" for s in result.steps) or handed
+    assert len(handed) >= 3 and all("the vacuum excavator works it" in s.reason for s in handed)
+    assert not [s for s in result.steps if "cannot work" in s.reason]
+    assert not any(s.rule.startswith("fallback::") for s in result.steps)
+    assert result.outcome == "exposed" and result.stats.strikes == 0
+    assert result.stats.removed_pct_by_tool is not None
+    assert result.stats.removed_pct_by_tool["secondary"] == 0.0
+
+
+def test_with_the_slits_the_trench_keeps_a_tight_budget_without_handing_over(
+        tmp_path: Path) -> None:
+    """The slit and the cross slit cut first by the vacuum: 0.1 % kept, no layer handed over."""
+    rules = tmp_path / "tight.yaml"
+    rules.write_text(Path(RULES).read_text().replace("max_strike_probability: 0.01",
+                                                     "max_strike_probability: 0.001"))
+    result = run_scenario(load_scenario(WORLD), RunConfig(rules=str(rules)))
+    assert any(s.region == "cross slit, by the vacuum excavator" for s in result.steps)
+    assert not any(s.rule == "risk::budget" for s in result.steps)
+    assert result.stats.predicted_strike_risk <= 0.001
     assert result.outcome == "exposed" and result.stats.strikes == 0

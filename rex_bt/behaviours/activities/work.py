@@ -10,7 +10,7 @@ from typing import ClassVar
 
 from rex_bt.behaviours.activities.base import Activity, element_for
 from rex_bt.behaviours.context import RunContext
-from rex_bt.interface import Command, ToolName, WorkCommand
+from rex_bt.interface import DESTRUCTIVE_TOOLS, Command, ToolName, WorkCommand
 from rex_bt.knowledge.decisions import Decision
 from rex_bt.knowledge.evaluation import Transition
 from rex_bt.knowledge.fallbacks import lean_axis
@@ -31,7 +31,9 @@ class Dig(Activity):
                 decision: Decision) -> Prepared | Unworkable:
         """The tool's passes through the piece, free to move in what is excavated and the domain.
 
-        The element is the mounted tool's (the air knife's when it stands in for the auger).
+        The element is the mounted tool's (the air knife's when it stands in for the auger);
+        the tolerance zones are only the destructive tool's (the risk budget's vacuum on an
+        auger layer kept 6 in from a water line was refused: issue 29).
         """
         assert decision.domain is not None
         model, truck = ctx.model, ctx.scenario.truck
@@ -40,7 +42,8 @@ class Dig(Activity):
         return ctx.machine.prepare(
             tool, volume, piece.heading,
             element_for(ctx.scenario.tools, tool, decision),
-            self.obstacles(ctx), [*model.working_regions(), decision.domain], lean)
+            self.obstacles(ctx) if tool in DESTRUCTIVE_TOOLS else [],
+            [*model.working_regions(), decision.domain], lean)
 
     def command(self, ctx: RunContext, tool: ToolName, piece: Piece,
                 prepared: Prepared, decision: Decision) -> Command:
