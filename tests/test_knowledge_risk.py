@@ -215,3 +215,41 @@ def test_claimed_boxes_at_once_are_box_after_box(
     want = _box_by_box(c, z, half, TRENCH, boxes, across)
     got = _unclaimed(c, z, half, TRENCH, lo, hi, across)
     assert (got if got is not None else np.zeros_like(want)).tolist() == want.tolist()
+
+
+TOP_SLICE = Cuboid((0.0, 0.0, -0.9), (1.524, 1.524, 0.0))  # the whole footprint, 35 in deep
+
+
+def test_a_volume_chosen_where_nothing_was_reported_holds_a_missed_line_likelier(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    """A top slice over the scanned footprint is charged 1.5x more; a slit within 15 %.
+
+    Most of a line's places lie in the slice and the scans would have reported most of those:
+    that nothing was reported there makes it likelier a line in it was missed.
+    """
+    import rex_bt.knowledge.risk as risk_module
+
+    look = [_surface_look()]
+    selected = _risk().command_rate(TOP_SLICE, [], [], look)
+    monkeypatch.setattr(risk_module, "selected", lambda missed, reported: missed)
+    independent = _risk().command_rate(TOP_SLICE, [], [], look)
+    assert selected > 1.5 * independent > 0.0
+    thin = Cuboid((0.0, 0.7, -0.3), (1.524, 0.8, 0.0))  # a slit: few of any line's places
+    monkeypatch.undo()
+    near = _risk().command_rate(thin, [], [], look)
+    monkeypatch.setattr(risk_module, "selected", lambda missed, reported: missed)
+    assert near == pytest.approx(_risk().command_rate(thin, [], [], look), rel=0.15)
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.floats(0.0, 1.0), st.floats(0.0, 1.0), st.floats(0.0, 1.0), st.floats(0.0, 1.0))
+def test_the_selection_never_lowers_a_chance_and_grows_with_what_is_missed(
+        a: float, b: float, more_missed: float, less_reported: float) -> None:
+    """selected(m, r) >= m, at most 1, 0 for nothing missed; grows with m and with r."""
+    from rex_bt.knowledge.risk import selected
+
+    missed, reported = a * (1 - b), b * (1 - a) * 0.999  # a line's shares: m + r <= 1
+    s = selected(missed, reported)
+    assert missed - 1e-12 <= s <= 1.0 and selected(0.0, reported) == 0.0
+    assert selected(missed + more_missed * (1 - missed - reported), reported) >= s - 1e-12
+    assert selected(missed, reported * (1 - less_reported)) <= s + 1e-12

@@ -17,6 +17,13 @@ destructive command's volume when:
   (`world.sensor_sheet`) at the soil's attenuation as the survey states it; an ideal scanner
   misses only what is out of its range, too thin, or of a material it does not see.
 
+The prior is so many lines, each placed as above, not a field of independent places: a volume
+the planner chose because no scan reported anything in it is evidence that a line there was
+missed (`selected`). The top slice, dug down to 6 in above the closest object found, holds by
+construction only what the scans missed; conditioning on the lines found alone put 8.7 strikes
+where 18 happened on seed 23's first 289 realistic worlds under `improved` (the top slice 2.9
+against 13).
+
 The expected number of such lines over the run's destructive commands is the strike rate; the
 run's `predicted_strike_risk` is the chance of at least one, 1 - exp(-rate). No truth is read:
 the model uses the world model, the scans as sent and the data sheet only.
@@ -120,7 +127,8 @@ class StrikeRisk:
                 if covered is None:
                     covered = _covered(cc, across, looks)
                 miss = self._missed(cc, z, section / 2, material, section, covered)
-                share += float((hit * miss).sum()) / hit.size
+                share += selected(float((hit * miss).sum()) / hit.size,
+                                  float((hit * (1.0 - miss)).sum()) / hit.size)
             total += 0.5 * share / len(PRIOR_KINDS)
         return self.lines_per_m2 * area_m2 * total
 
@@ -156,6 +164,20 @@ def _covered(cc: npt.NDArray[np.float64], across: int,
             key = (kind, round(look.sensor_z_m, 3))
             covered[key] = covered[key] | under if key in covered else under
     return covered
+
+
+def selected(missed: float, reported: float) -> float:
+    """A line's chance to lie, unreported, in a volume chosen where no scan reported anything.
+
+    The planner digs a volume because nothing was reported there (the top slice stops above
+    the closest object found), so the choice is evidence: a prior line would lie in it missed
+    (`missed`, the share of its places in the volume times the chance every scan missed it
+    there) or lie elsewhere; that it would lie there and be reported (`reported`) is ruled
+    out. Bayes: missed / (1 - reported). Never below `missed`, never above 1; more attenuation
+    or less scanning raises `missed` and lowers `reported`, so it never lowers the chance.
+    """
+    rest = 1.0 - reported
+    return min(missed / rest, 1.0) if missed > 0.0 and rest > 0.0 else 0.0
 
 
 def chance(rate: float) -> float:
