@@ -84,7 +84,7 @@ ATTRIBUTE_TYPES: dict[str, dict[str, Any]] = {
         "_min_primary_clearance_m": float, "_gas": GasModel, "exposure_shell": ExposureShell,
         "floor": Floor, "first_strike": FirstStrike | None,
         "_arm_passes": tuple[WorkPass, ...], "_arm_elapsed_s": float,
-        "_free": tuple[TimedMotion, float] | None},
+        "_free": tuple[TimedMotion, float] | None, "base_pose": tuple[float, float, float]},
     "rex_bt.sim.soil.SoilGrid": {
         "resolution_m": float, "origin_m": tuple[float, float, float], "bounds": Cuboid,
         "shape": tuple[int, int, int], "cell_volume_m3": float, "_removed_by": np.ndarray,

@@ -95,6 +95,15 @@ def _rock(
     return geo, box, {}
 
 
+def movable_truck_line(lx_in: int, wy_in: int) -> str:
+    """A movable truck's line [in]: parked as the fixed one is, free to re-park off the site."""
+    near, far = 32, 72  # the base 32 in off the site keeps its body off the scanner's way
+    return ("truck: {movable: true, move_time: 10 min, region: ["
+            f"{{x: [-{far}, -{near}], y: [-24, {wy_in + 24}]}}, "
+            f"{{x: [0, {lx_in}], y: [-{far}, -{near}]}}, "
+            f"{{x: [0, {lx_in}], y: [{wy_in + near}, {wy_in + far}]}}]}}")
+
+
 def generate_world_text(
     seed: int,
     obstructions: int = 2,
@@ -102,12 +111,14 @@ def generate_world_text(
     ground: str = "ideal",
     site_depth: DepthRange | None = None,
     target_depth: DepthRange | None = None,
+    movable_truck: bool = False,
 ) -> str:
     """Return the YAML of a random valid world (one target, `obstructions` others), from `seed`.
 
     With `site_depth` the site's depth, and with `target_depth` the target's axis depth, are
     drawn from those ranges [in] (issue 24), from a stream of their own: without them the world
-    is the one the seed always made.
+    is the one the seed always made. With `movable_truck` the truck may re-park beside the
+    site (issue 24): behind its end, or along either side (`movable_truck_line`).
 
     Args:
         seed: the world's random seed (same seed and options, same text).
@@ -116,6 +127,7 @@ def generate_world_text(
         ground: `ideal`, or `realistic` for soil, clutter, sensor errors and map offsets.
         site_depth: the range the site's depth is drawn from [in], or None.
         target_depth: the range the target's axis depth is drawn from [in], or None.
+        movable_truck: the truck may re-park within a region beside the site.
 
     Returns:
         The world file's text, checked by loading it.
@@ -132,7 +144,7 @@ def generate_world_text(
     site_in = _site_in(seed, site_ft, site_depth, target_depth)
     rng = np.random.default_rng(seed)
     target = _target(rng, site_in, site_ft, target_depth)
-    lines, mapped = _target_lines(rng, seed, obstructions, site_in, target)
+    lines, mapped = _target_lines(rng, seed, obstructions, site_in, target, movable_truck)
     _add_obstructions(rng, lines, mapped, site_in, site_ft, obstructions, [target[1]])
     if ground == "realistic":
         lines = realistic_lines(seed, lines, mapped, site_in)
@@ -184,9 +196,9 @@ def _target(
 
 def _target_lines(
     rng: np.random.Generator, seed: int, obstructions: int, site_in: tuple[int, int, int],
-    target: tuple[str, Cuboid, dict[str, int]],
+    target: tuple[str, Cuboid, dict[str, int]], movable_truck: bool = False,
 ) -> tuple[list[str], list[MappedLine]]:
-    """The world's header and target record, and the target's mapped line."""
+    """The world's header (a movable truck's line too) and target record, and its mapped line."""
     lx, wy, dz = site_in
     uncertainty = int(rng.integers(1, 7))
     material = str(rng.choice(TARGET_MATERIALS))
@@ -196,6 +208,7 @@ def _target_lines(
         f"name: random_{seed}",
         "units: in",
         f"site: {{length_x: {lx}, width_y: {wy}, depth: {dz}}}",
+        *([movable_truck_line(lx, wy)] if movable_truck else []),
         "objects:",
         "  - name: target",
         "    role: target",
