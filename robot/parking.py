@@ -39,7 +39,17 @@ def _axis(lo: float, hi: float, step_m: float) -> np.ndarray:
 
 def places_in(regions: Sequence[Rect], now: TruckPlacement, work_xy_m: tuple[float, float],
               step_m: float = PARK_STEP_M) -> list[TruckPlacement]:
-    """Grid places over `regions`, each yawed to face the work (whole degrees); not `now`."""
+    """Grid places over `regions`, each yawed to face the work (whole degrees); not `now`.
+
+    Args:
+        regions: the rectangles the truck may park in, (x_lo, x_hi, y_lo, y_hi) [m].
+        now: where the truck is parked; places nearer than `MIN_MOVE_M` are left out.
+        work_xy_m: the work's centre in the site frame, which each place faces [m].
+        step_m: the grid's spacing [m].
+
+    Returns:
+        The candidate placements, region by region, x then y.
+    """
     out = []
     for x_lo, x_hi, y_lo, y_hi in regions:
         for x in _axis(x_lo, x_hi, step_m):
@@ -57,6 +67,14 @@ def misalignment_deg(place: TruckPlacement, lo: np.ndarray, hi: np.ndarray) -> f
 
     A hole is worked best along its length: the arm's links then come down the opening's long
     way, not across its narrow one.
+
+    Args:
+        place: the truck's placement.
+        lo: the work's low corner in the site frame [m].
+        hi: its high corner [m].
+
+    Returns:
+        The angle [deg], 0 when the arm looks along the work's long side.
     """
     centre = (lo + hi) / 2
     bearing = math.atan2(centre[1] - place.y_m, centre[0] - place.x_m)
@@ -72,6 +90,18 @@ def rank_places(arm_at: Callable[[TruckPlacement], RexArm], places: Sequence[Tru
 
     Best: along the work's long side (in 15 deg steps), then nearest the work (the arm reaches
     it more steeply, less of itself out over the hole), then the shorter drive.
+
+    Args:
+        arm_at: the arm model with its base at a placement.
+        places: the candidate placements (`places_in`).
+        now: where the truck is parked now (for the drive's length).
+        work: the boxes the tool must reach, site frame.
+        tool: the tool that works them.
+        heading: the way the tool advances ("down", "+x", ...).
+        resolution_m: the reach map's cell size [m].
+
+    Returns:
+        The places that reach every cell of the work, best first.
     """
     lo = np.min([b.lo for b in work], axis=0)
     hi = np.max([b.hi for b in work], axis=0)

@@ -15,8 +15,7 @@ ROOT = Path(__file__).resolve().parent.parent
 SEAMS = ("rex_bt/interface.py", "rex_bt/oracle.py", "rex_bt/trajectory.py", "rex_bt/run",
          "rex_bt/grounds", "robot", "rex_bt/world/sensor_registry.py")
 # The speed work's modules (and robot/graze.py) gain their sections when that work has merged.
-NOT_YET = ("robot/blend.py", "robot/clearance.py", "robot/ik.py", "robot/limits*",
-           "robot/graze.py")
+NOT_YET: tuple[str, ...] = ()  # seams still without sections (fnmatch patterns); none left
 
 
 def _files() -> list[Path]:
