@@ -16,6 +16,7 @@ from __future__ import annotations
 from rex_bt.knowledge import unseen, wall_cuts
 from rex_bt.knowledge.decisions import SLIT_RULE, Decision
 from rex_bt.knowledge.keyhole_probe import opened_floor, probe_span, probed_target
+from rex_bt.knowledge.keyhole_rescan import SCAN_TRENCH_WALL_MARGIN_M, floor_rescan
 from rex_bt.knowledge.keyhole_trench import (
     auger_decision,
     depths,
@@ -35,7 +36,6 @@ from rex_bt.world.geometry import Cuboid
 from rex_bt.world_model.model import WorldModel
 
 MIN_PIECE_M = 0.01  # air-knife pieces thinner than this are left (they hold no shell cell) [m]
-SCAN_TRENCH_WALL_MARGIN_M = 0.15  # the scanner housing's clearance from the trench walls [m]
 FACE_SNAP_M = 0.05  # a target ending this close to a site face runs through it [m]
 
 
@@ -282,33 +282,9 @@ class KeyholePlanner(Planner):
         if self._rescan_checked or self._primary is None or self._primary:
             return None
         self._rescan_checked = True
-        target = model.target
-        floors = [d.region for d in model.completed("primary") if d.name.startswith("trench")]
-        if target is None or not floors:
-            return None
-        floor = min(floors, key=lambda r: (r.lo[2], -r.volume))
-        head_x, head_y = self.tools.scanner_head_m
-        fits = (floor.size[0] >= head_x + 2 * SCAN_TRENCH_WALL_MARGIN_M
-                and floor.size[1] >= head_y + 2 * SCAN_TRENCH_WALL_MARGIN_M)
-        range_m = floor.lo[2] + self.tools.scanner_standoff_m - target.bounds.hi[2]
-        expected = 3.0 * self.tools.sensor_accuracy_per_m * max(range_m, 0.05)
-        gain = target.uncertainty_m - expected
-        if not fits:
-            self.note = (f"no rescan: the scanner head ({inches(head_x)} x {inches(head_y)}) does "
-                         "not "
-                         f"fit the {inches(min(floor.size[0], floor.size[1]))} trench")
-            return None
-        if gain < self.rules.keyhole.rescan_gain_m:
-            self.note = (f"no rescan: from the trench floor the target would be known to "
-                         f"{inches(expected)}, not "
-                         f"{inches(self.rules.keyhole.rescan_gain_m)} better")
-            return None
-        domain = floor.inflated(-SCAN_TRENCH_WALL_MARGIN_M).with_face(2, 0, floor.lo[2] - 0.001)
-        domain = domain.with_face(2, 1, floor.lo[2])
-        self._rescan = Decision(
-            "scan", "trench floor", "keyhole::rescan",
-            f"scan the trench floor {inches(-floor.lo[2])} down: closer, the target is known to "
-            f"{inches(expected)} instead of {inches(target.uncertainty_m)}", domain, "down")
+        self._rescan, why = floor_rescan(model, self.tools, self.rules.keyhole.rescan_gain_m)
+        if why:
+            self.note = why
         return self._rescan
 
     def plan_scan(self, model: WorldModel, standoff_m: float) -> Decision:
