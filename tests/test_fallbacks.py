@@ -222,14 +222,19 @@ def test_a_saved_run_keeps_its_failure_attempts_and_alternatives(tmp_path: Path)
     assert Blackboard.get(f"{back.blackboard_ns}/alternatives") == (CORNER,)
 
 
-def test_an_alternative_that_takes_the_rest_of_a_slice_keeps_what_the_auger_dug() -> None:
+def test_an_alternative_that_takes_the_rest_of_a_slice_keeps_what_the_auger_dug(
+        monkeypatch: pytest.MonkeyPatch) -> None:
     """A site where the auger digs most of the top slice, then hands the rest to the air knife.
 
     The air knife's domain is only the rest; the auger's half stays free space, so the scan of
     the slice floor plans over it and the run exposes the target (it ended unreachable when the
-    half was forgotten: the scanner head met "soil" where the auger had dug).
+    half was forgotten: the scanner head met "soil" where the auger had dug). The auger's
+    clearance is the whole zone here, as before issue 24: the cut that ends on the zone's face
+    then fails part-way, which is the failure this test needs.
     """
     from rex_bt.record.event_kinds import WorldModelEvent
+
+    monkeypatch.setattr("rex_bt.behaviours.activities.work.ZONE_FACE_SLACK_M", 0.0)
     from rex_bt.world.scenario import load_scenario_text
     from rex_bt.world.worldgen import generate_world_text
 

@@ -111,10 +111,10 @@ def test_a_stop_after_the_last_evaluation_halts_and_resumes(tmp_path: Path) -> N
     config = RunConfig(strategy="element", rules="keyhole")
     unbroken = run_scenario(paper(), config)
     state = tmp_path / "late.state"
-    halted = run_scenario(with_faults(paper(), ["stop@1121s"]),
+    halted = run_scenario(with_faults(paper(), ["stop@1003s"]),
                           RunConfig(strategy="element", rules="keyhole", state_path=state))
     assert halted.outcome == "halted" and halted.stats.ticks <= unbroken.stats.ticks
-    assert "stop@1121s" in halted.reason and state.is_file()
+    assert "stop@1003s" in halted.reason and state.is_file()
     resumed = run_scenario(paper(), RunConfig.resuming(load_state(state)))
     assert (resumed.outcome, resumed.reason) == (unbroken.outcome, unbroken.reason)
     got, want = stats_without_time(resumed), stats_without_time(unbroken)
