@@ -2,7 +2,8 @@
 
 `worlds/parallel_plastic_wet_clay.yaml` holds a 4 in plastic line the surface scan cannot see
 (30 dB/m of clay), running beside the target where the auger's trench wall passes and the
-air-knife slit along the trench's middle does not. The target is 0 strikes across 20 seeds.
+air-knife slit along the trench's middle does not. The target is 0 strikes across 20 seeds: the
+budget has the air knife cut a slit across the trench first (`knowledge/wall_cuts.py`).
 
 Run by hand (about 3 s a run, 40 runs):
 

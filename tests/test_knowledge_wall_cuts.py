@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 from dataclasses import replace
 from pathlib import Path
 
@@ -18,7 +19,7 @@ from rex_bt.record.results import RunResult
 from rex_bt.run.config import RunConfig
 from rex_bt.run.runner import run_scenario
 from rex_bt.world.geometry import Cuboid
-from rex_bt.world.scenario import DEFAULT_SENSORS, load_scenario
+from rex_bt.world.scenario import DEFAULT_SENSORS, load_scenario, load_scenario_text
 from rex_bt.world_model.looks import Look
 from rex_bt.world_model.model import WorldModel
 from rex_bt.world_model.preplan import from_preplan
@@ -53,7 +54,7 @@ def _trench(model: WorldModel, frame: TargetFrame) -> Cuboid:
 
 
 def test_wet_clay_over_the_budget_gets_a_cross_slit_through_the_whole_trench() -> None:
-    """Over a 1 % budget: the air knife's slit across the trench, its width and depth, 4 in long."""
+    """Over the budget: the air knife's slit across the trench, its width and depth, 4 in long."""
     model = _model()
     frame = _frame(model)
     trench = _trench(model, frame)
@@ -63,7 +64,7 @@ def test_wet_clay_over_the_budget_gets_a_cross_slit_through_the_whole_trench() -
     assert frame.across_range(cut.domain) == frame.across_range(trench)
     assert (cut.domain.lo[2], cut.domain.hi[2]) == (trench.lo[2], trench.hi[2])
     assert frame.along_range(cut.domain) == pytest.approx((0.0, 4 * IN))
-    assert "over the budget of 1 %" in cut.reason
+    assert "over the budget of 0.5 %" in cut.reason
 
 
 def test_no_cross_slit_without_a_budget_or_with_a_scanner_that_sees_all() -> None:
@@ -72,10 +73,10 @@ def test_no_cross_slit_without_a_budget_or_with_a_scanner_that_sees_all() -> Non
     frame = _frame(model)
     trench = _trench(model, frame)
     keyhole = load_rulebook("keyhole")
-    lifted = parse_rulebook(
-        (Path(__file__).resolve().parents[1] / "rex_bt" / "knowledge" / "keyhole.yaml")
-        .read_text().replace("max_strike_probability: 0.01", "max_strike_probability: 1"),
-        "lifted")
+    text = (Path(__file__).resolve().parents[1] / "rex_bt" / "knowledge" / "keyhole.yaml"
+            ).read_text()
+    lifted = parse_rulebook(re.sub(r"max_strike_probability: [0-9.]+",
+                                   "max_strike_probability: 1", text), "lifted")
     assert cut_decision(model, frame, trench, _risk(model), lifted, TOOLS) is None
     assert cut_decision(model, frame, trench, None, keyhole, TOOLS) is None
     assert cut_decision(model, frame, trench, _risk(model, may_miss=False), keyhole,
@@ -132,3 +133,18 @@ def test_the_parallel_plastic_line_is_uncovered_by_the_cross_slit_not_struck(see
     result = _run(seed)
     assert result.stats.strikes == 0 and result.outcome == "exposed"
     assert any(s.region == CROSS_REGION and s.rule == SLIT_RULE for s in result.steps)
+
+
+def test_the_shipped_budget_does_not_accept_a_line_that_is_always_there() -> None:
+    """Moist clay (12 dB/m), seed 3: the trench, slit dug, predicts 0.9 %; keyhole cuts across.
+
+    A 1 % budget took that trench with the auger as it was, the plastic line beside the target
+    unseen in it; the shipped budget sits below the trench's risk, so the air knife cuts first.
+    """
+    text = PARALLEL.read_text().replace("radar_attenuation_db_per_m: 30",
+                                        "radar_attenuation_db_per_m: 12")
+    result = run_scenario(load_scenario_text(text, "moist.yaml"),
+                          RunConfig(rules=load_rulebook("keyhole"), seed=3, strategy="volume"))
+    cut = [s for s in result.steps if s.region == CROSS_REGION]
+    assert cut and "predicted strike risk to 0.9 %" in cut[0].reason
+    assert result.stats.strikes == 0 and result.outcome == "exposed"

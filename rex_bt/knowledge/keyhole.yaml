@@ -44,7 +44,9 @@ identity:                          # issue 28: what was uncovered must be the ta
   search_band: 24                  # the first slits reach this far each side of the drawn line
 risk:                              # issue 29: the strike risk the supervisor believes
   unmapped_lines_per_m2: 0.6       # lines not where believed, per m2 (random worlds' population)
-  max_strike_probability: 0.01     # per site: 10 in 1000 sites; the air knife takes the rest
+  max_strike_probability: 0.005    # per site: below a trench a line the scans missed runs through
+                                   # (0.9 % in moist clay), half the 10 in 1000 target for the
+                                   # model's error; the air knife cuts across first, or takes the rest
 openings:                          # issue 24: an opening that fits the arm
   widen: true                      # a link grazes the hole: bench its top for it, then retry
   margin: 1                        # the bench reaches this far past the soil the link met
