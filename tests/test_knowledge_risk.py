@@ -120,7 +120,7 @@ def _run_parallel(seed: int, *faults: str) -> RunResult:
 
 def test_the_same_seed_gives_the_same_risk() -> None:
     """Two runs of one world and seed predict the same risk, contributor by contributor."""
-    first, again = _run_parallel(1), _run_parallel(1)
+    first, again = _run_parallel(2), _run_parallel(2)
     assert first.stats.predicted_strike_risk > 0.0
     assert (first.stats.predicted_strike_risk, first.strike_risk) == (
         again.stats.predicted_strike_risk, again.strike_risk)
