@@ -13,8 +13,9 @@ from typing import ClassVar
 import numpy as np
 from py_trees.common import Access, Status
 
-from rex_bt.behaviours import risk_budget
+from rex_bt.behaviours import overdue, risk_budget
 from rex_bt.behaviours.base import ActivityLeaf
+from rex_bt.behaviours.bench_stretch import probe
 from rex_bt.behaviours.benching import Benches
 from rex_bt.errors import GroundError
 from rex_bt.interface import (
@@ -149,10 +150,13 @@ class Operate(ActivityLeaf):
                 assert decision is not None
                 if failure is not None and self._unworkable is not None:  # room for the arm?
                     benches = self._benches.widen(ctx, self.activity, decision, piece,
-                                                  self._unworkable, self.tool)
+                                                  self._unworkable, self.tool, self._queue,
+                                                  probe(ctx, self.work, self.tool, decision))
                     if benches:
                         self._queue[:0] = [*benches, piece]
                         continue
+                    if bench_tool is not None:  # a bench that cannot be cut: the retry of
+                        continue  # what it was for tells whether the others made room
                     if self._benches.why_not:
                         failure += f"; no bench: {self._benches.why_not}"
                 if failure is not None:
@@ -164,7 +168,7 @@ class Operate(ActivityLeaf):
                     self.fail(Attempt(self.activity, decision.rule, failure, decision, undone))
                     return Status.FAILURE
                 continue
-            dt = min(budget, self._job.remaining_s)
+            dt = overdue.wait_s(budget, self._job.remaining_s)  # a late report: in steps
             ctx.spend(dt)
             budget -= dt
             self._job.remaining_s -= dt
@@ -176,6 +180,8 @@ class Operate(ActivityLeaf):
             if report is None and self._job.remaining_s <= EPS_S:
                 ctx.link.advance(1e-6)  # float sums of pass times may trail ours by an ulp
                 report = ctx.link.poll()
+            if report is None:
+                overdue.check(self._job.kind, self._job.remaining_s)
             if report is not None:
                 halted = isinstance(report, WorkReport) and report.halted  # the tool failed
                 self._stop_machine(self._job, halted)
@@ -225,7 +231,7 @@ class Operate(ActivityLeaf):
         before = ctx.machine.tool
         change_s, stowing = ctx.machine.mount(tool)
         if stowing is not None:
-            ctx.publish_motion(stowing)
+            ctx.move_arm(stowing)
         if change_s > 0:
             ctx.bus.publish(ToolChangeEvent(before, tool, round(change_s, 3)))
             self._job = _Job("tool_change", change_s)
@@ -263,7 +269,8 @@ class Operate(ActivityLeaf):
             if refused is not None:
                 ctx.bus.publish(GuardEvent("tolerance zone", "refused", refused))
                 return refused
-        prepared = self.work.prepare(ctx, self.tool, piece, decision)
+        prepared = self.work.prepare(ctx, self.tool, piece, decision,
+                                     self._benches.own_space(piece))
         self._unworkable = prepared if isinstance(prepared, Unworkable) else None
         if isinstance(prepared, Unworkable):
             return (f"{self.tool} cannot work the {decision.region} ({prepared.reason}): "

@@ -11,8 +11,12 @@ from __future__ import annotations
 
 from rex_bt.errors import RexError
 from rex_bt.grounds.transcript import Exchange, Transcript, command_tool
-from rex_bt.interface import Command, JointState, Report, SiteSensors, WorkPass
-from rex_bt.trajectory import pose_along
+from rex_bt.interface import Command, JointState, Report, SiteSensors, TimedMotion, WorkPass
+from rex_bt.trajectory import pose_along, state_along
+
+# how long past the recording's next exchange a run may still wait for its command's report
+# before it has departed (a faithful replay polls it on the very tick; any wait is finite) [s]
+DEPARTED_AFTER_S = 60.0
 
 
 class ReplayError(RexError):
@@ -31,6 +35,8 @@ class ReplayGround:
         self._sensors = SiteSensors(0.0, False)
         self._arm: tuple[tuple[WorkPass, ...], float] = ((), 0.0)  # passes, when they began
         self._arm_stopped_s: float | None = None  # a halt stops the joints where they are
+        self._free: tuple[TimedMotion, float] | None = None  # a free move, when it began
+        self._then: Exchange | None = None  # the recording's next exchange after the last send
 
     def _play_readings(self) -> None:
         """Take up every sensors reading recorded at or before now, in order."""
@@ -63,9 +69,11 @@ class ReplayGround:
             ReplayError: the recording sent another tool's command next.
         """
         self._expect("send", command_tool(command))
-        self._arm, self._arm_stopped_s = (command.passes, self._now_s), None
+        self._arm, self._arm_stopped_s, self._free = (command.passes, self._now_s), None, None
         self._due, self._held = None, False
         ex = self.transcript.exchanges
+        # what the recording did next but read the sensors: the report, or a halt before it
+        self._then = next((e for e in ex[self._next:] if e.kind != "sensors"), None)
         for i in range(self._next, len(ex)):  # its report, past readings and a halt before it
             if ex[i].kind == "report":
                 self._due = ex[i]
@@ -87,11 +95,15 @@ class ReplayGround:
             The recorded report once its time has come, else None.
 
         Raises:
-            ReplayError: the recording has something else before that report.
+            ReplayError: the recording has something else before that report, or the run
+                still waits long after the recording halted or ended.
         """
         self._play_readings()
         due = self._due
-        if due is None or self._held or self._now_s < due.t_s:
+        if due is None or self._held:
+            self._check_waiting()
+            return None
+        if self._now_s < due.t_s:
             return None
         ex = self.transcript.exchanges
         if self._next >= len(ex) or ex[self._next] is not due:
@@ -102,6 +114,15 @@ class ReplayGround:
         self._due = None
         return due.report
 
+    def _check_waiting(self) -> None:
+        """A run still waiting for a report long after the recording halted, or ended, departed."""
+        then = self._then
+        since_s = then.t_s if then is not None else self._arm[1]
+        if self._now_s > since_s + DEPARTED_AFTER_S:
+            did = f"has {then.kind} at {then.t_s:.1f} s" if then is not None else "ends there"
+            raise ReplayError(f"at {self._now_s:.1f} s the run still waits for its command's "
+                              f"report; the recording {did}")
+
     def halt(self) -> None:
         """Halt as the recording did (the halted command's report was recorded after it).
 
@@ -111,6 +132,18 @@ class ReplayGround:
         self._expect("halt")
         self._held = False
         self._arm_stopped_s = self._now_s
+
+    def move(self, motion: TimedMotion) -> None:
+        """Take the free move the recording made next; the joints follow it.
+
+        Args:
+            motion: the move; its tool must be the recording's next move's.
+
+        Raises:
+            ReplayError: the recording did something else next.
+        """
+        self._expect("move", motion.tool)
+        self._free = (motion, self._now_s)
 
     def move_base(self, x_m: float, y_m: float, yaw_rad: float) -> None:
         """Re-park the truck where the recording did; the arm is stowed (no joints to tell).
@@ -144,11 +177,13 @@ class ReplayGround:
         return self._sensors.gas_ppm
 
     def joint_state(self) -> JointState | None:
-        """The joints along the last command's trajectory, as a driven arm would follow it.
+        """The joints along the last command's or free move's trajectory, as a driven arm would.
 
         Returns:
             The joints along the trajectory, or None before any command.
         """
+        if self._free is not None:
+            return state_along(*self._free, self._now_s)
         passes, started_s = self._arm
         until_s = self._now_s if self._arm_stopped_s is None else self._arm_stopped_s
         q = pose_along(passes, until_s - started_s) if passes else None

@@ -13,8 +13,10 @@
 
 from __future__ import annotations
 
-from rex_bt.knowledge import unseen
+from rex_bt.knowledge import unseen, wall_cuts
 from rex_bt.knowledge.decisions import SLIT_RULE, Decision
+from rex_bt.knowledge.keyhole_probe import opened_floor, probe_span, probed_target
+from rex_bt.knowledge.keyhole_rescan import SCAN_TRENCH_WALL_MARGIN_M, floor_rescan
 from rex_bt.knowledge.keyhole_trench import (
     auger_decision,
     depths,
@@ -23,6 +25,7 @@ from rex_bt.knowledge.keyhole_trench import (
     probe_stretch,
 )
 from rex_bt.knowledge.planning import Planner, ToolSizes
+from rex_bt.knowledge.risk import StrikeRisk
 from rex_bt.knowledge.rulebook import Rulebook
 from rex_bt.knowledge.selp import _merge_and_number
 from rex_bt.knowledge.site_frame import TargetFrame, lance_wide, merge_along
@@ -33,9 +36,7 @@ from rex_bt.world.geometry import Cuboid
 from rex_bt.world_model.model import WorldModel
 
 MIN_PIECE_M = 0.01  # air-knife pieces thinner than this are left (they hold no shell cell) [m]
-SCAN_TRENCH_WALL_MARGIN_M = 0.15  # the scanner housing's clearance from the trench walls [m]
 FACE_SNAP_M = 0.05  # a target ending this close to a site face runs through it [m]
-PROBE_EDGE_M = 0.03  # a target face this close to the probe's wall may go on beyond it [m]
 
 
 class KeyholePlanner(Planner):
@@ -58,16 +59,19 @@ class KeyholePlanner(Planner):
         self.note = ""  # what the next decision's reason should add (no rescan, map records)
 
     _epoch = 0  # the world model's `target_epoch` the plan was made for (issue 28)
+    risk: StrikeRisk | None = None  # the run's strike-risk ledger (`make_knowledge`)
+    _cut: Decision | None = None  # the air knife's cross slit before the auger (issue 29)
+    _cut_sent = False
 
     def _sync(self, model: WorldModel) -> None:
         """Plan the trench afresh once the target's believed place was given up."""
         if self._epoch == model.target_epoch:
             return
         self._epoch = model.target_epoch
-        self._primary = self._air = self._probe = self._rescan = self._slit = None
+        self._primary = self._air = self._probe = self._rescan = self._slit = self._cut = None
         self._coarse = None
         self._probe_sent = self._rescan_checked = self._slit_planned = False
-        self._slit_sent = self._no_deeper = False
+        self._slit_sent = self._no_deeper = self._cut_sent = False
 
     # -- geometry --------------------------------------------------------------------------
     @property
@@ -132,6 +136,10 @@ class KeyholePlanner(Planner):
             return None
         if self._slit_first(model, frame):
             return None  # the slit is the next secondary, before any auger work
+        ran_on = wall_cuts.run_on(model)
+        if ran_on and self._primary:  # auger work left: planned again, clear of all the line
+            self.add_note(f"{', '.join(ran_on)} uncovered: believed to run on through the site")
+            self._primary = None
         if self._primary is None:
             if self._slit is not None and self._slit.domain is not None:
                 ran_on = unseen.extend_crossings(model, frame, self._slit.domain)
@@ -160,7 +168,19 @@ class KeyholePlanner(Planner):
             self._slit = unseen.slit_decision(model, frame, along, knife, bottom,
                                               self.tools.secondary_label)
             self._slit_sent = self._slit is None
-        return not self._slit_sent
+            self._cut = wall_cuts.cut_decision(model, frame, self._auger_box(model, frame, along),
+                                               self.risk, self.rules, self.tools, self._slit)
+            self._cut_sent = self._cut is None
+        return not (self._slit_sent and self._cut_sent)
+
+    def _auger_box(self, model: WorldModel, frame: TargetFrame, along: Span) -> Cuboid | None:
+        """What the auger's trench would work as planned now, the probe's wide stretch too."""
+        narrow = wall_cuts.trench_across(model, frame, self.rules.keyhole.margin_m)
+        probe = model.target is not None and (
+            model.target.uncertainty_m > self.rules.keyhole.probe_uncertainty_m)
+        wide = self._around(frame, self.rules.secondary.beyond_target_m, self._widths(frame)[0])
+        return wall_cuts.blocks_box(frame, self._blocks(model, frame, [Station(along, narrow)]),
+                                    wide if probe else None)
 
     def count_looks(self, model: WorldModel) -> None:
         """The scan just done, counted against the map records it covered and did not see."""
@@ -175,11 +195,8 @@ class KeyholePlanner(Planner):
         along = self._along(model, frame)
         # the auger opens the target's best-estimate section plus the margin, at least its width
         lo, hi = frame.across_range(target.bounds)
-        # half the uncertainty more: the trench the air knife cuts later centres on the truth
-        half = (hi - lo) / 2 + self.rules.keyhole.margin_m + target.uncertainty_m / 2
         centre = (lo + hi) / 2
-        site = frame.across_range(model.site)
-        narrow = (max(centre - half, site[0]), min(centre + half, site[1]))
+        narrow = wall_cuts.trench_across(model, frame, self.rules.keyhole.margin_m)
         blocks = self._blocks(model, frame, [Station(along, narrow)])
         probe = None
         if target.uncertainty_m > self.rules.keyhole.probe_uncertainty_m:
@@ -200,22 +217,46 @@ class KeyholePlanner(Planner):
                     self._coarse = frame.target
         if self._probe is None:
             probe = None
+            self._knife_probe(model, frame, along, blocks)
         return [auger_decision(model, frame, b, k, probe) for k, b in enumerate(blocks, 1)]
 
+    def _knife_probe(self, model: WorldModel, frame: TargetFrame, along: Span,
+                     blocks: list[AugerBlock]) -> None:
+        """Where the auger cannot reach the target's zone, the air knife's probe all the same.
+
+        Only with a rulebook `probe_length`: the knife digs the trench's depth there anyway, and
+        one short cross-section makes the rest of its trench narrow.
+        """
+        target, length = model.target, self.rules.keyhole.probe_length_m
+        if target is None or length <= 0.0 or (
+                target.uncertainty_m <= self.rules.keyhole.probe_uncertainty_m):
+            return
+        _, _, knife = self._widths(frame)
+        span = probe_span(along, length, model.site.hi[2] - max(model.site.lo[2],
+                                                                 frame.target.lo[2]))
+        if span == along:
+            return  # too deep for a short slot, and the whole trench is no probe
+        wide = self._around(frame, self.rules.secondary.beyond_target_m, knife)
+        floor = opened_floor(blocks, span, wide, model.floor_z_m())
+        self._probe = self._probe_decision(model, frame, span, wide, blocks, floor)
+        self._coarse = frame.target
+
     def _probe_decision(self, model: WorldModel, frame: TargetFrame, probe: Span, wide: Span,
-                        blocks: list[AugerBlock]) -> Decision:
-        floor = min((b.z[0] for b in blocks if b.along[0] <= probe[0] + 1e-6
-                     and probe[1] <= b.along[1] + 1e-6), default=model.floor_z_m())
+                        blocks: list[AugerBlock], floor: float | None = None) -> Decision:
+        if floor is None:
+            floor = min((b.z[0] for b in blocks if b.along[0] <= probe[0] + 1e-6
+                         and probe[1] <= b.along[1] + 1e-6), default=model.floor_z_m())
         bottom = max(model.site.lo[2], frame.target.lo[2])
         target = model.target
         assert target is not None
+        knife = probe_span(probe, self.rules.keyhole.probe_length_m, model.site.hi[2] - bottom)
         why = (f"{self.tools.secondary_label} a probe across the target's whole envelope (it is "
-               f"known to {inches(target.uncertainty_m)}), {inches(probe[0])} to "
-               f"{inches(probe[1])} along "
+               f"known to {inches(target.uncertainty_m)}), {inches(knife[0])} to "
+               f"{inches(knife[1])} along "
                f"{frame.along_name}, {depths((bottom, floor), model.floor_z_m())}: a full "
                "cross-section uncovered tightens the target along its length")
         return Decision("secondary", "probe", "keyhole::probe", why,
-                        frame.box(probe, wide, (bottom, floor)), "down")
+                        frame.box(knife, wide, (bottom, floor)), "down")
 
     # -- rescan ----------------------------------------------------------------------------
     def rescan_decision(self, model: WorldModel) -> Decision | None:
@@ -241,33 +282,9 @@ class KeyholePlanner(Planner):
         if self._rescan_checked or self._primary is None or self._primary:
             return None
         self._rescan_checked = True
-        target = model.target
-        floors = [d.region for d in model.completed("primary") if d.name.startswith("trench")]
-        if target is None or not floors:
-            return None
-        floor = min(floors, key=lambda r: (r.lo[2], -r.volume))
-        head_x, head_y = self.tools.scanner_head_m
-        fits = (floor.size[0] >= head_x + 2 * SCAN_TRENCH_WALL_MARGIN_M
-                and floor.size[1] >= head_y + 2 * SCAN_TRENCH_WALL_MARGIN_M)
-        range_m = floor.lo[2] + self.tools.scanner_standoff_m - target.bounds.hi[2]
-        expected = 3.0 * self.tools.sensor_accuracy_per_m * max(range_m, 0.05)
-        gain = target.uncertainty_m - expected
-        if not fits:
-            self.note = (f"no rescan: the scanner head ({inches(head_x)} x {inches(head_y)}) does "
-                         "not "
-                         f"fit the {inches(min(floor.size[0], floor.size[1]))} trench")
-            return None
-        if gain < self.rules.keyhole.rescan_gain_m:
-            self.note = (f"no rescan: from the trench floor the target would be known to "
-                         f"{inches(expected)}, not "
-                         f"{inches(self.rules.keyhole.rescan_gain_m)} better")
-            return None
-        domain = floor.inflated(-SCAN_TRENCH_WALL_MARGIN_M).with_face(2, 0, floor.lo[2] - 0.001)
-        domain = domain.with_face(2, 1, floor.lo[2])
-        self._rescan = Decision(
-            "scan", "trench floor", "keyhole::rescan",
-            f"scan the trench floor {inches(-floor.lo[2])} down: closer, the target is known to "
-            f"{inches(expected)} instead of {inches(target.uncertainty_m)}", domain, "down")
+        self._rescan, why = floor_rescan(model, self.tools, self.rules.keyhole.rescan_gain_m)
+        if why:
+            self.note = why
         return self._rescan
 
     def plan_scan(self, model: WorldModel, standoff_m: float) -> Decision:
@@ -286,6 +303,10 @@ class KeyholePlanner(Planner):
         if frame is None:
             return None
         if self._slit_first(model, frame):
+            if self._slit_sent:  # then the cross slit (issue 29)
+                self._cut_sent = True
+                assert self._cut is not None
+                return self._with_note(self._cut)
             self._slit_sent = True
             assert self._slit is not None
             return self._with_note(self._slit)
@@ -303,22 +324,14 @@ class KeyholePlanner(Planner):
         return Decision(d.activity, d.region, d.rule, f"{d.reason}; {note}", d.domain, d.heading)
 
     def _probed_frame(self, model: WorldModel, frame: TargetFrame) -> TargetFrame:
-        """The target as the probe left it; a face the probe's edge cut off keeps the old bound.
-
-        Uncovered cells show the target only inside the probe: where its view ends at the
-        probe's own wall or floor, that face of the target may lie further out.
-        """
+        """The target as the probe left it (`keyhole_probe.probed_target`)."""
         if self._coarse is None or self._probe is None or self._probe.domain is None:
             return frame
-        probe, old, new = self._probe.domain, self._coarse, frame.target
-        lo, hi = list(new.lo), list(new.hi)
-        for axis in (frame.across, 2):
-            if new.lo[axis] <= probe.lo[axis] + PROBE_EDGE_M:
-                lo[axis] = min(lo[axis], old.lo[axis])
-            if axis != 2 and new.hi[axis] >= probe.hi[axis] - PROBE_EDGE_M:
-                hi[axis] = max(hi[axis], old.hi[axis])
-        target = Cuboid((lo[0], lo[1], lo[2]), (hi[0], hi[1], hi[2]))
-        return TargetFrame(frame.along, frame.across, frame.side, frame.site, target)
+        record, target = model.record, model.target
+        width = record.section_m[0] if record is not None else None
+        slack = target.uncertainty_m if target is not None else 0.0
+        box = probed_target(frame, self._coarse, self._probe.domain, width, slack)
+        return TargetFrame(frame.along, frame.across, frame.side, frame.site, box)
 
     def _plan_air(self, model: WorldModel, frame: TargetFrame) -> list[Decision]:
         _, _, knife = self._widths(frame)

@@ -28,12 +28,13 @@ secondary:
 tolerance_zone:
   width: 6                         # no destructive command inside this zone of a known object
 keyhole:
-  margin_beyond_target: 1.5        # the air-knife trench reaches this far past the target's faces
+  margin_beyond_target: 1          # the air-knife trench reaches this far past the target's faces
   zone_margin: 0.5                 # the auger keeps this much more than the zone (its arm's sag)
   probe_above_uncertainty: 1       # less sure of the target than this: an air-knife probe first
   rescan_min_gain: 1               # rescan from the trench floor only to tighten by this much
   slit: true                       # issue 13: sensors that may miss: the air knife slits first
   rescan_step: 12                  # ... and a scan from every trench floor 12 in deeper, if it fits
+  probe_length: 4                  # issue 24: the air-knife probe is one knife element long
 map:
   search_radius: 48                # a scan finding a mapped pipe up to 4 ft off the map moves it
   trusted_range: 36                # an empty scan counts against a record only from this close
@@ -44,7 +45,9 @@ identity:                          # issue 28: what was uncovered must be the ta
   search_band: 24                  # the first slits reach this far each side of the drawn line
 risk:                              # issue 29: the strike risk the supervisor believes
   unmapped_lines_per_m2: 0.6       # lines not where believed, per m2 (random worlds' population)
-  max_strike_probability: 0.01     # per site: 10 in 1000 sites; the air knife takes the rest
+  max_strike_probability: 0.005    # per site: below a trench a line the scans missed runs through
+                                   # (0.9 % in moist clay), half the 10 in 1000 target for the
+                                   # model's error; the air knife cuts across first, or takes the rest
 openings:                          # issue 24: an opening that fits the arm
   widen: true                      # a link grazes the hole: bench its top for it, then retry
   margin: 1                        # the bench reaches this far past the soil the link met
@@ -52,6 +55,7 @@ openings:                          # issue 24: an opening that fits the arm
   max_depth: 36                    # only the upper part of a hole is benched
   max_benches: 6                   # benches for one command before its failure stands
   widen_shank: true                # the lance itself against a deep wall: widen the hole there
+  max_per_domain: 16               # benches one operating domain may have in all, then it fails
 motion:
   blend_waypoints: true            # motions pass their waypoints moving (issue 12, item 3)
 health:                            # paper 2.3.2, status monitoring: what follows a fault

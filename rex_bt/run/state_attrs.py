@@ -17,11 +17,12 @@ from typing import Any
 
 import numpy as np
 
-from rex_bt.interface import Locate, ScanReport, ToolName, WorkPass, WorkReport
+from rex_bt.interface import Locate, ScanReport, TimedMotion, ToolName, WorkPass, WorkReport
 from rex_bt.knowledge.decisions import Decision
 from rex_bt.knowledge.fallbacks import Attempt
 from rex_bt.knowledge.keyhole import KeyholePlanner
 from rex_bt.knowledge.planning import Planner, ToolSizes
+from rex_bt.knowledge.risk import StrikeRisk
 from rex_bt.knowledge.rulebook import Rulebook
 from rex_bt.record.events import Event
 from rex_bt.record.tally import Tally
@@ -63,7 +64,8 @@ ATTRIBUTE_TYPES: dict[str, dict[str, Any]] = {
         "_probe": Decision | None, "_probe_sent": bool, "_coarse": Cuboid | None,
         "_rescan_checked": bool, "_rescan": Decision | None, "_slit": Decision | None,
         "_slit_planned": bool, "_slit_sent": bool, "_no_deeper": bool,
-        "_looks": dict[str, tuple[float, ...]], "note": str, "_epoch": int},
+        "_looks": dict[str, tuple[float, ...]], "note": str, "_epoch": int,
+        "risk": StrikeRisk | None, "_cut": Decision | None, "_cut_sent": bool},
     "rex_bt.machine.Machine": {
         "arm": type(None), "site_box": Box, "tool_change_s": float, "sweep_speed_m_s": float,
         "rates": dict[str, float], "q": np.ndarray, "blend_waypoints": bool, "find_grazes": bool,
@@ -81,7 +83,8 @@ ATTRIBUTE_TYPES: dict[str, dict[str, Any]] = {
         "physics": GroundPhysics, "clutter": tuple[BuriedObject, ...],
         "_min_primary_clearance_m": float, "_gas": GasModel, "exposure_shell": ExposureShell,
         "floor": Floor, "first_strike": FirstStrike | None,
-        "_arm_passes": tuple[WorkPass, ...], "_arm_elapsed_s": float},
+        "_arm_passes": tuple[WorkPass, ...], "_arm_elapsed_s": float,
+        "_free": tuple[TimedMotion, float] | None, "base_pose": tuple[float, float, float]},
     "rex_bt.sim.soil.SoilGrid": {
         "resolution_m": float, "origin_m": tuple[float, float, float], "bounds": Cuboid,
         "shape": tuple[int, int, int], "cell_volume_m3": float, "_removed_by": np.ndarray,

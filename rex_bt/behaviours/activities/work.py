@@ -6,11 +6,12 @@ evaluation rules.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import ClassVar
 
 from rex_bt.behaviours.activities.base import Activity, element_for
 from rex_bt.behaviours.context import RunContext
-from rex_bt.interface import Command, ToolName, WorkCommand
+from rex_bt.interface import DESTRUCTIVE_TOOLS, Command, ToolName, WorkCommand
 from rex_bt.knowledge.decisions import Decision
 from rex_bt.knowledge.evaluation import Transition
 from rex_bt.knowledge.fallbacks import lean_axis
@@ -18,6 +19,8 @@ from rex_bt.machine import Prepared, Unworkable
 from rex_bt.strategies import Piece
 from rex_bt.vocabulary import ActivityName
 from rex_bt.world.geometry import Cuboid
+
+ZONE_FACE_SLACK_M = 1e-4  # a cutter on a tolerance zone's face is outside the zone [m]
 
 
 class Dig(Activity):
@@ -27,11 +30,13 @@ class Dig(Activity):
         """Known objects the arm keeps its clearance from while working (none by default)."""
         return []
 
-    def prepare(self, ctx: RunContext, tool: ToolName, piece: Piece,
-                decision: Decision) -> Prepared | Unworkable:
+    def prepare(self, ctx: RunContext, tool: ToolName, piece: Piece, decision: Decision,
+                also_free: Sequence[Cuboid] = ()) -> Prepared | Unworkable:
         """The tool's passes through the piece, free to move in what is excavated and the domain.
 
-        The element is the mounted tool's (the air knife's when it stands in for the auger).
+        The element is the mounted tool's (the air knife's when it stands in for the auger);
+        the tolerance zones are only the destructive tool's (the risk budget's vacuum on an
+        auger layer kept 6 in from a water line was refused: issue 29).
         """
         assert decision.domain is not None
         model, truck = ctx.model, ctx.scenario.truck
@@ -40,7 +45,8 @@ class Dig(Activity):
         return ctx.machine.prepare(
             tool, volume, piece.heading,
             element_for(ctx.scenario.tools, tool, decision),
-            self.obstacles(ctx), [*model.working_regions(), decision.domain], lean)
+            self.obstacles(ctx) if tool in DESTRUCTIVE_TOOLS else [],
+            [*model.working_regions(), decision.domain, *also_free], lean)
 
     def command(self, ctx: RunContext, tool: ToolName, piece: Piece,
                 prepared: Prepared, decision: Decision) -> Command:
@@ -64,8 +70,12 @@ class Primary(Dig):
         return {o.name: width for o in ctx.model.objects.values()}
 
     def obstacles(self, ctx: RunContext) -> list[tuple[str, Cuboid, float]]:
-        """Every known object, with its tolerance zone as the clearance to keep."""
-        width = ctx.knowledge.rules.tolerance_zone.width_m
+        """Every known object, with its tolerance zone (less a hair) as the clearance to keep.
+
+        A command is cut to end on a zone's face, so the cutter working its floor lies on the
+        face: that is outside the zone, and the checker's rounding must not refuse it.
+        """
+        width = ctx.knowledge.rules.tolerance_zone.width_m - ZONE_FACE_SLACK_M
         return [(o.name, o.envelope, width) for o in ctx.model.objects.values()]
 
     def command(self, ctx: RunContext, tool: ToolName, piece: Piece,
