@@ -97,7 +97,14 @@ def write_document(target: Path, doc: dict[str, Any]) -> None:
         raise
 
 
-def read_document(path: str | Path, fmt: str, version: int, what: str) -> dict[str, Any]:
+def _encoded(saved: SavedRun, bus: EventBus) -> Any:
+    """The run as data, its event bus without the listeners (the resumed run brings its own)."""
+    with bus.detached():
+        return encode_graph(saved)
+
+
+def read_document(path: str | Path, fmt: str = STATE_FORMAT, version: int = STATE_VERSION,
+                  what: str = "REX state") -> dict[str, Any]:
     """A REX JSON document's header and body, refused unless it has this format and version.
 
     Args:
@@ -112,18 +119,6 @@ def read_document(path: str | Path, fmt: str, version: int, what: str) -> dict[s
     Raises:
         StateError: not such a file, too large, or another version.
     """
-    return _read_document(path, fmt, version, what)
-
-
-def _encoded(saved: SavedRun, bus: EventBus) -> Any:
-    """The run as data, its event bus without the listeners (the resumed run brings its own)."""
-    with bus.detached():
-        return encode_graph(saved)
-
-
-def _read_document(path: str | Path, fmt: str = STATE_FORMAT, version: int = STATE_VERSION,
-                   what: str = "REX state") -> dict[str, Any]:
-    """The file's JSON header and body, refused unless it is a `what` file of this version."""
     try:
         info = os.stat(path)
         if not stat.S_ISREG(info.st_mode):
@@ -182,7 +177,7 @@ def load_state(path: str | Path) -> SavedRun:
     Raises:
         StateError: not a REX state of this version, or a value no input gives.
     """
-    doc = _read_document(path)
+    doc = read_document(path)
     body = doc.get("run")
     try:
         check_graph(body)
