@@ -25,7 +25,7 @@ from robot.graze import GRAZING_LINKS, Graze, swept_grazes
 from robot.model import RexArm, TruckPlacement
 from robot.motion import MotionFailure, MotionPlan, ToolTarget, limits_of, plan_motion
 from robot.spacing import even_steps
-from robot.tools.passes import PassPlan
+from robot.tools.passes import PassPlan, serpentine, transposed
 from robot.tools.planners import local_planner
 from robot.tools.registry import NON_DESTRUCTIVE_EXCAVATORS
 from robot.trajectory import JointTrajectory, plan_segments
@@ -100,11 +100,12 @@ def to_cuboid(b: Box) -> Cuboid:
 class Machine:
     """The arm on its truck, with one tool mounted at a time."""
 
-    blend_waypoints = False  # a class default, for machines saved before the option existed
+    blend_waypoints = False  # class defaults, for machines saved before the options existed
+    serpentine = False
 
     def __init__(
         self, scenario: SiteSpec, arm: RexArm | None = None, blend_waypoints: bool = False,
-        find_grazes: bool = False,
+        find_grazes: bool = False, serpentine: bool = False,
     ) -> None:
         t = scenario.truck
         self.arm = arm or RexArm.load(TruckPlacement(t.x_m, t.y_m, t.yaw_rad))
@@ -117,6 +118,7 @@ class Machine:
         # a failed plan says where the links met soil (the rulebook's `openings.widen`): a
         # planning step of its own, costly, so only when the rules will bench for it
         self.find_grazes = find_grazes
+        self.serpentine = serpentine  # dug layers alternate direction (`motion.serpentine_layers`)
         self.tool: ToolName | None = None
         self.tool_changes = 0
         self.free_space: list[Box] = []  # the excavated space at the last command
@@ -176,7 +178,8 @@ class Machine:
         pocket = (tool, heading, tuple(free_space))
         result: Prepared | Unworkable = Unworkable("clearance", "the lance does not fit here")
         if pocket not in self._no_fit:
-            plans = planner.plan_passes(to_box(volume), heading, element_m)
+            plans = self._down_passes(tool, volume, element_m) if heading == "down" else (
+                planner.plan_passes(to_box(volume), heading, element_m))
             if lean_axis is not None:
                 plans = [PassPlan(p.swept, tuple(replace(t, axis=lean_axis) for t in p.targets))
                          for p in plans]
@@ -184,12 +187,29 @@ class Machine:
         lance = tool in NON_DESTRUCTIVE_EXCAVATORS  # a non-destructive lance may plunge instead
         if isinstance(result, Unworkable) and lance and heading != "down":
             self._no_fit.add(pocket)  # the same pocket will not fit the lance next time either
-            plunged = [
-                p for piece in _slices(volume, heading, element_m[2])
-                for p in planner.plan_passes(to_box(piece), "down", element_m)
-            ]
+            plunged = [p for piece in _slices(volume, heading, element_m[2])
+                       for p in self._down_passes(tool, piece, element_m)]
             result = self._time_passes(tool, plunged, boxes, free, "down")
         return result
+
+    def _down_passes(self, tool: ToolName, volume: Cuboid, element_m: tuple[float, float, float],
+                     ) -> list[PassPlan]:
+        """The local planner's passes working `volume` down; with `serpentine`, as an operator.
+
+        The rules' `motion.serpentine_layers`: strips along the volume's longer side (fewest
+        turns), and every other layer worked backwards from where the one above ended.
+        """
+        planner = local_planner(tool)
+        if not self.serpentine or tool == "scanner":
+            return planner.plan_passes(to_box(volume), "down", element_m)
+        if volume.size[1] > volume.size[0]:  # plan it with x and y exchanged, then back
+            lo, hi = volume.lo, volume.hi
+            swapped = Box((lo[1], lo[0], lo[2]), (hi[1], hi[0], hi[2]))
+            rx, ry, rz = element_m
+            plans = transposed(planner.plan_passes(swapped, "down", (ry, rx, rz)))
+        else:
+            plans = planner.plan_passes(to_box(volume), "down", element_m)
+        return serpentine(plans)
 
     def execute(self, prepared: Prepared) -> None:
         """The prepared command ran to its end: the arm is where it ends."""

@@ -58,6 +58,7 @@ openings:                          # issue 24: an opening that fits the arm
   max_per_domain: 16               # benches one operating domain may have in all, then it fails
 motion:
   blend_waypoints: true            # motions pass their waypoints moving (issue 12, item 3)
+  serpentine_layers: true          # issue 24: every other layer dug backwards, no crossing back
 health:                            # paper 2.3.2, status monitoring: what follows a fault
   gas_alarm_ppm: 1000
   scanner_sensor: continue

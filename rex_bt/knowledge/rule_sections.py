@@ -100,6 +100,8 @@ class MotionRules:
 
     blend_waypoints: bool = field(default=False,  # motions pass their waypoints moving
                                   metadata=rule("blend_waypoints", "bool"))
+    serpentine_layers: bool = field(default=False,  # each dug layer starts where one ended
+                                    metadata=rule("serpentine_layers", "bool"))
 
 
 @dataclass(frozen=True)

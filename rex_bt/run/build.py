@@ -97,7 +97,8 @@ def build_context(
             rulebook, tool_sizes(spec, rulebook.keyhole.non_destructive_tool), tally, risk),
         strategy=make_strategy(config.strategy),
         machine=Machine(spec, blend_waypoints=rulebook.motion.blend_waypoints,
-                        find_grazes=rulebook.openings.widen),
+                        find_grazes=rulebook.openings.widen,
+                        serpentine=rulebook.motion.serpentine_layers),
         link=CountingLink(ground),
         safety=SafetyMonitor(FaultSchedule.of(scenario)),  # the operator's `stop` events
         bus=bus,

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -118,3 +118,58 @@ def centres(lo: float, hi: float, width: float) -> list[float]:
         return [float(lo + hi) / 2]
     n = int(np.ceil((hi - lo) / width - 1e-9))
     return [float(c) for c in np.linspace(lo + width / 2, hi - width / 2, n)]
+
+
+def serpentine(plans: list[PassPlan]) -> list[PassPlan]:
+    """The same passes with every other layer worked backwards, so each starts where one ended.
+
+    A layer is a run of consecutive passes sweeping the same depth band. Worked forwards, each
+    layer starts at the volume's first corner again, and the arm crosses the whole volume back
+    between layers; reversed (its passes and each pass's targets), a layer starts where the one
+    above it ended, one layer lower. Any order inside a layer removes the same soil.
+
+    Args:
+        plans: passes in working order, layer after layer from the top (`dig_passes`, down).
+
+    Returns:
+        The passes in serpentine order.
+    """
+    layers: list[list[PassPlan]] = []
+    for plan in plans:
+        band = (plan.swept.lo[2], plan.swept.hi[2])
+        if layers and (layers[-1][0].swept.lo[2], layers[-1][0].swept.hi[2]) == band:
+            layers[-1].append(plan)
+        else:
+            layers.append([plan])
+    ordered: list[PassPlan] = []
+    for k, layer in enumerate(layers):
+        if k % 2 == 0:
+            ordered.extend(layer)
+        else:
+            ordered.extend(PassPlan(p.swept, p.targets[::-1]) for p in reversed(layer))
+    return ordered
+
+
+def _swap_xy(v: tuple[float, float, float]) -> tuple[float, float, float]:
+    return (v[1], v[0], v[2])
+
+
+def transposed(plans: list[PassPlan]) -> list[PassPlan]:
+    """The passes with the site's x and y exchanged (boxes, points, axes and slides).
+
+    Planning a volume with x and y exchanged and exchanging the passes back works it in strips
+    along its y side instead of its x side; for a tool working down, nothing else differs.
+
+    Args:
+        plans: passes planned for the exchanged volume.
+
+    Returns:
+        The passes in the site's own axes, in the same order.
+    """
+    out = []
+    for p in plans:
+        box = replace(p.swept, lo=_swap_xy(p.swept.lo), hi=_swap_xy(p.swept.hi))
+        targets = tuple(replace(t, position_m=_swap_xy(t.position_m), axis=_swap_xy(t.axis),
+                                slide_m=_swap_xy(t.slide_m)) for t in p.targets)
+        out.append(PassPlan(box, targets))
+    return out
