@@ -87,6 +87,16 @@ class Unworkable:
         return self.find_grazes() if self.find_grazes is not None else ()
 
 
+def traverse_s(trajectory: JointTrajectory, n_targets: int) -> float:
+    """How long a pass's motion runs from its first target to its end [s], at most.
+
+    Each target adds at least one waypoint after the ones before it (a detour adds more), so
+    the first target is reached no later than the waypoint `n_targets` from the end.
+    """
+    first = len(trajectory.waypoints) - n_targets
+    return float(trajectory.duration_s - trajectory.times[max(first, 0)])
+
+
 def to_box(c: Cuboid, name: str = "", tolerance_m: float = 0.0) -> Box:
     """A supervisor cuboid as the machine layer's plain box."""
     return Box(c.lo, c.hi, name, tolerance_m)
@@ -102,10 +112,11 @@ class Machine:
 
     blend_waypoints = False  # class defaults, for machines saved before the options existed
     serpentine = False
+    cut_while_moving = False
 
     def __init__(
         self, scenario: SiteSpec, arm: RexArm | None = None, blend_waypoints: bool = False,
-        find_grazes: bool = False, serpentine: bool = False,
+        find_grazes: bool = False, serpentine: bool = False, cut_while_moving: bool = False,
     ) -> None:
         t = scenario.truck
         self.arm = arm or RexArm.load(TruckPlacement(t.x_m, t.y_m, t.yaw_rad))
@@ -119,6 +130,7 @@ class Machine:
         # planning step of its own, costly, so only when the rules will bench for it
         self.find_grazes = find_grazes
         self.serpentine = serpentine  # dug layers alternate direction (`motion.serpentine_layers`)
+        self.cut_while_moving = cut_while_moving  # a lance cuts on its way along a pass
         self.tool: ToolName | None = None
         self.tool_changes = 0
         self.free_space: list[Box] = []  # the excavated space at the last command
@@ -272,7 +284,12 @@ class Machine:
             if tool == "scanner":  # the sensors read while the head sweeps its lane slowly
                 duration = max(result.duration_s, max(swept.size[:2]) / self.sweep_speed_m_s)
             else:  # the arm places the tool, then the tool cuts at its rate
-                duration = result.duration_s + (swept.volume / rate if rate else 0.0)
+                cut_s = swept.volume / rate if rate else 0.0
+                duration = result.duration_s + cut_s
+                if self.cut_while_moving and tool in NON_DESTRUCTIVE_EXCAVATORS:
+                    # a lance blows along its pass as the arm carries it from the first target
+                    # on: the pass lasts its approach and the longer of that traverse and its cut
+                    duration -= min(cut_s, traverse_s(result.trajectory, len(plan.targets)))
             motion = timed_motion(tool, result.trajectory)
             passes.append(WorkPass(swept, duration, motion))
             motions.append(motion)

@@ -39,9 +39,10 @@ def test_a_long_volume_is_worked_in_strips_along_its_length() -> None:
 
 
 def test_only_keyhole_asks_for_serpentine_layers() -> None:
-    """The paper's rulebook keeps its raster (its golden run), keyhole works serpentine."""
+    """The paper's rulebook keeps its raster and places its tools; keyhole works as an operator."""
     asking = {n for n in shipped_names() if load_rulebook(n).motion.serpentine_layers}
     assert asking == {"keyhole"}
+    assert {n for n in shipped_names() if load_rulebook(n).motion.cut_while_moving} == {"keyhole"}
 
 
 @pytest.mark.slow
@@ -56,3 +57,33 @@ def test_the_field_case_is_quicker_serpentine_and_as_exposed() -> None:
         assert result.outcome == "exposed" and result.stats.strikes == 0
         assert result.stats.target_exposed_pct >= 95.0
     assert fast.stats.sim_time_s < slow.stats.sim_time_s - 20.0
+
+
+def _knife_pass(cut_while_moving: bool, tool: str = "secondary") -> Prepared:
+    m = Machine(paper().spec, blend_waypoints=True, serpentine=True,
+                cut_while_moving=cut_while_moving)
+    m.mount(tool)  # type: ignore[arg-type]
+    spec = paper().spec.tools.excavators()[tool]
+    prepared = m.prepare(tool, LONG_IN_Y, "down",  # type: ignore[arg-type]
+                         (spec.reach_x_m, spec.reach_y_m, spec.reach_z_m), [], [DOMAIN])
+    assert isinstance(prepared, Prepared)
+    return prepared
+
+
+def test_a_lance_cutting_while_it_moves_saves_its_traverse_and_no_more() -> None:
+    """Each knife pass: its motion plus the cut it does not overlap, never under either part."""
+    rate = paper().spec.tools.secondary.rate_m3_s
+    placed, moving = _knife_pass(False), _knife_pass(True)
+    assert sum(p.duration_s for p in moving.passes) < sum(p.duration_s for p in placed.passes)
+    for slow, fast in zip(placed.passes, moving.passes, strict=True):
+        assert fast.motion is not None
+        cut_s = fast.swept.volume / rate
+        assert fast.duration_s == pytest.approx(slow.duration_s, abs=1e-9) or (
+            fast.duration_s < slow.duration_s)
+        assert fast.duration_s >= max(fast.motion.duration_s, cut_s) - 1e-9
+
+
+def test_the_auger_bores_in_place_and_gains_nothing() -> None:
+    """The auger cuts each element where it stands: its passes last as long either way."""
+    placed, moving = _knife_pass(False, "primary"), _knife_pass(True, "primary")
+    assert [p.duration_s for p in moving.passes] == [p.duration_s for p in placed.passes]

@@ -59,6 +59,7 @@ openings:                          # issue 24: an opening that fits the arm
 motion:
   blend_waypoints: true            # motions pass their waypoints moving (issue 12, item 3)
   serpentine_layers: true          # issue 24: every other layer dug backwards, no crossing back
+  cut_while_moving: true           # issue 24: the air knife blows along its pass as it moves
 health:                            # paper 2.3.2, status monitoring: what follows a fault
   gas_alarm_ppm: 1000
   scanner_sensor: continue

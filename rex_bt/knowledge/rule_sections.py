@@ -102,6 +102,8 @@ class MotionRules:
                                   metadata=rule("blend_waypoints", "bool"))
     serpentine_layers: bool = field(default=False,  # each dug layer starts where one ended
                                     metadata=rule("serpentine_layers", "bool"))
+    cut_while_moving: bool = field(default=False,  # a lance cuts along its pass as it moves
+                                   metadata=rule("cut_while_moving", "bool"))
 
 
 @dataclass(frozen=True)

@@ -98,7 +98,8 @@ def build_context(
         strategy=make_strategy(config.strategy),
         machine=Machine(spec, blend_waypoints=rulebook.motion.blend_waypoints,
                         find_grazes=rulebook.openings.widen,
-                        serpentine=rulebook.motion.serpentine_layers),
+                        serpentine=rulebook.motion.serpentine_layers,
+                        cut_while_moving=rulebook.motion.cut_while_moving),
         link=CountingLink(ground),
         safety=SafetyMonitor(FaultSchedule.of(scenario)),  # the operator's `stop` events
         bus=bus,

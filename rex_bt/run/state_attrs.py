@@ -69,7 +69,7 @@ ATTRIBUTE_TYPES: dict[str, dict[str, Any]] = {
     "rex_bt.machine.Machine": {
         "arm": type(None), "site_box": Box, "tool_change_s": float, "sweep_speed_m_s": float,
         "rates": dict[str, float], "q": np.ndarray, "blend_waypoints": bool, "find_grazes": bool,
-        "serpentine": bool,
+        "serpentine": bool, "cut_while_moving": bool,
         "tool": ToolName | None, "tool_changes": int, "free_space": list[Box],
         "_no_fit": set[tuple[str, str, tuple[Cuboid, ...]]]},
     "rex_bt.record.events.EventBus": {"_listeners": list, "events": list[Event],

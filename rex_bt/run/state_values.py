@@ -229,7 +229,7 @@ def check_saved(saved: SavedRun) -> None:
     _check_ground(saved, ground, site)
     machine, new = ctx.machine, fresh.machine
     for name in ("site_box", "tool_change_s", "sweep_speed_m_s", "rates", "blend_waypoints",
-                 "find_grazes", "serpentine"):
+                 "find_grazes", "serpentine", "cut_while_moving"):
         _same(getattr(new, name), getattr(machine, name), f"run.ctx.machine.{name}")
     _same(fresh.knowledge.planner.tools, ctx.knowledge.planner.tools,
           "run.ctx.knowledge.planner.tools")
