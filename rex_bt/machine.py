@@ -97,6 +97,11 @@ def traverse_s(trajectory: JointTrajectory, n_targets: int) -> float:
     return float(trajectory.duration_s - trajectory.times[max(first, 0)])
 
 
+def _touching(a: Box, b: Box, eps_m: float = 1e-6) -> bool:
+    """Whether two boxes overlap or meet (share a face, an edge or a corner)."""
+    return all(a.lo[i] <= b.hi[i] + eps_m and b.lo[i] <= a.hi[i] + eps_m for i in range(3))
+
+
 def to_box(c: Cuboid, name: str = "", tolerance_m: float = 0.0) -> Box:
     """A supervisor cuboid as the machine layer's plain box."""
     return Box(c.lo, c.hi, name, tolerance_m)
@@ -270,7 +275,6 @@ class Machine:
         q = self.q
         min_clear = float("inf")
         total = 0.0
-        rate = self.rates.get(tool)
         for k, plan in enumerate(plans):
             result = plan_motion(
                 self.arm, tool, q, plan.targets, boxes, [*free, plan.swept], self.site_box,
@@ -281,15 +285,8 @@ class Machine:
                         if self.find_grazes else None)
                 return Unworkable(result.reason, result.message, find)
             swept = to_cuboid(plan.swept)
-            if tool == "scanner":  # the sensors read while the head sweeps its lane slowly
-                duration = max(result.duration_s, max(swept.size[:2]) / self.sweep_speed_m_s)
-            else:  # the arm places the tool, then the tool cuts at its rate
-                cut_s = swept.volume / rate if rate else 0.0
-                duration = result.duration_s + cut_s
-                if self.cut_while_moving and tool in NON_DESTRUCTIVE_EXCAVATORS:
-                    # a lance blows along its pass as the arm carries it from the first target
-                    # on: the pass lasts its approach and the longer of that traverse and its cut
-                    duration -= min(cut_s, traverse_s(result.trajectory, len(plan.targets)))
+            duration = self._pass_s(tool, plan, result.trajectory,
+                                    plans[k - 1].swept if k else None)
             motion = timed_motion(tool, result.trajectory)
             passes.append(WorkPass(swept, duration, motion))
             motions.append(motion)
@@ -297,6 +294,25 @@ class Machine:
             total += duration
             q = result.q_end
         return Prepared(tuple(passes), tuple(motions), total, min_clear, heading, q)
+
+    def _pass_s(self, tool: ToolName, plan: PassPlan, trajectory: JointTrajectory,
+                before: Box | None) -> float:
+        """How long a pass takes [s]: its motion and its tool's work (the scan's, or the cut's)."""
+        swept = to_cuboid(plan.swept)
+        if tool == "scanner":  # the sensors read while the head sweeps its lane slowly
+            return max(trajectory.duration_s, max(swept.size[:2]) / self.sweep_speed_m_s)
+        rate = self.rates.get(tool)
+        cut_s = swept.volume / rate if rate else 0.0
+        if not (self.cut_while_moving and tool in NON_DESTRUCTIVE_EXCAVATORS):
+            return trajectory.duration_s + cut_s  # the arm places the tool, then it cuts
+        # A lance blows as the arm carries it: along its pass from the first target on, and on
+        # its way from the pass before when that one ends beside it and the way is one straight
+        # leg (the nozzle steps into the next strip's soil; a detour lifts it out).
+        n = len(plan.targets)
+        stepping = (before is not None and _touching(before, plan.swept)
+                    and len(trajectory.waypoints) == n + 1)
+        moving_s = trajectory.duration_s if stepping else traverse_s(trajectory, n)
+        return trajectory.duration_s + cut_s - min(cut_s, moving_s)
 
     def _grazes(self, tool: ToolName, failure: MotionFailure, q: np.ndarray,
                 plans: Sequence[PassPlan], boxes: list[Box], free: list[Box],

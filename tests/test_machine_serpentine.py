@@ -46,17 +46,17 @@ def test_only_keyhole_asks_for_serpentine_layers() -> None:
 
 
 @pytest.mark.slow
-def test_the_field_case_is_quicker_serpentine_and_as_exposed() -> None:
-    """rex_field under keyhole: serpentine saves time, truly exposed, no strike."""
+def test_the_field_case_is_quicker_dug_as_an_operator_and_as_exposed() -> None:
+    """rex_field under keyhole: serpentine strips and cutting while moving save 2 min, as safe."""
     keyhole = load_rulebook("keyhole")
-    raster = dataclasses.replace(keyhole, motion=dataclasses.replace(keyhole.motion,
-                                                                     serpentine_layers=False))
+    placed = dataclasses.replace(keyhole, motion=dataclasses.replace(
+        keyhole.motion, serpentine_layers=False, cut_while_moving=False))
     world = REPO / "worlds/rex_field.yaml"
-    fast, slow = (run_world(world, RunConfig(rules=r)) for r in (keyhole, raster))
+    fast, slow = (run_world(world, RunConfig(rules=r)) for r in (keyhole, placed))
     for result in (fast, slow):
         assert result.outcome == "exposed" and result.stats.strikes == 0
         assert result.stats.target_exposed_pct >= 95.0
-    assert fast.stats.sim_time_s < slow.stats.sim_time_s - 20.0
+    assert fast.stats.sim_time_s < slow.stats.sim_time_s - 120.0
 
 
 def _knife_pass(cut_while_moving: bool, tool: str = "secondary") -> Prepared:
