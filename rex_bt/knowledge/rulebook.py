@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field, fields
-from functools import cache
+from functools import cache, lru_cache
 from importlib import resources
 from pathlib import Path
 from typing import Any, TypeVar, get_type_hints
@@ -165,10 +165,12 @@ def _parse_doc(text: str, source: str) -> Doc:
         raise RulebookError(str(err)) from None
 
 
+@lru_cache(maxsize=32)  # a campaign's worker parses one rulebook per run otherwise (~13 ms)
 def parse_rulebook(text: str, source: str) -> Rulebook:
     """Validate a rulebook's YAML text; errors name the file, the line and the field.
 
     Every section and rule is read from its declaration (`rule_sections`), none named here.
+    The same text and name give the same (frozen) rulebook, parsed once per process.
     """
     doc = _parse_doc(text, source)
     top = doc.data
