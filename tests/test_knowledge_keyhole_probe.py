@@ -94,13 +94,13 @@ def test_the_opened_floor_needs_one_block_over_the_whole_footprint() -> None:
     assert opened_floor([narrow], (0.0, 0.1), (0.1, 0.3), 0.0) == 0.0
 
 
-def test_the_keyhole_knife_trench_reaches_three_quarters_of_an_inch_past_the_target() -> None:
-    """keyhole.yaml: 0.75 in past the probed target, and a 2 in line is still wholly exposed.
+def test_the_keyhole_knife_trench_reaches_one_inch_past_the_target() -> None:
+    """keyhole.yaml: 1 in past the probed target, and a 2 in line is still wholly exposed.
 
-    The exposure shell's cells lie within half a cell (0.5 in) past the probed envelope, so a
-    0.75 in margin keeps a quarter inch more than the shell needs.
+    0.75 in was tried: on `parallel_plastic_wet_clay` the close view placed the line half an
+    inch off, the trench missed a side of its shell, and the clear-up cost 15 minutes.
     """
-    assert abs(load_rulebook("keyhole").keyhole.margin_m - 0.75 * IN_M) < 1e-9
+    assert abs(load_rulebook("keyhole").keyhole.margin_m - IN_M) < 1e-9
     scenario = load_scenario_text(generate_world_text(17), "<random 17>")  # a 2 in line
     result = run_scenario(scenario, RunConfig(rules="keyhole", seed=11))
     assert result.outcome == "exposed" and result.stats.strikes == 0

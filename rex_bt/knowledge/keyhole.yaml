@@ -28,8 +28,7 @@ secondary:
 tolerance_zone:
   width: 6                         # no destructive command inside this zone of a known object
 keyhole:
-  margin_beyond_target: 0.75       # the air-knife trench reaches this far past the target's faces
-                                   # (the exposure shell needs half a cell, 0.5 in, past them)
+  margin_beyond_target: 1          # the air-knife trench reaches this far past the target's faces
   zone_margin: 0.5                 # the auger keeps this much more than the zone (its arm's sag)
   probe_above_uncertainty: 1       # less sure of the target than this: an air-knife probe first
   rescan_min_gain: 1               # rescan from the trench floor only to tighten by this much
