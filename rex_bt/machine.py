@@ -276,17 +276,13 @@ class Machine:
         min_clear = float("inf")
         total = 0.0
         for k, plan in enumerate(plans):
-            result = plan_motion(
-                self.arm, tool, q, plan.targets, boxes, [*free, plan.swept], self.site_box,
-                blend=self.blend_waypoints,
-            )
-            if isinstance(result, MotionFailure):
-                find = (partial(self._grazes, tool, result, q, plans[k:], boxes, free)
+            planned = self._plan_pass(tool, q, plan, boxes, free, plans[k - 1].swept if k else None)
+            if isinstance(planned, MotionFailure):
+                find = (partial(self._grazes, tool, planned, q, plans[k:], boxes, free)
                         if self.find_grazes else None)
-                return Unworkable(result.reason, result.message, find)
+                return Unworkable(planned.reason, planned.message, find)
+            result, duration = planned
             swept = to_cuboid(plan.swept)
-            duration = self._pass_s(tool, plan, result.trajectory,
-                                    plans[k - 1].swept if k else None)
             motion = timed_motion(tool, result.trajectory)
             passes.append(WorkPass(swept, duration, motion))
             motions.append(motion)
@@ -295,14 +291,40 @@ class Machine:
             q = result.q_end
         return Prepared(tuple(passes), tuple(motions), total, min_clear, heading, q)
 
+    def _plan_pass(self, tool: ToolName, q: np.ndarray, plan: PassPlan, boxes: list[Box],
+                   free: list[Box], before: Box | None,
+                   ) -> tuple[MotionPlan, float] | MotionFailure:
+        """One pass's checked motion and how long the pass takes [s].
+
+        A lance that cuts as it moves and steps in from the pass beside it is as quick stopping
+        at every waypoint as blending through them when its cut outlasts even the stopping
+        motion: then the blend is not planned (it was most of a keyhole plan's cost).
+        """
+        args = (self.arm, tool, q, plan.targets, boxes, [*free, plan.swept], self.site_box)
+        if self.blend_waypoints and self.cut_while_moving and before is not None and (
+                tool in NON_DESTRUCTIVE_EXCAVATORS):
+            stopping = plan_motion(*args, blend=False)
+            if isinstance(stopping, MotionPlan):
+                duration = self._pass_s(tool, plan, stopping.trajectory, before)
+                if duration <= self._cut_s(tool, plan) + 1e-9:
+                    return stopping, duration
+        result = plan_motion(*args, blend=self.blend_waypoints)
+        if isinstance(result, MotionFailure):
+            return result
+        return result, self._pass_s(tool, plan, result.trajectory, before)
+
+    def _cut_s(self, tool: ToolName, plan: PassPlan) -> float:
+        """How long the tool cuts a pass's swept volume at its rate [s] (0: no rate)."""
+        rate = self.rates.get(tool)
+        return to_cuboid(plan.swept).volume / rate if rate else 0.0
+
     def _pass_s(self, tool: ToolName, plan: PassPlan, trajectory: JointTrajectory,
                 before: Box | None) -> float:
         """How long a pass takes [s]: its motion and its tool's work (the scan's, or the cut's)."""
         swept = to_cuboid(plan.swept)
         if tool == "scanner":  # the sensors read while the head sweeps its lane slowly
             return max(trajectory.duration_s, max(swept.size[:2]) / self.sweep_speed_m_s)
-        rate = self.rates.get(tool)
-        cut_s = swept.volume / rate if rate else 0.0
+        cut_s = self._cut_s(tool, plan)
         if not (self.cut_while_moving and tool in NON_DESTRUCTIVE_EXCAVATORS):
             return trajectory.duration_s + cut_s  # the arm places the tool, then it cuts
         # A lance blows as the arm carries it: along its pass from the first target on, and on

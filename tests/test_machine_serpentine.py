@@ -87,3 +87,23 @@ def test_the_auger_bores_in_place_and_gains_nothing() -> None:
     """The auger cuts each element where it stands: its passes last as long either way."""
     placed, moving = _knife_pass(False, "primary"), _knife_pass(True, "primary")
     assert [p.duration_s for p in moving.passes] == [p.duration_s for p in placed.passes]
+
+
+def test_a_cut_that_outlasts_the_stopping_motion_plans_no_blend(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    """Knife passes stepping in and cut-bound are planned stopping only, as long as their cut."""
+    import rex_bt.machine as machine_module
+
+    asked: list[bool] = []
+    real = machine_module.plan_motion
+
+    def spy(*args: object, blend: bool = False, **kwargs: object) -> object:
+        asked.append(blend)
+        return real(*args, blend=blend, **kwargs)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(machine_module, "plan_motion", spy)
+    prepared = _knife_pass(True)
+    rate = paper().spec.tools.secondary.rate_m3_s
+    later = prepared.passes[1:]
+    assert later and asked.count(True) == 1  # the first pass only: it steps in from elsewhere
+    assert all(p.duration_s == pytest.approx(p.swept.volume / rate) for p in later)
