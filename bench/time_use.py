@@ -1,9 +1,11 @@
 """Where simulated time goes, by activity, over a folder of worlds (issue 24): run by hand.
 
 `python bench/time_use.py FOLDER SEED RULES`: mean seconds per exposed run of scans, auger and
-air-knife cutting, the pass motions, the tool-rack visits (90 s each) and stowing; beside
-them the time floor's own parts (its auger and air-knife soil at their rates, its tool changes
-and its one scan), so each row reads against what any plan needs.
+air-knife cutting (each pass's swept volume at the tool's rate), the pass motions beyond that
+cutting (all of a motion when the tool is placed, then cuts; only what outlasts the cut when a
+lance cuts as it moves, `motion.cut_while_moving`), the tool-rack visits (90 s each) and
+stowing; beside them the time floor's own parts (its auger and air-knife soil at their rates,
+its tool changes and its one scan), so each row reads against what any plan needs.
 """
 
 from __future__ import annotations
@@ -26,8 +28,9 @@ RACK_VISIT_S = 90.0  # a tool change at the rack
 class Use:
     """A listener summing simulated time by what it was spent on [s]."""
 
-    def __init__(self) -> None:
+    def __init__(self, rates_m3_s: dict[str, float]) -> None:
         self.t: defaultdict[str, float] = defaultdict(float)
+        self.rates_m3_s = rates_m3_s
 
     def __call__(self, event: Event) -> None:
         """Take one event."""
@@ -37,8 +40,8 @@ class Use:
         elif isinstance(p, MotionEvent):
             if p.swept is None:
                 self.t["stow_or_move"] += p.motion.duration_s
-            elif p.motion.tool != "scanner":
-                self.t[f"motion_{p.motion.tool}"] += p.motion.duration_s
+            elif p.motion.tool in self.rates_m3_s:
+                self.t[f"cut_{p.motion.tool}"] += p.swept.volume / self.rates_m3_s[p.motion.tool]
         elif isinstance(p, ToolChangeEvent):
             self.t["changes"] += 1
 
@@ -58,17 +61,17 @@ def main(folder: Path, seed: int, rules: str) -> None:
     least: defaultdict[str, float] = defaultdict(float)
     exposed = 0
     for world in sorted(folder.glob("*.yaml")):
-        use = Use()
         scenario = load_scenario(world)
+        use = Use({n: spec.rate_m3_s for n, spec in scenario.tools.excavators().items()})
         result = run_scenario(scenario, RunConfig(rules=rules, seed=seed), listeners=[use])
         if result.outcome != "exposed":
             continue
         exposed += 1
         t = use.t
-        cut = {k: t[f"cmd_{k}"] - t[f"motion_{k}"] for k in ("primary", "secondary")}
-        row = {"scans": t["scan"], "auger cutting": cut["primary"],
-               "air knife cutting": cut["secondary"],
-               "pass motions": t["motion_primary"] + t["motion_secondary"],
+        tools = ("primary", "secondary")
+        row = {"scans": t["scan"], "auger cutting": t["cut_primary"],
+               "air knife cutting": t["cut_secondary"],
+               "pass motions beyond cutting": sum(t[f"cmd_{k}"] - t[f"cut_{k}"] for k in tools),
                "tool changes (rack)": t["changes"] * RACK_VISIT_S,
                "stowing and other moves": t["stow_or_move"], "sim": result.stats.sim_time_s}
         row["rest"] = row["sim"] - sum(v for k, v in row.items() if k != "sim")

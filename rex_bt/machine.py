@@ -162,6 +162,7 @@ class Machine:
         obstacles: Sequence[tuple[str, Cuboid, float]],
         free_space: Sequence[Cuboid],
         lean_axis: tuple[float, float, float] | None = None,
+        solid: Sequence[Cuboid] = (),
     ) -> Prepared | Unworkable:
         """Passes from the tool's local planner, each timed by a checked trajectory plus cutting.
 
@@ -182,6 +183,8 @@ class Machine:
                 there below the ground.
             lean_axis: a fallback's tool axis, held at every target instead of the heading's,
                 its cutting points unchanged (None: the heading's).
+            solid: where the supervisor is sure there is no soil (the sure cores of uncovered
+                objects): a lance cutting as it moves spends no cutting time there.
 
         Returns:
             `Prepared` (the timed passes, their recorded motions, the smallest planned clearance,
@@ -200,13 +203,13 @@ class Machine:
             if lean_axis is not None:
                 plans = [PassPlan(p.swept, tuple(replace(t, axis=lean_axis) for t in p.targets))
                          for p in plans]
-            result = self._time_passes(tool, plans, boxes, free, heading)
+            result = self._time_passes(tool, plans, boxes, free, heading, solid)
         lance = tool in NON_DESTRUCTIVE_EXCAVATORS  # a non-destructive lance may plunge instead
         if isinstance(result, Unworkable) and lance and heading != "down":
             self._no_fit.add(pocket)  # the same pocket will not fit the lance next time either
             plunged = [p for piece in _slices(volume, heading, element_m[2])
                        for p in self._down_passes(tool, piece, element_m)]
-            result = self._time_passes(tool, plunged, boxes, free, "down")
+            result = self._time_passes(tool, plunged, boxes, free, "down", solid)
         return result
 
     def _down_passes(self, tool: ToolName, volume: Cuboid, element_m: tuple[float, float, float],
@@ -268,7 +271,7 @@ class Machine:
 
     def _time_passes(
         self, tool: ToolName, plans: Sequence[PassPlan], boxes: list[Box], free: list[Box],
-        heading: Heading,
+        heading: Heading, solid: Sequence[Cuboid] = (),
     ) -> Prepared | Unworkable:
         passes: list[WorkPass] = []
         motions: list[TimedMotion] = []
@@ -276,7 +279,8 @@ class Machine:
         min_clear = float("inf")
         total = 0.0
         for k, plan in enumerate(plans):
-            planned = self._plan_pass(tool, q, plan, boxes, free, plans[k - 1].swept if k else None)
+            before = plans[k - 1].swept if k else None
+            planned = self._plan_pass(tool, q, plan, boxes, free, before, solid)
             if isinstance(planned, MotionFailure):
                 find = (partial(self._grazes, tool, planned, q, plans[k:], boxes, free)
                         if self.find_grazes else None)
@@ -292,7 +296,7 @@ class Machine:
         return Prepared(tuple(passes), tuple(motions), total, min_clear, heading, q)
 
     def _plan_pass(self, tool: ToolName, q: np.ndarray, plan: PassPlan, boxes: list[Box],
-                   free: list[Box], before: Box | None,
+                   free: list[Box], before: Box | None, solid: Sequence[Cuboid],
                    ) -> tuple[MotionPlan, float] | MotionFailure:
         """One pass's checked motion and how long the pass takes [s].
 
@@ -305,26 +309,36 @@ class Machine:
                 tool in NON_DESTRUCTIVE_EXCAVATORS):
             stopping = plan_motion(*args, blend=False)
             if isinstance(stopping, MotionPlan):
-                duration = self._pass_s(tool, plan, stopping.trajectory, before)
-                if duration <= self._cut_s(tool, plan) + 1e-9:
+                duration = self._pass_s(tool, plan, stopping.trajectory, before, solid)
+                if duration <= self._cut_s(tool, plan, solid) + 1e-9:
                     return stopping, duration
         result = plan_motion(*args, blend=self.blend_waypoints)
         if isinstance(result, MotionFailure):
             return result
-        return result, self._pass_s(tool, plan, result.trajectory, before)
+        return result, self._pass_s(tool, plan, result.trajectory, before, solid)
 
-    def _cut_s(self, tool: ToolName, plan: PassPlan) -> float:
-        """How long the tool cuts a pass's swept volume at its rate [s] (0: no rate)."""
+    def _cut_s(self, tool: ToolName, plan: PassPlan, solid: Sequence[Cuboid] = ()) -> float:
+        """How long the tool cuts a pass's soil at its rate [s] (0: no rate).
+
+        The soil is the swept volume, less what is sure to be no soil when a lance cuts as it
+        moves (it blows past a pipe it has uncovered; a placed tool cuts its whole element).
+        """
         rate = self.rates.get(tool)
-        return to_cuboid(plan.swept).volume / rate if rate else 0.0
+        if not rate:
+            return 0.0
+        swept = to_cuboid(plan.swept)
+        soil_m3 = swept.volume
+        if solid and self.cut_while_moving and tool in NON_DESTRUCTIVE_EXCAVATORS:
+            soil_m3 -= sum(o.volume for c in solid if (o := swept.intersection(c)) is not None)
+        return max(soil_m3, 0.0) / rate
 
     def _pass_s(self, tool: ToolName, plan: PassPlan, trajectory: JointTrajectory,
-                before: Box | None) -> float:
+                before: Box | None, solid: Sequence[Cuboid] = ()) -> float:
         """How long a pass takes [s]: its motion and its tool's work (the scan's, or the cut's)."""
         swept = to_cuboid(plan.swept)
         if tool == "scanner":  # the sensors read while the head sweeps its lane slowly
             return max(trajectory.duration_s, max(swept.size[:2]) / self.sweep_speed_m_s)
-        cut_s = self._cut_s(tool, plan)
+        cut_s = self._cut_s(tool, plan, solid)
         if not (self.cut_while_moving and tool in NON_DESTRUCTIVE_EXCAVATORS):
             return trajectory.duration_s + cut_s  # the arm places the tool, then it cuts
         # A lance blows as the arm carries it: along its pass from the first target on, and on

@@ -107,3 +107,51 @@ def test_a_cut_that_outlasts_the_stopping_motion_plans_no_blend(
     later = prepared.passes[1:]
     assert later and asked.count(True) == 1  # the first pass only: it steps in from elsewhere
     assert all(p.duration_s == pytest.approx(p.swept.volume / rate) for p in later)
+
+
+def test_a_lance_spends_no_cutting_time_in_the_targets_sure_core() -> None:
+    """The knife's cut leaves out a solid box it sweeps through; the auger's does not."""
+    solid = Cuboid((0.4, 0.3, -0.15), (0.5, 1.2, -0.05))  # a pipe along y through the volume
+    for tool in ("secondary", "primary"):
+        m = Machine(paper().spec, blend_waypoints=True, serpentine=True, cut_while_moving=True)
+        m.mount(tool)  # type: ignore[arg-type]
+        spec = paper().spec.tools.excavators()[tool]
+        element = (spec.reach_x_m, spec.reach_y_m, spec.reach_z_m)
+        plain, cored = (m.prepare(tool, LONG_IN_Y, "down", element, [], [DOMAIN],  # type: ignore[arg-type]
+                                  solid=s) for s in ((), (solid,)))
+        assert isinstance(plain, Prepared) and isinstance(cored, Prepared)
+        if tool == "secondary":
+            assert cored.duration_s < plain.duration_s - 0.5 * solid.volume / spec.rate_m3_s
+        else:
+            assert cored.duration_s == plain.duration_s
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("world", ["vacuum_keyhole", "parallel_plastic_wet_clay"])
+def test_the_sure_cores_lie_inside_the_true_target(world: str,
+                                                   monkeypatch: pytest.MonkeyPatch) -> None:
+    """Where close views err, every core the knife leaves out lies inside a true object.
+
+    A view 0.5 in off on one world, a cable met by a slit on the other: no soil is cut free.
+    """
+    import rex_bt.behaviours.activities.work as work
+    from rex_bt.world.scenario import load_scenario
+
+    cores: list[Cuboid] = []
+    real = work.sure_cores
+
+    def spy(ctx: object) -> list[Cuboid]:
+        found = real(ctx)  # type: ignore[arg-type]
+        cores.extend(found)
+        return found
+
+    monkeypatch.setattr(work, "sure_cores", spy)
+    scenario = load_scenario(REPO / "worlds" / f"{world}.yaml")
+    result = run_world(REPO / "worlds" / f"{world}.yaml", RunConfig(rules="keyhole"))
+    assert result.outcome == "exposed" and cores
+    truth = [o.bounds for o in scenario.objects]
+    for core in cores:
+        inside = core.clipped(scenario.site.bounds)
+        assert inside is not None and any(
+            all(t.lo[i] <= inside.lo[i] + 1e-9 and inside.hi[i] <= t.hi[i] + 1e-9
+                for i in range(3)) for t in truth)

@@ -23,6 +23,20 @@ from rex_bt.world.geometry import Cuboid
 ZONE_FACE_SLACK_M = 1e-4  # a cutter on a tolerance zone's face is outside the zone [m]
 
 
+def sure_cores(ctx: RunContext) -> list[Cuboid]:
+    """Where the target certainly is, once uncovered: its bounds less its doubt on every face.
+
+    Only the target's: its section is the probe's close view, its line the work order's. An
+    uncovered obstruction's belief may run on past what was seen (a line believed to continue,
+    a cable believed as wide as the slit that met it), so it is no sure core.
+    """
+    target = ctx.model.target
+    if target is None or target.status != "exposed":
+        return []
+    core = target.bounds.inflated(-target.uncertainty_m)
+    return [core] if min(core.size) > 0.0 else []
+
+
 class Dig(Activity):
     """Work the planned domain with a digging tool, piece by piece along the heading."""
 
@@ -46,7 +60,8 @@ class Dig(Activity):
             tool, volume, piece.heading,
             element_for(ctx.scenario.tools, tool, decision),
             self.obstacles(ctx) if tool in DESTRUCTIVE_TOOLS else [],
-            [*model.working_regions(), decision.domain, *also_free], lean)
+            [*model.working_regions(), decision.domain, *also_free], lean,
+            solid=sure_cores(ctx))
 
     def command(self, ctx: RunContext, tool: ToolName, piece: Piece,
                 prepared: Prepared, decision: Decision) -> Command:
