@@ -14,7 +14,7 @@ from rex_bt.run.runner import run_scenario
 from rex_bt.run.state import load_state
 from rex_bt.safety.faults import with_faults
 from rex_bt.safety.operator import Operator
-from tests.safety_fixtures import paper, stats_without_time
+from tests.safety_fixtures import Recorder, paper, stats_without_time
 
 STRATEGIES = ("element", "sequence", "volume")
 HALTS_PER_STRATEGY = 2
@@ -109,12 +109,18 @@ def test_a_second_stop_during_the_resent_command_loses_nothing(tmp_path: Path) -
 def test_a_stop_after_the_last_evaluation_halts_and_resumes(tmp_path: Path) -> None:
     """A stop once the outcome is chosen, before the Stop leaf, halts (no 200,000-tick spin)."""
     config = RunConfig(strategy="element", rules="keyhole")
-    unbroken = run_scenario(paper(), config)
+    recorder = Recorder()
+    unbroken = run_scenario(paper(), config, listeners=[recorder])
+    # a stop inside the tick that ends with the last report: the guards see it on the next
+    # tick, after the evaluation chose the outcome and before the Stop leaf runs
+    last_report_s = recorder.of("report")[-1].t_s
+    tick_before_s = max(e.t_s for e in recorder.of("tick") if e.t_s < last_report_s)
+    at = f"stop@{round(0.5 * (tick_before_s + last_report_s), 1)}s"
     state = tmp_path / "late.state"
-    halted = run_scenario(with_faults(paper(), ["stop@1003s"]),
+    halted = run_scenario(with_faults(paper(), [at]),
                           RunConfig(strategy="element", rules="keyhole", state_path=state))
     assert halted.outcome == "halted" and halted.stats.ticks <= unbroken.stats.ticks
-    assert "stop@1003s" in halted.reason and state.is_file()
+    assert at in halted.reason and state.is_file()
     resumed = run_scenario(paper(), RunConfig.resuming(load_state(state)))
     assert (resumed.outcome, resumed.reason) == (unbroken.outcome, unbroken.reason)
     got, want = stats_without_time(resumed), stats_without_time(unbroken)
