@@ -50,13 +50,15 @@ def _joint_radii(arm: RexArm, tool: str, q: np.ndarray) -> np.ndarray:
         return cached
     pin.forwardKinematics(arm.model, arm.data, q)
     tip = pin.updateFramePlacement(arm.model, arm.data, arm.tcp_frame(tool)).translation
+    tx, ty, tz = tip.tolist()  # floats: arithmetic on numpy scalars costs a microsecond each
     joints_in_site = arm.data.oMi.tolist()  # one call (indexing oMi wraps each item anew)
-    radii = np.where(arm.revolute, 0.0, 1.0)
-    out = []
+    out = [1.0] * arm.model.nq  # prismatic joints: 1
     for j in arm.revolute_joints.tolist():
-        v = tip - joints_in_site[j + 1].translation
-        out.append(math.sqrt(v.dot(v)) + GEOMETRY_MARGIN_M)  # = np.linalg.norm(v), cheaper
-    radii[arm.revolute_joints] = out
+        jx, jy, jz = joints_in_site[j + 1].translation.tolist()
+        dx, dy, dz = tx - jx, ty - jy, tz - jz
+        # = np.linalg.norm(tip - joint): numpy's 3-term dot sums left to right, on floats
+        out[j] = math.sqrt(dx * dx + dy * dy + dz * dz) + GEOMETRY_MARGIN_M
+    radii = np.array(out)
     radii.flags.writeable = False  # shared by every leg that ends at q
     return arm.context.joint_radii.put(key, radii)
 
