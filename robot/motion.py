@@ -38,7 +38,13 @@ from robot.leg_sampling import reach_radii
 from robot.model import RexArm
 from robot.motion_legs import Way, reach_target, straight_ahead
 from robot.motion_ways import ToolTarget, variants
-from robot.trajectory import JointLimits, JointTrajectory, check_limits, plan_segments
+from robot.trajectory import (
+    JointLimits,
+    JointTrajectory,
+    check_limits,
+    check_limits_at_rest,
+    plan_segments,
+)
 
 MAX_STEP_M = 0.05  # largest displacement of any arm point between clearance samples [m]
 MIN_STEP_M = 0.01  # floor, so a zero tolerance does not mean infinitely many samples [m]
@@ -258,14 +264,16 @@ def _timed(
     else:
         blended = Blended(plan_segments(np.array(waypoints), limits_of(arm)), 0, 0)
     traj = blended.trajectory
-    breach = check_limits(traj, limits_of(arm), dt_s=limit_dt_s)
+    # A rest-to-rest plan keeps the limits between in-limit waypoints (`check_limits_at_rest`)
+    check = check_limits if blended.vias_blended else check_limits_at_rest
+    breach = check(traj, limits_of(arm), dt_s=limit_dt_s)
     if breach is not None and blended.vias_blended:
         # A moving segment overshot a position limit between the blend's own samples (a joint
         # braking onto a via at its limit). Stopping at every via cannot: a rest-to-rest segment
         # stays on the straight, checked leg between two in-limit waypoints.
         blended = Blended(plan_segments(np.array(waypoints), limits_of(arm)), blended.vias, 0)
         traj, worst = blended.trajectory, legs.worst
-        breach = check_limits(traj, limits_of(arm), dt_s=limit_dt_s)
+        breach = check_limits_at_rest(traj, limits_of(arm), dt_s=limit_dt_s)
     if breach is not None:
         return MotionFailure(
             "limit",

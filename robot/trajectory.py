@@ -235,6 +235,34 @@ def check_limits(
     return LimitViolation(j, _QUANTITIES[quantity], float(times[k]), value, bound)
 
 
+def check_limits_at_rest(
+    traj: JointTrajectory, limits: JointLimits, dt_s: float = 0.02, slack: float = 1e-6
+) -> LimitViolation | None:
+    """`check_limits` for a `plan_segments` trajectory timed with `limits`, from its waypoints.
+
+    Conservative by proof, not by sampling: a phase-synchronised rest-to-rest segment moves
+    every joint along the straight line between its waypoints with one normalised profile s(t),
+    the limiting joint's time-optimal rest-to-rest profile, which never reverses (a reversal
+    could be cut out for a quicker one), so 0 <= s <= 1 and each position lies between the
+    segment's two ends; ruckig keeps velocity and acceleration within the limits it was given.
+    So when every waypoint is within the position limits, no sample can breach one (the same
+    premise as the straight legs' clearance check). Otherwise the sampled check decides.
+
+    Args:
+        traj: a trajectory from `plan_segments(waypoints, limits)`, rest at every waypoint.
+        limits: the limits it was timed with.
+        dt_s: the sampling step of the check when a waypoint is out of limits [s].
+        slack: how far beyond a bound still counts as within it.
+
+    Returns:
+        None when every waypoint keeps its position limits, else `check_limits`' answer.
+    """
+    wps = traj.waypoints
+    if bool(((wps >= limits.q_lower - slack) & (wps <= limits.q_upper + slack)).all()):
+        return None
+    return check_limits(traj, limits, dt_s, slack)
+
+
 _QUANTITIES = ("position", "velocity", "acceleration")
 
 

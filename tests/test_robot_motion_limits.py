@@ -10,13 +10,14 @@ knife along a trench floor with the telescope drawn fully in at several vias.
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from robot.blend import plan_checked_blend
 from robot.clearance import Box, ClearanceChecker
 from robot.leg_sampling import reach_radii
 from robot.model import RexArm, TruckPlacement
 from robot.motion import MotionFailure, MotionPlan, ToolTarget, limits_of, plan_motion
-from robot.trajectory import check_limits
+from robot.trajectory import JointTrajectory, check_limits
 
 Q0 = (
     -0.059323007890578885,
@@ -99,3 +100,25 @@ def test_an_overshooting_blend_falls_back_to_stopping_at_every_via() -> None:
     assert blended.duration_s == stopped.duration_s
     assert blended.min_clearance_m == stopped.min_clearance_m
     assert check_limits(blended.trajectory, limits_of(_truck()), dt_s=0.02) is None
+
+
+def test_rest_to_rest_plans_are_not_sampled_for_their_limits(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """Stopping at every via, a plan's limits are its waypoints' (no trajectory sampling).
+
+    Blended, the trajectory is sampled once; its rest-to-rest fallback is not sampled again.
+    """
+    calls: list[int] = []
+    sample = JointTrajectory.sample_states_stacked
+
+    def counted(self: JointTrajectory, times_s: np.ndarray) -> np.ndarray:
+        calls.append(len(times_s))
+        return sample(self, times_s)
+
+    monkeypatch.setattr(JointTrajectory, "sample_states_stacked", counted)
+    assert isinstance(_plan(blend=False), MotionPlan)
+    assert calls == []
+    fallback = _plan(blend=True)
+    assert isinstance(fallback, MotionPlan) and fallback.vias_blended == 0
+    assert len(calls) == 1

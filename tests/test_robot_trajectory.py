@@ -7,7 +7,7 @@ from robot_fixtures import arm
 
 from robot.model import RexArm
 from robot.motion import limits_of
-from robot.trajectory import JointLimits, check_limits, plan_segments
+from robot.trajectory import JointLimits, check_limits, check_limits_at_rest, plan_segments
 
 __all__ = ["arm"]
 
@@ -85,3 +85,39 @@ def test_check_limits_reports_the_first_breach_as_each_quantity_checked_alone(ar
         assert got is not None
         assert (got.joint, got.quantity, got.t_s, got.value, got.bound) == want
     assert found > 20  # the draw does tighten limits below the plans
+
+
+def _chain(rng: np.random.Generator, arm: RexArm) -> np.ndarray:
+    """Waypoints within the limits: random, at a limit, or a hair's move from the last one."""
+    wps = [rng.uniform(arm.q_lower, arm.q_upper)]
+    for _ in range(4):
+        q = rng.uniform(arm.q_lower, arm.q_upper)
+        kind = rng.integers(0, 4, size=7)
+        q = np.where(kind == 1, arm.q_lower, np.where(kind == 2, arm.q_upper, q))
+        near = np.clip(wps[-1] + rng.normal(0.0, 1e-4, 7), arm.q_lower, arm.q_upper)
+        wps.append(np.where(kind == 3, near, q))
+    return np.array(wps)
+
+
+def test_rest_to_rest_chains_between_in_limit_waypoints_never_breach_a_limit(arm: RexArm) -> None:
+    """The bound behind the waypoint check: sampled every 5 ms, no rest-to-rest chain breaches.
+
+    Waypoints at the limits, in between, and 1e-4 apart: whenever `check_limits_at_rest`
+    clears a chain without sampling it, dense sampling finds no breach either.
+    """
+    rng = np.random.default_rng(27)
+    limits = limits_of(arm)
+    for _ in range(60):
+        traj = plan_segments(_chain(rng, arm), limits)
+        assert check_limits_at_rest(traj, limits) is None
+        assert check_limits(traj, limits, dt_s=0.005) is None
+
+
+def test_a_waypoint_out_of_limits_is_decided_by_sampling(arm: RexArm) -> None:
+    """With a waypoint beyond a position limit, the answer is the sampled check's own."""
+    limits = limits_of(arm)
+    wps = np.array([arm.q_stow, arm.q_stow, arm.q_stow], dtype=float)
+    wps[1, 3] = arm.q_upper[3] + 0.05  # the telescope past its travel
+    traj = plan_segments(wps, limits)
+    got, want = check_limits_at_rest(traj, limits, 0.1), check_limits(traj, limits, 0.1)
+    assert got is not None and got == want and got.quantity == "position" and got.joint == 3
