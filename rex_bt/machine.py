@@ -42,7 +42,7 @@ def timed_motion(tool: ToolName | Literal[""], trajectory: JointTrajectory) -> T
     """
     n = max(2, int(trajectory.duration_s * MOTION_SAMPLES_PER_S) + 1)
     times = even_steps(0.0, trajectory.duration_s, n)
-    positions = trajectory.sample_states(times)[0].tolist()  # = trajectory.sample(t) at each
+    positions = trajectory.sample_positions(times)  # = trajectory.sample(t) at each
     return TimedMotion(
         tool, trajectory.duration_s, tuple(round(t, 4) for t in times.tolist()),
         tuple(tuple(round(v, 5) for v in q) for q in positions),

@@ -113,21 +113,41 @@ class JointTrajectory:
         if not self._segments:
             p = np.repeat(self.waypoints[None, :1], len(times), axis=0)
             return np.concatenate([p, np.zeros_like(p), np.zeros_like(p)], axis=1)
-        t = np.minimum(np.maximum(times, 0.0), self.duration_s)
-        seg = np.searchsorted(self.times, t, side="right") - 1
-        seg = np.minimum(np.maximum(seg, 0), len(self._segments) - 1)  # = np.clip, cheaper
-        tau = (t - self.times[seg]).tolist()
+        seg, tau = self._located(times)
         segments = self._segments
         if not tau:
             return np.array([], dtype=float)
         # One flat list of floats, reshaped: numpy converts it faster than nested lists.
         flat: list[float] = []
-        for i, x in zip(seg.tolist(), tau, strict=True):
+        for i, x in zip(seg, tau, strict=True):
             p, v, a = segments[i].at_time(x)
             flat += p
             flat += v
             flat += a
         return np.array(flat, dtype=float).reshape(len(tau), 3, -1)
+
+    def sample_positions(self, times_s: np.ndarray) -> list[list[float]]:
+        """`sample_states`' positions as lists of floats (the same floats), nothing else read.
+
+        Args:
+            times_s: the times [s], shape (N,) (clamped to [0, duration]).
+
+        Returns:
+            N lists of dof joint positions [rad, m].
+        """
+        times = np.asarray(times_s, dtype=float)
+        if not self._segments:
+            return [self.waypoints[0].tolist() for _ in range(len(times))]
+        seg, tau = self._located(times)
+        segments = self._segments
+        return [segments[i].at_time(x)[0] for i, x in zip(seg, tau, strict=True)]
+
+    def _located(self, times: np.ndarray) -> tuple[list[int], list[float]]:
+        """Each time's segment and the time into it, the times clamped to [0, duration]."""
+        t = np.minimum(np.maximum(times, 0.0), self.duration_s)
+        seg = np.searchsorted(self.times, t, side="right") - 1
+        seg = np.minimum(np.maximum(seg, 0), len(self._segments) - 1)  # = np.clip, cheaper
+        return seg.tolist(), (t - self.times[seg]).tolist()
 
     def time_at_fraction(self, segment: int, s: float) -> float:
         """Return the time [s] at which `segment` has covered fraction s of its straight path.

@@ -121,3 +121,12 @@ def test_a_waypoint_out_of_limits_is_decided_by_sampling(arm: RexArm) -> None:
     traj = plan_segments(wps, limits)
     got, want = check_limits_at_rest(traj, limits, 0.1), check_limits(traj, limits, 0.1)
     assert got is not None and got == want and got.quantity == "position" and got.joint == 3
+
+
+def test_sampled_positions_are_the_states_positions_bit_for_bit(arm: RexArm) -> None:
+    """`sample_positions` gives `sample_states`' positions, the times clamped alike."""
+    rng = np.random.default_rng(28)
+    for _ in range(30):
+        traj = plan_segments(rng.uniform(arm.q_lower, arm.q_upper, size=(4, 7)), limits_of(arm))
+        times = np.concatenate([np.linspace(0.0, traj.duration_s, 23), [-1.0, 1e9]])
+        assert traj.sample_positions(times) == traj.sample_states(times)[0].tolist()
