@@ -40,9 +40,12 @@ class JointTrajectory:
     `plan_segments` makes them rest to rest; `robot.blend` passes some waypoints moving.
     """
 
-    def __init__(self, waypoints: np.ndarray, segments: Sequence[Trajectory]):
+    def __init__(self, waypoints: np.ndarray, segments: Sequence[Trajectory],
+                 at_rest_with: JointLimits | None = None):
         self.waypoints = np.asarray(waypoints, dtype=float)
         self._segments = list(segments)
+        # the limits `plan_segments` timed it with, rest to rest (None: anything else)
+        self.at_rest_with = at_rest_with
         durations = [s.duration for s in self._segments]
         self.times: np.ndarray = np.concatenate([[0.0], np.cumsum(durations)])
         self.duration_s: float = float(self.times[-1])
@@ -208,7 +211,7 @@ def plan_segments(waypoints: np.ndarray, limits: JointLimits) -> JointTrajectory
                 f"{wps[k].round(4).tolist()} -> {wps[k + 1].round(4).tolist()}"
             )
         segments.append(traj)
-    return JointTrajectory(wps, segments)
+    return JointTrajectory(wps, segments, limits)
 
 
 @dataclass(frozen=True)
@@ -262,25 +265,34 @@ def check_limits_at_rest(
 
     Conservative by proof, not by sampling: a phase-synchronised rest-to-rest segment moves
     every joint along the straight line between its waypoints with one normalised profile s(t),
-    the limiting joint's time-optimal rest-to-rest profile, which never reverses (a reversal
-    could be cut out for a quicker one), so 0 <= s <= 1 and each position lies between the
-    segment's two ends; ruckig keeps velocity and acceleration within the limits it was given.
-    So when every waypoint is within the position limits, no sample can breach one (the same
-    premise as the straight legs' clearance check). Otherwise the sampled check decides.
+    the limiting joint's time-optimal one from rest to rest, which does not reverse, so
+    0 <= s <= 1 and each position lies between the segment's two ends; ruckig keeps velocity
+    and acceleration within the limits it was given. So when every waypoint is within the
+    position limits, no sample can breach one (the premise of the straight legs' clearance
+    check too; the evidence in docs/ARCHITECTURE.md). Any other trajectory (blended, or timed
+    with other velocity or acceleration limits) and any waypoint out of limits: sampled.
 
     Args:
-        traj: a trajectory from `plan_segments(waypoints, limits)`, rest at every waypoint.
-        limits: the limits it was timed with.
+        traj: the trajectory; `plan_segments(waypoints, limits)`'s is checked at its waypoints.
+        limits: the limits to keep.
         dt_s: the sampling step of the check when a waypoint is out of limits [s].
         slack: how far beyond a bound still counts as within it.
 
     Returns:
-        None when every waypoint keeps its position limits, else `check_limits`' answer.
+        None for a rest-to-rest trajectory whose waypoints keep their position limits, else
+        `check_limits`' answer.
     """
+    timed = traj.at_rest_with
     wps = traj.waypoints
-    if bool(((wps >= limits.q_lower - slack) & (wps <= limits.q_upper + slack)).all()):
+    if (timed is not None and _same(timed.v_max, limits.v_max) and _same(timed.a_max, limits.a_max)
+            and bool(((wps >= limits.q_lower - slack) & (wps <= limits.q_upper + slack)).all())):
         return None
     return check_limits(traj, limits, dt_s, slack)
+
+
+def _same(a: np.ndarray, b: np.ndarray) -> bool:
+    """The same limits (most often the arm's own array: no comparison)."""
+    return a is b or np.array_equal(a, b)
 
 
 _QUANTITIES = ("position", "velocity", "acceleration")

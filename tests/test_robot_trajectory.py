@@ -7,7 +7,13 @@ from robot_fixtures import arm
 
 from robot.model import RexArm
 from robot.motion import limits_of
-from robot.trajectory import JointLimits, check_limits, check_limits_at_rest, plan_segments
+from robot.trajectory import (
+    JointLimits,
+    JointTrajectory,
+    check_limits,
+    check_limits_at_rest,
+    plan_segments,
+)
 
 __all__ = ["arm"]
 
@@ -130,3 +136,15 @@ def test_sampled_positions_are_the_states_positions_bit_for_bit(arm: RexArm) -> 
         traj = plan_segments(rng.uniform(arm.q_lower, arm.q_upper, size=(4, 7)), limits_of(arm))
         times = np.concatenate([np.linspace(0.0, traj.duration_s, 23), [-1.0, 1e9]])
         assert traj.sample_positions(times) == traj.sample_states(times)[0].tolist()
+
+
+def test_only_a_rest_to_rest_trajectory_with_its_own_limits_skips_sampling() -> None:
+    """Limits tighter than the timing's, or a trajectory not from plan_segments: sampled."""
+    loose = JointLimits(np.full(1, -9.0), np.full(1, 9.0), np.ones(1), np.ones(1), np.ones(1))
+    traj = plan_segments(np.array([[0.0], [5.0]]), loose)
+    tight = JointLimits(loose.q_lower, loose.q_upper, np.full(1, 0.5), np.ones(1), np.ones(1))
+    assert check_limits_at_rest(traj, tight) == check_limits(traj, tight) is not None
+    copied = JointTrajectory(traj.waypoints, traj.segments)  # same segments, no timing known
+    slow = JointLimits(loose.q_lower, loose.q_upper, loose.v_max, np.full(1, 0.1), np.ones(1))
+    assert check_limits_at_rest(copied, slow) == check_limits(copied, slow) is not None
+    assert check_limits_at_rest(traj, loose) is None
