@@ -40,9 +40,12 @@ class JointTrajectory:
     `plan_segments` makes them rest to rest; `robot.blend` passes some waypoints moving.
     """
 
-    def __init__(self, waypoints: np.ndarray, segments: Sequence[Trajectory]):
+    def __init__(self, waypoints: np.ndarray, segments: Sequence[Trajectory],
+                 at_rest_with: JointLimits | None = None):
         self.waypoints = np.asarray(waypoints, dtype=float)
         self._segments = list(segments)
+        # the limits `plan_segments` timed it with, rest to rest (None: anything else)
+        self.at_rest_with = at_rest_with
         durations = [s.duration for s in self._segments]
         self.times: np.ndarray = np.concatenate([[0.0], np.cumsum(durations)])
         self.duration_s: float = float(self.times[-1])
@@ -113,21 +116,41 @@ class JointTrajectory:
         if not self._segments:
             p = np.repeat(self.waypoints[None, :1], len(times), axis=0)
             return np.concatenate([p, np.zeros_like(p), np.zeros_like(p)], axis=1)
-        t = np.minimum(np.maximum(times, 0.0), self.duration_s)
-        seg = np.searchsorted(self.times, t, side="right") - 1
-        seg = np.minimum(np.maximum(seg, 0), len(self._segments) - 1)  # = np.clip, cheaper
-        tau = (t - self.times[seg]).tolist()
+        seg, tau = self._located(times)
         segments = self._segments
         if not tau:
             return np.array([], dtype=float)
         # One flat list of floats, reshaped: numpy converts it faster than nested lists.
         flat: list[float] = []
-        for i, x in zip(seg.tolist(), tau, strict=True):
+        for i, x in zip(seg, tau, strict=True):
             p, v, a = segments[i].at_time(x)
             flat += p
             flat += v
             flat += a
         return np.array(flat, dtype=float).reshape(len(tau), 3, -1)
+
+    def sample_positions(self, times_s: np.ndarray) -> list[list[float]]:
+        """`sample_states`' positions as lists of floats (the same floats), nothing else read.
+
+        Args:
+            times_s: the times [s], shape (N,) (clamped to [0, duration]).
+
+        Returns:
+            N lists of dof joint positions [rad, m].
+        """
+        times = np.asarray(times_s, dtype=float)
+        if not self._segments:
+            return [self.waypoints[0].tolist() for _ in range(len(times))]
+        seg, tau = self._located(times)
+        segments = self._segments
+        return [segments[i].at_time(x)[0] for i, x in zip(seg, tau, strict=True)]
+
+    def _located(self, times: np.ndarray) -> tuple[list[int], list[float]]:
+        """Each time's segment and the time into it, the times clamped to [0, duration]."""
+        t = np.minimum(np.maximum(times, 0.0), self.duration_s)
+        seg = np.searchsorted(self.times, t, side="right") - 1
+        seg = np.minimum(np.maximum(seg, 0), len(self._segments) - 1)  # = np.clip, cheaper
+        return seg.tolist(), (t - self.times[seg]).tolist()
 
     def time_at_fraction(self, segment: int, s: float) -> float:
         """Return the time [s] at which `segment` has covered fraction s of its straight path.
@@ -188,7 +211,7 @@ def plan_segments(waypoints: np.ndarray, limits: JointLimits) -> JointTrajectory
                 f"{wps[k].round(4).tolist()} -> {wps[k + 1].round(4).tolist()}"
             )
         segments.append(traj)
-    return JointTrajectory(wps, segments)
+    return JointTrajectory(wps, segments, limits)
 
 
 @dataclass(frozen=True)
@@ -233,6 +256,43 @@ def check_limits(
     value = float(states[k, quantity, j])
     bound = float(lo[quantity, j] if value < lo[quantity, j] else hi[quantity, j])
     return LimitViolation(j, _QUANTITIES[quantity], float(times[k]), value, bound)
+
+
+def check_limits_at_rest(
+    traj: JointTrajectory, limits: JointLimits, dt_s: float = 0.02, slack: float = 1e-6
+) -> LimitViolation | None:
+    """`check_limits` for a `plan_segments` trajectory timed with `limits`, from its waypoints.
+
+    Conservative by proof, not by sampling: a phase-synchronised rest-to-rest segment moves
+    every joint along the straight line between its waypoints with one normalised profile s(t),
+    the limiting joint's time-optimal one from rest to rest, which does not reverse, so
+    0 <= s <= 1 and each position lies between the segment's two ends; ruckig keeps velocity
+    and acceleration within the limits it was given. So when every waypoint is within the
+    position limits, no sample can breach one (the premise of the straight legs' clearance
+    check too; the evidence in docs/ARCHITECTURE.md). Any other trajectory (blended, or timed
+    with other velocity or acceleration limits) and any waypoint out of limits: sampled.
+
+    Args:
+        traj: the trajectory; `plan_segments(waypoints, limits)`'s is checked at its waypoints.
+        limits: the limits to keep.
+        dt_s: the sampling step of the check when a waypoint is out of limits [s].
+        slack: how far beyond a bound still counts as within it.
+
+    Returns:
+        None for a rest-to-rest trajectory whose waypoints keep their position limits, else
+        `check_limits`' answer.
+    """
+    timed = traj.at_rest_with
+    wps = traj.waypoints
+    if (timed is not None and _same(timed.v_max, limits.v_max) and _same(timed.a_max, limits.a_max)
+            and bool(((wps >= limits.q_lower - slack) & (wps <= limits.q_upper + slack)).all())):
+        return None
+    return check_limits(traj, limits, dt_s, slack)
+
+
+def _same(a: np.ndarray, b: np.ndarray) -> bool:
+    """The same limits (most often the arm's own array: no comparison)."""
+    return a is b or np.array_equal(a, b)
 
 
 _QUANTITIES = ("position", "velocity", "acceleration")
