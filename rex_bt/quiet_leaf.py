@@ -4,7 +4,9 @@ py_trees formats a debug message on every leaf's tick and stop (the stop's names
 enums), and only then asks its logger whether debug is on; that was about 6 % of a run's CPU.
 With py_trees' logging level at INFO or above (its default) these do exactly what py_trees'
 `Behaviour.tick` and `Behaviour.stop` do, in the same order, less the message; below INFO they
-are py_trees' own, messages included.
+are py_trees' own, messages included. `tick_quietly` and `stop_quietly` are the same without
+the generator and the level check, for a caller that checked the level once for a whole tick
+(`rex_bt.run.tree_tick`).
 """
 
 from __future__ import annotations
@@ -15,9 +17,11 @@ import py_trees
 from py_trees.common import Status
 
 _STATUSES = tuple(Status)  # py_trees tests `new_status not in list(common.Status)` each tick
+_RUNNING = Status.RUNNING
 
 
-def _debugging() -> bool:
+def debugging() -> bool:
+    """True when py_trees' logging is below INFO: its debug messages must then be written."""
     return bool(py_trees.logging.level < py_trees.logging.Level.INFO)
 
 
@@ -26,26 +30,37 @@ class QuietLeaf(py_trees.behaviour.Behaviour):
 
     def tick(self) -> Iterator[py_trees.behaviour.Behaviour]:
         """py_trees' `Behaviour.tick`: initialise unless running, update, stop when done."""
-        if _debugging():
+        if debugging():
             yield from super().tick()
             return
-        if self.status != Status.RUNNING:
+        self.tick_quietly()
+        yield self
+
+    def stop(self, new_status: Status) -> None:
+        """py_trees' `Behaviour.stop`: terminate, take the status, renew the tick iterator."""
+        if debugging():
+            super().stop(new_status)
+            return
+        self.stop_quietly(new_status)
+
+    def tick_quietly(self) -> None:
+        """The tick's work, with no message and no generator (debug logging is off)."""
+        if self.status is not _RUNNING:
             self.initialise()
         new_status = self.update()
         if new_status not in _STATUSES:
             self.logger.error(f"A behaviour returned an invalid status, setting to INVALID "
                               f"[{new_status}][{self.name}]")
             new_status = Status.INVALID
-        if new_status != Status.RUNNING:
-            self.stop(new_status)
+        if new_status is not _RUNNING:
+            if type(self).stop is QuietLeaf.stop:
+                self.stop_quietly(new_status)
+            else:  # a subclass's own stop
+                self.stop(new_status)
         self.status = new_status
-        yield self
 
-    def stop(self, new_status: Status) -> None:
-        """py_trees' `Behaviour.stop`: terminate, take the status, renew the tick iterator."""
-        if _debugging():
-            super().stop(new_status)
-            return
+    def stop_quietly(self, new_status: Status) -> None:
+        """The stop's work, with no message (debug logging is off)."""
         self.terminate(new_status)
         self.status = new_status
         self.iterator = self.tick()

@@ -3,18 +3,22 @@
 `tree_shape(root)` lists the nodes in pre-order (the order every snapshot uses) with their kind
 in BehaviorTree.CPP's vocabulary; `tree_snapshot(root)` is one letter per node (R running,
 S success, F failure, I idle/INVALID) and the feedback of the nodes that are not idle, so an idle
-node never carries a stale message. Only py_trees is imported: the runner emits these.
+node never carries a stale message. `TreeText` draws the tree with its statuses as
+`py_trees.display.unicode_tree` does, from a kept pre-order. Only py_trees is imported: the
+runner emits these.
 """
 
 from __future__ import annotations
 
 from collections.abc import Iterator
 from dataclasses import dataclass
+from operator import attrgetter
 
 from py_trees.behaviour import Behaviour
 from py_trees.common import Status
-from py_trees.composites import Composite, Selector, Sequence
+from py_trees.composites import Composite, Parallel, Selector, Sequence
 from py_trees.decorators import Decorator
+from py_trees.display import unicode_symbols
 
 STATUS_LETTER = {Status.RUNNING: "R", Status.SUCCESS: "S", Status.FAILURE: "F",
                  Status.INVALID: "I"}
@@ -94,3 +98,60 @@ def snapshot_of(nodes: tuple[Behaviour, ...]) -> tuple[str, dict[str, str]]:
     feedback = {str(i): str(node.feedback_message) for i, node in enumerate(nodes)
                 if node.status is not invalid and node.feedback_message}
     return "".join([letter[id(node.status)] for node in nodes]), feedback
+
+
+status_of = attrgetter("status")
+feedback_of = attrgetter("feedback_message")
+
+
+def _kind_symbol(node: Behaviour) -> str:
+    """The key of py_trees' display symbol for the node's class (`_generate_text_tree`'s)."""
+    if isinstance(node, Parallel):
+        return "parallel"
+    if isinstance(node, Decorator):
+        return "decorator"
+    if isinstance(node, Sequence):
+        return "sequence_with_memory" if node.memory else "sequence_without_memory"
+    if isinstance(node, Selector):
+        return "selector_with_memory" if node.memory else "selector_without_memory"
+    return "behaviour"
+
+
+class TreeText:
+    """`py_trees.display.unicode_tree(root, show_status=True)`, drawn from a kept pre-order.
+
+    py_trees walks the tree through nested generators and compares each node's UUID with the
+    tip's; this keeps the nodes and their depths (a run's tree keeps its shape) and compares
+    identities, so that drawing at every change of the running leaf stays cheap. Names,
+    classes' symbols, statuses and feedback are read when drawn, as py_trees reads them.
+    """
+
+    def __init__(self, root: Behaviour) -> None:
+        depth: dict[int, int] = {}
+        nodes: list[Behaviour] = []
+        indents: list[int] = []
+        for node, parent in preorder(root):
+            depth[id(node)] = 0 if parent is None else depth[id(parent)] + 1
+            nodes.append(node)
+            indents.append(depth[id(node)])
+        self.root = root
+        self.nodes = tuple(nodes)
+        self.indents = tuple(indents)
+
+    def draw(self) -> str:
+        """The tree's text now: one line per node, the running tip in bold."""
+        symbols = unicode_symbols
+        bold, reset, space = symbols["bold"], symbols["bold_reset"], symbols["space"]
+        tip = self.root.tip()
+        lines: list[str] = []
+        for node, indent in zip(self.nodes, self.indents, strict=True):
+            kind = symbols[_kind_symbol(node)]
+            name = node.name.replace("\n", " ")
+            message = "" if not node.feedback_message else " -- " + node.feedback_message
+            status = symbols[node.status]
+            if node is tip:
+                lines.append(f"{space * 4 * indent}{bold}{kind}{reset} {bold}{name} [{reset}"
+                             f"{bold}{status}{reset}{bold}]{message}{reset}\n")
+            else:
+                lines.append(f"{space * 4 * indent}{kind} {name} [{status}]{message}\n")
+        return "".join(lines)

@@ -26,7 +26,15 @@ from rex_bt.record.event_kinds import (
 )
 from rex_bt.record.events import EventBus, Listener
 from rex_bt.record.results import RunResult
-from rex_bt.record.tree_data import preorder_nodes, snapshot_of, tree_shape
+from rex_bt.record.tree_data import (
+    TreeText,
+    feedback_of,
+    preorder_nodes,
+    snapshot_of,
+    status_of,
+    tree_shape,
+)
+from rex_bt.run import tree_tick
 from rex_bt.run.build import build_context, watch_beliefs
 from rex_bt.run.config import RunConfig
 from rex_bt.run.halting import guard_halted, halt_reason, handle_halt, safe_state
@@ -154,8 +162,10 @@ class _TreeWatch:
                  trace: Callable[[str], None] | None) -> None:
         self.root, self.bus, self.trace = root, bus, trace
         self.nodes = preorder_nodes(root)
+        self.text = TreeText(root)
         self.last_tip = ""
         self.last_snapshot: tuple[str, dict[str, str]] | None = None
+        self.last_seen: tuple[tuple[object, ...], tuple[object, ...]] | None = None
         bus.publish(TreeShapeEvent(tuple(node.as_json() for node in tree_shape(root))))
 
     def after_tick(self, ctx: RunContext) -> None:
@@ -165,13 +175,18 @@ class _TreeWatch:
         tip_name = tip.name if tip is not None else ""
         bus.publish(TickEvent(root.status.name, tip_name, ctx.tally.clips, ctx.link.passed,
                               ctx.tally.extensions))
-        snapshot = snapshot_of(self.nodes)
-        if snapshot != self.last_snapshot:  # the viewers replay the tree from these
-            self.last_snapshot = snapshot
-            bus.publish(TreeStatusEvent.of(*snapshot))
+        # the snapshot is a function of the nodes' statuses and messages: while neither
+        # changed (most ticks), it did not either
+        seen = (tuple(map(status_of, self.nodes)), tuple(map(feedback_of, self.nodes)))
+        if seen != self.last_seen:
+            self.last_seen = seen
+            snapshot = snapshot_of(self.nodes)
+            if snapshot != self.last_snapshot:  # the viewers replay the tree from these
+                self.last_snapshot = snapshot
+                bus.publish(TreeStatusEvent.of(*snapshot))
         if tip_name != self.last_tip:
             self.last_tip = tip_name
-            text = py_trees.display.unicode_tree(root, show_status=True)
+            text = self.text.draw()
             bus.publish(TreeEvent(tip_name, text))
             if self.trace is not None:
                 self.trace(text)
@@ -224,14 +239,19 @@ def _ticker(tree: py_trees.trees.BehaviourTree) -> Callable[[], None]:
     """One tick of the tree: `tree.tick` without the walk it makes for absent visitors.
 
     With no visitors or handlers, the walk of every node after the tick does nothing; its
-    generators were 8 % of a paper run (measured).
+    generators were 8 % of a paper run (measured). The tick itself is then plain calls
+    (`tree_tick.tick`), unless py_trees' debug logging is on.
     """
     if tree.visitors or tree.pre_tick_handlers or tree.post_tick_handlers:
         return tree.tick
+    root = tree.root
 
     def tick() -> None:
-        for _ in tree.root.tick():
-            pass
+        if tree_tick.debugging():
+            for _ in root.tick():
+                pass
+        else:
+            tree_tick.tick(root)
         tree.count += 1
 
     return tick
