@@ -89,3 +89,57 @@ def test_read_only_views() -> None:
     soil = grid()
     with pytest.raises(ValueError):
         soil.removed_by[0, 0, 0] = 1
+
+
+def _reference_bordering(soil: SoilGrid, box: Cuboid) -> dict[int, tuple[list[int], list[int]]]:
+    """Object cells within one cell of `box` with a removed face neighbour, over the whole grid."""
+    removed = soil.removed_mask
+    near = np.zeros_like(removed)
+    near[1:] |= removed[:-1]
+    near[:-1] |= removed[1:]
+    near[:, 1:] |= removed[:, :-1]
+    near[:, :-1] |= removed[:, 1:]
+    near[:, :, 1:] |= removed[:, :, :-1]
+    near[:, :, :-1] |= removed[:, :, 1:]
+    inner = soil.index_box(box, grow_cells=1)
+    out: dict[int, tuple[list[int], list[int]]] = {}
+    if inner is None:
+        return out
+    mask = np.zeros_like(removed)
+    mask[inner] = True
+    border = np.where(near & mask, soil.object_id, 0)
+    for object_id in np.unique(border):
+        if object_id:
+            idx = np.argwhere(border == object_id)
+            out[int(object_id)] = (idx.min(axis=0).tolist(), idx.max(axis=0).tolist())
+    return out
+
+
+def test_cell_ranges_serve_every_query_of_a_pass() -> None:
+    """Over random boxes, the queries on `index_ranges` equal the box queries and a reference.
+
+    A pass computes its cells once (`index_ranges`) for the objects, the removal and the
+    exposure; the bordering cells equal a whole-grid reference, at the site's edges too.
+    """
+    rng = np.random.default_rng(7)
+    by_box, by_cells = grid(), grid()
+    bordering = 0
+    size = 5 * FT
+    for _ in range(120):
+        lo = rng.uniform(-0.1 * size, size, 3) - np.array([0.0, 0.0, size])
+        hi = lo + rng.uniform(0.0, 0.5 * size, 3)
+        box = Cuboid((lo[0], lo[1], lo[2]), (hi[0], hi[1], hi[2]))
+        cells = by_cells.index_ranges(box)
+        assert (cells is None) == (by_box.index_box(box) is None)
+        assert by_cells.objects_in_cells(cells).tolist() == by_box.object_cells_in(box).tolist()
+        tool = ("primary", "secondary")[int(rng.integers(2))]
+        assert by_cells.remove_cells(cells, tool) == by_box.remove(box, tool)
+        ours = {k: (lo_.tolist(), hi_.tolist())
+                for k, (lo_, hi_) in by_cells.bordering_cells(cells).items()}
+        assert ours == {k: (lo_.tolist(), hi_.tolist())
+                        for k, (lo_, hi_) in by_box.bordering_object_cells(box).items()}
+        assert ours == _reference_bordering(by_cells, box)
+        bordering += bool(ours)
+    assert bordering > 10  # the objects were laid bare often enough to test it
+    assert np.array_equal(by_box.removed_by, by_cells.removed_by)
+    assert by_cells.excavated_m3 > 0

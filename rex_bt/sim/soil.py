@@ -21,6 +21,7 @@ from robot.tools.registry import REMOVED_BY_CODE
 
 TOOL_CODES: dict[str, int] = dict(REMOVED_BY_CODE)  # excavator -> its code (the registry's)
 IndexBox = tuple[slice, slice, slice]
+CellRanges = tuple[tuple[int, int], tuple[int, int], tuple[int, int]]  # [start, stop) per axis
 
 
 class SoilGrid:
@@ -54,14 +55,30 @@ class SoilGrid:
 
     def index_box(self, box: Cuboid, grow_cells: int = 0) -> IndexBox | None:
         """Return the cells of `box` grown by `grow_cells` per side, as slices; None if empty."""
-        slices = []
+        ranges = self.index_ranges(box)
+        return None if ranges is None else self.grown(ranges, grow_cells)
+
+    def index_ranges(self, box: Cuboid) -> CellRanges | None:
+        """The cells [start, stop) of `box` on each axis; None if it holds no cell centre.
+
+        A pass reads its box's cells three times (objects, removal, exposure): it computes
+        these once (`execute_pass`).
+        """
+        ranges = []
         for axis in range(3):
             start, stop = self._axis_range(axis, box.lo[axis], box.hi[axis])
             if stop <= start:
                 return None
-            n = self.shape[axis]
-            slices.append(slice(max(start - grow_cells, 0), min(stop + grow_cells, n)))
-        return slices[0], slices[1], slices[2]
+            ranges.append((start, stop))
+        return ranges[0], ranges[1], ranges[2]
+
+    def grown(self, ranges: CellRanges, grow_cells: int = 0) -> IndexBox:
+        """The slices of cell ranges grown by `grow_cells` per side, within the grid."""
+        (x0, x1), (y0, y1), (z0, z1) = ranges
+        nx, ny, nz = self.shape
+        g = grow_cells
+        return (slice(max(x0 - g, 0), min(x1 + g, nx)), slice(max(y0 - g, 0), min(y1 + g, ny)),
+                slice(max(z0 - g, 0), min(z1 + g, nz)))
 
     def cells_to_box(self, lo_idx: npt.ArrayLike, hi_idx: npt.ArrayLike) -> Cuboid:
         """Return the cuboid covered by cells `lo_idx` .. `hi_idx` inclusive [m]."""
@@ -77,12 +94,18 @@ class SoilGrid:
 
     def remove(self, box: Cuboid, tool: str) -> float:
         """Remove the soil whose cell centres lie in `box` with `tool`; the volume removed [m^3]."""
+        if tool not in TOOL_CODES:
+            raise SimulationError(f"tool must be one of {sorted(TOOL_CODES)}, got {tool!r}")
+        return self.remove_cells(self.index_ranges(box), tool)
+
+    def remove_cells(self, ranges: CellRanges | None, tool: str) -> float:
+        """`remove` of the cells `index_ranges` gave (None: no cell) [m^3]."""
         code = TOOL_CODES.get(tool)
         if code is None:
             raise SimulationError(f"tool must be one of {sorted(TOOL_CODES)}, got {tool!r}")
-        sl = self.index_box(box)
-        if sl is None:
+        if ranges is None:
             return 0.0
+        sl = self.grown(ranges)
         sub = self._removed_by[sl]  # a view: writing it writes the grid
         soil = (sub == 0) & (self._object_id[sl] == 0)
         count = int(np.count_nonzero(soil))
@@ -101,10 +124,13 @@ class SoilGrid:
 
     def object_cells_in(self, box: Cuboid) -> npt.NDArray[np.int16]:
         """Return the object ids present in `box`'s cells (sorted, without 0)."""
-        sl = self.index_box(box)
-        if sl is None:
+        return self.objects_in_cells(self.index_ranges(box))
+
+    def objects_in_cells(self, ranges: CellRanges | None) -> npt.NDArray[np.int16]:
+        """`object_cells_in` of the cells `index_ranges` gave (None: no cell)."""
+        if ranges is None:
             return np.zeros(0, dtype=np.int16)
-        cells = self._object_id[sl]
+        cells = self._object_id[self.grown(ranges)]
         if not cells.any():  # most passes miss every object: no sort of the whole box
             return np.zeros(0, dtype=np.int16)
         ids = np.unique(cells)
@@ -126,12 +152,18 @@ class SoilGrid:
 
         Only a neighbourhood of `box` is looked at, so a pass costs what its size costs.
         """
-        outer = self.index_box(box, grow_cells=2)
-        if outer is None:
+        return self.bordering_cells(self.index_ranges(box))
+
+    def bordering_cells(self, ranges: CellRanges | None,
+                        ) -> dict[int, tuple[np.ndarray, np.ndarray]]:
+        """`bordering_object_cells` of the cells `index_ranges` gave (None: no cell)."""
+        if ranges is None:
             return {}
+        inner = self.grown(ranges, 1)
+        if not self._object_id[inner].any():  # no object cell within one cell: none borders
+            return {}
+        outer = self.grown(ranges, 2)
         obj = self._object_id[outer]
-        if not obj.any():
-            return {}
         removed = self._removed_by[outer] > 0
         near = np.zeros_like(removed)
         # A cell borders removed soil when any of its six face neighbours is removed.
@@ -143,8 +175,6 @@ class SoilGrid:
         near[:, :, :-1] |= removed[:, :, 1:]
         border = np.where(near, obj, 0)
         # Keep only cells within one cell of the box: the outer ring saw half its neighbours.
-        inner = self.index_box(box, grow_cells=1)
-        assert inner is not None
         mask = np.zeros_like(removed)
         mask[
             tuple(

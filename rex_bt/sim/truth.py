@@ -28,5 +28,18 @@ class TrueObjects:
         return {o.name: box.distance_to(o.bounds) for o in self.objects}
 
     def min_distance(self, box: Cuboid) -> float:
-        """Closest gap from `box` to any object [m]; inf when there are none."""
-        return min((box.distance_to(o.bounds) for o in self.objects), default=float("inf"))
+        """Closest gap from `box` to any object [m]; inf when there are none.
+
+        `Cuboid.distance_to` from `box` to each, with its arithmetic written out (it runs for
+        every pass): the same gaps, squares and sum in the same order, so the same bits.
+        """
+        (lx, ly, lz), (hx, hy, hz) = box.lo, box.hi
+        best: float | None = None
+        for obj in self.objects:
+            (ox, oy, oz), (px, py, pz) = obj.bounds.lo, obj.bounds.hi
+            gx, gy, gz = (max(ox - hx, lx - px, 0.0), max(oy - hy, ly - py, 0.0),
+                          max(oz - hz, lz - pz, 0.0))
+            gap = float((gx * gx + gy * gy + gz * gz) ** 0.5)
+            if best is None or gap < best:
+                best = gap
+        return float("inf") if best is None else best

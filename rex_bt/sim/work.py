@@ -36,7 +36,8 @@ def execute_pass(soil: SoilGrid, truth: TrueObjects, tool: ToolName, swept: Cubo
         return PassResult(0.0, (), (), clearance, {})
     contacts: list[Contact] = []
     names: list[str] = []
-    for object_id in soil.object_cells_in(clipped):
+    cells = soil.index_ranges(clipped)  # once, for the objects, the removal and the exposure
+    for object_id in soil.objects_in_cells(cells):
         obj = truth.by_id(int(object_id))
         # Where the tool met the object: the true overlap, else the sampled cells that met.
         region = clipped.intersection(obj.bounds) or soil.object_cell_bounds(
@@ -45,8 +46,8 @@ def execute_pass(soil: SoilGrid, truth: TrueObjects, tool: ToolName, swept: Cubo
         assert region is not None
         contacts.append(Contact(region=region, tool=tool, destructive=tool in DESTRUCTIVE_TOOLS))
         names.append(obj.name)
-    removed = soil.remove(clipped, tool)
-    exposed = soil.bordering_object_cells(clipped)
+    removed = soil.remove_cells(cells, tool)
+    exposed = soil.bordering_cells(cells)
     return PassResult(removed, tuple(contacts), tuple(names), clearance, exposed)
 
 
