@@ -104,26 +104,27 @@ status_of = attrgetter("status")
 feedback_of = attrgetter("feedback_message")
 
 
-def _kind_symbol(node: Behaviour) -> str:
-    """The key of py_trees' display symbol for the node's class (`_generate_text_tree`'s)."""
+def _kind_of(node: Behaviour) -> str:
+    """The class's part of its py_trees display symbol (`_generate_text_tree`'s order of tests)."""
     if isinstance(node, Parallel):
         return "parallel"
     if isinstance(node, Decorator):
         return "decorator"
     if isinstance(node, Sequence):
-        return "sequence_with_memory" if node.memory else "sequence_without_memory"
+        return "sequence"
     if isinstance(node, Selector):
-        return "selector_with_memory" if node.memory else "selector_without_memory"
+        return "selector"
     return "behaviour"
 
 
 class TreeText:
     """`py_trees.display.unicode_tree(root, show_status=True)`, drawn from a kept pre-order.
 
-    py_trees walks the tree through nested generators and compares each node's UUID with the
-    tip's; this keeps the nodes and their depths (a run's tree keeps its shape) and compares
-    identities, so that drawing at every change of the running leaf stays cheap. Names,
-    classes' symbols, statuses and feedback are read when drawn, as py_trees reads them.
+    py_trees walks the tree through nested generators, tests each node's class against four
+    abstract classes and compares its UUID with the tip's; this keeps the nodes, their depths
+    and their classes' kinds (a run's tree keeps its shape) and compares identities, so that
+    drawing at every change of the running leaf stays cheap. Names, memory, statuses and
+    feedback are read when drawn, as py_trees reads them.
     """
 
     def __init__(self, root: Behaviour) -> None:
@@ -137,21 +138,26 @@ class TreeText:
         self.root = root
         self.nodes = tuple(nodes)
         self.indents = tuple(indents)
+        self.kinds = tuple(_kind_of(node) for node in nodes)
 
     def draw(self) -> str:
         """The tree's text now: one line per node, the running tip in bold."""
         symbols = unicode_symbols
         bold, reset, space = symbols["bold"], symbols["bold_reset"], symbols["space"]
+        status_symbol = {id(status): symbols[status] for status in Status}  # no Enum hashing
         tip = self.root.tip()
         lines: list[str] = []
-        for node, indent in zip(self.nodes, self.indents, strict=True):
-            kind = symbols[_kind_symbol(node)]
+        for node, indent, kind in zip(self.nodes, self.indents, self.kinds, strict=True):
+            if kind == "sequence" or kind == "selector":
+                memory = getattr(node, "memory", False)
+                kind = f"{kind}_with_memory" if memory else f"{kind}_without_memory"
+            mark = symbols[kind]
             name = node.name.replace("\n", " ")
             message = "" if not node.feedback_message else " -- " + node.feedback_message
-            status = symbols[node.status]
+            status = status_symbol[id(node.status)]
             if node is tip:
-                lines.append(f"{space * 4 * indent}{bold}{kind}{reset} {bold}{name} [{reset}"
+                lines.append(f"{space * 4 * indent}{bold}{mark}{reset} {bold}{name} [{reset}"
                              f"{bold}{status}{reset}{bold}]{message}{reset}\n")
             else:
-                lines.append(f"{space * 4 * indent}{kind} {name} [{status}]{message}\n")
+                lines.append(f"{space * 4 * indent}{mark} {name} [{status}]{message}\n")
         return "".join(lines)
