@@ -32,7 +32,11 @@ _Stop = Callable[[Any, Status], None]
 
 
 def tick(node: Behaviour) -> None:
-    """Tick `node` and its subtree once, as `for _ in node.tick(): pass` would."""
+    """Tick `node` and its subtree once, as `for _ in node.tick(): pass` would.
+
+    Args:
+        node: the root of the subtree (debug logging off: the caller checks `debugging()`).
+    """
     kind = type(node)
     walk = _TICKS.get(kind)
     if walk is None:
@@ -41,7 +45,12 @@ def tick(node: Behaviour) -> None:
 
 
 def stop(node: Behaviour, new_status: Status) -> None:
-    """`node.stop(new_status)`, as plain calls for the nodes `tick` knows."""
+    """`node.stop(new_status)`, as plain calls for the nodes `tick` knows.
+
+    Args:
+        node: the node to stop, with its running descendants.
+        new_status: the status it stops with (INVALID: a halt from above).
+    """
     kind = type(node)
     walk = _STOPS.get(kind)
     if walk is None:
