@@ -244,14 +244,13 @@ def _ticker(tree: py_trees.trees.BehaviourTree) -> Callable[[], None]:
     """
     if tree.visitors or tree.pre_tick_handlers or tree.post_tick_handlers:
         return tree.tick
-    root = tree.root
 
     def tick() -> None:
         if tree_tick.debugging():
-            for _ in root.tick():
+            for _ in tree.root.tick():
                 pass
         else:
-            tree_tick.tick(root)
+            tree_tick.tick(tree.root)
         tree.count += 1
 
     return tick
