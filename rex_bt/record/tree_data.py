@@ -3,18 +3,22 @@
 `tree_shape(root)` lists the nodes in pre-order (the order every snapshot uses) with their kind
 in BehaviorTree.CPP's vocabulary; `tree_snapshot(root)` is one letter per node (R running,
 S success, F failure, I idle/INVALID) and the feedback of the nodes that are not idle, so an idle
-node never carries a stale message. Only py_trees is imported: the runner emits these.
+node never carries a stale message. `TreeText` draws the tree with its statuses as
+`py_trees.display.unicode_tree` does, from a kept pre-order. Only py_trees is imported: the
+runner emits these.
 """
 
 from __future__ import annotations
 
 from collections.abc import Iterator
 from dataclasses import dataclass
+from operator import attrgetter
 
 from py_trees.behaviour import Behaviour
 from py_trees.common import Status
-from py_trees.composites import Composite, Selector, Sequence
+from py_trees.composites import Composite, Parallel, Selector, Sequence
 from py_trees.decorators import Decorator
+from py_trees.display import unicode_symbols
 
 STATUS_LETTER = {Status.RUNNING: "R", Status.SUCCESS: "S", Status.FAILURE: "F",
                  Status.INVALID: "I"}
@@ -94,3 +98,66 @@ def snapshot_of(nodes: tuple[Behaviour, ...]) -> tuple[str, dict[str, str]]:
     feedback = {str(i): str(node.feedback_message) for i, node in enumerate(nodes)
                 if node.status is not invalid and node.feedback_message}
     return "".join([letter[id(node.status)] for node in nodes]), feedback
+
+
+status_of = attrgetter("status")
+feedback_of = attrgetter("feedback_message")
+
+
+def _kind_of(node: Behaviour) -> str:
+    """The class's part of its py_trees display symbol (`_generate_text_tree`'s order of tests)."""
+    if isinstance(node, Parallel):
+        return "parallel"
+    if isinstance(node, Decorator):
+        return "decorator"
+    if isinstance(node, Sequence):
+        return "sequence"
+    if isinstance(node, Selector):
+        return "selector"
+    return "behaviour"
+
+
+class TreeText:
+    """`py_trees.display.unicode_tree(root, show_status=True)`, drawn from a kept pre-order.
+
+    py_trees walks the tree through nested generators, tests each node's class against four
+    abstract classes and compares its UUID with the tip's; this keeps the nodes, their depths
+    and their classes' kinds (a run's tree keeps its shape) and compares identities, so that
+    drawing at every change of the running leaf stays cheap. Names, memory, statuses and
+    feedback are read when drawn, as py_trees reads them.
+    """
+
+    def __init__(self, root: Behaviour) -> None:
+        depth: dict[int, int] = {}
+        nodes: list[Behaviour] = []
+        indents: list[int] = []
+        for node, parent in preorder(root):
+            depth[id(node)] = 0 if parent is None else depth[id(parent)] + 1
+            nodes.append(node)
+            indents.append(depth[id(node)])
+        self.root = root
+        self.nodes = tuple(nodes)
+        self.indents = tuple(indents)
+        self.kinds = tuple(_kind_of(node) for node in nodes)
+
+    def draw(self) -> str:
+        """The tree's text now: one line per node, the running tip in bold."""
+        symbols = unicode_symbols
+        bold, reset, space = symbols["bold"], symbols["bold_reset"], symbols["space"]
+        status_symbol = {id(status): symbols[status] for status in Status}  # no Enum hashing
+        tip = self.root.tip()
+        lines: list[str] = []
+        for node, indent, kind in zip(self.nodes, self.indents, self.kinds, strict=True):
+            if kind == "sequence" or kind == "selector":
+                memory = getattr(node, "memory", False)
+                kind = f"{kind}_with_memory" if memory else f"{kind}_without_memory"
+            mark = symbols[kind]
+            name = node.name.replace("\n", " ")
+            message = "" if not node.feedback_message else " -- " + node.feedback_message
+            status = status_symbol[id(node.status)]
+            if node is tip:
+                lines.append(f"{space * 4 * indent}{bold}{mark}{reset} {bold}{name} [{reset}"
+                             f"{bold}{status}{reset}{bold}]{message}{reset}\n")
+            else:
+                lines.append(f"{space * 4 * indent}{mark} {name} [{status}]{message}\n")
+        return "".join(lines)
