@@ -16,7 +16,8 @@ from typing import Literal
 
 import numpy as np
 
-from rex_bt.interface import HEADING_AXIS, Heading, TimedMotion, ToolName, WorkPass
+from rex_bt.interface import Heading, TimedMotion, ToolName, WorkPass
+from rex_bt.pass_geometry import slices, touching, traverse_s
 from rex_bt.trajectory import sample, then
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world.scenario_types import SiteSpec
@@ -85,21 +86,6 @@ class Unworkable:
     def grazes(self) -> tuple[Graze, ...]:
         """A link broke the soil rule: the soil in its way, one box per side (issue 24)."""
         return self.find_grazes() if self.find_grazes is not None else ()
-
-
-def traverse_s(trajectory: JointTrajectory, n_targets: int) -> float:
-    """How long a pass's motion runs from its first target to its end [s], at most.
-
-    Each target adds at least one waypoint after the ones before it (a detour adds more), so
-    the first target is reached no later than the waypoint `n_targets` from the end.
-    """
-    first = len(trajectory.waypoints) - n_targets
-    return float(trajectory.duration_s - trajectory.times[max(first, 0)])
-
-
-def _touching(a: Box, b: Box, eps_m: float = 1e-6) -> bool:
-    """Whether two boxes overlap or meet (share a face, an edge or a corner)."""
-    return all(a.lo[i] <= b.hi[i] + eps_m and b.lo[i] <= a.hi[i] + eps_m for i in range(3))
 
 
 def to_box(c: Cuboid, name: str = "", tolerance_m: float = 0.0) -> Box:
@@ -207,7 +193,7 @@ class Machine:
         lance = tool in NON_DESTRUCTIVE_EXCAVATORS  # a non-destructive lance may plunge instead
         if isinstance(result, Unworkable) and lance and heading != "down":
             self._no_fit.add(pocket)  # the same pocket will not fit the lance next time either
-            plunged = [p for piece in _slices(volume, heading, element_m[2])
+            plunged = [p for piece in slices(volume, heading, element_m[2])
                        for p in self._down_passes(tool, piece, element_m)]
             result = self._time_passes(tool, plunged, boxes, free, "down", solid)
         return result
@@ -345,7 +331,7 @@ class Machine:
         # its way from the pass before when that one ends beside it and the way is one straight
         # leg (the nozzle steps into the next strip's soil; a detour lifts it out).
         n = len(plan.targets)
-        stepping = (before is not None and _touching(before, plan.swept)
+        stepping = (before is not None and touching(before, plan.swept)
                     and len(trajectory.waypoints) == n + 1)
         moving_s = trajectory.duration_s if stepping else traverse_s(trajectory, n)
         return trajectory.duration_s + cut_s - min(cut_s, moving_s)
@@ -405,14 +391,3 @@ class Machine:
         traj = plan_segments(np.vstack(waypoints), limits_of(self.arm))
         self.q = np.array(self.arm.q_stow, dtype=float)  # the stow is always run at once
         return timed_motion(tool, traj)
-
-
-def _slices(volume: Cuboid, heading: Heading, depth_m: float) -> list[Cuboid]:
-    """`volume` cut across `heading` into slices `depth_m` thick, in the order the face advances."""
-    axis = HEADING_AXIS[heading]  # a horizontal heading: a plunge slices across x or y
-    lo, hi = volume.lo[axis], volume.hi[axis]
-    n = max(1, int(np.ceil((hi - lo) / depth_m - 1e-9)))
-    edges = np.linspace(lo, hi, n + 1)
-    cuts = [volume.with_face(axis, 0, float(edges[k])).with_face(axis, 1, float(edges[k + 1]))
-            for k in range(n)]
-    return cuts if heading.startswith("+") else cuts[::-1]

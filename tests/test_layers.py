@@ -49,7 +49,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
      "rex_bt.quiet_leaf"),
     ("rex_bt.record",),  # the run's record: events, kinds, tally, results, the log, ticks
     ("rex_bt.sim", "rex_bt.grounds"),  # the grounds: the simulator, a replay of a recording
-    ("rex_bt.machine",),
+    ("rex_bt.machine", "rex_bt.pass_geometry"),  # the machine and its passes' geometry
     ("rex_bt.world_model",),
     ("rex_bt.strategies",),
     ("rex_bt.knowledge",),
