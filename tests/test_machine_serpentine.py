@@ -155,3 +155,38 @@ def test_the_sure_cores_lie_inside_the_true_target(world: str,
         assert inside is not None and any(
             all(t.lo[i] <= inside.lo[i] + 1e-9 and inside.hi[i] <= t.hi[i] + 1e-9
                 for i in range(3)) for t in truth)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("world", ["vacuum_keyhole", "parallel_plastic_wet_clay", "rex_field"])
+def test_no_lance_pass_is_shorter_than_its_true_soil_takes(world: str,
+                                                          monkeypatch: pytest.MonkeyPatch) -> None:
+    """Every knife pass lasts at least its true soil at the knife's rate (cells' overhang aside).
+
+    The ground takes a pass's time from the plan; with cutting while moving and the sure core
+    left out, this is what keeps the plan honest: no soil is removed in less time than it takes.
+    """
+    from rex_bt.sim.site import SimulatedSite
+    from rex_bt.world.scenario import load_scenario
+
+    scenario = load_scenario(REPO / "worlds" / f"{world}.yaml")
+    rate = scenario.tools.secondary.rate_m3_s
+    short: list[tuple[float, float]] = []
+    real = SimulatedSite._complete_pass
+
+    def spy(site: SimulatedSite, job: object, at_s: float) -> bool:
+        work = job.command.passes[job.done]  # type: ignore[attr-defined]
+        before = job.removed_m3  # type: ignore[attr-defined]
+        struck = real(site, job, at_s)  # type: ignore[arg-type]
+        if job.command.tool == "secondary":  # type: ignore[attr-defined]
+            half = 0.5 * site.soil.resolution_m  # a removed cell's centre lies inside the box
+            overhang = work.swept.inflated(half).volume - work.swept.volume
+            need_s = (job.removed_m3 - before - overhang) / rate  # type: ignore[attr-defined]
+            if need_s > work.duration_s + 1e-9:
+                short.append((need_s, work.duration_s))
+        return struck
+
+    monkeypatch.setattr(SimulatedSite, "_complete_pass", spy)
+    result = run_world(REPO / "worlds" / f"{world}.yaml", RunConfig(rules="keyhole"))
+    assert result.outcome == "exposed" and result.stats.target_exposed_pct >= 95.0
+    assert short == []
