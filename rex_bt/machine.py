@@ -290,15 +290,12 @@ class Machine:
         at every waypoint as blending through them when its cut outlasts even the stopping
         motion: then the blend is not planned (it was most of a keyhole plan's cost).
         """
-        args = (self.arm, tool, q, plan.targets, boxes, [*free, plan.swept], self.site_box)
-        if self.blend_waypoints and self.cut_while_moving and before is not None and (
-                tool in NON_DESTRUCTIVE_EXCAVATORS):
-            stopping = plan_motion(*args, blend=False)
-            if isinstance(stopping, MotionPlan):
-                duration = self._pass_s(tool, plan, stopping.trajectory, before, solid)
-                if duration <= self._cut_s(tool, plan, solid) + 1e-9:
-                    return stopping, duration
-        result = plan_motion(*args, blend=self.blend_waypoints)
+        stepping = (self.blend_waypoints and self.cut_while_moving and before is not None
+                    and tool in NON_DESTRUCTIVE_EXCAVATORS and touching(before, plan.swept))
+        result = plan_motion(
+            self.arm, tool, q, plan.targets, boxes, [*free, plan.swept], self.site_box,
+            blend=self.blend_waypoints,
+            stop_within_s=self._cut_s(tool, plan, solid) + 1e-9 if stepping else None)
         if isinstance(result, MotionFailure):
             return result
         return result, self._pass_s(tool, plan, result.trajectory, before, solid)

@@ -101,6 +101,7 @@ def plan_motion(
     limit_dt_s: float = 0.1,
     blend: bool = False,
     soil_slack_m: float = SOIL_SLACK_M,
+    stop_within_s: float | None = None,
 ) -> MotionPlan | MotionFailure:
     """Plan q_start -> targets[0] -> ... as one trajectory, or say which rule prevents it.
 
@@ -125,6 +126,9 @@ def plan_motion(
         blend: pass waypoints moving where it is safe (`motion.blend_waypoints`), else stop.
         soil_slack_m: how deep an arm link may graze the soil [m] (deeper: to ask where the
             links would pass if the hole were wider, `robot.graze`).
+        stop_within_s: with `blend`, a path of one straight leg per target (no detour) whose
+            stopping timing lasts at most this long [s] is returned stopping, not blended (a
+            caller whose pass lasts at least this long either way gains nothing from a blend).
 
     Returns:
         A `MotionPlan` (the checked, timed trajectory, its duration [s], q at the end, the
@@ -141,6 +145,10 @@ def plan_motion(
     legs = _checked_legs(arm, tool, checker, q_start, targets, step_m, allow_detour)
     if isinstance(legs, MotionFailure):
         return legs
+    if blend and stop_within_s is not None and len(legs.waypoints) == len(targets) + 1:
+        stopping = _timed(arm, tool, checker, legs, step_m, limit_dt_s, False)
+        if isinstance(stopping, MotionPlan) and stopping.duration_s <= stop_within_s:
+            return stopping
     return _timed(arm, tool, checker, legs, step_m, limit_dt_s, blend)
 
 

@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from rex_bt.knowledge.rulebook import load_rulebook, shipped_names
-from rex_bt.machine import Machine, Prepared
+from rex_bt.machine import Machine, Prepared, to_box
 from rex_bt.run.config import RunConfig
 from rex_bt.run.runner import run_world
 from rex_bt.world.geometry import Cuboid
@@ -93,20 +93,47 @@ def test_a_cut_that_outlasts_the_stopping_motion_plans_no_blend(
         monkeypatch: pytest.MonkeyPatch) -> None:
     """Knife passes stepping in and cut-bound are planned stopping only, as long as their cut."""
     import rex_bt.machine as machine_module
+    import robot.motion as motion_module
 
-    asked: list[bool] = []
-    real = machine_module.plan_motion
+    blends: list[int] = []
+    real = motion_module._blend
 
-    def spy(*args: object, blend: bool = False, **kwargs: object) -> object:
-        asked.append(blend)
-        return real(*args, blend=blend, **kwargs)  # type: ignore[arg-type]
+    def spy(*args: object, **kwargs: object) -> object:
+        blends.append(1)
+        return real(*args, **kwargs)  # type: ignore[arg-type]
 
-    monkeypatch.setattr(machine_module, "plan_motion", spy)
+    monkeypatch.setattr(motion_module, "_blend", spy)
+    assert machine_module.plan_motion is motion_module.plan_motion
     prepared = _knife_pass(True)
     rate = paper().spec.tools.secondary.rate_m3_s
     later = prepared.passes[1:]
-    assert later and asked.count(True) == 1  # the first pass only: it steps in from elsewhere
+    assert later and len(blends) == 1  # the first pass only: it steps in from elsewhere
     assert all(p.duration_s == pytest.approx(p.swept.volume / rate) for p in later)
+
+
+def test_a_plan_that_stops_within_the_bound_is_not_blended() -> None:
+    """`stop_within_s` at the stopping plan's duration gives that plan; below it, the blend."""
+    from robot.motion import MotionPlan, plan_motion
+
+    m = Machine(paper().spec, serpentine=True)  # long strips: several targets a pass
+    m.mount("secondary")
+    spec = paper().spec.tools.secondary
+    element = (spec.reach_x_m, spec.reach_y_m, spec.reach_z_m)
+    for plan in m._down_passes("secondary", LONG_IN_Y, element):  # one that a blend speeds
+        args = (m.arm, "secondary", m.q, plan.targets, [], [to_box(DOMAIN), plan.swept],
+                m.site_box)
+        stopping = plan_motion(*args)
+        blended = plan_motion(*args, blend=True)
+        assert isinstance(stopping, MotionPlan) and isinstance(blended, MotionPlan)
+        if blended.vias_blended > 0 and blended.duration_s < stopping.duration_s:
+            break
+    else:
+        raise AssertionError("no pass of the raster is quicker blended")
+    within = plan_motion(*args, blend=True, stop_within_s=stopping.duration_s)
+    beyond = plan_motion(*args, blend=True, stop_within_s=stopping.duration_s - 1e-3)
+    assert isinstance(within, MotionPlan) and isinstance(beyond, MotionPlan)
+    assert within.vias_blended == 0 and within.duration_s == stopping.duration_s
+    assert beyond.duration_s == blended.duration_s
 
 
 def test_a_lance_spends_no_cutting_time_in_the_targets_sure_core() -> None:
