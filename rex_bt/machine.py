@@ -290,15 +290,16 @@ class Machine:
         at every waypoint as blending through them when its cut outlasts even the stopping
         motion: then the blend is not planned (it was most of a keyhole plan's cost).
         """
-        stepping = (self.blend_waypoints and self.cut_while_moving and before is not None
-                    and tool in NON_DESTRUCTIVE_EXCAVATORS and touching(before, plan.swept))
+        lance_moving = self.cut_while_moving and tool in NON_DESTRUCTIVE_EXCAVATORS
+        beside = before is not None and touching(before, plan.swept)
+        cut_s = self._cut_s(tool, plan, solid)
         result = plan_motion(
             self.arm, tool, q, plan.targets, boxes, [*free, plan.swept], self.site_box,
             blend=self.blend_waypoints,
-            stop_within_s=self._cut_s(tool, plan, solid) + 1e-9 if stepping else None)
+            stop_within_s=cut_s + 1e-9 if lance_moving and beside else None)
         if isinstance(result, MotionFailure):
             return result
-        return result, self._pass_s(tool, plan, result.trajectory, before, solid)
+        return result, self._pass_s(tool, plan, result.trajectory, beside, cut_s)
 
     def _cut_s(self, tool: ToolName, plan: PassPlan, solid: Sequence[Cuboid] = ()) -> float:
         """How long the tool cuts a pass's soil at its rate [s] (0: no rate).
@@ -316,20 +317,21 @@ class Machine:
         return max(soil_m3, 0.0) / rate
 
     def _pass_s(self, tool: ToolName, plan: PassPlan, trajectory: JointTrajectory,
-                before: Box | None, solid: Sequence[Cuboid] = ()) -> float:
-        """How long a pass takes [s]: its motion and its tool's work (the scan's, or the cut's)."""
-        swept = to_cuboid(plan.swept)
+                beside: bool, cut_s: float) -> float:
+        """How long a pass takes [s]: its motion and its tool's work (the scan's, or the cut's).
+
+        `beside`: the pass before ends beside this one; `cut_s`: its cut (`_cut_s`).
+        """
         if tool == "scanner":  # the sensors read while the head sweeps its lane slowly
+            swept = to_cuboid(plan.swept)
             return max(trajectory.duration_s, max(swept.size[:2]) / self.sweep_speed_m_s)
-        cut_s = self._cut_s(tool, plan, solid)
         if not (self.cut_while_moving and tool in NON_DESTRUCTIVE_EXCAVATORS):
             return trajectory.duration_s + cut_s  # the arm places the tool, then it cuts
         # A lance blows as the arm carries it: along its pass from the first target on, and on
         # its way from the pass before when that one ends beside it and the way is one straight
         # leg (the nozzle steps into the next strip's soil; a detour lifts it out).
         n = len(plan.targets)
-        stepping = (before is not None and touching(before, plan.swept)
-                    and len(trajectory.waypoints) == n + 1)
+        stepping = beside and len(trajectory.waypoints) == n + 1
         moving_s = trajectory.duration_s if stepping else traverse_s(trajectory, n)
         return trajectory.duration_s + cut_s - min(cut_s, moving_s)
 
