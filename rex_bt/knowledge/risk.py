@@ -113,57 +113,69 @@ class StrikeRisk:
         for axis in (0, 1):
             across = 1 - axis
             c = np.arange(site.lo[across] + GRID_STEP_M / 2, site.hi[across], GRID_STEP_M)
-            cc, _ = np.meshgrid(c, z, indexing="ij")
             # a place's hit depends on the section only: worked out once for its six materials
             hits = {section: _unclaimed(c, z, section / 2, volume, claimed_lo, claimed_hi,
                                         across)
                     for section in PRIOR_SECTIONS_M}
-            covered: dict[tuple[str, float], npt.NDArray[np.bool_]] | None = None
+            covered: Covered | None = None
             share = 0.0
             for material, section in PRIOR_KINDS:
                 hit = hits[section]
                 if hit is None:
                     continue
                 if covered is None:
-                    covered = _covered(cc, across, looks)
-                miss = self._missed(cc, z, section / 2, material, section, covered)
+                    covered = _covered(c, across, looks)
+                miss = _missed(self.sensors, len(c), tuple(z.tolist()), section / 2, material,
+                               section, covered, self.attenuation_db_per_m, self.may_miss)
                 share += selected(float((hit * miss).sum()) / hit.size,
                                   float((hit * (1.0 - miss)).sum()) / hit.size)
             total += 0.5 * share / len(PRIOR_KINDS)
         return self.lines_per_m2 * area_m2 * total
 
-    def _missed(self, cc: npt.NDArray[np.float64], z: npt.NDArray[np.float64], half: float,
-                material: str, section: float,
-                covered: dict[tuple[str, float], npt.NDArray[np.bool_]]
-                ) -> npt.NDArray[np.float64]:
-        """The chance every scan missed a line of this kind at each grid place."""
-        miss = np.ones_like(cc)
-        specs: dict[str, SensorSpec] = {s.kind: s for s in self.sensors}
-        for (kind, z_m), under in sorted(covered.items()):
-            spec = specs.get(kind)
-            if spec is None or not under.any():
-                continue
-            ranges = np.maximum(z_m - (z + half), 0.05)  # the range depends on the depth only
-            row = _detection_row(spec, material, section, tuple(ranges.tolist()),
-                                 self.attenuation_db_per_m, self.may_miss)
-            p = np.broadcast_to(row, cc.shape)
-            miss = np.where(under, miss * (1.0 - p), miss)
-        return miss
+
+Covered = tuple[tuple[tuple[str, float], bytes], ...]  # per (kind, height): its columns, packed
 
 
-def _covered(cc: npt.NDArray[np.float64], across: int,
-             looks: Sequence[Look]) -> dict[tuple[str, float], npt.NDArray[np.bool_]]:
+def _covered(c: npt.NDArray[np.float64], across: int, looks: Sequence[Look]) -> Covered:
     """Where each sensor kind and height looked: one draw for every place any look passed over.
 
     A second look from the same height repeats the first, so the places are joined per key.
+    A look's footprint spans the site's depth, so a place's cover depends on where it lies
+    across only: per key, the across positions `c` it covers (as bytes: a cache key).
     """
     covered: dict[tuple[str, float], npt.NDArray[np.bool_]] = {}
     for look in looks:
-        under = (cc >= look.footprint.lo[across]) & (cc <= look.footprint.hi[across])
+        under = (c >= look.footprint.lo[across]) & (c <= look.footprint.hi[across])
         for kind in look.sensors:
             key = (kind, round(look.sensor_z_m, 3))
             covered[key] = covered[key] | under if key in covered else under
-    return covered
+    return tuple((key, covered[key].tobytes()) for key in sorted(covered))
+
+
+@functools.lru_cache(maxsize=1024)
+def _missed(sensors: tuple[SensorSpec, ...], n_across: int, z: tuple[float, ...], half: float,
+            material: str, section: float, covered: Covered, attenuation_db_per_m: float,
+            may_miss: bool) -> npt.NDArray[np.float64]:
+    """The chance every scan missed a line of this kind at each grid place (across, depth).
+
+    Kept: the looks change only when a scan is made, and commands between scans ask again.
+    Each covered place's chance is multiplied by each key's miss in key order, as a grid of
+    `where`s would.
+    """
+    miss = np.ones((n_across, len(z)))
+    specs: dict[str, SensorSpec] = {s.kind: s for s in sensors}
+    depth = np.asarray(z)
+    for (kind, z_m), packed in covered:
+        spec = specs.get(kind)
+        under = np.frombuffer(packed, dtype=bool)
+        if spec is None or not under.any():
+            continue
+        ranges = np.maximum(z_m - (depth + half), 0.05)  # the range depends on the depth only
+        row = _detection_row(spec, material, section, tuple(ranges.tolist()),
+                             attenuation_db_per_m, may_miss)
+        miss[under] *= 1.0 - row
+    miss.flags.writeable = False
+    return miss
 
 
 def selected(missed: float, reported: float) -> float:
