@@ -10,13 +10,14 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from rex_bt.errors import RulebookError
-from rex_bt.knowledge.risk import StrikeRisk, chance
+from rex_bt.knowledge.risk import PRIOR_KINDS, StrikeRisk, chance
 from rex_bt.knowledge.rulebook import load_rulebook, parse_rulebook
 from rex_bt.record.results import RunResult
 from rex_bt.run.config import RunConfig
 from rex_bt.run.runner import run_scenario
 from rex_bt.safety.faults import with_faults
 from rex_bt.world.geometry import Cuboid
+from rex_bt.world.scenario_types import SensorSpec
 from rex_bt.world.scenario import DEFAULT_SENSORS, load_scenario
 from rex_bt.world_model.looks import Look
 
@@ -253,3 +254,53 @@ def test_the_selection_never_lowers_a_chance_and_grows_with_what_is_missed(
     assert missed - 1e-12 <= s <= 1.0 and selected(0.0, reported) == 0.0
     assert selected(missed + more_missed * (1 - missed - reported), reported) >= s - 1e-12
     assert selected(missed, reported * (1 - less_reported)) <= s + 1e-12
+
+
+def _grid_missed(risk: StrikeRisk, c: np.ndarray, z: np.ndarray, across: int, half: float,
+                 material: str, section: float, looks: list[Look]) -> np.ndarray:
+    """The chance every scan missed, place by place over the whole grid, key after key."""
+    from rex_bt.knowledge.risk import _detection_row
+
+    cc, _ = np.meshgrid(c, z, indexing="ij")
+    covered: dict[tuple[str, float], np.ndarray] = {}
+    for look in looks:
+        under = (cc >= look.footprint.lo[across]) & (cc <= look.footprint.hi[across])
+        for kind in look.sensors:
+            key = (kind, round(look.sensor_z_m, 3))
+            covered[key] = covered[key] | under if key in covered else under
+    miss = np.ones_like(cc)
+    specs: dict[str, SensorSpec] = {s.kind: s for s in risk.sensors}
+    for (kind, z_m), under in sorted(covered.items()):
+        spec = specs.get(kind)
+        if spec is None or not under.any():
+            continue
+        ranges = np.maximum(z_m - (z + half), 0.05)
+        row = _detection_row(spec, material, section, tuple(ranges.tolist()),
+                             risk.attenuation_db_per_m, risk.may_miss)
+        miss = np.where(under, miss * (1.0 - np.broadcast_to(row, cc.shape)), miss)
+    return miss
+
+
+LOOK = st.tuples(st.floats(0.0, 1.5), st.floats(0.0, 1.5), st.floats(0.0, 0.6),
+                 st.sets(st.sampled_from(ALL), min_size=1))
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.lists(LOOK, max_size=6), st.integers(0, 1), st.sampled_from(PRIOR_KINDS),
+       st.booleans())
+def test_the_kept_miss_table_is_the_grid_of_places_bit_for_bit(
+        looks: list[tuple[float, float, float, set[str]]], across: int,
+        kind: tuple[str, float], may_miss: bool) -> None:
+    """The miss chances built by columns and kept per cover equal the place-by-place grid's bits."""
+    from rex_bt.knowledge.risk import _covered, _missed
+
+    risk = _risk(attenuation=6.5, may_miss=may_miss)
+    scans = [Look(Cuboid((min(a, b), min(a, b), SITE.lo[2]), (max(a, b), max(a, b), 0.0)),
+                  z_m, tuple(sorted(kinds))) for a, b, z_m, kinds in looks]
+    c = np.arange(0.0127, 1.524, 0.0254)
+    z = np.arange(-1.524 + 0.0127, -0.1524, 0.0254)
+    material, section = kind
+    want = _grid_missed(risk, c, z, across, section / 2, material, section, scans)
+    got = _missed(risk.sensors, len(c), tuple(z.tolist()), section / 2, material, section,
+                  _covered(c, across, scans), risk.attenuation_db_per_m, risk.may_miss)
+    assert got.tobytes() == want.tobytes()
