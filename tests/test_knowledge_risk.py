@@ -17,8 +17,8 @@ from rex_bt.run.config import RunConfig
 from rex_bt.run.runner import run_scenario
 from rex_bt.safety.faults import with_faults
 from rex_bt.world.geometry import Cuboid
-from rex_bt.world.scenario_types import SensorSpec
 from rex_bt.world.scenario import DEFAULT_SENSORS, load_scenario
+from rex_bt.world.scenario_types import SensorSpec
 from rex_bt.world_model.looks import Look
 
 SITE = Cuboid((0.0, 0.0, -1.524), (1.524, 1.524, 0.0))
