@@ -221,26 +221,23 @@ def _unclaimed(c: npt.NDArray[np.float64], z: npt.NDArray[np.float64], half: flo
 
     The claimed boxes (known, dug, charged: hundreds late in an element run) are tested all at
     once: a place is claimed when some box holds it across and in depth, a count of the boxes
-    doing both (one product of their two 0/1 tables), the same places as box after box.
+    doing both (one product of their two 0/1 tables), the same places as box after box. Only
+    the volume's own rows and columns are counted: no other place is a hit either way.
     """
-    hit = _overlaps(c, z, half, volume, across)
-    if not hit.any():
+    in_c = (c + half > volume.lo[across]) & (c - half < volume.hi[across])
+    in_z = (z + half > volume.lo[2]) & (z - half < volume.hi[2])
+    if not (in_c.any() and in_z.any()):
         return None
+    hit = in_c[:, None] & in_z[None, :]
     if len(claimed_lo):
-        in_c = ((c[None, :] + half > claimed_lo[:, across, None])
-                & (c[None, :] - half < claimed_hi[:, across, None]))  # (boxes, across)
-        in_z = ((z[None, :] + half > claimed_lo[:, 2, None])
-                & (z[None, :] - half < claimed_hi[:, 2, None]))  # (boxes, depth)
-        hit &= (in_c.T.astype(float) @ in_z.astype(float)) == 0.0
+        cs, zs = np.nonzero(in_c)[0], np.nonzero(in_z)[0]
+        c_sub, z_sub = c[cs], z[zs]
+        box_c = ((c_sub[None, :] + half > claimed_lo[:, across, None])
+                 & (c_sub[None, :] - half < claimed_hi[:, across, None]))  # (boxes, across)
+        box_z = ((z_sub[None, :] + half > claimed_lo[:, 2, None])
+                 & (z_sub[None, :] - half < claimed_hi[:, 2, None]))  # (boxes, depth)
+        near = box_c.any(axis=1) & box_z.any(axis=1)  # the others hold none of these places
+        if near.any():
+            count = box_c[near].T.astype(float) @ box_z[near].astype(float)
+            hit[np.ix_(cs, zs)] = count == 0.0
     return hit if hit.any() else None
-
-
-def _overlaps(c: npt.NDArray[np.float64], z: npt.NDArray[np.float64], half: float,
-              box: Cuboid, across: int) -> npt.NDArray[np.bool_]:
-    """Where a line of half-section `half` at (c[i], z[j]) runs through `box`, as [i, j].
-
-    Across and depth are independent, so it is the outer product of one test along each.
-    """
-    in_c = (c + half > box.lo[across]) & (c - half < box.hi[across])
-    in_z = (z + half > box.lo[2]) & (z - half < box.hi[2])
-    return in_c[:, None] & in_z[None, :]
