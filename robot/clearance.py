@@ -76,6 +76,13 @@ class _ToolGeometries(dict[str, "ToolGeometry"]):
     """Each tool's geometry arrays, by tool."""
 
 
+class _CoalQuery:
+    """A coal distance request and result, kept per arm: making them costs more than a query."""
+
+    def __init__(self) -> None:
+        self.pair = (coal.DistanceRequest(), coal.DistanceResult())
+
+
 def _soil(arm: RexArm, site: Box, free_space: tuple[Box, ...]) -> Boxes:
     """The soil's culling arrays, kept on the arm's context per (site, free space)."""
     ctx = arm.context
@@ -184,8 +191,8 @@ class ClearanceChecker:
         shank = set(TOOL_LINKS[tool][0])
         self._slack = [max(soil_slack_m, SHANK_SOIL_SLACK_M) if link in shank else soil_slack_m
                        for link in self.links]
-        self._req = coal.DistanceRequest()
-        self._res = coal.DistanceResult()
+        # one request and result per arm (the result is cleared before every query)
+        self._req, self._res = arm.context.made(_CoalQuery, _CoalQuery).pair
 
     def _exact_poses(self, q: np.ndarray) -> _Poses:
         """Pinocchio placements at q (the exact distances use these, never the numpy FK)."""

@@ -228,7 +228,7 @@ class ToolIk:
             biggest = max(map(abs, steps))
             if biggest > MAX_STEP_RAD:
                 dq *= MAX_STEP_RAD / biggest
-            q = np.minimum(np.maximum(q + dq, lo), hi)  # = np.clip, cheaper
+            q = _clip(q + dq, lo, hi)  # = np.minimum(np.maximum(q + dq, lo), hi), one call
         return q, False, self.max_iterations, e_p, e_a
 
     def _why(self, fid: int, q: np.ndarray) -> IkFailure:
