@@ -83,9 +83,11 @@ def limits_of(arm: RexArm) -> JointLimits:
         arm: the arm model.
 
     Returns:
-        Its position, velocity, acceleration and jerk limits per joint.
+        Its position, velocity, acceleration and jerk limits per joint (one record per arm,
+        kept on its context: the limits are fixed when the arm is loaded).
     """
-    return JointLimits(arm.q_lower, arm.q_upper, arm.v_max, arm.a_max, arm.j_max)
+    return arm.context.made(
+        JointLimits, lambda: JointLimits(arm.q_lower, arm.q_upper, arm.v_max, arm.a_max, arm.j_max))
 
 
 def plan_motion(

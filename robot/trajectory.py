@@ -190,12 +190,7 @@ def plan_segments(waypoints: np.ndarray, limits: JointLimits) -> JointTrajectory
     """
     wps = np.asarray(waypoints, dtype=float)
     dof = wps.shape[1]
-    otg = Ruckig(dof)
-    inp = InputParameter(dof)
-    inp.max_velocity = limits.v_max.tolist()
-    inp.max_acceleration = limits.a_max.tolist()
-    inp.max_jerk = limits.j_max.tolist()
-    inp.synchronization = Synchronization.Phase
+    otg, inp = _rest_to_rest(limits, dof)
     zero = [0.0] * dof
     segments: list[Trajectory] = []
     for k in range(len(wps) - 1):
@@ -212,6 +207,24 @@ def plan_segments(waypoints: np.ndarray, limits: JointLimits) -> JointTrajectory
             )
         segments.append(traj)
     return JointTrajectory(wps, segments, limits)
+
+
+def _rest_to_rest(limits: JointLimits, dof: int) -> tuple[Ruckig, InputParameter]:
+    """A ruckig solver and its input with these limits, phase-synchronised; kept on `limits`.
+
+    `calculate` reads only its input, so one pair serves every segment timed with the same
+    limits (an arm's `limits_of` is one record per arm, so one run's); each call sets the ends.
+    """
+    kept = limits.__dict__.get("_rest_to_rest")
+    if kept is None or kept[1].degrees_of_freedom != dof:
+        inp = InputParameter(dof)
+        inp.max_velocity = limits.v_max.tolist()
+        inp.max_acceleration = limits.a_max.tolist()
+        inp.max_jerk = limits.j_max.tolist()
+        inp.synchronization = Synchronization.Phase
+        kept = (Ruckig(dof), inp)
+        object.__setattr__(limits, "_rest_to_rest", kept)  # a cache, not a field: frozen stays
+    return kept
 
 
 @dataclass(frozen=True)
