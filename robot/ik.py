@@ -108,6 +108,8 @@ class ToolIk:
         self._tcp: dict[str, int] = {}  # tool -> tcp frame id, asked on every solve
         # Within 1e-9 of a limit a joint counts as at it (the arm's limits are fixed at load).
         self._pin_bounds = ((arm.q_lower + 1e-9).tolist(), (arm.q_upper - 1e-9).tolist())
+        # where the last solve converged: (tcp frame, q bytes, its Jacobian, its placement rows)
+        self._last: tuple[int, bytes, np.ndarray, list[list[float]]] | None = None
 
     def solve(
         self,
@@ -189,10 +191,18 @@ class ToolIk:
         px, py, pz = p_goal.tolist()
         gx, gy, gz = a_goal.tolist()
         e_p = e_a = np.inf
+        # A solve most often starts where the last one ended (the next target of a path), so
+        # the Jacobian and placement found there are taken again, not computed again.
+        last = self._last if r_goal is None else None
+        start = q.tobytes() if last is not None else b""
         for it in range(self.max_iterations + 1):  # the last one only checks the last step
-            jac = pin.computeFrameJacobian(model, data, q, fid, pin.LOCAL_WORLD_ALIGNED)
-            pose = pin.updateFramePlacement(model, data, fid)
-            (_, _, nx, tx), (_, _, ny, ty), (_, _, nz, tz), _ = pose.homogeneous.tolist()
+            if it == 0 and last is not None and last[0] == fid and last[1] == start:
+                jac, tcp = last[2].copy(), last[3]
+            else:
+                jac = pin.computeFrameJacobian(model, data, q, fid, pin.LOCAL_WORLD_ALIGNED)
+                pose = pin.updateFramePlacement(model, data, fid)
+                tcp = pose.homogeneous.tolist()
+            (_, _, nx, tx), (_, _, ny, ty), (_, _, nz, tz), _ = tcp
             ex, ey, ez = px - tx, py - ty, pz - tz
             if r_goal is None:
                 wx, wy, wz = _axis_error(nx, ny, nz, gx, gy, gz)
@@ -201,6 +211,7 @@ class ToolIk:
             e_p = math.sqrt(ex * ex + ey * ey + ez * ez)  # = _norm(err[:3])
             e_a = math.sqrt(wx * wx + wy * wy + wz * wz)
             if e_p < POSITION_TOL_M and e_a < AXIS_TOL_RAD:
+                self._last = (fid, q.tobytes(), jac, tcp)
                 return q, True, it, e_p, e_a
             if it >= self.max_iterations:
                 break

@@ -285,3 +285,38 @@ def test_the_solver_is_the_reference_bit_for_bit(arm: RexArm) -> None:
             kinds["pinned"] += bool(np.any((want.q == arm.q_lower) | (want.q == arm.q_upper)))
     # each path is exercised, not only the easy one
     assert kinds["failed"] > 50 and kinds["pinned"] > 100 and kinds["converged"] > 2000, kinds
+
+
+def test_a_path_of_solves_each_from_the_last_answer_is_the_reference(
+        arm: RexArm, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Solves chained along paths, each from the last answer, give the reference's bytes.
+
+    The chain takes the last answer's Jacobian again: it computes fewer than the reference.
+    """
+    rng = np.random.default_rng(5)
+    jacobians = {"now": 0, "ref": 0}
+    counting = ["now"]
+    real = pin.computeFrameJacobian
+
+    def counted(*args: object) -> np.ndarray:
+        jacobians[counting[0]] += 1
+        return real(*args)
+
+    monkeypatch.setattr(pin, "computeFrameJacobian", counted)
+    now, ref = ToolIk(arm), ReferenceIk(arm)
+    for path in range(12):
+        tool = arm.tool_names[path % 3]
+        q_true = rng.uniform(arm.q_lower, arm.q_upper)
+        start = arm.frame_pose_in_site(q_true, arm.tcp_frame(tool))
+        axis = start.rotation[:, 2].copy()
+        step = rng.normal(0.0, 0.05, 3)
+        q_now = q_ref = q_true
+        for k in range(8):  # a strip of targets a few centimetres apart; the first is exact
+            p = start.translation + k * step
+            counting[0] = "now"
+            got = now.solve(tool, p, axis, q_now)
+            counting[0] = "ref"
+            want = ref.solve(tool, p, axis, q_ref)
+            assert _same(got, want), (path, k)
+            q_now, q_ref = got.q, want.q
+    assert jacobians["now"] < jacobians["ref"], jacobians
