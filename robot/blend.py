@@ -32,7 +32,7 @@ from robot.blend_search import (
     via_velocities,
 )
 from robot.clearance import ClearanceChecker, ClearanceReport
-from robot.spacing import even_floats, even_steps
+from robot.spacing import even_floats
 from robot.trajectory import JointLimits, JointTrajectory, plan_segments
 
 __all__ = ["COARSE_DT_S", "MAX_DEVIATION_M", "STATIONARY", "VIA_SCALES", "V_MARGIN", "Blended",
@@ -88,7 +88,7 @@ def plan_blended(
     segments = search.run()
     blended = JointTrajectory(wps, segments)
     used = search.used
-    n_blended = int(sum(bool(used[i].any()) for i in range(1, n - 1)))
+    n_blended = int(np.count_nonzero(used[1:-1].any(axis=1)))  # vias passed moving
     if n_blended == 0 or blended.duration_s >= rest.duration_s:
         return Blended(rest, n - 2, 0)
     return Blended(blended, n - 2, n_blended)
@@ -115,20 +115,22 @@ def segment_samples(
     """
     duration = float(seg.duration)
     n = max(2, math.ceil(duration / COARSE_DT_S) + 1)
-    edges = even_steps(0.0, duration, n).tolist()
+    # The times as floats (even_floats is even_steps, i.e. linspace, bit for bit).
+    edges = even_floats(0.0, duration, n)
     at_time = seg.at_time
     states = [at_time(t) for t in edges]  # (position, velocity, acceleration) at each edge
     speed = np.abs(np.array([state[1] for state in states], dtype=float))
     dt = duration / (n - 1)
     moved = dt * (0.5 * (speed[:-1] + speed[1:]) + 0.25 * a_max * dt)
-    splits = np.maximum(1, np.ceil(moved @ radii / step_m)).astype(int)
-    # The times as floats (even_floats is even_steps bit for bit): a few per coarse interval.
-    # Each interval's last time is its end edge exactly, whose position is already known.
-    # (One flat list of floats, reshaped: numpy converts it faster than a list of rows.)
+    # math.ceil of each float is np.ceil's integer, so max(1, ...) is the splits' np.maximum
+    per_step = (moved @ radii / step_m).tolist()
+    # A few samples per coarse interval. Each interval's last time is its end edge exactly,
+    # whose position is already known. (One flat list of floats, reshaped: numpy converts it
+    # faster than a list of rows.)
     out: list[float] = []
-    for i, m in enumerate(splits.tolist()):
-        if m > 1:
-            for t in even_floats(edges[i], edges[i + 1], m + 1)[1:-1]:
+    for i, x in enumerate(per_step):
+        if x > 1.0:  # = math.ceil(x) > 1, more than one sample in this interval
+            for t in even_floats(edges[i], edges[i + 1], math.ceil(x) + 1)[1:-1]:
                 out += at_time(t)[0]
         out += states[i + 1][0]
     return np.array(out, dtype=float).reshape(-1, len(radii))
@@ -150,7 +152,12 @@ def deviation_m(qs: np.ndarray, q0: np.ndarray, q1: np.ndarray, radii: np.ndarra
         The bound [m] (0 for no configurations).
     """
     d = q1 - q0
-    dd = float(d @ d)
+    return _deviation_along(qs, q0, d, float(d @ d), radii)
+
+
+def _deviation_along(qs: np.ndarray, q0: np.ndarray, d: np.ndarray, dd: float,
+                     radii: np.ndarray) -> float:
+    """`deviation_m` from q0 along d = q1 - q0, whose squared length is dd."""
     # np.minimum(np.maximum(...)) is np.clip's definition, without its dispatch
     s = np.minimum(np.maximum((qs - q0) @ d / dd, 0.0), 1.0) if dd > 0 else np.zeros(len(qs))
     off = qs - (q0 + s[:, None] * d)
@@ -174,14 +181,19 @@ class _Checks:
         self.checked = checked
         slack = 1e-6  # as check_limits
         self._q_low, self._q_high = limits.q_lower - slack, limits.q_upper + slack
+        # Each leg's direction and its squared length, made when first asked (as deviation_m).
+        self._legs: dict[int, tuple[np.ndarray, float]] = {}
 
     def samples(self, k: int, seg: Trajectory) -> np.ndarray | None:
         """The segment's samples, or None past a position limit or too far off its leg."""
         qs = segment_samples(seg, self.radii[k], self.limits.a_max, self.step_m)
         if ((qs < self._q_low) | (qs > self._q_high)).any():
             return None  # ruckig Community ignores position limits
-        if deviation_m(qs, self.waypoints[k], self.waypoints[k + 1], self.radii[k]) > \
-                self.max_deviation_m:
+        leg = self._legs.get(k)
+        if leg is None:
+            d = self.waypoints[k + 1] - self.waypoints[k]
+            leg = self._legs[k] = (d, float(d @ d))
+        if _deviation_along(qs, self.waypoints[k], *leg, self.radii[k]) > self.max_deviation_m:
             return None
         return qs
 

@@ -9,8 +9,7 @@ before is stopped too and its segment redone.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
-from typing import Protocol
+from typing import NamedTuple, Protocol
 
 import numpy as np
 from ruckig import InputParameter, Result, Ruckig, RuckigError, Synchronization, Trajectory
@@ -77,6 +76,7 @@ class _Solver:
         # back to time synchronisation by itself.
         self.inp.synchronization = Synchronization.Phase
         self.zero = [0.0] * dof
+        self.zero_row = np.zeros(dof)  # the stop candidates' end velocity (never written to)
         self.rows: list[list[float]] = wps.tolist()
         self._ahead: dict[tuple[int, bytes], Trajectory | None] = {}
 
@@ -126,22 +126,22 @@ def _ranked(
     solver: _Solver,
     k: int,
     v0: np.ndarray,
-    ends: list[np.ndarray],
+    ends: np.ndarray,
     rest: tuple[Trajectory, ...],
 ) -> list[tuple[Trajectory, np.ndarray]]:
-    """Segment k from velocity v0 to each end velocity (and to rest), the quickest first.
+    """Segment k from velocity v0 to each end velocity (rows of ends) and to rest, quickest first.
 
     Quickest counts this segment and the next one from its end to rest, so a via is not rushed
     into at a speed the arm then has to shed. From rest to rest it is the rest-to-rest segment.
     """
-    zero = np.zeros_like(v0)
     found: list[tuple[float, int, Trajectory, np.ndarray]] = []
     v0_list = v0.tolist()
     starts_moving = any(v0_list)  # = v0.any(), on floats (numpy's any is slow)
     more = k + 2 < len(solver.rows)
-    for i, v1 in enumerate([*ends, zero]):
-        v1_list = v1.tolist()
-        ends_moving = i < len(ends) and any(v1_list)  # the last, zero, is rest
+    n_ends = len(ends)
+    for i, v1_list in enumerate([*ends.tolist(), solver.zero]):
+        v1 = ends[i] if i < n_ends else solver.zero_row
+        ends_moving = i < n_ends and any(v1_list)  # the last, zero, is rest
         if not ends_moving:
             seg = solver.to_rest(k, v0, v0_list) if starts_moving else rest[k]
         else:
@@ -186,14 +186,13 @@ class SegmentChecks(Protocol):
         """
 
 
-@dataclass(frozen=True, eq=False)
-class _Pending:
+class _Pending(NamedTuple):
     """A segment chosen before its costly check: where it went and what else was ranked."""
 
     k: int
     pos: int  # its index in the segment list
     ranked: list[tuple[Trajectory, np.ndarray]]
-    index: int  # its place in `ranked`
+    rank: int  # its place in `ranked`
     samples: np.ndarray
 
 
@@ -223,6 +222,8 @@ class ViaSearch:
         self.rest = rest.segments
         self.cap = V_MARGIN * limits.v_max
         self.low_cap = -self.cap
+        self._scales = np.array(VIA_SCALES, dtype=float)[:, None]
+        self._no_ends = np.zeros((0, wps.shape[1]))
         self.segments: list[Trajectory] = []
         self.pending: list[_Pending] = []
 
@@ -265,10 +266,10 @@ class ViaSearch:
 
     def _rank(self, k: int) -> _Ranked:
         """Segment k's candidates, the quickest first (`_ranked`)."""
-        # np.minimum(np.maximum(...)) is np.clip's definition, without its dispatch
-        ends = [] if self.stopped[k + 1] else [
-            np.minimum(np.maximum(s * self.wanted[k + 1], self.low_cap), self.cap)
-            for s in VIA_SCALES]
+        # Every scale at once, (S, 1) x (dof,): each product is the one a scalar times the row
+        # gives. np.minimum(np.maximum(...)) is np.clip's definition, without its dispatch.
+        ends = self._no_ends if self.stopped[k + 1] else np.minimum(
+            np.maximum(self._scales * self.wanted[k + 1], self.low_cap), self.cap)
         return _ranked(self.solver, k, self.used[k], ends, self.rest)
 
     def _choose(self, k: int, ranked: _Ranked, first: int) -> tuple[Trajectory, np.ndarray] | None:
@@ -298,4 +299,4 @@ class ViaSearch:
     def _back_to(self, refused: _Pending) -> tuple[int, tuple[_Ranked, int]]:
         """Drop the segments from the refused one on; where to go on: its k and next candidate."""
         del self.segments[refused.pos:]
-        return refused.k, (refused.ranked, refused.index + 1)
+        return refused.k, (refused.ranked, refused.rank + 1)
