@@ -1,7 +1,7 @@
 """The search behind a blend: each via's velocity, tried quickest first, backing up where it fails.
 
 `robot.blend.plan_blended` runs it. Per via, the heuristic velocity (`via_velocities`) at
-several scales and a stop are timed by ruckig and ranked by this segment plus the next one to
+two scales and a stop are timed by ruckig and ranked by this segment plus the next one to
 rest; the first the caller's rules let through is kept. When every candidate fails, the via
 before is stopped too and its segment redone.
 """
@@ -17,8 +17,11 @@ from ruckig import InputParameter, Result, Ruckig, RuckigError, Synchronization,
 from robot.trajectory import JointLimits, JointTrajectory
 
 # A via's heuristic velocity is tried at these multiples, and a stop, quickest first: the mean
-# slope of a short rest-to-rest segment is well below the speed it could be passed at.
-VIA_SCALES = (3.0, 2.0, 1.5, 1.0, 0.5)
+# slope of a short rest-to-rest segment is well below the speed it could be passed at. 3x is
+# chosen at 81 % of realistic keyhole vias; 1x keeps corners and turning chains blended where 3x
+# leaves the leg (session 10: the former 2x, 1.5x and 0.5x cost two ruckig problems each a via
+# and moved a campaign's mean simulated time by under 0.5 %; docs/SPEED.md).
+VIA_SCALES = (3.0, 1.0)
 STATIONARY = 1e-4  # a joint moving less than this on either side of a via stops there [rad, m]
 V_MARGIN = 0.999  # via velocities stay this share inside max_velocity (a valid ruckig target)
 

@@ -1,4 +1,4 @@
-"""Tests for robot.blend's work per plan: ruckig problems solved once, segment states read once."""
+"""Tests for robot.blend's work per plan: few ruckig problems, solved once; states read once."""
 
 from __future__ import annotations
 
@@ -39,6 +39,25 @@ def test_a_blend_without_refusals_solves_no_ruckig_problem_twice(
     blended = plan_blended(_chain(arm), limits_of(arm))
     assert blended.vias_blended == 4
     assert problems and max(problems.values()) == 1
+
+
+def test_a_via_is_ranked_by_four_ruckig_problems(arm: RexArm,
+                                                 monkeypatch: pytest.MonkeyPatch) -> None:
+    """Without refusals a via costs four ruckig problems: two speeds, each with its look-ahead.
+
+    (Its stop is the look-ahead solved at the via before; the last segment ends at rest.)
+    """
+    solved: list[int] = []
+
+    class Counting(Ruckig):
+        def calculate(self, inp: InputParameter, traj: Trajectory) -> object:
+            solved.append(1)
+            return super().calculate(inp, traj)
+
+    monkeypatch.setattr(blend_search, "Ruckig", Counting)
+    blended = plan_blended(_chain(arm), limits_of(arm))
+    assert blended.vias_blended == 4
+    assert len(solved) == 4 * 4  # segments 0 to 3 ranked, each to the next via and beyond
 
 
 class _Reading:

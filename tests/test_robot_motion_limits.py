@@ -4,7 +4,9 @@ Ruckig Community ignores position limits, and the blend checks a moving segment 
 samples: a joint braking onto a via at its limit may pass it between them, which the plan's
 sampled limit check then finds. The case below is one such pass, recorded from a keyhole run
 (`rex new-world --seed 5023 --ground realistic --obstructions 4`, sequence, seed 5000): the air
-knife along a trench floor with the telescope drawn fully in at several vias.
+knife along a trench floor with the telescope drawn fully in at several vias. It was recorded
+with the blend's former five via scales, which these tests keep (`RECORDED_SCALES`): with the
+two of today the blend brakes onto those vias inside the limit, and the fallback is not needed.
 """
 
 from __future__ import annotations
@@ -12,6 +14,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+import robot.blend_search as blend_search
 from robot.blend import plan_checked_blend
 from robot.clearance import Box, ClearanceChecker
 from robot.leg_sampling import reach_radii
@@ -65,6 +68,13 @@ FREE = (  # what was excavated, and the pass's own swept box
         (1.524, 0.664394719818991, -0.6907702488087393)),
 )
 SITE = Box((0.0, 0.0, -1.524), (1.524, 1.524, 0.0), "site")
+RECORDED_SCALES = (3.0, 2.0, 1.5, 1.0, 0.5)  # the via scales the case was recorded with
+
+
+@pytest.fixture(autouse=True)
+def _recorded_scales(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Blend with the via scales the case was recorded with (the premise needs its overshoot)."""
+    monkeypatch.setattr(blend_search, "VIA_SCALES", RECORDED_SCALES)
 
 
 def _truck() -> RexArm:
