@@ -18,9 +18,9 @@ from robot.trajectory import JointLimits, JointTrajectory
 
 # A via's heuristic velocity is tried at these multiples, and a stop, quickest first: the mean
 # slope of a short rest-to-rest segment is well below the speed it could be passed at. 3x is
-# chosen at 81 % of realistic keyhole vias; 1x keeps corners and turning chains blended where 3x
-# leaves the leg (session 10: the former 2x, 1.5x and 0.5x cost two ruckig problems each a via
-# and moved a campaign's mean simulated time by under 0.5 %; docs/SPEED.md).
+# chosen at 81 % of the realistic keyhole vias passed moving; 1x keeps corners and turning chains
+# blended where 3x leaves the leg (session 10: the former 2x, 1.5x and 0.5x cost two ruckig
+# problems each a via and moved a campaign's mean simulated time by under 0.5 %; docs/SPEED.md).
 VIA_SCALES = (3.0, 1.0)
 STATIONARY = 1e-4  # a joint moving less than this on either side of a via stops there [rad, m]
 V_MARGIN = 0.999  # via velocities stay this share inside max_velocity (a valid ruckig target)
