@@ -18,8 +18,9 @@ from typing import Any, Literal
 import coal
 import numpy as np
 
-from robot.boxes import SOIL_APRON_M, Box, Lru, soil_boxes, subtract
-from robot.culling import Boxes, Candidates, aabb_gap, aabb_touch, by_sample, half_extents
+from robot.boxes import SOIL_APRON_M, Box, soil_boxes, subtract
+from robot.clearance_cache import CoalQuery, obstacle_arrays, soil_arrays
+from robot.culling import Candidates, aabb_gap, aabb_touch, by_sample, half_extents
 from robot.model import ARM_LINKS, TOOL_LINKS, TRUCK_LINKS, RexArm
 
 __all__ = ["SOIL_APRON_M", "Box", "ClearanceChecker", "ClearanceReport", "Violation",
@@ -65,31 +66,8 @@ class ClearanceReport:
         return self.violation is None
 
 
-SOIL_ARRAYS = 64  # soil piece sets kept as culling arrays (least recently used dropped)
-
-
-class _SoilArrays(Lru[tuple[Box, tuple[Box, ...]], "Boxes"]):
-    """The soil's culling arrays per (site, free space), least recently used dropped."""
-
-
 class _ToolGeometries(dict[str, "ToolGeometry"]):
     """Each tool's geometry arrays, by tool."""
-
-
-class _CoalQuery:
-    """A coal distance request and result, kept per arm: making them costs more than a query."""
-
-    def __init__(self) -> None:
-        self.pair = (coal.DistanceRequest(), coal.DistanceResult())
-
-
-def _soil(arm: RexArm, site: Box, free_space: tuple[Box, ...]) -> Boxes:
-    """The soil's culling arrays, kept on the arm's context per (site, free space)."""
-    ctx = arm.context
-    arrays = ctx.made(_SoilArrays, lambda: _SoilArrays(SOIL_ARRAYS))
-    return arrays.get_or_make(
-        (site, free_space), lambda: Boxes(soil_boxes(site, free_space, ctx.soil))
-    )
 
 
 Pose = Any  # a pinocchio SE3 (untyped), or a coal Transform3s
@@ -183,16 +161,16 @@ class ClearanceChecker:
         self._half4, self._parent, self._place = g.half4, g.parent, g.place
         self.moving, self.in_soil_rule, self._soil_moving = g.moving, g.in_soil_rule, g.soil_moving
         self.self_pairs, self._self_i, self._self_j = g.self_pairs, g.self_i, g.self_j
-        self.obstacles = Boxes(obstacles)
+        self.obstacles = obstacle_arrays(arm, tuple(obstacles))
         self._tol: list[float] = self.obstacles.tol.tolist()  # per box [m]
         self._max_tol = max(self._tol, default=0.0)
-        self.soil = _soil(arm, site, tuple(free_space))
+        self.soil = soil_arrays(arm, site, tuple(free_space))
         self.soil_slack_m = soil_slack_m
         shank = set(TOOL_LINKS[tool][0])
         self._slack = [max(soil_slack_m, SHANK_SOIL_SLACK_M) if link in shank else soil_slack_m
                        for link in self.links]
         # one request and result per arm (the result is cleared before every query)
-        self._req, self._res = arm.context.made(_CoalQuery, _CoalQuery).pair
+        self._req, self._res = arm.context.made(CoalQuery, CoalQuery).pair
 
     def _exact_poses(self, q: np.ndarray) -> _Poses:
         """Pinocchio placements at q (the exact distances use these, never the numpy FK)."""
