@@ -12,6 +12,7 @@ from __future__ import annotations
 from bisect import bisect_right
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import lru_cache
 from itertools import accumulate
 from typing import Any, Literal
 
@@ -138,6 +139,14 @@ def _tool_geometry(arm: RexArm, tool: str) -> ToolGeometry:
 AABB_MARGIN_M = 1e-9  # culling AABBs grow by this, so numpy FK rounding never culls a real pair
 
 
+@lru_cache(maxsize=64)
+def _slacks(links: tuple[str, ...], shank: tuple[str, ...], soil_slack_m: float,
+            ) -> tuple[float, ...]:
+    """How deep each link may graze soil [m]: the tool's shank deeper than the rest."""
+    return tuple(max(soil_slack_m, SHANK_SOIL_SLACK_M) if link in shank else soil_slack_m
+                 for link in links)
+
+
 class ClearanceChecker:
     """All clearance rules for one tool against one set of obstacles and free space.
 
@@ -166,9 +175,7 @@ class ClearanceChecker:
         self._max_tol = max(self._tol, default=0.0)
         self.soil = soil_arrays(arm, site, tuple(free_space))
         self.soil_slack_m = soil_slack_m
-        shank = set(TOOL_LINKS[tool][0])
-        self._slack = [max(soil_slack_m, SHANK_SOIL_SLACK_M) if link in shank else soil_slack_m
-                       for link in self.links]
+        self._slack = _slacks(self.links, TOOL_LINKS[tool][0], soil_slack_m)
         # one request and result per arm (the result is cleared before every query)
         self._req, self._res = arm.context.made(CoalQuery, CoalQuery).pair
 
