@@ -61,6 +61,11 @@ def subtract(a: Box, b: Box) -> list[Box]:
         The pieces of a outside b, each named as a; `[a]` itself when they do not overlap.
     """
     alo, ahi, cut_lo, cut_hi = a.lo, a.hi, b.lo, b.hi
+    # Apart along x, y or z: the overlap below is empty there (max(l1, l2) >= min(h1, h2) is
+    # some l >= some h). Most soil pieces are apart from the box cut, so this is asked first.
+    for i in (0, 1, 2):
+        if alo[i] >= cut_hi[i] or cut_lo[i] >= ahi[i] or alo[i] >= ahi[i] or cut_lo[i] >= cut_hi[i]:
+            return [a]
     blo = (max(alo[0], cut_lo[0]), max(alo[1], cut_lo[1]), max(alo[2], cut_lo[2]))
     bhi = (min(ahi[0], cut_hi[0]), min(ahi[1], cut_hi[1]), min(ahi[2], cut_hi[2]))
     if blo[0] >= bhi[0] or blo[1] >= bhi[1] or blo[2] >= bhi[2]:

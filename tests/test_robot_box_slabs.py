@@ -51,3 +51,21 @@ def test_the_supervisor_and_the_machine_subtract_alike() -> None:
     assert tally.clips == 1
     assert [(c.lo, c.hi) for c in cuboids] == [(tuple(b.lo), tuple(b.hi)) for b in boxes]
     assert len(cuboids) == 5
+
+
+@given(st.tuples(coord, coord, coord), st.tuples(coord, coord, coord),
+       st.tuples(coord, coord, coord), st.tuples(coord, coord, coord),
+       st.tuples(coord, coord, coord))
+def test_a_box_apart_from_the_cut_is_returned_itself(a, b, c, d, shift) -> None:  # type: ignore[no-untyped-def]
+    """A box apart from the cut, touching it or empty is given back itself; others, slabs.
+
+    The early answer (apart along one axis) agrees with the common part's own emptiness.
+    """
+    lo, hi = a, tuple(x + s for x, s in zip(b, shift, strict=True))  # may be empty
+    box, cut = Box(lo, hi), Box(*_box(c, d))
+    ilo, ihi = tuple(map(max, lo, cut.lo)), tuple(map(min, hi, cut.hi))
+    pieces = subtract(box, cut)
+    if any(x >= y for x, y in zip(ilo, ihi, strict=True)):
+        assert pieces == [box] and pieces[0] is box
+    else:
+        assert pieces == [Box(s_lo, s_hi) for s_lo, s_hi in slabs_around(lo, hi, ilo, ihi)]
