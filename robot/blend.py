@@ -99,10 +99,13 @@ def segment_samples(
 ) -> np.ndarray:
     """Configurations along a ruckig segment (its start left out, its end included).
 
-    No arm point moves more than step_m between two: over a coarse interval dt a joint moves at
-    most dt * (mean of its end speeds + a_max * dt / 4) (its speed changes at most at a_max),
-    times `radii` (per joint, how far an arm point can be from its axis; 1 for prismatic
-    joints), and each interval is split to fit.
+    No arm point moves more than step_m between two: inside a coarse interval dt a joint's speed
+    is at most (|v0| + |v1| + a_max * dt) / 2 (it changes at most at a_max from either end), so
+    a part of the interval dt / m long moves it at most dt / m times that, times `radii` (per
+    joint, how far an arm point can be from its axis; 1 for prismatic joints); each interval
+    is split into the m parts that fit. (Session 10: the bound was the interval's whole path,
+    dt * (mean end speed + a_max * dt / 4), split evenly in time, which bounds the interval but
+    not each part: a part could move up to twice step_m.)
 
     Args:
         seg: the ruckig segment.
@@ -121,7 +124,7 @@ def segment_samples(
     states = [at_time(t) for t in edges]  # (position, velocity, acceleration) at each edge
     speed = np.abs(np.array([state[1] for state in states], dtype=float))
     dt = duration / (n - 1)
-    moved = dt * (0.5 * (speed[:-1] + speed[1:]) + 0.25 * a_max * dt)
+    moved = dt * (0.5 * (speed[:-1] + speed[1:] + a_max * dt))  # each part's bound, times m
     # math.ceil of each float is np.ceil's integer, so max(1, ...) is the splits' np.maximum
     per_step = (moved @ radii / step_m).tolist()
     # A few samples per coarse interval. Each interval's last time is its end edge exactly,

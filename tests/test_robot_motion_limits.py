@@ -5,15 +5,20 @@ samples: a joint braking onto a via at its limit may pass it between them, which
 sampled limit check then finds. The case below is one such pass, recorded from a keyhole run
 (`rex new-world --seed 5023 --ground realistic --obstructions 4`, sequence, seed 5000): the air
 knife along a trench floor with the telescope drawn fully in at several vias. It was recorded
-with the blend's former five via scales, which these tests keep (`RECORDED_SCALES`): with the
-two of today the blend brakes onto those vias inside the limit, and the fallback is not needed.
+with the blend's former five via scales and its former sampling of a moving segment (split by
+the interval's whole path, not its peak speed), which these tests keep (`RECORDED_SCALES`,
+`_recorded_samples`): with today's the blend finds the overshoot at its own samples or brakes
+onto those vias inside the limit, and the fallback is not needed there.
 """
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 
+import robot.blend as blend
 import robot.blend_search as blend_search
 from robot.blend import plan_checked_blend
 from robot.clearance import Box, ClearanceChecker
@@ -71,10 +76,32 @@ SITE = Box((0.0, 0.0, -1.524), (1.524, 1.524, 0.0), "site")
 RECORDED_SCALES = (3.0, 2.0, 1.5, 1.0, 0.5)  # the via scales the case was recorded with
 
 
+def _recorded_samples(seg: object, radii: np.ndarray, a_max: np.ndarray,
+                      step_m: float) -> np.ndarray:
+    """`segment_samples` as the case was recorded: each interval split by its whole path."""
+    duration = float(seg.duration)  # type: ignore[attr-defined]
+    n = max(2, math.ceil(duration / blend.COARSE_DT_S) + 1)
+    edges = np.linspace(0.0, duration, n)
+    states = [seg.at_time(t) for t in edges]  # type: ignore[attr-defined]
+    speed = np.abs(np.array([state[1] for state in states], dtype=float))
+    dt = duration / (n - 1)
+    moved = dt * (0.5 * (speed[:-1] + speed[1:]) + 0.25 * a_max * dt)
+    out: list[list[float]] = []
+    for i, x in enumerate((moved @ radii / step_m).tolist()):
+        for t in np.linspace(edges[i], edges[i + 1], max(1, math.ceil(x)) + 1)[1:-1]:
+            out.append(list(seg.at_time(t)[0]))  # type: ignore[attr-defined]
+        out.append(list(states[i + 1][0]))
+    return np.array(out, dtype=float)
+
+
 @pytest.fixture(autouse=True)
-def _recorded_scales(monkeypatch: pytest.MonkeyPatch) -> None:
-    """Blend with the via scales the case was recorded with (the premise needs its overshoot)."""
+def _recorded_blend(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Blend with the via scales and sampling the case was recorded with.
+
+    The premise needs its overshoot between the blend's own samples.
+    """
     monkeypatch.setattr(blend_search, "VIA_SCALES", RECORDED_SCALES)
+    monkeypatch.setattr(blend, "segment_samples", _recorded_samples)
 
 
 def _truck() -> RexArm:
