@@ -51,7 +51,7 @@ def record(worlds: Path, rules: str, count: int, seed: int, out: Path) -> int:
         calls.append((arm.placement, args, kwargs, digest(result)))
         return result
 
-    machine.plan_motion = recorded  # type: ignore[assignment]
+    machine.plan_motion = recorded
     for path in sorted(worlds.glob("*.yaml"))[:count]:
         run_scenario(load_scenario(path), RunConfig(rules=rules, seed=seed))
     out.write_bytes(pickle.dumps(calls))
