@@ -18,6 +18,7 @@ import numpy as np
 
 from rex_bt.interface import Heading, TimedMotion, ToolName, WorkPass
 from rex_bt.pass_geometry import slices, touching, traverse_s
+from rex_bt.rounding import round_like_python
 from rex_bt.trajectory import sample, then
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world.scenario_types import SiteSpec
@@ -44,10 +45,10 @@ def timed_motion(tool: ToolName | Literal[""], trajectory: JointTrajectory) -> T
     n = max(2, int(trajectory.duration_s * MOTION_SAMPLES_PER_S) + 1)
     times = even_steps(0.0, trajectory.duration_s, n)
     positions = trajectory.sample_positions(times)  # = trajectory.sample(t) at each
-    return TimedMotion(
-        tool, trajectory.duration_s, tuple(round(t, 4) for t in times.tolist()),
-        tuple(tuple(round(v, 5) for v in q) for q in positions),
-    )
+    # the floats Python's round gives, rounded in a few numpy calls (`rex_bt.rounding`)
+    q = round_like_python(np.array(positions, dtype=float), 5).tolist()
+    return TimedMotion(tool, trajectory.duration_s,
+                       tuple(round_like_python(times, 4).tolist()), tuple(map(tuple, q)))
 
 
 @dataclass(frozen=True)
