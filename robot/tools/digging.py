@@ -23,11 +23,11 @@ PLUMB_TOLERANCE_RAD = float(np.radians(5.0))
 
 
 def _target(
-    p: np.ndarray, axis: np.ndarray, tolerance_rad: float = 0.0,
+    p: tuple[float, float, float], axis: tuple[float, float, float], tolerance_rad: float = 0.0,
     slide_m: tuple[float, float, float] = (0.0, 0.0, 0.0),
 ) -> ToolTarget:
-    return ToolTarget((float(p[0]), float(p[1]), float(p[2])),
-                      (float(axis[0]), float(axis[1]), float(axis[2])), tolerance_rad, slide_m)
+    # plain floats in, no array per target: a run makes thousands of targets
+    return ToolTarget(p, axis, tolerance_rad, slide_m)
 
 
 def _slack(extent: float, width: float) -> float:
@@ -60,46 +60,65 @@ def dig_passes(volume: Box, heading: str, element_m: Element) -> list[PassPlan]:
         UnknownHeading: `heading` is not one of HEADINGS.
     """
     rx, ry, rz = check_element(element_m)
-    axis = check_heading(heading)
+    axis_v = check_heading(heading)
+    axis = (float(axis_v[0]), float(axis_v[1]), float(axis_v[2]))
     lo, hi = np.asarray(volume.lo, dtype=float), np.asarray(volume.hi, dtype=float)
-    plans: list[PassPlan] = []
     if heading == "down":
-        for z_lo, z_hi in reversed(bands(lo[2], hi[2], rz)):
-            for k, (y_lo, y_hi) in enumerate(bands(lo[1], hi[1], ry)):
-                xs = centres(lo[0], hi[0], rx)
-                xs = xs if k % 2 == 0 else xs[::-1]
-                y_c = band_centre((y_lo, y_hi), lo[1], hi[1], ry)
-                slide = (_slack(float(hi[0] - lo[0]), rx), _slack(y_hi - y_lo, ry), 0.0)
-                targets = tuple(
-                    _target(np.array([x, y_c, z_lo]), axis, PLUMB_TOLERANCE_RAD, slide)
-                    for x in xs
-                )
-                swept = Box((float(lo[0]), y_lo, z_lo), (float(hi[0]), y_hi, z_hi),
-                            f"{volume.name}:layer")
-                plans.append(PassPlan(swept, targets))
-        return plans
+        return _layers(volume.name, lo, hi, (rx, ry, rz), axis)
+    return _slices(volume.name, lo, hi, heading, (rx, ry, rz), axis)
+
+
+def _layers(name: str, lo: np.ndarray, hi: np.ndarray, element_m: Element,
+            axis: tuple[float, float, float]) -> list[PassPlan]:
+    """`dig_passes` down: layers from the top, each in strips along x, boustrophedon.
+
+    The strips and their targets' x are the same in every layer: found once.
+    """
+    rx, ry, rz = element_m
+    xs = centres(lo[0], hi[0], rx)
+    xs_back = xs[::-1]
+    x_slack = _slack(float(hi[0] - lo[0]), rx)
+    x_lo, x_hi = float(lo[0]), float(hi[0])
+    strips = [(y_lo, y_hi, band_centre((y_lo, y_hi), lo[1], hi[1], ry), _slack(y_hi - y_lo, ry))
+              for y_lo, y_hi in bands(lo[1], hi[1], ry)]
+    label = f"{name}:layer"
+    plans: list[PassPlan] = []
+    for z_lo, z_hi in reversed(bands(lo[2], hi[2], rz)):
+        for k, (y_lo, y_hi, y_c, y_slack) in enumerate(strips):
+            slide = (x_slack, y_slack, 0.0)
+            targets = tuple(_target((float(x), y_c, z_lo), axis, PLUMB_TOLERANCE_RAD, slide)
+                            for x in (xs if k % 2 == 0 else xs_back))
+            plans.append(PassPlan(Box((x_lo, y_lo, z_lo), (x_hi, y_hi, z_hi), label), targets))
+    return plans
+
+
+def _slices(name: str, lo: np.ndarray, hi: np.ndarray, heading: str, element_m: Element,
+            axis: tuple[float, float, float]) -> list[PassPlan]:
+    """`dig_passes` along a horizontal heading: slices from the near face, each top-down."""
+    rx, ry, rz = element_m
     along = 0 if heading in ("+x", "-x") else 1
     across = 1 - along
     wide, high = (ry, rx) if along == 0 else (rx, ry)
     sign = 1.0 if heading.startswith("+") else -1.0
     slices = bands(lo[along], hi[along], rz)
     slices = slices if sign > 0 else slices[::-1]
+    cs_fwd = centres(lo[across], hi[across], wide)  # the same across every row
+    rows = [(z_lo, z_hi, band_centre((z_lo, z_hi), lo[2], hi[2], high))
+            for z_lo, z_hi in reversed(bands(lo[2], hi[2], high))]
+    label = f"{name}:slice"
+    plans: list[PassPlan] = []
     for s_lo, s_hi in slices:
         face = s_hi if sign > 0 else s_lo
-        for k, (z_lo, z_hi) in enumerate(reversed(bands(lo[2], hi[2], high))):
-            cs = centres(lo[across], hi[across], wide)
-            cs = cs if k % 2 == 0 else cs[::-1]
-            z_c = band_centre((z_lo, z_hi), lo[2], hi[2], high)
+        for k, (z_lo, z_hi, z_c) in enumerate(rows):
             face_targets: list[ToolTarget] = []
-            for c in cs:
-                p = np.empty(3)
-                p[along], p[across], p[2] = face, c, z_c
-                face_targets.append(_target(p, axis))
-            box_lo, box_hi = lo.copy(), hi.copy()
+            for c in (cs_fwd if k % 2 == 0 else cs_fwd[::-1]):
+                p = [0.0, 0.0, z_c]
+                p[along], p[across] = face, c
+                face_targets.append(_target((float(p[0]), float(p[1]), float(p[2])), axis))
+            box_lo, box_hi = [float(v) for v in lo], [float(v) for v in hi]
             box_lo[along], box_hi[along] = s_lo, s_hi
             box_lo[2], box_hi[2] = z_lo, z_hi
-            swept = Box((float(box_lo[0]), float(box_lo[1]), float(box_lo[2])),
-                        (float(box_hi[0]), float(box_hi[1]), float(box_hi[2])),
-                        f"{volume.name}:slice")
+            swept = Box((box_lo[0], box_lo[1], box_lo[2]), (box_hi[0], box_hi[1], box_hi[2]),
+                        label)
             plans.append(PassPlan(swept, tuple(face_targets)))
     return plans
