@@ -201,6 +201,8 @@ class SimulatedSite:
 
     def _active(self, kind: str, from_s: float, to_s: float, detail: str | None = None) -> bool:
         """Tell whether a fault of `kind` (and `detail`) is on at any time in [from_s, to_s]."""
+        if not self.scenario.faults:  # most worlds: asked every pass of every tick
+            return False
         return any(
             f.kind == kind
             and (detail is None or f.detail == detail)

@@ -24,7 +24,13 @@ class Cuboid:
     hi: Vec3
 
     def __post_init__(self) -> None:
-        for axis, a, b in zip(AXES, self.lo, self.hi, strict=True):
+        lo, hi = self.lo, self.hi
+        # the common case in three comparisons (a run makes tens of thousands of cuboids); the
+        # loop below gives the same verdict, and says which face is wrong
+        if type(lo) is tuple and type(hi) is tuple and len(lo) == 3 and len(hi) == 3 and (
+                hi[0] >= lo[0] - EPS_M and hi[1] >= lo[1] - EPS_M and hi[2] >= lo[2] - EPS_M):
+            return
+        for axis, a, b in zip(AXES, lo, hi, strict=True):
             if b < a - EPS_M:
                 raise GeometryError(f"cuboid max_{axis}={b} is below min_{axis}={a}")
 
@@ -67,7 +73,7 @@ class Cuboid:
         hi = (
             min(self.hi[0], other.hi[0]), min(self.hi[1], other.hi[1]), min(self.hi[2], other.hi[2])
         )
-        if any(h - lo_ <= EPS_M for lo_, h in zip(lo, hi, strict=True)):
+        if hi[0] - lo[0] <= EPS_M or hi[1] - lo[1] <= EPS_M or hi[2] - lo[2] <= EPS_M:
             return None
         return Cuboid(lo, hi)
 
