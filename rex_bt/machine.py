@@ -47,8 +47,8 @@ def timed_motion(tool: ToolName | Literal[""], trajectory: JointTrajectory) -> T
     positions = trajectory.sample_positions(times)  # = trajectory.sample(t) at each
     # the floats Python's round gives, rounded in a few numpy calls (`rex_bt.rounding`)
     q = round_like_python(np.array(positions, dtype=float), 5).tolist()
-    return TimedMotion(tool, trajectory.duration_s,
-                       tuple(round_like_python(times, 4).tolist()), tuple(map(tuple, q)))
+    return TimedMotion(tool, trajectory.duration_s, tuple(round(t, 4) for t in times.tolist()),
+                       tuple(map(tuple, q)))
 
 
 @dataclass(frozen=True)
@@ -267,13 +267,13 @@ class Machine:
         total = 0.0
         for k, plan in enumerate(plans):
             before = plans[k - 1].swept if k else None
-            planned = self._plan_pass(tool, q, plan, boxes, free, before, solid)
+            swept = to_cuboid(plan.swept)  # once: the cut, the scan's time and the record
+            planned = self._plan_pass(tool, q, plan, swept, boxes, free, before, solid)
             if isinstance(planned, MotionFailure):
                 find = (partial(self._grazes, tool, planned, q, plans[k:], boxes, free)
                         if self.find_grazes else None)
                 return Unworkable(planned.reason, planned.message, find)
             result, duration = planned
-            swept = to_cuboid(plan.swept)
             motion = timed_motion(tool, result.trajectory)
             passes.append(WorkPass(swept, duration, motion))
             motions.append(motion)
@@ -282,9 +282,9 @@ class Machine:
             q = result.q_end
         return Prepared(tuple(passes), tuple(motions), total, min_clear, heading, q)
 
-    def _plan_pass(self, tool: ToolName, q: np.ndarray, plan: PassPlan, boxes: list[Box],
-                   free: list[Box], before: Box | None, solid: Sequence[Cuboid],
-                   ) -> tuple[MotionPlan, float] | MotionFailure:
+    def _plan_pass(self, tool: ToolName, q: np.ndarray, plan: PassPlan, swept: Cuboid,
+                   boxes: list[Box], free: list[Box], before: Box | None,
+                   solid: Sequence[Cuboid]) -> tuple[MotionPlan, float] | MotionFailure:
         """One pass's checked motion and how long the pass takes [s].
 
         A lance that cuts as it moves and steps in from the pass beside it is as quick stopping
@@ -293,16 +293,16 @@ class Machine:
         """
         lance_moving = self.cut_while_moving and tool in NON_DESTRUCTIVE_EXCAVATORS
         beside = before is not None and touching(before, plan.swept)
-        cut_s = self._cut_s(tool, plan, solid)
+        cut_s = self._cut_s(tool, swept, solid)
         result = plan_motion(
             self.arm, tool, q, plan.targets, boxes, [*free, plan.swept], self.site_box,
             blend=self.blend_waypoints,
             stop_within_s=cut_s + 1e-9 if lance_moving and beside else None)
         if isinstance(result, MotionFailure):
             return result
-        return result, self._pass_s(tool, plan, result.trajectory, beside, cut_s)
+        return result, self._pass_s(tool, plan, swept, result.trajectory, beside, cut_s)
 
-    def _cut_s(self, tool: ToolName, plan: PassPlan, solid: Sequence[Cuboid] = ()) -> float:
+    def _cut_s(self, tool: ToolName, swept: Cuboid, solid: Sequence[Cuboid] = ()) -> float:
         """How long the tool cuts a pass's soil at its rate [s] (0: no rate).
 
         The soil is the swept volume, less what is sure to be no soil when a lance cuts as it
@@ -311,20 +311,18 @@ class Machine:
         rate = self.rates.get(tool)
         if not rate:
             return 0.0
-        swept = to_cuboid(plan.swept)
         soil_m3 = swept.volume
         if solid and self.cut_while_moving and tool in NON_DESTRUCTIVE_EXCAVATORS:
             soil_m3 -= sum(o.volume for c in solid if (o := swept.intersection(c)) is not None)
         return max(soil_m3, 0.0) / rate
 
-    def _pass_s(self, tool: ToolName, plan: PassPlan, trajectory: JointTrajectory,
-                beside: bool, cut_s: float) -> float:
+    def _pass_s(self, tool: ToolName, plan: PassPlan, swept: Cuboid,
+                trajectory: JointTrajectory, beside: bool, cut_s: float) -> float:
         """How long a pass takes [s]: its motion and its tool's work (the scan's, or the cut's).
 
         `beside`: the pass before ends beside this one; `cut_s`: its cut (`_cut_s`).
         """
         if tool == "scanner":  # the sensors read while the head sweeps its lane slowly
-            swept = to_cuboid(plan.swept)
             return max(trajectory.duration_s, max(swept.size[:2]) / self.sweep_speed_m_s)
         if not (self.cut_while_moving and tool in NON_DESTRUCTIVE_EXCAVATORS):
             return trajectory.duration_s + cut_s  # the arm places the tool, then it cuts

@@ -42,10 +42,11 @@ def round_like_python(values: np.ndarray, ndigits: int) -> np.ndarray:
         return _by_python(x, ndigits)
     scale = float(10**ndigits)
     y = x * scale
-    out = np.rint(y) / scale
+    nearest = np.rint(y)
+    out = nearest / scale
     size = np.abs(y)
-    # y - floor(y) is exact below 2**51, so this is the true distance of y to a half-integer
-    unsure = (size >= _SURE_BELOW) | (np.abs(y - np.floor(y) - 0.5) <= size * _ULP_SLACK)
+    # |y - nearest| is exact (Sterbenz), so this is y's true distance to a half-integer
+    unsure = (size >= _SURE_BELOW) | (np.abs(np.abs(y - nearest) - 0.5) <= size * _ULP_SLACK)
     if unsure.any():
         out[unsure] = [round(v, ndigits) for v in x[unsure].tolist()]
     return out
