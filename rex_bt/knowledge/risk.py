@@ -119,14 +119,21 @@ class StrikeRisk:
                                         across)
                     for section in PRIOR_SECTIONS_M}
             covered: dict[tuple[str, float], npt.NDArray[np.bool_]] | None = None
+            # what the scans missed does not depend on the volume: kept while the looks stay
+            misses = _miss_tables(site, self.sensors, self.may_miss, self.attenuation_db_per_m,
+                                  tuple(looks), axis)
             share = 0.0
             for material, section in PRIOR_KINDS:
                 hit = hits[section]
                 if hit is None:
                     continue
-                if covered is None:
-                    covered = _covered(cc, across, looks)
-                miss = self._missed(cc, z, section / 2, material, section, covered)
+                miss = misses.get((material, section))
+                if miss is None:
+                    if covered is None:
+                        covered = _covered(cc, across, looks)
+                    miss = self._missed(cc, z, section / 2, material, section, covered)
+                    miss.flags.writeable = False
+                    misses[(material, section)] = miss
                 share += selected(float((hit * miss).sum()) / hit.size,
                                   float((hit * (1.0 - miss)).sum()) / hit.size)
             total += 0.5 * share / len(PRIOR_KINDS)
@@ -149,6 +156,18 @@ class StrikeRisk:
             p = np.broadcast_to(row, cc.shape)
             miss = np.where(under, miss * (1.0 - p), miss)
         return miss
+
+
+@functools.lru_cache(maxsize=8)
+def _miss_tables(site: Cuboid, sensors: tuple[SensorSpec, ...], may_miss: bool,
+                 attenuation_db_per_m: float, looks: tuple[Look, ...], axis: int,
+                 ) -> dict[tuple[str, float], npt.NDArray[np.float64]]:
+    """`StrikeRisk._missed` per (material, section), filled as asked, for one set of scans.
+
+    Everything `_missed` reads is in the key (the grid is the site's), so a table holds the
+    very arrays it would compute again: commands between two scans share one.
+    """
+    return {}
 
 
 def _covered(cc: npt.NDArray[np.float64], across: int,
