@@ -30,8 +30,14 @@ class EventDataError(ValueError):
 
 
 def box(c: Cuboid) -> Cuboid:
-    """`c` as the log holds it (faces rounded to the micrometre, as `Cuboid.as_dict`)."""
-    return cuboid_of(c.as_dict())
+    """`c` as the log holds it (faces rounded to the micrometre, as `Cuboid.as_dict`).
+
+    = `cuboid_of(c.as_dict())` (a number each, so nothing to check), without the mapping:
+    every recorded pass makes one.
+    """
+    lo, hi = c.lo, c.hi
+    return Cuboid((round(float(lo[0]), 6), round(float(lo[1]), 6), round(float(lo[2]), 6)),
+                  (round(float(hi[0]), 6), round(float(hi[1]), 6), round(float(hi[2]), 6)))
 
 
 def cuboid_of(bounds: Mapping[str, Any]) -> Cuboid:

@@ -126,11 +126,10 @@ class Cuboid:
 
     def as_dict(self) -> dict[str, float]:
         """Face values keyed like the paper's working memory (`min_x` ... `max_z`), in metres."""
-        out: dict[str, float] = {}
-        for i, axis in enumerate(AXES):
-            out[f"min_{axis}"] = round(float(self.lo[i]), 6)
-            out[f"max_{axis}"] = round(float(self.hi[i]), 6)
-        return out
+        lo, hi = self.lo, self.hi  # the keys' order is the paper's: min_x, max_x, min_y, ...
+        return {"min_x": round(float(lo[0]), 6), "max_x": round(float(hi[0]), 6),
+                "min_y": round(float(lo[1]), 6), "max_y": round(float(hi[1]), 6),
+                "min_z": round(float(lo[2]), 6), "max_z": round(float(hi[2]), 6)}
 
 
 # --- Two-point representation (what world files and the paper's graphic simulator use) -------
