@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import weakref
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -77,6 +78,34 @@ def shell_mask(soil: SoilGrid, bounds_size: tuple[float, float, float], object_i
     return mask, axis, (int(lo[axis]), int(hi[axis]))
 
 
+_Shell = tuple[npt.NDArray[np.bool_], int, tuple[int, int], tuple[slice, ...] | None]
+# per soil grid: its objects' cells never change (set when it is made), so neither do their shells
+_SHELLS: weakref.WeakKeyDictionary[SoilGrid, dict[tuple[int, int], _Shell]] = (
+    weakref.WeakKeyDictionary())
+
+
+def _shell(soil: SoilGrid, bounds_size: tuple[float, float, float], object_id: int) -> _Shell:
+    """`shell_mask` (read-only) and the box of its cells along its range (None: no cell), kept.
+
+    Every close view of an object asks for its shell; it was a search of the whole grid each.
+    """
+    axis = 0 if bounds_size[0] >= bounds_size[1] else 1
+    shells = _SHELLS.setdefault(soil, {})
+    key = (object_id, axis)
+    if key not in shells:
+        mask, axis, (lo, hi) = shell_mask(soil, bounds_size, object_id)
+        mask.flags.writeable = False
+        crop: tuple[slice, ...] | None = None
+        cells = np.argwhere(mask)
+        if cells.size and hi >= lo:
+            first, last = cells.min(axis=0), cells.max(axis=0)
+            box = [slice(int(a), int(b) + 1) for a, b in zip(first, last, strict=True)]
+            box[axis] = slice(lo, hi + 1)  # the slices' own range, every one of them
+            crop = tuple(box)
+        shells[key] = (mask, axis, (lo, hi), crop)
+    return shells[key]
+
+
 class ExposureShell:
     """The target's exposure shell (`shell_mask`), and the share of it cleared."""
 
@@ -99,12 +128,15 @@ def bare_cells(soil: SoilGrid, bounds_size: tuple[float, float, float], object_i
     A slice with no shell cell (other objects all round it) counts as bare, as the exposed
     share leaves such cells out. Returns the axis and inclusive index runs.
     """
-    mask, axis, (lo, hi) = shell_mask(soil, bounds_size, object_id)
+    mask, axis, (lo, hi), crop = _shell(soil, bounds_size, object_id)
     if hi < lo:
         return axis, []
     others = tuple(k for k in range(3) if k != axis)
-    covered = mask & (soil.removed_by == 0)  # shell cells still under soil
-    still = covered.any(axis=others)[lo:hi + 1]
+    if crop is None:  # no shell cell at all: every slice is bare
+        still = np.zeros(hi - lo + 1, dtype=bool)
+    else:  # only the shell's own box is read: the rest of the grid holds no shell cell
+        covered = mask[crop] & (soil.removed_by[crop] == 0)  # shell cells still under soil
+        still = covered.any(axis=others)
     runs: list[tuple[int, int]] = []
     start: int | None = None
     for k, buried in enumerate(still.tolist()):
