@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import itertools
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from typing import Any, cast
 
 from py_trees.blackboard import Blackboard
@@ -185,7 +185,8 @@ class RunContext:
                        swept: Cuboid | None = None) -> None:
         """A timed arm motion as a `motion` event (starting now unless `t0_s` is given)."""
         self.bus.publish(MotionEvent(
-            replace(motion, duration_s=round(motion.duration_s, 3)),
+            # = replace(motion, duration_s=...), without its field walk (a motion every pass)
+            TimedMotion(motion.tool, round(motion.duration_s, 3), motion.times_s, motion.q),
             round(self.clock_s if t0_s is None else t0_s, 3),
             None if swept is None else box(swept),
         ))

@@ -56,10 +56,13 @@ class Guard(QuietLeaf):
     def report(self, state: str, detail: str = "") -> None:
         """Publish a `guard` event when this guard's state changes."""
         self.feedback_message = detail or state
-        old = self.monitor.states.get(self.name)
+        states = self.monitor.states
+        old = states.get(self.name)
         if old is None or old.state != state:
             self.ctx.bus.publish(GuardEvent(self.name, state, detail))
-        self.monitor.states[self.name] = GuardState(state, detail)
+        elif old.detail == detail:  # most ticks: the same state kept, not made again
+            return
+        states[self.name] = GuardState(state, detail)
 
 
 class ReadSensors(Guard):
