@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -167,9 +167,12 @@ def transposed(plans: list[PassPlan]) -> list[PassPlan]:
         The passes in the site's own axes, in the same order.
     """
     out = []
+    # every field given, as `dataclasses.replace` would give them, without its field walk
+    # (a serpentine run transposes thousands of targets)
     for p in plans:
-        box = replace(p.swept, lo=_swap_xy(p.swept.lo), hi=_swap_xy(p.swept.hi))
-        targets = tuple(replace(t, position_m=_swap_xy(t.position_m), axis=_swap_xy(t.axis),
-                                slide_m=_swap_xy(t.slide_m)) for t in p.targets)
+        s = p.swept
+        box = Box(_swap_xy(s.lo), _swap_xy(s.hi), s.name, s.tolerance_m)
+        targets = tuple(ToolTarget(_swap_xy(t.position_m), _swap_xy(t.axis),
+                                   t.axis_tolerance_rad, _swap_xy(t.slide_m)) for t in p.targets)
         out.append(PassPlan(box, targets))
     return out
