@@ -145,10 +145,14 @@ def soil_boxes(
     free_space = tuple(free_space)
     cache = cache if cache is not None else SoilCache(len(free_space) + 1)
     start = len(free_space)
-    while start >= 0 and (site, free_space[:start]) not in cache:
+    found: tuple[Box, ...] | None = None
+    while start >= 0:  # one look-up a prefix (`get` refreshes only the one found, as before)
+        found = cache.get((site, free_space[:start]))
+        if found is not None:
+            break
         start -= 1
-    if start >= 0:
-        pieces = cache.get((site, free_space[:start])) or ()
+    if found is not None:
+        pieces = found
     else:
         slab = Box(
             (site.lo[0] - SOIL_APRON_M, site.lo[1] - SOIL_APRON_M, site.lo[2] - SOIL_APRON_M),
