@@ -6,8 +6,9 @@ A real REX implements `Ground` with drivers; `rex_bt.sim.SimulatedSite` is one i
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Literal, Protocol
+from typing import TYPE_CHECKING, Literal, Protocol
 
 from rex_bt.world.geometry import Cuboid
 from robot.tools import registry
@@ -23,14 +24,56 @@ FAULT_OF_TOOL: dict[str, str] = dict(registry.FAULT_OF_TOOL)
 DESTRUCTIVE_TOOLS: frozenset[str] = registry.DESTRUCTIVE
 
 
+Samples = tuple[tuple[float, ...], tuple[tuple[float, ...], ...]]  # (times_s, q)
+_DEFERRED = ("times_s", "q")
+
+
 @dataclass(frozen=True)
 class TimedMotion:
-    """A recorded arm motion, for the event stream: joint samples at simulated times."""
+    """A recorded arm motion, for the event stream: joint samples at simulated times.
+
+    A motion may be made `deferred`: its samples are then worked out when first read (most
+    recorded motions of a run without a log or a viewer never are; sampling them was 4 % of
+    a run), the same values either way. Everything that reads them (equality, the state file,
+    pickling, the log) sees the one motion.
+    """
 
     tool: str
     duration_s: float
     times_s: tuple[float, ...]  # from the motion's start [s]
     q: tuple[tuple[float, ...], ...]  # one joint vector per time [rad, m]
+
+    @classmethod
+    def deferred(cls, tool: str, duration_s: float, make: Callable[[], Samples]) -> TimedMotion:
+        """A motion whose (times_s, q) `make()` gives, called once, when they are first read."""
+        motion = object.__new__(cls)
+        object.__setattr__(motion, "tool", tool)
+        object.__setattr__(motion, "duration_s", duration_s)
+        object.__setattr__(motion, "_make", make)
+        return motion
+
+    if not TYPE_CHECKING:  # hidden from mypy, which would then take any attribute name
+        def __getattr__(self, name: str) -> tuple[float, ...] | tuple[tuple[float, ...], ...]:
+            """The deferred samples, made now (only called for an attribute not yet set)."""
+            make = self.__dict__.get("_make") if name in _DEFERRED else None
+            if make is None:
+                raise AttributeError(f"'{type(self).__name__}' object has no attribute '{name}'")
+            times_s, q = make()
+            object.__delattr__(self, "_make")  # so the attributes are in the eager order
+            object.__setattr__(self, "times_s", times_s)
+            object.__setattr__(self, "q", q)
+            return times_s if name == "times_s" else q
+
+    def __getstate__(self) -> dict[str, object]:
+        """Its four fields, the samples made if deferred (state files, pickling, copies)."""
+        return {"tool": self.tool, "duration_s": self.duration_s, "times_s": self.times_s,
+                "q": self.q}
+
+    def with_duration(self, duration_s: float) -> TimedMotion:
+        """The same samples with `duration_s` (still deferred if this one is)."""
+        if "_make" not in self.__dict__:
+            return TimedMotion(self.tool, duration_s, self.times_s, self.q)
+        return TimedMotion.deferred(self.tool, duration_s, lambda: (self.times_s, self.q))
 
 
 @dataclass(frozen=True)

@@ -16,7 +16,7 @@ from typing import Literal
 
 import numpy as np
 
-from rex_bt.interface import Heading, TimedMotion, ToolName, WorkPass
+from rex_bt.interface import Heading, Samples, TimedMotion, ToolName, WorkPass
 from rex_bt.pass_geometry import slices, touching, traverse_s
 from rex_bt.rounding import round_like_python
 from rex_bt.trajectory import sample, then
@@ -42,11 +42,16 @@ def timed_motion(tool: ToolName | Literal[""], trajectory: JointTrajectory) -> T
 
     `MOTION_SAMPLES_PER_S` samples a second; times rounded to 0.1 ms, joints to 1e-5.
     """
+    # deferred: most recorded motions are never read (`TimedMotion.deferred`)
+    return TimedMotion.deferred(tool, trajectory.duration_s, partial(_samples, trajectory))
+
+
+def _samples(trajectory: JointTrajectory) -> Samples:
+    """`timed_motion`'s samples: (times, joints), rounded."""
     n = max(2, int(trajectory.duration_s * MOTION_SAMPLES_PER_S) + 1)
     times = even_steps(0.0, trajectory.duration_s, n)
     positions = trajectory.sample_positions(times)  # = trajectory.sample(t) at each
-    return TimedMotion(tool, trajectory.duration_s, _rounded(times.tolist(), 4),
-                       _rounded_rows(positions, 5))
+    return _rounded(times.tolist(), 4), _rounded_rows(positions, 5)
 
 
 ROUND_IN_NUMPY_FROM = 16  # values: from here `round_like_python` is quicker than round() each

@@ -185,8 +185,7 @@ class RunContext:
                        swept: Cuboid | None = None) -> None:
         """A timed arm motion as a `motion` event (starting now unless `t0_s` is given)."""
         self.bus.publish(MotionEvent(
-            # = replace(motion, duration_s=...), without its field walk (a motion every pass)
-            TimedMotion(motion.tool, round(motion.duration_s, 3), motion.times_s, motion.q),
+            motion.with_duration(round(motion.duration_s, 3)),  # deferred if it was
             round(self.clock_s if t0_s is None else t0_s, 3),
             None if swept is None else box(swept),
         ))

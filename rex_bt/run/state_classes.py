@@ -68,7 +68,9 @@ ALLOWED_NAMES: dict[str, tuple[str, ...]] = {
 }
 # classes whose own __getstate__ says what is state: the blackboard keys (RunContext), and the
 # ground without its callback into the live run (SimulatedSite; the runner re-attaches it)
-OWN_STATE = frozenset({"rex_bt.behaviours.context.RunContext", "rex_bt.sim.site.SimulatedSite"})
+# and a recorded motion, whose samples may not be made yet (`TimedMotion.deferred`)
+OWN_STATE = frozenset({"rex_bt.behaviours.context.RunContext", "rex_bt.sim.site.SimulatedSite",
+                       "rex_bt.interface.TimedMotion"})
 
 
 class StateError(RexError):
