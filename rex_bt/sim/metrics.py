@@ -50,12 +50,19 @@ def shell_mask(soil: SoilGrid, bounds_size: tuple[float, float, float], object_i
     Returns the mask (cells other objects fill left out: they cannot be cleared), the axis it
     runs along (the longer plan edge) and the range of its own cells' indices along that axis.
     """
+    mask, axis, along, _ = _shell_parts(soil, bounds_size, object_id)
+    return mask, axis, along
+
+
+def _shell_parts(soil: SoilGrid, bounds_size: tuple[float, float, float], object_id: int,
+                 ) -> tuple[npt.NDArray[np.bool_], int, tuple[int, int], tuple[slice, ...]]:
+    """`shell_mask`, and a box of cells holding every cell of the shell (its three slabs)."""
     occupied = soil.object_id
     own = np.argwhere(occupied == object_id)
     mask = np.zeros(soil.shape, dtype=bool)
     axis = 0 if bounds_size[0] >= bounds_size[1] else 1  # a pipe runs along its longer plan edge
     if not own.size:
-        return mask, axis, (0, -1)
+        return mask, axis, (0, -1), ()
     lo, hi = own.min(axis=0), own.max(axis=0)
     side = 1 - axis
     along = slice(lo[axis], hi[axis] + 1)
@@ -75,17 +82,21 @@ def shell_mask(soil: SoilGrid, bounds_size: tuple[float, float, float], object_i
     if hi[side] + 1 < soil.shape[side]:
         put(along, hi[side] + 1, height)
     mask &= occupied == 0
-    return mask, axis, (int(lo[axis]), int(hi[axis]))
+    box = [slice(0, 0)] * 3
+    box[axis] = slice(int(lo[axis]), int(hi[axis]) + 1)
+    box[side] = slice(max(int(lo[side]) - 1, 0), min(int(hi[side]) + 2, soil.shape[side]))
+    box[2] = slice(int(lo[2]), min(int(hi[2]) + 2, soil.shape[2]))
+    return mask, axis, (int(lo[axis]), int(hi[axis])), tuple(box)
 
 
-_Shell = tuple[npt.NDArray[np.bool_], int, tuple[int, int], tuple[slice, ...] | None]
+_Shell = tuple[npt.NDArray[np.bool_], int, tuple[int, int], tuple[slice, ...]]
 # per soil grid: its objects' cells never change (set when it is made), so neither do their shells
 _SHELLS: weakref.WeakKeyDictionary[SoilGrid, dict[tuple[int, int], _Shell]] = (
     weakref.WeakKeyDictionary())
 
 
 def _shell(soil: SoilGrid, bounds_size: tuple[float, float, float], object_id: int) -> _Shell:
-    """`shell_mask` (read-only) and the box of its cells along its range (None: no cell), kept.
+    """`_shell_parts` (the mask read-only), kept per soil grid and object.
 
     Every close view of an object asks for its shell; it was a search of the whole grid each.
     """
@@ -93,16 +104,9 @@ def _shell(soil: SoilGrid, bounds_size: tuple[float, float, float], object_id: i
     shells = _SHELLS.setdefault(soil, {})
     key = (object_id, axis)
     if key not in shells:
-        mask, axis, (lo, hi) = shell_mask(soil, bounds_size, object_id)
+        mask, axis, along, box = _shell_parts(soil, bounds_size, object_id)
         mask.flags.writeable = False
-        crop: tuple[slice, ...] | None = None
-        cells = np.argwhere(mask)
-        if cells.size and hi >= lo:
-            first, last = cells.min(axis=0), cells.max(axis=0)
-            box = [slice(int(a), int(b) + 1) for a, b in zip(first, last, strict=True)]
-            box[axis] = slice(lo, hi + 1)  # the slices' own range, every one of them
-            crop = tuple(box)
-        shells[key] = (mask, axis, (lo, hi), crop)
+        shells[key] = (mask, axis, along, box)
     return shells[key]
 
 
@@ -128,15 +132,13 @@ def bare_cells(soil: SoilGrid, bounds_size: tuple[float, float, float], object_i
     A slice with no shell cell (other objects all round it) counts as bare, as the exposed
     share leaves such cells out. Returns the axis and inclusive index runs.
     """
-    mask, axis, (lo, hi), crop = _shell(soil, bounds_size, object_id)
+    mask, axis, (lo, hi), box = _shell(soil, bounds_size, object_id)
     if hi < lo:
         return axis, []
     others = tuple(k for k in range(3) if k != axis)
-    if crop is None:  # no shell cell at all: every slice is bare
-        still = np.zeros(hi - lo + 1, dtype=bool)
-    else:  # only the shell's own box is read: the rest of the grid holds no shell cell
-        covered = mask[crop] & (soil.removed_by[crop] == 0)  # shell cells still under soil
-        still = covered.any(axis=others)
+    # only the shell's box is read (lo..hi along the axis): no shell cell lies outside it
+    covered = mask[box] & (soil.removed_by[box] == 0)  # shell cells still under soil
+    still = covered.any(axis=others)
     runs: list[tuple[int, int]] = []
     start: int | None = None
     for k, buried in enumerate(still.tolist()):
