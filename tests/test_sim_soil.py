@@ -143,3 +143,23 @@ def test_cell_ranges_serve_every_query_of_a_pass() -> None:
     assert bordering > 10  # the objects were laid bare often enough to test it
     assert np.array_equal(by_box.removed_by, by_cells.removed_by)
     assert by_cells.excavated_m3 > 0
+
+
+def test_a_pass_far_from_every_object_is_not_near_one() -> None:
+    """`any_object_near` is False only where no object is met or bordered, and True beside one."""
+    rng = np.random.default_rng(11)
+    soil = grid()
+    size = 5 * FT
+    far = 0
+    for _ in range(200):
+        lo = rng.uniform(0.0, size, 3) - np.array([0.0, 0.0, size])
+        hi = lo + rng.uniform(0.0, 0.3 * size, 3)
+        cells = soil.index_ranges(Cuboid((lo[0], lo[1], lo[2]), (hi[0], hi[1], hi[2])))
+        soil.remove_cells(cells, "secondary")
+        if not soil.any_object_near(cells):
+            far += 1
+            assert soil.objects_in_cells(cells).size == 0 and soil.bordering_cells(cells) == {}
+    assert 0 < far < 200
+    # the layer of cells on the obstruction's top face (it spans x 28-32 in, z -32 to -28 in)
+    beside = grid().index_ranges(Cuboid((28 * IN, 0.0, -28 * IN), (32 * IN, size, -27 * IN)))
+    assert grid().objects_in_cells(beside).size == 0 and grid().any_object_near(beside)

@@ -126,6 +126,13 @@ class SoilGrid:
         """Return the object ids present in `box`'s cells (sorted, without 0)."""
         return self.objects_in_cells(self.index_ranges(box))
 
+    def any_object_near(self, ranges: CellRanges | None) -> bool:
+        """Whether an object cell lies within one cell of the cells `index_ranges` gave.
+
+        False means `objects_in_cells` and `bordering_cells` of them are empty.
+        """
+        return ranges is not None and bool(self._object_id[self.grown(ranges, 1)].any())
+
     def objects_in_cells(self, ranges: CellRanges | None) -> npt.NDArray[np.int16]:
         """`object_cells_in` of the cells `index_ranges` gave (None: no cell)."""
         if ranges is None:

@@ -37,7 +37,10 @@ def execute_pass(soil: SoilGrid, truth: TrueObjects, tool: ToolName, swept: Cubo
     contacts: list[Contact] = []
     names: list[str] = []
     cells = soil.index_ranges(clipped)  # once, for the objects, the removal and the exposure
-    for object_id in soil.objects_in_cells(cells):
+    # most passes have no object cell within a cell of theirs: then none is met or bordered
+    # (the two queries' own first test, asked once)
+    near = soil.any_object_near(cells)
+    for object_id in soil.objects_in_cells(cells) if near else ():
         obj = truth.by_id(int(object_id))
         # Where the tool met the object: the true overlap, else the sampled cells that met.
         region = clipped.intersection(obj.bounds) or soil.object_cell_bounds(
@@ -47,7 +50,7 @@ def execute_pass(soil: SoilGrid, truth: TrueObjects, tool: ToolName, swept: Cubo
         contacts.append(Contact(region=region, tool=tool, destructive=tool in DESTRUCTIVE_TOOLS))
         names.append(obj.name)
     removed = soil.remove_cells(cells, tool)
-    exposed = soil.bordering_cells(cells)
+    exposed = soil.bordering_cells(cells) if near else {}
     return PassResult(removed, tuple(contacts), tuple(names), clearance, exposed)
 
 
