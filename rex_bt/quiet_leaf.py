@@ -28,6 +28,22 @@ def debugging() -> bool:
 class QuietLeaf(py_trees.behaviour.Behaviour):
     """A leaf whose tick and stop skip py_trees' debug strings unless debug logging is on."""
 
+    @property
+    def iterator(self) -> Iterator[py_trees.behaviour.Behaviour]:
+        """py_trees' tick iterator (`tick_once` runs it): a fresh one after every stop.
+
+        Made when first read after the stop that renewed it, not at the stop: a run stops
+        leaves some ten thousand times and never reads it (`rex_bt.run.tree_tick`).
+        """
+        it = self.__dict__.get("_iterator")
+        if it is None:
+            it = self.__dict__["_iterator"] = self.tick()
+        return it
+
+    @iterator.setter
+    def iterator(self, value: Iterator[py_trees.behaviour.Behaviour]) -> None:
+        self.__dict__["_iterator"] = value
+
     def tick(self) -> Iterator[py_trees.behaviour.Behaviour]:
         """py_trees' `Behaviour.tick`: initialise unless running, update, stop when done."""
         if debugging():
@@ -63,4 +79,4 @@ class QuietLeaf(py_trees.behaviour.Behaviour):
         """The stop's work, with no message (debug logging is off)."""
         self.terminate(new_status)
         self.status = new_status
-        self.iterator = self.tick()
+        self.__dict__["_iterator"] = None  # renewed: a new tick iterator when next read

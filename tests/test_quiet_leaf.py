@@ -9,6 +9,7 @@ import pytest
 from py_trees.common import Status
 
 from rex_bt.behaviours.base import RexBehaviour
+from rex_bt.quiet_leaf import QuietLeaf
 from rex_bt.safety.guards import Guard
 
 
@@ -94,3 +95,24 @@ def test_debug_level_keeps_py_trees_messages() -> None:
         assert ours.logger.lines == theirs.logger.lines != []  # type: ignore[attr-defined]
     finally:
         py_trees.logging.level = saved
+
+
+def test_stops_make_no_tick_generator_until_one_is_read() -> None:
+    """A stop renews the tick iterator lazily: none is made until read, then it ticks the leaf."""
+    leaf = _scripted(RexBehaviour, [Status.SUCCESS])  # type: ignore[type-abstract]
+    assert isinstance(leaf, QuietLeaf)
+    made: list[int] = []
+    tick = leaf.tick
+
+    def counted() -> Iterator[py_trees.behaviour.Behaviour]:
+        made.append(1)
+        return tick()
+
+    leaf.tick = counted  # type: ignore[method-assign]
+    for _ in range(5):
+        leaf.stop_quietly(Status.INVALID)
+    assert made == []
+    leaf.tick_once()
+    assert made == [1] and leaf.status == Status.SUCCESS
+    assert getattr(leaf, "calls") == ["terminate INVALID"] * 5 + ["initialise",  # noqa: B009
+                                                                   "terminate SUCCESS"]
