@@ -45,7 +45,16 @@ class TimedMotion:
 
     @classmethod
     def deferred(cls, tool: str, duration_s: float, make: Callable[[], Samples]) -> TimedMotion:
-        """A motion whose (times_s, q) `make()` gives, called once, when they are first read."""
+        """A motion whose (times_s, q) `make()` gives, called once, when they are first read.
+
+        Args:
+            tool: the tool mounted while it runs (as `tool`).
+            duration_s: how long it runs [s] (as `duration_s`).
+            make: returns (times_s, q); called at most once.
+
+        Returns:
+            The motion, equal to `TimedMotion(tool, duration_s, *make())`.
+        """
         motion = object.__new__(cls)
         object.__setattr__(motion, "tool", tool)
         object.__setattr__(motion, "duration_s", duration_s)
@@ -70,7 +79,14 @@ class TimedMotion:
                 "q": self.q}
 
     def with_duration(self, duration_s: float) -> TimedMotion:
-        """The same samples with `duration_s` (still deferred if this one is)."""
+        """The same samples with another duration (still deferred if this one is).
+
+        Args:
+            duration_s: the new motion's duration [s].
+
+        Returns:
+            A new motion sharing this one's samples.
+        """
         if "_make" not in self.__dict__:
             return TimedMotion(self.tool, duration_s, self.times_s, self.q)
         return TimedMotion.deferred(self.tool, duration_s, lambda: (self.times_s, self.q))
