@@ -43,7 +43,7 @@ SUPERVISOR = (
 # The packages bottom first; a module may import from its own layer and the layers below.
 LAYERS: tuple[tuple[str, ...], ...] = (
     ("robot",),
-    ("rex_bt.version", "rex_bt.errors"),
+    ("rex_bt.version", "rex_bt.errors", "rex_bt.rounding"),  # rounding: numpy only
     ("rex_bt.world",),
     ("rex_bt.interface", "rex_bt.vocabulary", "rex_bt.oracle", "rex_bt.trajectory",
      "rex_bt.quiet_leaf"),
