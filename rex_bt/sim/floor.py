@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from rex_bt.interface import DESTRUCTIVE_TOOLS
+from rex_bt.sim.object_cells import own_cell_box
 from rex_bt.sim.soil import SoilGrid
 from rex_bt.world.scenario_types import BuriedObject, Tools
 
@@ -43,10 +44,10 @@ def _cells(length_m: float, resolution_m: float) -> int:
 def trench_mask(soil: SoilGrid, target_id: int, along_axis: int, width_m: float) -> np.ndarray:
     """The floor trench's soil cells: the shell's plan widened to `width_m`, surface to bottom."""
     mask = np.zeros(soil.shape, dtype=bool)
-    own = np.argwhere(soil.object_id == target_id)
-    if own.size == 0:
+    own = own_cell_box(soil, target_id)
+    if own is None:
         return mask
-    lo, hi = own.min(axis=0), own.max(axis=0)
+    lo, hi = own
     side = 1 - along_axis
     n_side = soil.shape[side]
     c_lo, c_hi = max(int(lo[side]) - 1, 0), min(int(hi[side]) + 1, n_side - 1)  # the shell

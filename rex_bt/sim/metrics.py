@@ -10,6 +10,7 @@ import numpy as np
 import numpy.typing as npt
 
 from rex_bt.sim.floor import Floor
+from rex_bt.sim.object_cells import own_cell_box
 from rex_bt.sim.soil import SoilGrid
 from rex_bt.world.scenario_types import BuriedObject
 
@@ -58,12 +59,12 @@ def _shell_parts(soil: SoilGrid, bounds_size: tuple[float, float, float], object
                  ) -> tuple[npt.NDArray[np.bool_], int, tuple[int, int], tuple[slice, ...]]:
     """`shell_mask`, and a box of cells holding every cell of the shell (its three slabs)."""
     occupied = soil.object_id
-    own = np.argwhere(occupied == object_id)
+    own = own_cell_box(soil, object_id)
     mask = np.zeros(soil.shape, dtype=bool)
     axis = 0 if bounds_size[0] >= bounds_size[1] else 1  # a pipe runs along its longer plan edge
-    if not own.size:
+    if own is None:
         return mask, axis, (0, -1), ()
-    lo, hi = own.min(axis=0), own.max(axis=0)
+    lo, hi = own
     side = 1 - axis
     along = slice(lo[axis], hi[axis] + 1)
     across = slice(lo[side], hi[side] + 1)
@@ -114,7 +115,7 @@ class ExposureShell:
     """The target's exposure shell (`shell_mask`), and the share of it cleared."""
 
     def __init__(self, soil: SoilGrid, target: BuriedObject, target_id: int):
-        mask, _, _ = shell_mask(soil, target.bounds.size, target_id)
+        mask = _shell(soil, target.bounds.size, target_id)[0]  # = shell_mask's, kept
         self.cells: tuple[npt.NDArray[np.intp], ...] = tuple(np.nonzero(mask))
         self.count = int(self.cells[0].size)
 
