@@ -18,7 +18,7 @@ import numpy as np
 
 from rex_bt.interface import Heading, Samples, TimedMotion, ToolName, WorkPass
 from rex_bt.pass_geometry import slices, touching, traverse_s
-from rex_bt.rounding import round_like_python
+from rex_bt.rounding import rounded, rounded_rows
 from rex_bt.trajectory import sample, then
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world.scenario_types import SiteSpec
@@ -51,25 +51,7 @@ def _samples(trajectory: JointTrajectory) -> Samples:
     n = max(2, int(trajectory.duration_s * MOTION_SAMPLES_PER_S) + 1)
     times = even_steps(0.0, trajectory.duration_s, n)
     positions = trajectory.sample_positions(times)  # = trajectory.sample(t) at each
-    return _rounded(times.tolist(), 4), _rounded_rows(positions, 5)
-
-
-ROUND_IN_NUMPY_FROM = 16  # values: from here `round_like_python` is quicker than round() each
-
-
-def _rounded(values: list[float], ndigits: int) -> tuple[float, ...]:
-    """Each value as round(v, ndigits) gives it (both ways the same floats: `rex_bt.rounding`)."""
-    if len(values) >= ROUND_IN_NUMPY_FROM:
-        return tuple(round_like_python(np.array(values, dtype=float), ndigits).tolist())
-    return tuple([round(v, ndigits) for v in values])
-
-
-def _rounded_rows(rows: list[list[float]], ndigits: int) -> tuple[tuple[float, ...], ...]:
-    """`_rounded` of each row (most motions have two samples: round() itself is quicker)."""
-    if rows and len(rows) * len(rows[0]) >= ROUND_IN_NUMPY_FROM:
-        rounded = round_like_python(np.array(rows, dtype=float), ndigits).tolist()
-        return tuple(map(tuple, rounded))
-    return tuple([tuple([round(v, ndigits) for v in row]) for row in rows])
+    return rounded(times.tolist(), 4), rounded_rows(positions, 5)
 
 
 @dataclass(frozen=True)

@@ -56,3 +56,37 @@ def _by_python(x: np.ndarray, ndigits: int) -> np.ndarray:
     """Every value through Python's `round` (the slow way, for non-finite input)."""
     flat = [round(v, ndigits) for v in x.ravel().tolist()]
     return np.array(flat, dtype=float).reshape(x.shape)
+
+
+ROUND_IN_NUMPY_FROM = 16  # values: from here `round_like_python` is quicker than round() each
+
+
+def rounded(values: list[float], ndigits: int) -> tuple[float, ...]:
+    """Each value as round(v, ndigits) gives it: `round_like_python` for many, else round().
+
+    Args:
+        values: the floats.
+        ndigits: decimal digits kept, 0 to `MAX_DIGITS`.
+
+    Returns:
+        The rounded floats, in order.
+    """
+    if len(values) >= ROUND_IN_NUMPY_FROM:
+        return tuple(round_like_python(np.array(values, dtype=float), ndigits).tolist())
+    return tuple([round(v, ndigits) for v in values])
+
+
+def rounded_rows(rows: list[list[float]], ndigits: int) -> tuple[tuple[float, ...], ...]:
+    """`rounded` of each row (a motion's samples: most have two, where round() is quicker).
+
+    Args:
+        rows: rows of floats, all of one length.
+        ndigits: decimal digits kept, 0 to `MAX_DIGITS`.
+
+    Returns:
+        The rounded rows, as tuples.
+    """
+    if rows and len(rows) * len(rows[0]) >= ROUND_IN_NUMPY_FROM:
+        out = round_like_python(np.array(rows, dtype=float), ndigits).tolist()
+        return tuple(map(tuple, out))
+    return tuple([tuple([round(v, ndigits) for v in row]) for row in rows])
