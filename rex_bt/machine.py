@@ -16,8 +16,9 @@ from typing import Literal
 
 import numpy as np
 
-from rex_bt.interface import Heading, TimedMotion, ToolName, WorkPass
+from rex_bt.interface import Heading, Samples, TimedMotion, ToolName, WorkPass
 from rex_bt.pass_geometry import slices, touching, traverse_s
+from rex_bt.rounding import rounded, rounded_rows
 from rex_bt.trajectory import sample, then
 from rex_bt.world.geometry import Cuboid
 from rex_bt.world.scenario_types import SiteSpec
@@ -41,13 +42,16 @@ def timed_motion(tool: ToolName | Literal[""], trajectory: JointTrajectory) -> T
 
     `MOTION_SAMPLES_PER_S` samples a second; times rounded to 0.1 ms, joints to 1e-5.
     """
+    # deferred: most recorded motions are never read (`TimedMotion.deferred`)
+    return TimedMotion.deferred(tool, trajectory.duration_s, partial(_samples, trajectory))
+
+
+def _samples(trajectory: JointTrajectory) -> Samples:
+    """`timed_motion`'s samples: (times, joints), rounded."""
     n = max(2, int(trajectory.duration_s * MOTION_SAMPLES_PER_S) + 1)
     times = even_steps(0.0, trajectory.duration_s, n)
     positions = trajectory.sample_positions(times)  # = trajectory.sample(t) at each
-    return TimedMotion(
-        tool, trajectory.duration_s, tuple(round(t, 4) for t in times.tolist()),
-        tuple(tuple(round(v, 5) for v in q) for q in positions),
-    )
+    return rounded(times.tolist(), 4), rounded_rows(positions, 5)
 
 
 @dataclass(frozen=True)
@@ -266,13 +270,13 @@ class Machine:
         total = 0.0
         for k, plan in enumerate(plans):
             before = plans[k - 1].swept if k else None
-            planned = self._plan_pass(tool, q, plan, boxes, free, before, solid)
+            swept = to_cuboid(plan.swept)  # once: the cut, the scan's time and the record
+            planned = self._plan_pass(tool, q, plan, swept, boxes, free, before, solid)
             if isinstance(planned, MotionFailure):
                 find = (partial(self._grazes, tool, planned, q, plans[k:], boxes, free)
                         if self.find_grazes else None)
                 return Unworkable(planned.reason, planned.message, find)
             result, duration = planned
-            swept = to_cuboid(plan.swept)
             motion = timed_motion(tool, result.trajectory)
             passes.append(WorkPass(swept, duration, motion))
             motions.append(motion)
@@ -281,9 +285,9 @@ class Machine:
             q = result.q_end
         return Prepared(tuple(passes), tuple(motions), total, min_clear, heading, q)
 
-    def _plan_pass(self, tool: ToolName, q: np.ndarray, plan: PassPlan, boxes: list[Box],
-                   free: list[Box], before: Box | None, solid: Sequence[Cuboid],
-                   ) -> tuple[MotionPlan, float] | MotionFailure:
+    def _plan_pass(self, tool: ToolName, q: np.ndarray, plan: PassPlan, swept: Cuboid,
+                   boxes: list[Box], free: list[Box], before: Box | None,
+                   solid: Sequence[Cuboid]) -> tuple[MotionPlan, float] | MotionFailure:
         """One pass's checked motion and how long the pass takes [s].
 
         A lance that cuts as it moves and steps in from the pass beside it is as quick stopping
@@ -292,16 +296,16 @@ class Machine:
         """
         lance_moving = self.cut_while_moving and tool in NON_DESTRUCTIVE_EXCAVATORS
         beside = before is not None and touching(before, plan.swept)
-        cut_s = self._cut_s(tool, plan, solid)
+        cut_s = self._cut_s(tool, swept, solid)
         result = plan_motion(
             self.arm, tool, q, plan.targets, boxes, [*free, plan.swept], self.site_box,
             blend=self.blend_waypoints,
             stop_within_s=cut_s + 1e-9 if lance_moving and beside else None)
         if isinstance(result, MotionFailure):
             return result
-        return result, self._pass_s(tool, plan, result.trajectory, beside, cut_s)
+        return result, self._pass_s(tool, plan, swept, result.trajectory, beside, cut_s)
 
-    def _cut_s(self, tool: ToolName, plan: PassPlan, solid: Sequence[Cuboid] = ()) -> float:
+    def _cut_s(self, tool: ToolName, swept: Cuboid, solid: Sequence[Cuboid] = ()) -> float:
         """How long the tool cuts a pass's soil at its rate [s] (0: no rate).
 
         The soil is the swept volume, less what is sure to be no soil when a lance cuts as it
@@ -310,20 +314,18 @@ class Machine:
         rate = self.rates.get(tool)
         if not rate:
             return 0.0
-        swept = to_cuboid(plan.swept)
         soil_m3 = swept.volume
         if solid and self.cut_while_moving and tool in NON_DESTRUCTIVE_EXCAVATORS:
             soil_m3 -= sum(o.volume for c in solid if (o := swept.intersection(c)) is not None)
         return max(soil_m3, 0.0) / rate
 
-    def _pass_s(self, tool: ToolName, plan: PassPlan, trajectory: JointTrajectory,
-                beside: bool, cut_s: float) -> float:
+    def _pass_s(self, tool: ToolName, plan: PassPlan, swept: Cuboid,
+                trajectory: JointTrajectory, beside: bool, cut_s: float) -> float:
         """How long a pass takes [s]: its motion and its tool's work (the scan's, or the cut's).
 
         `beside`: the pass before ends beside this one; `cut_s`: its cut (`_cut_s`).
         """
         if tool == "scanner":  # the sensors read while the head sweeps its lane slowly
-            swept = to_cuboid(plan.swept)
             return max(trajectory.duration_s, max(swept.size[:2]) / self.sweep_speed_m_s)
         if not (self.cut_while_moving and tool in NON_DESTRUCTIVE_EXCAVATORS):
             return trajectory.duration_s + cut_s  # the arm places the tool, then it cuts

@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import math
+import weakref
 from dataclasses import dataclass, field
 
 import numpy as np
 import numpy.typing as npt
 
 from rex_bt.sim.floor import Floor
+from rex_bt.sim.object_cells import own_cell_box
 from rex_bt.sim.soil import SoilGrid
 from rex_bt.world.scenario_types import BuriedObject
 
@@ -49,13 +51,20 @@ def shell_mask(soil: SoilGrid, bounds_size: tuple[float, float, float], object_i
     Returns the mask (cells other objects fill left out: they cannot be cleared), the axis it
     runs along (the longer plan edge) and the range of its own cells' indices along that axis.
     """
+    mask, axis, along, _ = _shell_parts(soil, bounds_size, object_id)
+    return mask, axis, along
+
+
+def _shell_parts(soil: SoilGrid, bounds_size: tuple[float, float, float], object_id: int,
+                 ) -> tuple[npt.NDArray[np.bool_], int, tuple[int, int], tuple[slice, ...]]:
+    """`shell_mask`, and a box of cells holding every cell of the shell (its three slabs)."""
     occupied = soil.object_id
-    own = np.argwhere(occupied == object_id)
+    own = own_cell_box(soil, object_id)
     mask = np.zeros(soil.shape, dtype=bool)
     axis = 0 if bounds_size[0] >= bounds_size[1] else 1  # a pipe runs along its longer plan edge
-    if not own.size:
-        return mask, axis, (0, -1)
-    lo, hi = own.min(axis=0), own.max(axis=0)
+    if own is None:
+        return mask, axis, (0, -1), ()
+    lo, hi = own
     side = 1 - axis
     along = slice(lo[axis], hi[axis] + 1)
     across = slice(lo[side], hi[side] + 1)
@@ -74,14 +83,39 @@ def shell_mask(soil: SoilGrid, bounds_size: tuple[float, float, float], object_i
     if hi[side] + 1 < soil.shape[side]:
         put(along, hi[side] + 1, height)
     mask &= occupied == 0
-    return mask, axis, (int(lo[axis]), int(hi[axis]))
+    box = [slice(0, 0)] * 3
+    box[axis] = slice(int(lo[axis]), int(hi[axis]) + 1)
+    box[side] = slice(max(int(lo[side]) - 1, 0), min(int(hi[side]) + 2, soil.shape[side]))
+    box[2] = slice(int(lo[2]), min(int(hi[2]) + 2, soil.shape[2]))
+    return mask, axis, (int(lo[axis]), int(hi[axis])), tuple(box)
+
+
+_Shell = tuple[npt.NDArray[np.bool_], int, tuple[int, int], tuple[slice, ...]]
+# per soil grid: its objects' cells never change (set when it is made), so neither do their shells
+_SHELLS: weakref.WeakKeyDictionary[SoilGrid, dict[tuple[int, int], _Shell]] = (
+    weakref.WeakKeyDictionary())
+
+
+def _shell(soil: SoilGrid, bounds_size: tuple[float, float, float], object_id: int) -> _Shell:
+    """`_shell_parts` (the mask read-only), kept per soil grid and object.
+
+    Every close view of an object asks for its shell; it was a search of the whole grid each.
+    """
+    axis = 0 if bounds_size[0] >= bounds_size[1] else 1
+    shells = _SHELLS.setdefault(soil, {})
+    key = (object_id, axis)
+    if key not in shells:
+        mask, axis, along, box = _shell_parts(soil, bounds_size, object_id)
+        mask.flags.writeable = False
+        shells[key] = (mask, axis, along, box)
+    return shells[key]
 
 
 class ExposureShell:
     """The target's exposure shell (`shell_mask`), and the share of it cleared."""
 
     def __init__(self, soil: SoilGrid, target: BuriedObject, target_id: int):
-        mask, _, _ = shell_mask(soil, target.bounds.size, target_id)
+        mask = _shell(soil, target.bounds.size, target_id)[0]  # = shell_mask's, kept
         self.cells: tuple[npt.NDArray[np.intp], ...] = tuple(np.nonzero(mask))
         self.count = int(self.cells[0].size)
 
@@ -99,12 +133,13 @@ def bare_cells(soil: SoilGrid, bounds_size: tuple[float, float, float], object_i
     A slice with no shell cell (other objects all round it) counts as bare, as the exposed
     share leaves such cells out. Returns the axis and inclusive index runs.
     """
-    mask, axis, (lo, hi) = shell_mask(soil, bounds_size, object_id)
+    mask, axis, (lo, hi), box = _shell(soil, bounds_size, object_id)
     if hi < lo:
         return axis, []
     others = tuple(k for k in range(3) if k != axis)
-    covered = mask & (soil.removed_by == 0)  # shell cells still under soil
-    still = covered.any(axis=others)[lo:hi + 1]
+    # only the shell's box is read (lo..hi along the axis): no shell cell lies outside it
+    covered = mask[box] & (soil.removed_by[box] == 0)  # shell cells still under soil
+    still = covered.any(axis=others)
     runs: list[tuple[int, int]] = []
     start: int | None = None
     for k, buried in enumerate(still.tolist()):

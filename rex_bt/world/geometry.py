@@ -24,7 +24,13 @@ class Cuboid:
     hi: Vec3
 
     def __post_init__(self) -> None:
-        for axis, a, b in zip(AXES, self.lo, self.hi, strict=True):
+        lo, hi = self.lo, self.hi
+        # the common case in three comparisons (a run makes tens of thousands of cuboids); the
+        # loop below gives the same verdict, and says which face is wrong
+        if type(lo) is tuple and type(hi) is tuple and len(lo) == 3 and len(hi) == 3 and (
+                hi[0] >= lo[0] - EPS_M and hi[1] >= lo[1] - EPS_M and hi[2] >= lo[2] - EPS_M):
+            return
+        for axis, a, b in zip(AXES, lo, hi, strict=True):
             if b < a - EPS_M:
                 raise GeometryError(f"cuboid max_{axis}={b} is below min_{axis}={a}")
 
@@ -67,7 +73,7 @@ class Cuboid:
         hi = (
             min(self.hi[0], other.hi[0]), min(self.hi[1], other.hi[1]), min(self.hi[2], other.hi[2])
         )
-        if any(h - lo_ <= EPS_M for lo_, h in zip(lo, hi, strict=True)):
+        if hi[0] - lo[0] <= EPS_M or hi[1] - lo[1] <= EPS_M or hi[2] - lo[2] <= EPS_M:
             return None
         return Cuboid(lo, hi)
 
@@ -120,11 +126,10 @@ class Cuboid:
 
     def as_dict(self) -> dict[str, float]:
         """Face values keyed like the paper's working memory (`min_x` ... `max_z`), in metres."""
-        out: dict[str, float] = {}
-        for i, axis in enumerate(AXES):
-            out[f"min_{axis}"] = round(float(self.lo[i]), 6)
-            out[f"max_{axis}"] = round(float(self.hi[i]), 6)
-        return out
+        lo, hi = self.lo, self.hi  # the keys' order is the paper's: min_x, max_x, min_y, ...
+        return {"min_x": round(float(lo[0]), 6), "max_x": round(float(hi[0]), 6),
+                "min_y": round(float(lo[1]), 6), "max_y": round(float(hi[1]), 6),
+                "min_z": round(float(lo[2]), 6), "max_z": round(float(hi[2]), 6)}
 
 
 # --- Two-point representation (what world files and the paper's graphic simulator use) -------
