@@ -163,3 +163,14 @@ def test_a_pass_far_from_every_object_is_not_near_one() -> None:
     # the layer of cells on the obstruction's top face (it spans x 28-32 in, z -32 to -28 in)
     beside = grid().index_ranges(Cuboid((28 * IN, 0.0, -28 * IN), (32 * IN, size, -27 * IN)))
     assert grid().objects_in_cells(beside).size == 0 and grid().any_object_near(beside)
+
+
+def test_the_ids_present_are_numpy_unique_s() -> None:
+    """The ids counted in a box of cells are np.unique's, in order and type."""
+    from rex_bt.sim.soil import _ids_present
+
+    rng = np.random.default_rng(0)
+    for _ in range(500):
+        cells = (rng.integers(0, 7, size=(3, 4, 5)) * rng.integers(0, 2)).astype(np.int16)
+        got = _ids_present(cells)
+        assert got.tolist() == np.unique(cells).tolist() and got.dtype == np.int16

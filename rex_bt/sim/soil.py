@@ -140,7 +140,7 @@ class SoilGrid:
         cells = self._object_id[self.grown(ranges)]
         if not cells.any():  # most passes miss every object: no sort of the whole box
             return np.zeros(0, dtype=np.int16)
-        ids = np.unique(cells)
+        ids = _ids_present(cells)
         return ids[ids > 0]
 
     def object_cell_bounds(self, box: Cuboid, object_id: int) -> Cuboid | None:
@@ -192,7 +192,7 @@ class SoilGrid:
         border[~mask] = 0
         offset = np.array([s.start for s in outer])
         out: dict[int, tuple[np.ndarray, np.ndarray]] = {}
-        for object_id in np.unique(border):
+        for object_id in _ids_present(border):
             if object_id == 0:
                 continue
             idx = np.argwhere(border == object_id)
@@ -233,3 +233,12 @@ class SoilGrid:
         view = self._object_id.view()
         view.flags.writeable = False
         return view
+
+
+def _ids_present(cells: npt.NDArray[np.int16]) -> npt.NDArray[np.int16]:
+    """The object ids (0: none) that occur in `cells`, ascending: `np.unique`'s answer.
+
+    Counted, not sorted: numpy's `unique` imports `numpy.ma` on its first call (6 ms of every
+    run's start-up), and a count of a few small ids is cheaper than a sort of the cells.
+    """
+    return np.flatnonzero(np.bincount(cells.ravel())).astype(np.int16)
