@@ -35,6 +35,7 @@ import functools
 import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -113,20 +114,27 @@ class StrikeRisk:
         for axis in (0, 1):
             across = 1 - axis
             c = np.arange(site.lo[across] + GRID_STEP_M / 2, site.hi[across], GRID_STEP_M)
+            near_lo, near_hi = _near_volume(volume, claimed_lo, claimed_hi, across)
             # a place's hit depends on the section only: worked out once for its six materials
-            hits = {section: _unclaimed(c, z, section / 2, volume, claimed_lo, claimed_hi,
-                                        across)
+            hits = {section: _unclaimed(c, z, section / 2, volume, near_lo, near_hi, across)
                     for section in PRIOR_SECTIONS_M}
-            covered: Covered | None = None
+            key: tuple[Any, ...] | None = None  # the looks' cover and what it is read with
+            misses: dict[tuple[str, float], npt.NDArray[np.float64]] = {}
             share = 0.0
             for material, section in PRIOR_KINDS:
                 hit = hits[section]
                 if hit is None:
                     continue
-                if covered is None:
-                    covered = _covered(c, across, looks)
-                miss = _missed(self.sensors, len(c), tuple(z.tolist()), section / 2, material,
-                               section, covered, self.attenuation_db_per_m, self.may_miss)
+                if key is None:  # hashed once a command and axis, not once a kind
+                    key = (self.sensors, len(c), tuple(z.tolist()), _covered(c, across, looks),
+                           self.attenuation_db_per_m, self.may_miss)
+                    misses = _miss_tables(key)
+                miss = misses.get((material, section))
+                if miss is None:
+                    sensors, n_across, depths, covered, attenuation, may_miss = key
+                    miss = misses[(material, section)] = _missed(
+                        sensors, n_across, depths, section / 2, material, section, covered,
+                        attenuation, may_miss)
                 share += selected(float((hit * miss).sum()) / hit.size,
                                   float((hit * (1.0 - miss)).sum()) / hit.size)
             total += 0.5 * share / len(PRIOR_KINDS)
@@ -152,15 +160,24 @@ def _covered(c: npt.NDArray[np.float64], across: int, looks: Sequence[Look]) -> 
     return tuple((key, covered[key].tobytes()) for key in sorted(covered))
 
 
-@functools.lru_cache(maxsize=1024)
+@functools.lru_cache(maxsize=4)  # both axes of the latest covers: older ones are not asked again
+def _miss_tables(key: tuple[Any, ...]) -> dict[tuple[str, float], npt.NDArray[np.float64]]:
+    """`_missed` per (material, section) for one key, filled as asked.
+
+    The key is the sensors, the grid (across count, depths), the looks' cover, the soil's
+    attenuation and whether the scanner may miss: all `_missed` reads but the kind. Commands
+    between two scans share the tables.
+    """
+    return {}
+
+
 def _missed(sensors: tuple[SensorSpec, ...], n_across: int, z: tuple[float, ...], half: float,
             material: str, section: float, covered: Covered, attenuation_db_per_m: float,
             may_miss: bool) -> npt.NDArray[np.float64]:
     """The chance every scan missed a line of this kind at each grid place (across, depth).
 
-    Kept: the looks change only when a scan is made, and commands between scans ask again.
-    Each covered place's chance is multiplied by each key's miss in key order, as a grid of
-    `where`s would.
+    Kept by `_miss_tables` (the looks change only when a scan is made). Each covered place's
+    chance is multiplied by each key's miss in key order, as a grid of `where`s would.
     """
     miss = np.ones((n_across, len(z)))
     specs: dict[str, SensorSpec] = {s.kind: s for s in sensors}
@@ -214,6 +231,22 @@ def _detection_row(spec: SensorSpec, material: str, section: float, ranges: tupl
     return row
 
 
+def _near_volume(volume: Cuboid, claimed_lo: npt.NDArray[np.float64],
+                 claimed_hi: npt.NDArray[np.float64], across: int,
+                 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    """The claimed boxes that can hold a place where a line crosses `volume` (across, depth).
+
+    Such a place lies within a half-section of the volume, and a box holds it only within a
+    half-section more: boxes farther than the widest section from the volume hold none, for
+    any section (the count of the others at each place is the same).
+    """
+    reach = max(PRIOR_SECTIONS_M) + 1e-9  # two of the widest half-sections, and a hair
+    keep = ((claimed_hi[:, across] > volume.lo[across] - reach)
+            & (claimed_lo[:, across] < volume.hi[across] + reach)
+            & (claimed_hi[:, 2] > volume.lo[2] - reach) & (claimed_lo[:, 2] < volume.hi[2] + reach))
+    return claimed_lo[keep], claimed_hi[keep]
+
+
 def _unclaimed(c: npt.NDArray[np.float64], z: npt.NDArray[np.float64], half: float,
                volume: Cuboid, claimed_lo: npt.NDArray[np.float64],
                claimed_hi: npt.NDArray[np.float64], across: int) -> npt.NDArray[np.bool_] | None:
@@ -230,8 +263,10 @@ def _unclaimed(c: npt.NDArray[np.float64], z: npt.NDArray[np.float64], half: flo
         return None
     hit = in_c[:, None] & in_z[None, :]
     if len(claimed_lo):
-        cs, zs = np.nonzero(in_c)[0], np.nonzero(in_z)[0]
-        c_sub, z_sub = c[cs], z[zs]
+        # c and z ascend, so the volume's rows and columns are one run each: slices
+        cs, zs = np.flatnonzero(in_c), np.flatnonzero(in_z)
+        rows, cols = slice(int(cs[0]), int(cs[-1]) + 1), slice(int(zs[0]), int(zs[-1]) + 1)
+        c_sub, z_sub = c[rows], z[cols]
         box_c = ((c_sub[None, :] + half > claimed_lo[:, across, None])
                  & (c_sub[None, :] - half < claimed_hi[:, across, None]))  # (boxes, across)
         box_z = ((z_sub[None, :] + half > claimed_lo[:, 2, None])
@@ -239,5 +274,5 @@ def _unclaimed(c: npt.NDArray[np.float64], z: npt.NDArray[np.float64], half: flo
         near = box_c.any(axis=1) & box_z.any(axis=1)  # the others hold none of these places
         if near.any():
             count = box_c[near].T.astype(float) @ box_z[near].astype(float)
-            hit[np.ix_(cs, zs)] = count == 0.0
+            hit[rows, cols] = count == 0.0
     return hit if hit.any() else None
