@@ -30,7 +30,15 @@ class _ObstacleArrays(Lru[tuple[Box, ...], Boxes]):
 
 
 def obstacle_arrays(arm: RexArm, boxes: tuple[Box, ...]) -> Boxes:
-    """The buried boxes' culling arrays, kept on the arm's context per set of boxes."""
+    """The buried boxes' culling arrays, kept on the arm's context per set of boxes.
+
+    Args:
+        arm: the arm whose context keeps them.
+        boxes: the buried boxes, in the order a checker measures them.
+
+    Returns:
+        Their culling arrays (and the coal shapes made from them as they are asked for).
+    """
     arrays = arm.context.made(_ObstacleArrays, lambda: _ObstacleArrays(OBSTACLE_ARRAYS))
     return arrays.get_or_make(boxes, lambda: Boxes(boxes))
 
@@ -43,7 +51,16 @@ class CoalQuery:
 
 
 def soil_arrays(arm: RexArm, site: Box, free_space: tuple[Box, ...]) -> Boxes:
-    """The soil's culling arrays, kept on the arm's context per (site, free space)."""
+    """The soil's culling arrays, kept on the arm's context per (site, free space).
+
+    Args:
+        arm: the arm whose context keeps them (and the soil's pieces per free-space prefix).
+        site: the site box [m].
+        free_space: the boxes excavated so far, with the pass under way, in order.
+
+    Returns:
+        The soil's pieces as culling arrays.
+    """
     ctx = arm.context
     arrays = ctx.made(_SoilArrays, lambda: _SoilArrays(SOIL_ARRAYS))
     return arrays.get_or_make(
