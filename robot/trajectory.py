@@ -33,6 +33,10 @@ class JointLimits:
     a_max: np.ndarray
     j_max: np.ndarray
 
+    def __getstate__(self) -> dict[str, object]:
+        """The five limits, without the ruckig solver kept on them (`plan_segments`)."""
+        return {k: v for k, v in self.__dict__.items() if k != "_rest_to_rest"}
+
 
 class JointTrajectory:
     """Ruckig segments through `waypoints`; `times[i]` is when waypoint i is reached [s].

@@ -148,3 +148,17 @@ def test_only_a_rest_to_rest_trajectory_with_its_own_limits_skips_sampling() -> 
     slow = JointLimits(loose.q_lower, loose.q_upper, loose.v_max, np.full(1, 0.1), np.ones(1))
     assert check_limits_at_rest(copied, slow) == check_limits(copied, slow) is not None
     assert check_limits_at_rest(traj, loose) is None
+
+
+def test_limits_that_timed_a_plan_still_copy_and_pickle() -> None:
+    """The ruckig solver kept on a JointLimits record is left out of its copies and pickles."""
+    import copy
+    import pickle
+
+    limits = JointLimits(np.full(2, -3.0), np.full(2, 3.0), np.ones(2), np.ones(2), np.full(2, 4.0))
+    first = plan_segments(np.array([[0.0, 0.0], [0.5, -0.2]]), limits)
+    for twin in (copy.deepcopy(limits), pickle.loads(pickle.dumps(limits))):
+        assert "_rest_to_rest" not in twin.__dict__
+        np.testing.assert_array_equal(twin.v_max, limits.v_max)
+        again = plan_segments(np.array([[0.0, 0.0], [0.5, -0.2]]), twin)
+        assert again.duration_s == first.duration_s
