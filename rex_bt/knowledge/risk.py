@@ -52,6 +52,7 @@ PRIOR_MATERIALS = ("steel", "cast_iron", "plastic", "concrete", "cable", "clay_t
 PRIOR_SECTIONS_M = (2 * IN_M, 4 * IN_M, 6 * IN_M, 8 * IN_M)
 PRIOR_KINDS: tuple[tuple[str, float], ...] = tuple(
     (m, s) for m in PRIOR_MATERIALS for s in PRIOR_SECTIONS_M)
+HALF_SECTIONS_M = tuple(section / 2 for section in PRIOR_SECTIONS_M)
 TOP_CONTRIBUTORS = 3  # how many of the largest contributions the listing names
 
 
@@ -116,8 +117,8 @@ class StrikeRisk:
             c = np.arange(site.lo[across] + GRID_STEP_M / 2, site.hi[across], GRID_STEP_M)
             near_lo, near_hi = _near_volume(volume, claimed_lo, claimed_hi, across)
             # a place's hit depends on the section only: worked out once for its six materials
-            hits = {section: _unclaimed(c, z, section / 2, volume, near_lo, near_hi, across)
-                    for section in PRIOR_SECTIONS_M}
+            hits = dict(zip(PRIOR_SECTIONS_M, _unclaimed_by_half(
+                c, z, HALF_SECTIONS_M, volume, near_lo, near_hi, across), strict=True))
             key: tuple[Any, ...] | None = None  # the looks' cover and what it is read with
             misses: dict[tuple[str, float], npt.NDArray[np.float64]] = {}
             share = 0.0
@@ -252,27 +253,47 @@ def _unclaimed(c: npt.NDArray[np.float64], z: npt.NDArray[np.float64], half: flo
                claimed_hi: npt.NDArray[np.float64], across: int) -> npt.NDArray[np.bool_] | None:
     """Where a line of half-section `half` crosses `volume` and no claimed box; None: nowhere.
 
+    `_unclaimed_by_half` for one half-section.
+    """
+    return _unclaimed_by_half(c, z, (half,), volume, claimed_lo, claimed_hi, across)[0]
+
+
+def _unclaimed_by_half(c: npt.NDArray[np.float64], z: npt.NDArray[np.float64],
+                       halves: tuple[float, ...], volume: Cuboid,
+                       claimed_lo: npt.NDArray[np.float64], claimed_hi: npt.NDArray[np.float64],
+                       across: int) -> list[npt.NDArray[np.bool_] | None]:
+    """Per half-section: where such a line crosses `volume` and no claimed box (None: nowhere).
+
     The claimed boxes (known, dug, charged: hundreds late in an element run) are tested all at
     once: a place is claimed when some box holds it across and in depth, a count of the boxes
-    doing both (one product of their two 0/1 tables), the same places as box after box. Only
-    the volume's own rows and columns are counted: no other place is a hit either way.
+    doing both (one product of their two 0/1 tables), the same places as box after box. The
+    half-sections are counted together over the rows and columns any of them crosses (c and z
+    ascend, so those are one run each: slices); no other place is a hit either way.
     """
-    in_c = (c + half > volume.lo[across]) & (c - half < volume.hi[across])
-    in_z = (z + half > volume.lo[2]) & (z - half < volume.hi[2])
-    if not (in_c.any() and in_z.any()):
-        return None
-    hit = in_c[:, None] & in_z[None, :]
+    h = np.array(halves, dtype=float)[:, None]  # (S, 1): each row c + half as for one section
+    in_c = (c + h > volume.lo[across]) & (c - h < volume.hi[across])  # (S, across)
+    in_z = (z + h > volume.lo[2]) & (z - h < volume.hi[2])  # (S, depth)
+    live = (in_c.any(axis=1) & in_z.any(axis=1)).tolist()
+    if not any(live):
+        return [None] * len(halves)
+    free: npt.NDArray[np.bool_] | None = None  # per section, the block's unclaimed places
+    rows = cols = slice(0, 0)
     if len(claimed_lo):
-        # c and z ascend, so the volume's rows and columns are one run each: slices
-        cs, zs = np.flatnonzero(in_c), np.flatnonzero(in_z)
+        cs, zs = np.flatnonzero(in_c.any(axis=0)), np.flatnonzero(in_z.any(axis=0))
         rows, cols = slice(int(cs[0]), int(cs[-1]) + 1), slice(int(zs[0]), int(zs[-1]) + 1)
         c_sub, z_sub = c[rows], z[cols]
-        box_c = ((c_sub[None, :] + half > claimed_lo[:, across, None])
-                 & (c_sub[None, :] - half < claimed_hi[:, across, None]))  # (boxes, across)
-        box_z = ((z_sub[None, :] + half > claimed_lo[:, 2, None])
-                 & (z_sub[None, :] - half < claimed_hi[:, 2, None]))  # (boxes, depth)
-        near = box_c.any(axis=1) & box_z.any(axis=1)  # the others hold none of these places
-        if near.any():
-            count = box_c[near].T.astype(float) @ box_z[near].astype(float)
-            hit[rows, cols] = count == 0.0
-    return hit if hit.any() else None
+        box_c = (((c_sub + h)[:, None, :] > claimed_lo[None, :, across, None])
+                 & ((c_sub - h)[:, None, :] < claimed_hi[None, :, across, None]))  # (S, boxes, c)
+        box_z = (((z_sub + h)[:, None, :] > claimed_lo[None, :, 2, None])
+                 & ((z_sub - h)[:, None, :] < claimed_hi[None, :, 2, None]))  # (S, boxes, z)
+        free = (box_c.transpose(0, 2, 1).astype(float) @ box_z.astype(float)) == 0.0
+    out: list[npt.NDArray[np.bool_] | None] = []
+    for s, alive in enumerate(live):
+        if not alive:
+            out.append(None)
+            continue
+        hit = in_c[s][:, None] & in_z[s][None, :]
+        if free is not None:
+            hit[rows, cols] &= free[s]
+        out.append(hit if hit.any() else None)
+    return out
