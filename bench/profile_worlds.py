@@ -46,16 +46,9 @@ FUNCTIONS = (
 )
 
 
-def _inclusive(frame: object, name: str, suffix: str) -> float:
-    """Time in the outermost frames of function `name` from a file ending in `suffix`."""
-    path = (getattr(frame, "file_path", None) or "").replace("\\", "/")
-    if getattr(frame, "function", None) == name and path.endswith(suffix):
-        return float(getattr(frame, "time", 0.0))
-    return sum(_inclusive(child, name, suffix) for child in getattr(frame, "children", ()))
-
-
 def profile(worlds: Path, rules: str, seed: int, count: int, strategy: str) -> dict[str, Any]:
     """Profile the runs in this process; per label its seconds, and the run count and CPU."""
+    from profile_run import _inclusive  # bench/ is on the path when run as a script
     from pyinstrument import Profiler
 
     from rex_bt.run.config import RunConfig
