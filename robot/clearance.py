@@ -21,7 +21,7 @@ import numpy as np
 
 from robot.boxes import SOIL_APRON_M, Box, soil_boxes, subtract
 from robot.clearance_cache import CoalQuery, obstacle_arrays, soil_arrays
-from robot.culling import Candidates, aabb_gap, aabb_touch, by_sample, half_extents
+from robot.culling import Candidates, aabb_sq_gaps, aabb_touch, by_sample, half_extents
 from robot.model import ARM_LINKS, TOOL_LINKS, TRUCK_LINKS, RexArm
 
 __all__ = ["SOIL_APRON_M", "Box", "ClearanceChecker", "ClearanceReport", "Violation",
@@ -136,6 +136,7 @@ def _tool_geometry(arm: RexArm, tool: str) -> ToolGeometry:
     return geometry
 
 
+_NO_GAPS = np.zeros((0, 0))  # no buried boxes: no obstacle gaps
 AABB_MARGIN_M = 1e-9  # culling AABBs grow by this, so numpy FK rounding never culls a real pair
 
 
@@ -308,14 +309,13 @@ class ClearanceChecker:
         glo, ghi = self._aabbs(qs)  # (G, N, 3)
         # Obstacles: the smallest AABB gap of each sample decides whether it needs exact work;
         # its pairs are measured in the order of their gaps (all rows sorted in one call).
+        # Only the rows that need exact work (a few in a hundred) are rooted and sorted.
         gmin_o: list[float] = [np.inf] * n
-        gaps: list[list[float]] = []  # per sample, (moving geometry, box) flattened
-        orders: list[list[int]] = []
+        sq = _NO_GAPS
         if obs.boxes:
             nm = len(self.moving)  # the moving geometries lead the links
-            rows = aabb_gap(glo[:nm], ghi[:nm], obs.lo, obs.hi).transpose(1, 0, 2).reshape(n, -1)
-            gmin_o, gaps = rows.min(axis=1).tolist(), rows.tolist()
-            orders = np.argsort(rows, axis=1).tolist()  # = each row's argsort(axis=None)
+            sq = aabb_sq_gaps(glo[:nm], ghi[:nm], obs.lo, obs.hi)
+            gmin_o = np.sqrt(sq.min(axis=1)).tolist()
         # Soil and self: a pair can touch at a sample only if its boxes over the path touch.
         # (Each geometry's box over the path: reduced along a contiguous axis, as numpy reduces
         # the middle axis of (G, N, 3) several times slower; min and max are exact either way.)
@@ -338,7 +338,7 @@ class ClearanceChecker:
             self_at = by_sample(touch, [self.self_pairs[p] for p in self_p.tolist()], n)
         if not (obs.boxes or soil_a.size or self_p.size):
             return None
-        return Candidates(gmin_o, gaps, orders, soil_at, self_at)
+        return Candidates(gmin_o, sq, soil_at, self_at)
 
     def _exact(
         self, q: np.ndarray, k: int, cand: Candidates, near_obstacle: bool,
@@ -354,8 +354,8 @@ class ClearanceChecker:
         found: Violation | None = None
         if near_obstacle:
             obs, tol, n_boxes, max_tol = self.obstacles, self._tol, len(self._tol), self._max_tol
-            gap = cand.gaps[k]
-            for flat in cand.orders[k]:
+            gap, order = cand.gaps_at(k)
+            for flat in order:
                 if gap[flat] >= max(best, max_tol):
                     break
                 i, j = divmod(flat, n_boxes)

@@ -34,20 +34,33 @@ def half_extents(shape: coal.CollisionGeometry) -> np.ndarray:
     raise TypeError(f"only box and cylinder collision geometry is supported, got {type(shape)}")
 
 
-def aabb_gap(glo: np.ndarray, ghi: np.ndarray, blo: np.ndarray, bhi: np.ndarray) -> np.ndarray:
-    """Lower bound on the distance between AABBs: (..., G, 3) vs (B, 3) -> (..., G, B).
+def aabb_sq_gaps(glo: np.ndarray, ghi: np.ndarray, blo: np.ndarray, bhi: np.ndarray) -> np.ndarray:
+    """Squared lower bounds on the distance between AABBs, a row per sample: (G, N, 3) vs (B, 3).
+
+    The square root of an entry is the gap numpy's `norm` gives, bit for bit: each axis's gap
+    clamped at 0, squared, and summed x, then y, then z (as `add.reduce` sums three). Left
+    squared, because a row's smallest gap is the root of its smallest square (the root is
+    monotone), and only the rows that need exact work are rooted.
 
     Args:
-        glo: the geometries' lower corners (..., G, 3) [m].
+        glo: the geometries' lower corners (G, N, 3) at each of N samples [m].
         ghi: their upper corners [m].
         blo: the boxes' lower corners (B, 3) [m].
         bhi: their upper corners [m].
 
     Returns:
-        (..., G, B) gaps [m], 0 where they overlap.
+        (N, G * B) squared gaps [m^2], 0 where they overlap; entry g * B + b is geometry g to
+        box b.
     """
-    gap = np.maximum(blo - ghi[..., None, :], glo[..., None, :] - bhi)
-    return np.linalg.norm(np.maximum(gap, 0.0), axis=-1)  # = np.clip(gap, 0, None), cheaper
+    # axis-major (3, N, G, B): each axis's term is one contiguous block
+    lo_t = np.ascontiguousarray(glo.transpose(2, 1, 0))[..., None]
+    hi_t = np.ascontiguousarray(ghi.transpose(2, 1, 0))[..., None]
+    gap = np.maximum(blo.T[:, None, None, :] - hi_t, lo_t - bhi.T[:, None, None, :])
+    np.maximum(gap, 0.0, out=gap)
+    gap *= gap
+    sq = gap[0] + gap[1]
+    sq += gap[2]
+    return sq.reshape(len(sq), -1)
 
 
 def aabb_touch(glo: np.ndarray, ghi: np.ndarray, blo: np.ndarray, bhi: np.ndarray) -> np.ndarray:
@@ -98,10 +111,23 @@ class Candidates(NamedTuple):
     """What AABB culling left to measure exactly at each sample of a path."""
 
     gmin: list[float]  # per sample, the smallest obstacle AABB gap (inf: no obstacles)
-    gaps: list[list[float]]  # per sample, the gaps of (moving geometry, box), flattened
-    orders: list[list[int]]  # per sample, those pairs' flat indices in order of their gaps
+    sq_gaps: np.ndarray  # (N, G * B) squared gaps of (moving geometry, box) (`aabb_sq_gaps`)
     soil: list[Sequence[tuple[int, int]]]  # per sample, (geometry, soil box) pairs to measure
     self_: list[Sequence[tuple[int, int]]]  # per sample, (tool or arm, other) pairs to measure
+
+    def gaps_at(self, k: int) -> tuple[list[float], list[int]]:
+        """Sample k's obstacle gaps [m], and their flat indices (geometry * boxes + box) by gap.
+
+        A row's argsort is that row of the whole array's argsort, bit for bit.
+
+        Args:
+            k: the sample.
+
+        Returns:
+            The gaps, and the order to measure their pairs in.
+        """
+        row = np.sqrt(self.sq_gaps[k])
+        return row.tolist(), np.argsort(row).tolist()
 
 
 def by_sample(
