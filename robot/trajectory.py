@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from itertools import accumulate
 
 import numpy as np
 from ruckig import InputParameter, Result, Ruckig, Synchronization, Trajectory
@@ -50,9 +51,10 @@ class JointTrajectory:
         self._segments = list(segments)
         # the limits `plan_segments` timed it with, rest to rest (None: anything else)
         self.at_rest_with = at_rest_with
-        durations = [s.duration for s in self._segments]
-        self.times: np.ndarray = np.concatenate([[0.0], np.cumsum(durations)])
-        self.duration_s: float = float(self.times[-1])
+        # = np.concatenate([[0.0], np.cumsum(durations)]): cumsum adds in turn, as floats do
+        times = [0.0, *accumulate(s.duration for s in self._segments)]
+        self.times: np.ndarray = np.array(times)
+        self.duration_s: float = times[-1]
 
     @property
     def segments(self) -> tuple[Trajectory, ...]:
