@@ -1,7 +1,7 @@
 """Instructions a run or a plan costs, counted by callgrind: a figure a shared host cannot move.
 
     python bench/bench_instructions.py runs WORLDS [--rules paper1985] [--seed 31] [--count 8]
-                                       [--before DIR]
+                                       [--strategy volume] [--before DIR]
     python bench/bench_instructions.py plans RECORDED.pkl [--count 1000] [--before DIR]
 
 On a 2-core VM whose host is shared, CPU seconds of the same code moved by 1.6x between
@@ -41,7 +41,7 @@ QUIET_ENV = {"OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "MKL_NUM_THREA
              "PYTHONHASHSEED": "0"}
 
 
-def _work_runs(worlds: Path, rules: str, seed: int, count: int) -> None:
+def _work_runs(worlds: Path, rules: str, seed: int, strategy: str, count: int) -> None:
     """One warm run, then `count` runs of the next worlds (the measured work when count > 0)."""
     from rex_bt.run.config import RunConfig
     from rex_bt.run.runner import run_scenario
@@ -50,7 +50,7 @@ def _work_runs(worlds: Path, rules: str, seed: int, count: int) -> None:
     paths = sorted(worlds.glob("*.yaml"))
     if len(paths) < count + 1:
         sys.exit(f"{worlds}: {count + 1} worlds wanted (one warm), {len(paths)} found")
-    config = RunConfig(rules=rules, seed=seed)
+    config = RunConfig(strategy=strategy, rules=rules, seed=seed)
     for path in paths[: count + 1]:
         run_scenario(load_scenario(path), config)
 
@@ -107,7 +107,7 @@ def main() -> int:
         mode, *rest = sys.argv[2:]
         sys.path.insert(0, os.environ["PYTHONPATH"])
         if mode == "runs":
-            _work_runs(Path(rest[0]), rest[1], int(rest[2]), int(rest[3]))
+            _work_runs(Path(rest[0]), rest[1], int(rest[2]), rest[3], int(rest[4]))
         else:
             _work_plans(Path(rest[0]), int(rest[1]))
         return 0
@@ -117,6 +117,7 @@ def main() -> int:
     runs.add_argument("worlds", type=Path)
     runs.add_argument("--rules", default="paper1985")
     runs.add_argument("--seed", type=int, default=0)
+    runs.add_argument("--strategy", default="volume")
     runs.add_argument("--count", type=int, default=8)
     plans = sub.add_parser("plans", help="plans kept by bench/replay_plans.py record")
     plans.add_argument("recorded", type=Path)
@@ -128,7 +129,7 @@ def main() -> int:
     if shutil.which("valgrind") is None:
         sys.exit("valgrind is not installed (Debian: apt install valgrind)")
     if args.mode == "runs":
-        work = ["runs", str(args.worlds.resolve()), args.rules, str(args.seed)]
+        work = ["runs", str(args.worlds.resolve()), args.rules, str(args.seed), args.strategy]
         unit = "run"
     else:
         work, unit = ["plans", str(args.recorded.resolve())], "plan"
