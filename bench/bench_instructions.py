@@ -3,6 +3,7 @@
     python bench/bench_instructions.py runs WORLDS [--rules paper1985] [--seed 31] [--count 8]
                                        [--strategy volume] [--before DIR]
     python bench/bench_instructions.py plans RECORDED.pkl [--count 1000] [--before DIR]
+    python bench/bench_instructions.py commands [WORLD] [--before DIR]
 
 On a 2-core VM whose host is shared, CPU seconds of the same code moved by 1.6x between
 windows an hour apart (docs/SPEED.md, session 10), so a change of a few percent could not be
@@ -13,6 +14,8 @@ worlds after a warm one (as a campaign worker runs them); `plans` replays the pl
 `bench/replay_plans.py record` kept. Each figure is the count of a process that does the work
 less that of one that stops before it, so imports, loading and the warm run cancel. `--before`
 counts an earlier tree (`git archive COMMIT | tar -x -C DIR`) the same way and prints the ratio.
+`commands` counts issue 27's whole processes (`bench_run.py --cpu`'s): `rex run` of the paper
+example in volume and in element, and the imports-only command, and prints their ratios.
 
 What it cannot see: cycles. numpy's SIMD kernels under valgrind take its AVX2 paths (valgrind
 has no AVX-512), and cache misses (a garbage collection's walk over the heap) cost nothing
@@ -71,9 +74,12 @@ def _work_plans(recorded: Path, count: int, warm: int = 20) -> None:
 
 
 def _count(tree: Path, work: list[str]) -> int:
-    """Instructions of one child process doing `work` with `tree` first on the path."""
-    argv = ["valgrind", "--tool=callgrind", "--callgrind-out-file=/dev/null", sys.executable,
-            __file__, "--child", *work]
+    """Instructions of one child process doing `work` with `tree` first on the path.
+
+    `work` is this script's child arguments, or a whole command after "--".
+    """
+    child = work[1:] if work[:1] == ["--"] else [sys.executable, __file__, "--child", *work]
+    argv = ["valgrind", "--tool=callgrind", "--callgrind-out-file=/dev/null", *child]
     if shutil.which("setarch"):  # no address randomisation: the same heap, the same count
         argv = ["setarch", platform.machine(), "-R", *argv]
     env = {**os.environ, **QUIET_ENV, "PYTHONPATH": str(tree)}
@@ -102,6 +108,28 @@ def per_unit(trees: list[Path], work: list[str], count: int, jobs: int) -> list[
     return [(got[2 * i] - got[2 * i + 1]) / count for i in range(len(trees))]
 
 
+IMPORTS_ONLY = "import rex_bt.cli, pinocchio, coal, ruckig, py_trees, numpy, yaml"  # bench_run's
+
+
+def command_ratios(trees: list[tuple[str, Path]], world: Path, jobs: int) -> None:
+    """Print issue 27's two process ratios, in instructions, for each tree."""
+    py = sys.executable
+    commands = {
+        "imports only": [py, "-c", IMPORTS_ONLY],
+        "run volume": [py, "-m", "rex_bt.cli", "run", str(world), "--json"],
+        "run element": [py, "-m", "rex_bt.cli", "run", str(world), "--strategy", "element",
+                        "--json"],
+    }
+    asks = [(tree, ["--", *argv]) for _, tree in trees for argv in commands.values()]
+    with ThreadPoolExecutor(max_workers=jobs) as pool:
+        got = iter(list(pool.map(lambda ask: _count(*ask), asks)))
+    for name, _ in trees:
+        n = {label: next(got) for label in commands}
+        print(f"{name:6} " + ", ".join(f"{k} {v / 1e6:.0f} M" for k, v in n.items())
+              + f"; run volume / imports only {n['run volume'] / n['imports only']:.2f}x"
+              + f", element / volume {n['run element'] / n['run volume']:.2f}x")
+
+
 def main() -> int:
     if len(sys.argv) > 1 and sys.argv[1] == "--child":
         mode, *rest = sys.argv[2:]
@@ -122,18 +150,23 @@ def main() -> int:
     plans = sub.add_parser("plans", help="plans kept by bench/replay_plans.py record")
     plans.add_argument("recorded", type=Path)
     plans.add_argument("--count", type=int, default=1000)
-    for p in (runs, plans):
+    cmds = sub.add_parser("commands", help="issue 27's whole processes and their ratios")
+    cmds.add_argument("world", type=Path, nargs="?", default=ROOT / "worlds/paper_example.yaml")
+    for p in (runs, plans, cmds):
         p.add_argument("--before", type=Path, metavar="DIR")
         p.add_argument("--jobs", type=int, default=2, help="valgrind processes at once")
     args = parser.parse_args()
     if shutil.which("valgrind") is None:
         sys.exit("valgrind is not installed (Debian: apt install valgrind)")
+    trees = [("now", ROOT)] + ([("before", args.before.resolve())] if args.before else [])
+    if args.mode == "commands":
+        command_ratios(trees, args.world.resolve(), args.jobs)
+        return 0
     if args.mode == "runs":
         work = ["runs", str(args.worlds.resolve()), args.rules, str(args.seed), args.strategy]
         unit = "run"
     else:
         work, unit = ["plans", str(args.recorded.resolve())], "plan"
-    trees = [("now", ROOT)] + ([("before", args.before.resolve())] if args.before else [])
     found = per_unit([tree for _, tree in trees], work, args.count, args.jobs)
     counts = {name: n for (name, _), n in zip(trees, found, strict=True)}
     for name, n in counts.items():
