@@ -308,8 +308,8 @@ class ClearanceChecker:
         obs, sm, n = self.obstacles, self._soil_moving, len(qs)
         glo, ghi = self._aabbs(qs)  # (G, N, 3)
         # Obstacles: the smallest AABB gap of each sample decides whether it needs exact work;
-        # its pairs are measured in the order of their gaps (all rows sorted in one call).
-        # Only the rows that need exact work (a few in a hundred) are rooted and sorted.
+        # its pairs are measured in the order of their gaps. The gaps stay squared: only the
+        # rows of the samples measured are rooted and sorted (`Candidates.gaps_at`).
         gmin_o: list[float] = [np.inf] * n
         sq = _NO_GAPS
         if obs.boxes:
