@@ -133,7 +133,6 @@ def command_ratios(trees: list[tuple[str, Path]], world: Path, jobs: int) -> Non
 def main() -> int:
     if len(sys.argv) > 1 and sys.argv[1] == "--child":
         mode, *rest = sys.argv[2:]
-        sys.path.insert(0, os.environ["PYTHONPATH"])
         if mode == "runs":
             _work_runs(Path(rest[0]), rest[1], int(rest[2]), rest[3], int(rest[4]))
         else:
