@@ -63,3 +63,25 @@ def test_a_run_leaves_no_keys_on_the_process_blackboard() -> None:
     for _ in range(2):
         assert run_world(world, RunConfig(rules="paper1985")).outcome == "exposed"
     assert set(Blackboard.storage) <= before
+
+
+def test_a_run_leaves_no_clients_or_key_records_on_the_process_blackboard() -> None:
+    """py_trees keeps each client and each key's readers and writers: a run takes its own away.
+
+    Otherwise a campaign worker's blackboard grows by every run's clients (57 on the paper
+    example) and its keys' records, for the life of the worker.
+    """
+    from pathlib import Path
+
+    from rex_bt.run.runner import run_world
+
+    world = Path(__file__).resolve().parent.parent / "worlds" / "paper_example.yaml"
+    run_world(world, RunConfig(rules="paper1985"))
+    clients, metadata = set(Blackboard.clients), set(Blackboard.metadata)
+    users = sum(len(m.read) + len(m.write) + len(m.exclusive) for m in Blackboard.metadata.values())
+    for _ in range(2):
+        assert run_world(world, RunConfig(rules="paper1985")).outcome == "exposed"
+    assert set(Blackboard.clients) <= clients
+    assert set(Blackboard.metadata) <= metadata
+    assert sum(len(m.read) + len(m.write) + len(m.exclusive)
+               for m in Blackboard.metadata.values()) <= users

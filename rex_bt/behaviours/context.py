@@ -89,8 +89,28 @@ class RunContext:
         return Blackboard.storage.get(f"{self.blackboard_ns}/{key}", default)
 
     def release_blackboard(self) -> None:
-        """Drop this run's keys from the process's blackboard (a campaign runs many in one)."""
-        for name in [k for k in Blackboard.storage if k.startswith(self.blackboard_ns + "/")]:
+        """Drop this run's keys, and its leaves' clients, from the process's blackboard.
+
+        A campaign worker runs many runs in one process, and py_trees keeps every client
+        (`Blackboard.clients`) and each key's readers and writers (`Blackboard.metadata`) until
+        they are unregistered. The run's clients are those that use a key in its namespace;
+        they are unregistered as `Client.unregister` does it, by their ids (the leaves of an
+        activity's earlier subtrees are gone from the tree by now, their registrations not).
+        """
+        prefix = self.blackboard_ns + "/"
+        records = Blackboard.metadata
+        mine = {uid for key, meta in records.items() if key.startswith(prefix)
+                for uid in itertools.chain(meta.read, meta.write, meta.exclusive)}
+        for key in list(records):
+            meta = records[key]
+            meta.read -= mine
+            meta.write -= mine
+            meta.exclusive -= mine
+            if not (meta.read or meta.write or meta.exclusive):
+                del records[key]
+        for uid in mine:
+            Blackboard.clients.pop(uid, None)
+        for name in [k for k in Blackboard.storage if k.startswith(prefix)]:
             Blackboard.unset(name)
 
     @property
