@@ -80,7 +80,10 @@ def test_a_run_leaves_no_clients_or_key_records_on_the_process_blackboard() -> N
     clients, metadata = set(Blackboard.clients), set(Blackboard.metadata)
     users = sum(len(m.read) + len(m.write) + len(m.exclusive) for m in Blackboard.metadata.values())
     for _ in range(2):
-        assert run_world(world, RunConfig(rules="paper1985")).outcome == "exposed"
+        result = run_world(world, RunConfig(rules="paper1985"))
+        # what the ground says happened, not only what the supervisor believed
+        assert result.outcome == "exposed" and result.stats.target_exposed_pct == 100.0
+        assert result.stats.strikes == 0
     assert set(Blackboard.clients) <= clients
     assert set(Blackboard.metadata) <= metadata
     assert sum(len(m.read) + len(m.write) + len(m.exclusive)
